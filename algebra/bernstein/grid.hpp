@@ -1,0 +1,77 @@
+// Tensor grids of coefficients in 1, 2 or 3 variables, and the boxes they live on.
+//
+// Contract
+// - A `Grid<Num>` holds the (deg[0]+1) x ... x (deg[nvars-1]+1) coefficients of a tensor
+//   polynomial, axis 0 fastest: index(i0, i1, i2) = i0 + (deg0+1) (i1 + (deg1+1) i2).
+//   Which basis (Bernstein over [0,1]^nvars, or monomials) is the holder's business.
+// - `Box` is an axis-aligned box in 1..3 variables with double corners. Boxes of a
+//   subdivision are dyadic refinements of the domain, so their corners are exact doubles.
+#pragma once
+
+#include <array>
+#include <cassert>
+#include <cstddef>
+#include <vector>
+
+namespace algvor {
+
+inline constexpr int max_vars = 3;
+/// Largest degree per variable that the kernels accept (binomials stay exact in doubles).
+inline constexpr int max_degree = 48;
+
+struct Box {
+    int nvars = 2;
+    std::array<double, max_vars> lo{0, 0, 0};
+    std::array<double, max_vars> hi{0, 0, 0};
+
+    double width(int axis) const { return hi[std::size_t(axis)] - lo[std::size_t(axis)]; }
+};
+
+template <class Num>
+struct Grid {
+    int nvars = 0;
+    std::array<int, max_vars> deg{0, 0, 0};
+    std::vector<Num> c;
+
+    Grid() = default;
+    Grid(int n, std::array<int, max_vars> d) { reshape(n, d); }
+
+    /// Sets the shape; coefficients are value-initialised only where the size grows.
+    void reshape(int n, std::array<int, max_vars> d) {
+        assert(n >= 1 && n <= max_vars);
+        nvars = n;
+        deg = {0, 0, 0};
+        for (int a = 0; a < n; ++a) {
+            assert(d[std::size_t(a)] >= 0 && d[std::size_t(a)] <= max_degree);
+            deg[std::size_t(a)] = d[std::size_t(a)];
+        }
+        c.resize(count());
+    }
+    std::size_t count() const {
+        return std::size_t(deg[0] + 1) * std::size_t(deg[1] + 1) * std::size_t(deg[2] + 1);
+    }
+    std::size_t stride(int axis) const {
+        std::size_t s = 1;
+        for (int a = 0; a < axis; ++a) s *= std::size_t(deg[std::size_t(a)] + 1);
+        return s;
+    }
+    std::size_t index(int i0, int i1 = 0, int i2 = 0) const {
+        return std::size_t(i0) +
+               std::size_t(deg[0] + 1) * (std::size_t(i1) + std::size_t(deg[1] + 1) * std::size_t(i2));
+    }
+    Num& at(int i0, int i1 = 0, int i2 = 0) { return c[index(i0, i1, i2)]; }
+    const Num& at(int i0, int i1 = 0, int i2 = 0) const { return c[index(i0, i1, i2)]; }
+};
+
+/// Calls f(base) for the first index of every line of g along `axis` (a line is the
+/// deg[axis]+1 coefficients base, base + stride(axis), ...).
+template <class Num, class F>
+void for_each_line(const Grid<Num>& g, int axis, F&& f) {
+    const std::size_t s = g.stride(axis);
+    const std::size_t n = std::size_t(g.deg[std::size_t(axis)] + 1);
+    const std::size_t total = g.count();
+    for (std::size_t outer = 0; outer < total; outer += s * n)
+        for (std::size_t inner = 0; inner < s; ++inner) f(outer + inner);
+}
+
+} // namespace algvor

@@ -1,0 +1,245 @@
+// Error analysis of the double operations. Notation: u = 2^-53, M = max |c_k| of the input,
+// n the degree along the axis concerned. Inputs within rad of the exact coefficients give
+// outputs within rad' of the exact outputs, because every operation is linear with weights
+// whose absolute values sum to at most 1 (split, elevation) or that are bounded as stated.
+#include "algebra/bernstein/patch.hpp"
+
+#include "algebra/bernstein/kernel.hpp"
+#include "algebra/numeric/rounding.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace algvor {
+
+namespace {
+
+/// Plain round-to-nearest doubles: the midpoint computation of a Patch.
+struct DoubleArith {
+    using num = double;
+    void zero(num& r) const { r = 0; }
+    void set(num& r, const num& a) const { r = a; }
+    void set_si(num& r, long k) const { r = double(k); }
+    void add(num& r, const num& a, const num& b) const { r = a + b; }
+    void sub(num& r, const num& a, const num& b) const { r = a - b; }
+    void mul(num& r, const num& a, const num& b) const { r = a * b; }
+    void mul_si(num& r, const num& a, long k) const { r = a * double(k); }
+    void div_si(num& r, const num& a, long k) const { r = a / double(k); }
+    void half_sum(num& r, const num& a, const num& b) const { r = (a + b) * 0.5; }
+    void combine(num& r, const num& a, const num& s, const num& b, const num& t) const {
+        r = s * a + t * b;
+    }
+};
+
+double max_abs(const std::vector<double>& c) {
+    double m = 0;
+    for (double v : c) m = std::max(m, std::fabs(v));
+    return m;
+}
+
+// (1 + 5u)^n - 1 <= 5.01 n u for n <= max_degree: the growth of M through n levels.
+constexpr double growth = 1.0 + 1e-12;
+
+Patch from_intervals(const Grid<Interval>& g) {
+    Patch p(g.nvars, g.deg);
+    double rad = 0;
+    {
+        UpwardRounding up_guard;
+        for (std::size_t k = 0; k < g.c.size(); ++k) {
+            const Interval& v = g.c[k];
+            if (!std::isfinite(v.lo) || !std::isfinite(v.hi))
+                throw std::overflow_error("Bernstein conversion overflowed the double range");
+            const double m = 0.5 * v.lo + 0.5 * v.hi;
+            p.c[k] = m;
+            rad = std::max(rad, std::max(v.hi - m, m - v.lo)); // rounded up
+        }
+    }
+    p.rad = rad;
+    return p;
+}
+
+Patch from_power_intervals(const Grid<Interval>& power, const Box& box) {
+    if (box.nvars != power.nvars) throw std::invalid_argument("from_power: box and polynomial differ in variables");
+    Grid<Interval> bern;
+    {
+        UpwardRounding up_guard;
+        Interval lo[max_vars], w[max_vars];
+        for (int a = 0; a < box.nvars; ++a) {
+            lo[a] = Interval::point(box.lo[std::size_t(a)]);
+            w[a] = isub(Interval::point(box.hi[std::size_t(a)]), lo[a]);
+        }
+        kernel::power_to_bernstein(IntervalArith{}, power, lo, w, bern);
+    }
+    return from_intervals(bern);
+}
+
+} // namespace
+
+const char* to_string(Sign s) {
+    switch (s) {
+    case Sign::negative: return "negative";
+    case Sign::zero: return "zero";
+    case Sign::positive: return "positive";
+    case Sign::unknown: break;
+    }
+    return "unknown";
+}
+
+Patch from_power(const Grid<double>& power, const Box& box) {
+    Grid<Interval> g(power.nvars, power.deg);
+    for (std::size_t k = 0; k < g.c.size(); ++k) {
+        if (!std::isfinite(power.c[k])) throw std::invalid_argument("from_power: non-finite coefficient");
+        g.c[k] = Interval::point(power.c[k]);
+    }
+    return from_power_intervals(g, box);
+}
+
+Patch from_power(const Polynomial& p, const Box& box, std::array<int, max_vars> min_deg) {
+    const Grid<Rational> q = p.dense(min_deg);
+    Grid<Interval> g(q.nvars, q.deg);
+    for (std::size_t k = 0; k < g.c.size(); ++k) g.c[k] = {q.c[k].to_double_down(), q.c[k].to_double_up()};
+    return from_power_intervals(g, box);
+}
+
+void split(const Patch& p, int axis, Patch& lo, Patch& hi) {
+    // Per level: fl((a + b) / 2) errs by at most u |result| + eta/2 (the halving of a
+    // subnormal); the inherited radius is carried unchanged (convex weights).
+    kernel::split(DoubleArith{}, p, axis, nullptr, nullptr, lo, hi);
+    const double n = p.deg[std::size_t(axis)];
+    const double e = up(up(n * unit_roundoff * max_abs(p.c)) * growth) + n * eta;
+    lo.rad = hi.rad = up(p.rad + e);
+}
+
+void split(const Patch& p, int axis, double t, Patch& lo, Patch& hi) {
+    if (!(t > 0 && t < 1)) throw std::invalid_argument("split: t must lie in (0, 1)");
+    // Per level: fl(fl(s a) + fl(t b)) with s = fl(1 - t) errs by at most 5 u M' + 2 eta,
+    // M' the largest magnitude at that level (<= M (1 + 5u)^level).
+    const double s = 1.0 - t;
+    kernel::split(DoubleArith{}, p, axis, &s, &t, lo, hi);
+    const double n = p.deg[std::size_t(axis)];
+    const double e = up(up(5.0 * n * unit_roundoff * max_abs(p.c)) * growth) + 2 * n * eta;
+    lo.rad = hi.rad = up(p.rad + e);
+}
+
+Patch restrict_to_side(const Patch& p, int axis, int side) {
+    Grid<double> g = kernel::restrict_to_side<double>(p, axis, side);
+    Patch r(g.nvars, g.deg);
+    r.c = std::move(g.c);
+    r.rad = p.rad; // exact: a side's coefficients are a subset of the patch's
+    return r;
+}
+
+Patch derivative(const Patch& p, int axis, double width) {
+    if (!(width > 0) || !std::isfinite(width)) throw std::invalid_argument("derivative: width must be positive");
+    // c'_i = fl(fl(n fl(c_{i+1} - c_i)) fl(1/width)): four roundings, so the computed value is
+    // within 4.01 u of (n/width)(c_{i+1} - c_i), and |c_{i+1} - c_i| <= 2M; the radius maps to
+    // (n/width) 2 rad.
+    Patch r;
+    kernel::derivative(DoubleArith{}, p, axis, r);
+    const double inv = 1.0 / width;
+    for (double& v : r.c) v *= inv;
+    const double n = p.deg[std::size_t(axis)];
+    const double f = up(n * up(inv)); // >= n / width
+    r.rad = up(up(f * up(2 * p.rad)) + up(f * up(up(8.02 * unit_roundoff) * max_abs(p.c)))) + 4 * eta;
+    if (n == 0) r.rad = 0; // derivative of a constant in that variable: exactly zero
+    return r;
+}
+
+Patch elevate(const Patch& p, std::array<int, max_vars> deg) {
+    // Per degree step: b' = fl(fl(fl(i b_{i-1}) + fl(j b_i)) / (n+1)) with i + j = n + 1: the
+    // value is within 3.01 u M' + 2 eta of the convex combination.
+    Patch r = p;
+    double M = max_abs(p.c), e = 0;
+    for (int a = 0; a < p.nvars; ++a) {
+        const int target = deg[std::size_t(a)];
+        if (target < r.deg[std::size_t(a)]) throw std::invalid_argument("elevate: degree would drop");
+        const int steps = target - r.deg[std::size_t(a)];
+        if (steps == 0) continue;
+        Grid<double> out;
+        kernel::elevate(DoubleArith{}, r, a, target, out);
+        r.reshape(out.nvars, out.deg);
+        r.c = std::move(out.c);
+        e = up(e + up(up(3.01 * steps * unit_roundoff * M) * growth) + 2 * steps * eta);
+        M = up(M * growth);
+    }
+    r.rad = up(p.rad + e);
+    return r;
+}
+
+namespace {
+Patch add_sub(const Patch& a, const Patch& b, bool minus) {
+    if (a.nvars != b.nvars) throw std::invalid_argument("add: patches differ in variables");
+    std::array<int, max_vars> d{0, 0, 0};
+    for (int k = 0; k < a.nvars; ++k) d[std::size_t(k)] = std::max(a.deg[std::size_t(k)], b.deg[std::size_t(k)]);
+    const Patch ea = a.deg == d ? a : elevate(a, d);
+    const Patch eb = b.deg == d ? b : elevate(b, d);
+    Patch r(a.nvars, d);
+    kernel::add(DoubleArith{}, ea, eb, minus, r);
+    r.rad = up(up(ea.rad + eb.rad) + up(unit_roundoff * max_abs(r.c)));
+    return r;
+}
+} // namespace
+
+Patch add(const Patch& a, const Patch& b) { return add_sub(a, b, false); }
+Patch sub(const Patch& a, const Patch& b) { return add_sub(a, b, true); }
+
+double min_bound(const Patch& p) {
+    const double m = *std::min_element(p.c.begin(), p.c.end());
+    if (p.rad == 0) return m;
+    return std::nextafter(m - p.rad, -INFINITY); // one ulp covers the rounding of m - rad
+}
+
+double max_bound(const Patch& p) {
+    const double m = *std::max_element(p.c.begin(), p.c.end());
+    if (p.rad == 0) return m;
+    return std::nextafter(m + p.rad, INFINITY);
+}
+
+Sign sign(const Patch& p) {
+    if (min_bound(p) > 0) return Sign::positive;
+    if (max_bound(p) < 0) return Sign::negative;
+    if (p.rad == 0 && std::all_of(p.c.begin(), p.c.end(), [](double v) { return v == 0; }))
+        return Sign::zero;
+    return Sign::unknown;
+}
+
+namespace {
+Interval evaluate_intervals(const Patch& p, const Interval* t) {
+    UpwardRounding up_guard;
+    Grid<Interval> g(p.nvars, p.deg);
+    for (std::size_t k = 0; k < g.c.size(); ++k)
+        g.c[k] = {-((-p.c[k]) + p.rad), p.c[k] + p.rad};
+    Interval s[max_vars];
+    for (int a = 0; a < p.nvars; ++a) s[a] = isub(Interval::point(1.0), t[a]);
+    return kernel::evaluate(IntervalArith{}, g, s, t);
+}
+} // namespace
+
+Interval evaluate_unit(const Patch& p, const double* t) {
+    Interval ti[max_vars];
+    for (int a = 0; a < p.nvars; ++a) {
+        if (!(t[a] >= 0 && t[a] <= 1)) throw std::invalid_argument("evaluate_unit: t outside [0, 1]");
+        ti[a] = Interval::point(t[a]);
+    }
+    return evaluate_intervals(p, ti);
+}
+
+Interval evaluate(const Patch& p, const Box& box, const double* point) {
+    Interval ti[max_vars];
+    {
+        UpwardRounding up_guard;
+        for (int a = 0; a < p.nvars; ++a) {
+            const double lo = box.lo[std::size_t(a)], hi = box.hi[std::size_t(a)];
+            if (!(point[a] >= lo && point[a] <= hi)) throw std::invalid_argument("evaluate: point outside the box");
+            // t = (x - lo) / (hi - lo), enclosed; then clamped to [0, 1], where it belongs.
+            const Interval num = isub(Interval::point(point[a]), Interval::point(lo));
+            const Interval den = isub(Interval::point(hi), Interval::point(lo));
+            Interval q{-((-num.lo) / den.hi), num.hi / den.lo};
+            ti[a] = {std::max(0.0, q.lo), std::min(1.0, q.hi)};
+        }
+    }
+    return evaluate_intervals(p, ti);
+}
+
+} // namespace algvor

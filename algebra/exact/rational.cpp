@@ -1,0 +1,169 @@
+#include "algebra/exact/rational.hpp"
+
+#include <flint/fmpz.h>
+
+#include <cctype>
+#include <cmath>
+#include <stdexcept>
+
+namespace algvor {
+
+Rational Rational::from_double(double d) {
+    if (!std::isfinite(d)) throw std::invalid_argument("Rational::from_double: non-finite value");
+    Rational r;
+    int e = 0;
+    const double m = std::frexp(d, &e); // d = m 2^e, 0.5 <= |m| < 1
+    const double mi = std::ldexp(m, 53); // an integer, |mi| < 2^53
+    fmpz_t num, one;
+    fmpz_init(num);
+    fmpz_init_set_ui(one, 1);
+    fmpz_set_d(num, mi);
+    fmpq_set_fmpz_frac(r.v_, num, one);
+    e -= 53;
+    if (e >= 0)
+        fmpq_mul_2exp(r.v_, r.v_, ulong(e));
+    else
+        fmpq_div_2exp(r.v_, r.v_, ulong(-e));
+    fmpz_clear(num);
+    fmpz_clear(one);
+    return r;
+}
+
+bool Rational::parse(const std::string& text, Rational& r) {
+    // Forms: [sign] digits "/" digits  |  [sign] digits [. digits] [(e|E) [sign] digits].
+    std::size_t i = 0, n = text.size();
+    auto digits = [&](std::string& out) {
+        const std::size_t s = i;
+        while (i < n && std::isdigit(static_cast<unsigned char>(text[i]))) out += text[i++];
+        return i > s;
+    };
+    bool neg = false;
+    if (i < n && (text[i] == '+' || text[i] == '-')) neg = text[i++] == '-';
+    std::string ip, fp, ep;
+    const bool has_int = digits(ip);
+    fmpz_t num, den;
+    fmpz_init(num);
+    fmpz_init(den);
+    bool ok = false;
+    if (has_int && i < n && text[i] == '/') {
+        ++i;
+        std::string dp;
+        if (digits(dp) && i == n) {
+            fmpz_set_str(num, ip.c_str(), 10);
+            fmpz_set_str(den, dp.c_str(), 10);
+            ok = !fmpz_is_zero(den);
+        }
+    } else {
+        bool has_frac = false;
+        if (i < n && text[i] == '.') {
+            ++i;
+            has_frac = digits(fp);
+        }
+        long ex = 0;
+        bool exp_ok = true;
+        if ((has_int || has_frac) && i < n && (text[i] == 'e' || text[i] == 'E')) {
+            ++i;
+            bool eneg = false;
+            if (i < n && (text[i] == '+' || text[i] == '-')) eneg = text[i++] == '-';
+            exp_ok = digits(ep) && ep.size() <= 6; // |exponent| < 10^6 keeps numbers sane
+            if (exp_ok) ex = (eneg ? -1 : 1) * std::stol(ep);
+        }
+        if ((has_int || has_frac) && exp_ok && i == n) {
+            const std::string all = (ip.empty() ? "0" : ip) + fp;
+            fmpz_set_str(num, all.c_str(), 10);
+            ex -= long(fp.size());
+            fmpz_one(den);
+            fmpz_t p;
+            fmpz_init(p);
+            fmpz_set_ui(p, 10);
+            if (ex >= 0) {
+                fmpz_pow_ui(p, p, ulong(ex));
+                fmpz_mul(num, num, p);
+            } else {
+                fmpz_pow_ui(den, p, ulong(-ex));
+            }
+            fmpz_clear(p);
+            ok = true;
+        }
+    }
+    if (ok) {
+        if (neg) fmpz_neg(num, num);
+        fmpq_set_fmpz_frac(r.v_, num, den);
+    }
+    fmpz_clear(num);
+    fmpz_clear(den);
+    return ok;
+}
+
+double Rational::to_double_down() const {
+    // fmpq_get_d is not in every FLINT: divide with MPFR-free means. mpq_get_d truncates toward
+    // zero, so for negatives step down once.
+    mpq_t q;
+    mpq_init(q);
+    fmpq_get_mpq(q, v_);
+    double d = mpq_get_d(q);
+    mpq_clear(q);
+    Rational back = from_double(d);
+    if (fmpq_cmp(back.v_, v_) > 0) d = std::nextafter(d, -INFINITY);
+    return d;
+}
+
+double Rational::to_double_up() const {
+    mpq_t q;
+    mpq_init(q);
+    fmpq_get_mpq(q, v_);
+    double d = mpq_get_d(q);
+    mpq_clear(q);
+    Rational back = from_double(d);
+    if (fmpq_cmp(back.v_, v_) < 0) d = std::nextafter(d, INFINITY);
+    return d;
+}
+
+std::string Rational::str() const {
+    char* s = fmpq_get_str(nullptr, 10, v_);
+    std::string out(s);
+    flint_free(s);
+    return out;
+}
+
+Rational operator+(const Rational& a, const Rational& b) {
+    Rational r;
+    fmpq_add(r.v_, a.v_, b.v_);
+    return r;
+}
+Rational operator-(const Rational& a, const Rational& b) {
+    Rational r;
+    fmpq_sub(r.v_, a.v_, b.v_);
+    return r;
+}
+Rational operator*(const Rational& a, const Rational& b) {
+    Rational r;
+    fmpq_mul(r.v_, a.v_, b.v_);
+    return r;
+}
+Rational operator/(const Rational& a, const Rational& b) {
+    Rational r;
+    fmpq_div(r.v_, a.v_, b.v_);
+    return r;
+}
+
+void RationalArith::div_si(num& r, const num& a, long k) const {
+    fmpz_t z;
+    fmpz_init_set_si(z, k);
+    fmpq_div_fmpz(r.get(), a.get(), z);
+    fmpz_clear(z);
+}
+
+void RationalArith::half_sum(num& r, const num& a, const num& b) const {
+    fmpq_add(r.get(), a.get(), b.get());
+    fmpq_div_2exp(r.get(), r.get(), 1);
+}
+
+void RationalArith::combine(num& r, const num& a, const num& s, const num& b, const num& t) const {
+    Rational x, y;
+    fmpq_mul(x.get(), s.get(), a.get());
+    fmpq_mul(y.get(), t.get(), b.get());
+    fmpq_add(r.get(), x.get(), y.get());
+}
+
+} // namespace algvor
