@@ -1,0 +1,30 @@
+// The diagram computation: scene in, certified diagram out.
+//
+// Contract
+// - `compute_diagram` runs the subdivision (paper's Algorithms 1-2; `paper` = exactly as
+//   published, min/max filter only), certified meshing of every leaf, and the reconstruction
+//   of cells and of the Voronoi graph. It is a pure function of the scene and the options:
+//   the same input gives the same Diagram, bit for bit, for any thread count.
+// - eps and max_box: the options override the scene's.
+// - It never throws for a valid scene; degenerate places it cannot prove become vertices
+//   with certificate `unresolved` (counted in stats), and no cell is lost.
+#pragma once
+
+#include "src/diagram/diagram.hpp"
+#include "src/scene/scene.hpp"
+
+#include <optional>
+
+namespace algvor {
+
+struct DiagramOptions {
+    std::optional<double> eps;
+    std::optional<double> max_box;
+    bool paper = false;      ///< the paper's Algorithms 1-2 exactly (for Table 1)
+    int threads = 1;         ///< accepted; the computation is single-threaded for now
+    bool keep_leaves = false; ///< fill Diagram::leaves (for --svg-boxes)
+};
+
+Diagram compute_diagram(const Scene& scene, const DiagramOptions& options);
+
+} // namespace algvor
