@@ -36,6 +36,11 @@ add_library(algvor_warnings INTERFACE)
 target_compile_options(algvor_warnings INTERFACE
     -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
     $<$<BOOL:${ALGVOR_WERROR}>:-Werror>)
+# GCC 12 (Debian bookworm's compiler) reports a bogus -Wrestrict overlap inside libstdc++ for
+# `"literal" + std::string&&` at -O2/-O3 (GCC bug 105329). Keep it visible but not fatal.
+set(_algvor_gcc12 "$<AND:$<CXX_COMPILER_ID:GNU>,$<VERSION_GREATER_EQUAL:$<CXX_COMPILER_VERSION>,12>,$<VERSION_LESS:$<CXX_COMPILER_VERSION>,13>>")
+target_compile_options(algvor_warnings INTERFACE
+    $<$<AND:$<BOOL:${ALGVOR_WERROR}>,${_algvor_gcc12}>:-Wno-error=restrict>)
 
 # Sanitizers apply to every target of the build (libraries, tests, experiments) so that
 # instrumented and uninstrumented C++ code are never mixed.
