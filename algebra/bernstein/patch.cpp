@@ -59,7 +59,9 @@ Patch from_intervals(const Grid<Interval>& g) {
     return p;
 }
 
-Patch from_power_intervals(const Grid<Interval>& power, const Box& box) {
+} // namespace
+
+Patch from_power(const Grid<Interval>& power, const Box& box) {
     if (box.nvars != power.nvars) throw std::invalid_argument("from_power: box and polynomial differ in variables");
     Grid<Interval> bern;
     {
@@ -73,8 +75,6 @@ Patch from_power_intervals(const Grid<Interval>& power, const Box& box) {
     }
     return from_intervals(bern);
 }
-
-} // namespace
 
 const char* to_string(Sign s) {
     switch (s) {
@@ -92,14 +92,14 @@ Patch from_power(const Grid<double>& power, const Box& box) {
         if (!std::isfinite(power.c[k])) throw std::invalid_argument("from_power: non-finite coefficient");
         g.c[k] = Interval::point(power.c[k]);
     }
-    return from_power_intervals(g, box);
+    return from_power(g, box);
 }
 
 Patch from_power(const Polynomial& p, const Box& box, std::array<int, max_vars> min_deg) {
     const Grid<Rational> q = p.dense(min_deg);
     Grid<Interval> g(q.nvars, q.deg);
     for (std::size_t k = 0; k < g.c.size(); ++k) g.c[k] = {q.c[k].to_double_down(), q.c[k].to_double_up()};
-    return from_power_intervals(g, box);
+    return from_power(g, box);
 }
 
 void split(const Patch& p, int axis, Patch& lo, Patch& hi) {

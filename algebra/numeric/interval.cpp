@@ -3,6 +3,7 @@
 #include "algebra/numeric/interval.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace algvor {
 
@@ -36,6 +37,15 @@ Interval idiv_si(const Interval& a, long k) {
 
 Interval ihull(const Interval& a, const Interval& b) {
     return {std::min(a.lo, b.lo), std::max(a.hi, b.hi)};
+}
+
+Interval ineg(const Interval& a) { return {-a.hi, -a.lo}; }
+
+Interval idiv(const Interval& a, const Interval& b) {
+    if (b.contains_zero()) return {-INFINITY, INFINITY};
+    const double q[4] = {a.lo / b.lo, a.lo / b.hi, a.hi / b.lo, a.hi / b.hi};           // rounded up
+    const double r[4] = {(-a.lo) / b.lo, (-a.lo) / b.hi, (-a.hi) / b.lo, (-a.hi) / b.hi}; // -(q) rounded up
+    return {-std::max(std::max(r[0], r[1]), std::max(r[2], r[3])), std::max(std::max(q[0], q[1]), std::max(q[2], q[3]))};
 }
 
 void IntervalArith::set_si(num& r, long k) const { r = Interval::point(double(k)); }

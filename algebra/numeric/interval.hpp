@@ -34,6 +34,9 @@ Interval imul(const Interval& a, const Interval& b);
 Interval imul_si(const Interval& a, long k);
 Interval idiv_si(const Interval& a, long k); ///< k != 0
 Interval ihull(const Interval& a, const Interval& b);
+Interval ineg(const Interval& a);
+/// a / b for b not containing zero (b.lo > 0 or b.hi < 0); otherwise [-inf, +inf].
+Interval idiv(const Interval& a, const Interval& b);
 
 /// Arithmetic policy over intervals (see bernstein/kernel.hpp for the policy interface).
 struct IntervalArith {
