@@ -1,0 +1,68 @@
+// Distance fields: the paper's two ingredients behind one interface.
+//
+// Contract
+// - A `Field` answers, for boxes and segments of the plane, with certified enclosures:
+//   * the bound ingredient: `on_box` gives a Bernstein patch over a box whose min/max
+//     coefficients bound the field there (the filter of Algorithm 2 reads only that);
+//   * the bisector-tracking ingredient: patches on boxes and on axis-parallel segments and
+//     value enclosures at points, from which the meshing forms differences of two fields,
+//     their partial derivatives (gradient enclosures) and their roots.
+//   Everything downstream works on "the difference of two fields on a box", so any mix of
+//   field types works, and implicit fields can join by implementing this interface.
+// - `PolynomialField` is every explicit field (point, lp, anisotropic, power, moebius,
+//   polynomial): its exact polynomial, and enclosures of its monomial coefficients from
+//   which all double-level patches are built (rigorously, in interval arithmetic).
+// - `make_fields` may subtract a polynomial that all fields share (for point sites |q|^2,
+//   leaving linear fields): the minimisation diagram is unchanged, the patches get cheaper.
+#pragma once
+
+#include "algebra/bernstein/patch.hpp"
+#include "algebra/poly/polynomial.hpp"
+#include "src/scene/scene.hpp"
+
+#include <memory>
+#include <vector>
+
+namespace algvor {
+
+class Field {
+public:
+    virtual ~Field() = default;
+    /// Degree in x (axis 0) or y (axis 1) of the patches this field gives.
+    virtual int degree(int axis) const = 0;
+    /// Bernstein enclosure over a 2-variable box.
+    virtual Patch on_box(const Box& box) const = 0;
+    /// 1-variable enclosure on the segment {x_fixed = c} x [lo, hi] of the other variable.
+    virtual Patch on_segment(int fixed_axis, double c, double lo, double hi) const = 0;
+    /// Enclosure of the value at a point.
+    virtual Interval value(double x, double y) const = 0;
+    /// The exact polynomial (the escalation ladder recomputes from it).
+    virtual const Polynomial& exact() const = 0;
+};
+
+class PolynomialField final : public Field {
+public:
+    explicit PolynomialField(Polynomial f);
+    int degree(int axis) const override { return power_.deg[std::size_t(axis)]; }
+    Patch on_box(const Box& box) const override;
+    Patch on_segment(int fixed_axis, double c, double lo, double hi) const override;
+    Interval value(double x, double y) const override;
+    const Polynomial& exact() const override { return f_; }
+
+private:
+    Polynomial f_;
+    Grid<Interval> power_; ///< enclosures of the monomial coefficients of f_
+};
+
+struct FieldSet {
+    std::vector<std::unique_ptr<Field>> fields; ///< one per site (duplicates included)
+    /// Sites that take part (duplicates excluded: the owner stands for them).
+    std::vector<int> participants;
+    bool subtracted_common = false; ///< whether a shared part was subtracted
+};
+
+/// Fields of the scene's sites; `subtract_common` subtracts the terms of degree >= 2 that
+/// all participating fields share, when they all share them.
+FieldSet make_fields(const Scene& scene, bool subtract_common);
+
+} // namespace algvor

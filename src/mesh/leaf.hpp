@@ -1,0 +1,65 @@
+// Certified analysis of one leaf of the subdivision (DESIGN.md, "Per-leaf meshing").
+//
+// Contract
+// - `analyze_leaf` takes a box and the patches of its active fields and decides whether the
+//   configuration inside is proved simple:
+//   * one field: the box lies in one cell;
+//   * fields whose difference with another has a certain sign on the box are dropped (they are
+//     never minimal there);
+//   * two or three fields: every bisector b = f_a - f_b that may vanish in the box has a
+//     partial derivative of certain sign (it is a graph over one axis: no loops, no
+//     singular points), its crossings with the four sides are isolated (no cluster), and,
+//     for three fields, the common zero of b_ab and b_ac in the box is proved unique by the
+//     Krawczyk test or proved absent.
+//   It returns false when it cannot prove that: the caller splits the box (or, at eps, marks
+//   the leaf for the fallback).
+// - On success the LeafMesh holds the bisectors' zeros on the sides (certified intervals),
+//   their pairing into arcs along each bisector's graph axis, and the vertex. Which arcs are
+//   Voronoi edges is decided later, against the lower envelope on the sides (segments.hpp).
+#pragma once
+
+#include "algebra/bernstein/patch.hpp"
+#include "src/diagram/diagram.hpp"
+
+#include <vector>
+
+namespace algvor {
+
+/// Sides of a box in counter-clockwise order.
+enum Side : int { bottom = 0, right = 1, top = 2, left = 3 };
+
+struct LeafPair {
+    int a = 0, b = 0;        ///< indices into LeafMesh::fields, a < b
+    int axis = 0;            ///< the bisector is a graph over this axis (0: y = g(x))
+    double slope_width = 0;  ///< width of the enclosure of g' over the box
+};
+
+struct LeafZero {
+    int pair = 0;            ///< index into LeafMesh::pairs
+    int side = 0;            ///< Side
+    double u_lo = 0, u_hi = 0; ///< enclosure of the coordinate along the side's free axis
+};
+
+struct LeafArc {
+    int pair = 0;
+    int z0 = 0;  ///< a zero
+    int z1 = -1; ///< another zero, or -1: the vertex
+};
+
+struct LeafMesh {
+    Box box;
+    std::vector<int> fields;     ///< site indices of the fields that may be minimal here
+    std::vector<LeafPair> pairs; ///< bisectors that vanish somewhere in the box
+    std::vector<LeafZero> zeros;
+    std::vector<LeafArc> arcs;   ///< candidate arcs; halves at the vertex are listed apart
+    bool has_vertex = false;
+    Point2 vertex{0, 0};
+    bool fallback = false;       ///< not proved simple at the size limit (see mesh_leaf)
+};
+
+/// `fields` are site indices, `patches[k]` the patch of fields[k] over `box`.
+/// On success fills `out` (dominated fields removed) and returns true.
+bool analyze_leaf(const Box& box, const std::vector<int>& fields, const std::vector<const Patch*>& patches,
+                  LeafMesh& out);
+
+} // namespace algvor

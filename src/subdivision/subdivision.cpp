@@ -1,0 +1,150 @@
+#include "src/subdivision/subdivision.hpp"
+
+#include <algorithm>
+
+namespace algvor {
+
+namespace {
+
+struct Item {
+    Box box;
+    int depth = 0;
+    std::size_t first = 0; ///< the item's patches are pool[first, first + count)
+    std::size_t count = 0;
+    bool below_paper_leaf = false; ///< paper mode: refinement inside a paper leaf
+};
+
+} // namespace
+
+SubdivisionResult subdivide(const FieldSet& fs, const Box& domain, const SubdivisionOptions& opt) {
+    SubdivisionResult res;
+    std::vector<Patch> pool;
+    std::vector<int> ids;
+    const std::size_t n = fs.participants.size();
+    pool.resize(n);
+    ids.resize(n);
+    for (std::size_t k = 0; k < n; ++k) {
+        ids[k] = fs.participants[k];
+        pool[k] = fs.fields[std::size_t(ids[k])]->on_box(domain);
+    }
+    std::vector<Item> stack;
+    stack.push_back({domain, 0, 0, n, false});
+    res.boxes = 1;
+    std::vector<const Patch*> leaf_patches;
+    std::vector<int> leaf_fields;
+
+    while (!stack.empty()) {
+        const Item it = stack.back();
+        stack.pop_back();
+        const std::size_t top = it.first + it.count; // everything above is finished work
+        res.max_depth = std::max(res.max_depth, it.depth);
+
+        // Algorithm 2: the min/max filter, compacting the survivors in place.
+        std::size_t count = it.count;
+        if (count > 1) {
+            double U = INFINITY;
+            std::size_t best = it.first;
+            for (std::size_t k = it.first; k < top; ++k) {
+                const double m = max_bound(pool[k]);
+                if (m < U) U = m, best = k;
+            }
+            std::size_t w = it.first;
+            for (std::size_t k = it.first; k < top; ++k) {
+                if (k != best && min_bound(pool[k]) >= U) continue;
+                if (w != k) {
+                    std::swap(pool[w], pool[k]);
+                    ids[w] = ids[k];
+                }
+                ++w;
+            }
+            count = w - it.first;
+        }
+        // Default mode: drop dominated fields when few remain.
+        if (!opt.paper && count > 1 && count <= 4) {
+            std::vector<bool> dead(count, false);
+            for (std::size_t i = 0; i < count; ++i)
+                for (std::size_t j = 0; j < count && !dead[i]; ++j)
+                    if (i != j && !dead[j] && sign(sub(pool[it.first + i], pool[it.first + j])) == Sign::positive)
+                        dead[i] = true;
+            std::size_t w = it.first;
+            for (std::size_t i = 0; i < count; ++i) {
+                if (dead[i]) continue;
+                if (w != it.first + i) {
+                    std::swap(pool[w], pool[it.first + i]);
+                    ids[w] = ids[it.first + i];
+                }
+                ++w;
+            }
+            count = w - it.first;
+        }
+
+        const double size = std::max(it.box.width(0), it.box.width(1));
+        const bool at_eps = size <= opt.eps;
+        const bool stop = count == 1 || at_eps || (count <= 3 && size <= opt.max_box);
+        const bool paper_leaf_here = opt.paper && !it.below_paper_leaf && stop;
+        if (paper_leaf_here || (!opt.paper && stop)) {
+            ++res.leaf_count;
+            if (count >= 2) ++res.graph_boxes;
+        }
+        bool is_leaf = false;
+        LeafMesh mesh;
+        if (stop) {
+            leaf_fields.assign(ids.begin() + long(it.first), ids.begin() + long(it.first + count));
+            if (count == 1) {
+                mesh.box = it.box;
+                mesh.fields = leaf_fields;
+                is_leaf = true;
+            } else {
+                leaf_patches.clear();
+                for (std::size_t k = 0; k < count; ++k) leaf_patches.push_back(&pool[it.first + k]);
+                if (analyze_leaf(it.box, leaf_fields, leaf_patches, mesh)) {
+                    is_leaf = true;
+                } else if (at_eps) {
+                    mesh = LeafMesh{};
+                    mesh.box = it.box;
+                    mesh.fields = leaf_fields;
+                    mesh.fallback = true;
+                    ++res.fallback_leaves;
+                    is_leaf = true;
+                }
+            }
+            // Default mode: a leaf whose analysis dropped fields down to one still counts once.
+            if (is_leaf && !opt.paper && count >= 2 && mesh.fields.size() < 2) --res.graph_boxes;
+        }
+        if (is_leaf) {
+            res.leaves.push_back(std::move(mesh));
+            continue;
+        }
+        if (!opt.paper && stop) { // certification failed above eps: not a leaf after all
+            --res.leaf_count;
+            if (count >= 2) --res.graph_boxes;
+        }
+
+        // Split at the midpoint of the longest side; hi is processed first so that lo's
+        // patches below it stay intact until lo is popped.
+        const int axis = it.box.width(0) >= it.box.width(1) ? 0 : 1;
+        const double mid = 0.5 * (it.box.lo[std::size_t(axis)] + it.box.hi[std::size_t(axis)]);
+        Item lo = it, hi = it;
+        lo.box.hi[std::size_t(axis)] = mid;
+        hi.box.lo[std::size_t(axis)] = mid;
+        lo.depth = hi.depth = it.depth + 1;
+        lo.count = hi.count = count;
+        lo.first = top;
+        hi.first = top + count;
+        lo.below_paper_leaf = hi.below_paper_leaf = it.below_paper_leaf || paper_leaf_here;
+        if (pool.size() < top + 2 * count) {
+            pool.resize(top + 2 * count);
+            ids.resize(top + 2 * count);
+        }
+        for (std::size_t k = 0; k < count; ++k) {
+            split(pool[it.first + k], axis, pool[lo.first + k], pool[hi.first + k]);
+            ids[lo.first + k] = ids[hi.first + k] = ids[it.first + k];
+        }
+        if (!(opt.paper && lo.below_paper_leaf)) res.boxes += 2;
+        stack.push_back(lo);
+        stack.push_back(hi);
+    }
+    return res;
+}
+
+} // namespace algvor

@@ -1,0 +1,41 @@
+// The subdivision phase (paper's Algorithms 1 and 2), with certification-driven refinement.
+//
+// Contract
+// - Depth-first over a stack of boxes, each carrying the patches of its active fields in one
+//   pooled array (no per-box allocation once the pool has grown). A box is filtered
+//   (Algorithm 2: U = min_i maxcoef f_i|D, drop every f_i with mincoef >= U, the field that
+//   attains U kept), then split at the midpoint of its longest side unless it stops:
+//   at most 3 fields (and, with 2 or more, no side longer than max_box), or longest side <= eps.
+// - `paper` = exactly that for the statistics. In both modes a stopped box with two or more
+//   fields must also pass `analyze_leaf` (mesh/leaf.hpp); if it fails it is split further
+//   (in paper mode below the paper's leaf, which the statistics keep counting as the leaf),
+//   down to eps, where it becomes a `fallback` leaf. The default mode also drops fields
+//   dominated by another (pairwise difference of certain sign) when at most 4 remain.
+// - Leaves come out in a deterministic order that depends only on the input.
+#pragma once
+
+#include "src/fields/field.hpp"
+#include "src/mesh/leaf.hpp"
+
+#include <vector>
+
+namespace algvor {
+
+struct SubdivisionOptions {
+    double eps = 0.001;
+    double max_box = 0.05;
+    bool paper = false;
+};
+
+struct SubdivisionResult {
+    std::vector<LeafMesh> leaves;
+    long boxes = 0;
+    long leaf_count = 0;  ///< leaves in the statistics' sense (paper mode: the paper's leaves)
+    long graph_boxes = 0;
+    int max_depth = 0;
+    long fallback_leaves = 0;
+};
+
+SubdivisionResult subdivide(const FieldSet& fields, const Box& domain, const SubdivisionOptions& options);
+
+} // namespace algvor
