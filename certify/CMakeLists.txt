@@ -1,0 +1,11 @@
+# algvor::certify - the escalation ladder: the Bernstein patch operations over Arb balls at a
+# chosen precision and over exact rationals (both by instantiating algebra's generic
+# kernels), and exact elimination (resultants, discriminants, gcds over Q).
+algvor_library(NAME algvor_certify EXPORT_NAME certify
+    SOURCES
+        arb/ball.cpp
+        arb/ball_patch.cpp
+        exact/rational_patch.cpp
+        exact/resultant.cpp
+    DEPS algvor::algebra Arb::Arb MPFR::MPFR
+    HEADERS certify)
