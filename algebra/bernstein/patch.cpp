@@ -225,6 +225,16 @@ Interval evaluate_unit(const Patch& p, const double* t) {
     return evaluate_intervals(p, ti);
 }
 
+Interval evaluate_range(const Patch& p, const Interval* t) {
+    Interval ti[max_vars];
+    for (int a = 0; a < p.nvars; ++a) {
+        if (!(t[a].lo >= 0 && t[a].hi <= 1 && t[a].lo <= t[a].hi))
+            throw std::invalid_argument("evaluate_range: parameters outside [0, 1]");
+        ti[a] = t[a];
+    }
+    return evaluate_intervals(p, ti);
+}
+
 Interval evaluate(const Patch& p, const Box& box, const double* point) {
     Interval ti[max_vars];
     {

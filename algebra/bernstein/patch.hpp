@@ -71,5 +71,8 @@ inline bool certainly_negative(const Patch& p) { return sign(p) == Sign::negativ
 Interval evaluate(const Patch& p, const Box& box, const double* point);
 /// Enclosure of the value at unit-box parameters t (each in [0, 1], exact).
 Interval evaluate_unit(const Patch& p, const double* t);
+/// Enclosure of the range over a sub-box of parameters (each t[a] within [0, 1]): de Casteljau
+/// in interval arithmetic, which overestimates by O(width).
+Interval evaluate_range(const Patch& p, const Interval* t);
 
 } // namespace algvor

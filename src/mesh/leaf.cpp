@@ -134,6 +134,8 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields, const std::vec
             } else {
                 return false; // not a graph over either axis: split
             }
+            lp.dx = dx;
+            lp.dy = dy;
             const int pair = int(out.pairs.size());
             out.pairs.push_back(lp);
             bis.push_back(&b);

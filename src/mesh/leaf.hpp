@@ -32,6 +32,7 @@ struct LeafPair {
     int a = 0, b = 0;        ///< indices into LeafMesh::fields, a < b
     int axis = 0;            ///< the bisector is a graph over this axis (0: y = g(x))
     double slope_width = 0;  ///< width of the enclosure of g' over the box
+    Patch dx, dy;            ///< partial derivatives of the bisector over the box
 };
 
 struct LeafZero {

@@ -79,8 +79,15 @@ SubdivisionResult subdivide(const FieldSet& fs, const Box& domain, const Subdivi
         }
 
         const double size = std::max(it.box.width(0), it.box.width(1));
-        const bool at_eps = size <= opt.eps;
-        const bool stop = count == 1 || at_eps || (count <= 3 && size <= opt.max_box);
+        // The paper stops at eps; the default mode keeps splitting boxes it cannot prove
+        // simple down to min_box.
+        const double limit = opt.paper ? opt.eps : std::min(opt.eps, opt.min_box > 0 ? opt.min_box : opt.eps);
+        const bool at_eps = size <= limit;
+        const bool forced = opt.force_split &&
+                            opt.force_split->count({it.box.lo[0], it.box.hi[0], it.box.lo[1], it.box.hi[1]}) > 0;
+        bool stop = count == 1 || size <= opt.eps || (count <= 3 && size <= opt.max_box);
+        if (!opt.paper && count > 3 && !at_eps) stop = false;
+        if (forced && !at_eps) stop = false;
         const bool paper_leaf_here = opt.paper && !it.below_paper_leaf && stop;
         if (paper_leaf_here || (!opt.paper && stop)) {
             ++res.leaf_count;

@@ -17,6 +17,8 @@
 #include "src/fields/field.hpp"
 #include "src/mesh/leaf.hpp"
 
+#include <array>
+#include <set>
 #include <vector>
 
 namespace algvor {
@@ -25,6 +27,11 @@ struct SubdivisionOptions {
     double eps = 0.001;
     double max_box = 0.05;
     bool paper = false;
+    /// Boxes (xlo, xhi, ylo, yhi) that must not stop: the meshing found them inconsistent.
+    const std::set<std::array<double, 4>>* force_split = nullptr;
+    /// Smallest box side in the default mode: boxes not proved simple are split past eps
+    /// down to this (issue: near-degenerate vertices); in paper mode eps is the limit.
+    double min_box = 0;
 };
 
 struct SubdivisionResult {

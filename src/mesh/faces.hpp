@@ -1,0 +1,50 @@
+// Meshing one leaf into labelled polygons and Voronoi arcs (DESIGN.md, "Reconstruction").
+//
+// Contract
+// - Input: a leaf proved simple by analyze_leaf (or marked fallback), the segments along its
+//   sides with their certified lower envelopes, and the fields.
+// - The leaf's boundary is the counter-clockwise cycle of its corners, the ends of its
+//   elementary segments (so that a big leaf's side is cut exactly where its small neighbours'
+//   sides end) and the transition points of the envelopes; each piece between two of them
+//   carries the site that is minimal there.
+// - Each transition is matched to the leaf's certified zero of the same bisector on the same
+//   side; the arcs whose ends are both transitions (or a transition and the vertex) are the
+//   Voronoi edges. Their polylines are refined until each piece is within `tol` of the curve
+//   (a graph y = g(x) with g' in an interval of width w deviates from its chord over
+//   [x0, x1] by at most w (x1 - x0) / 2).
+// - The faces are traced with the cell on the left: along the boundary, then along an arc,
+//   and at the vertex along the next arc clockwise. Every region of a simple leaf touches the
+//   boundary (graph bisectors have no loops), so this finds them all.
+// - A fallback leaf (not proved simple at the size limit) is meshed as a star from its centre,
+//   which keeps the tiling; its centre becomes an `unresolved` vertex when three or more
+//   sites meet there.
+// - Returns false if the leaf's data are inconsistent (the caller splits it, or at the limit
+//   meshes it as a fallback).
+#pragma once
+
+#include "src/mesh/segments.hpp"
+
+#include <optional>
+
+namespace algvor {
+
+struct LabelledPolygon {
+    int site = 0;
+    std::vector<Point2> pts; ///< counter-clockwise, not closed
+};
+
+struct ArcPolyline {
+    std::array<int, 2> sites{0, 0}; ///< ascending
+    std::vector<Point2> pts;        ///< at least two points
+};
+
+struct LeafOutput {
+    std::vector<LabelledPolygon> polygons;
+    std::vector<ArcPolyline> arcs;
+    std::optional<Vertex> vertex;
+};
+
+bool mesh_leaf(const LeafMesh& leaf, int leaf_index, const SegmentMap& segments, const FieldSet& fields,
+               double tol, LeafOutput& out);
+
+} // namespace algvor

@@ -1,0 +1,46 @@
+// Elementary side segments and the lower envelope on each (DESIGN.md, kd-tree T-junctions).
+//
+// Contract
+// - `build_segments` cuts every leaf side into elementary segments: the maximal pieces shared
+//   by exactly one leaf on each side of the line (or lying on the domain's boundary, with one
+//   leaf). Their end points are exact dyadic coordinates. Each leaf lists its segments per
+//   side, in counter-clockwise traversal order.
+// - `compute_envelope` finds, once per segment, the 1-D lower envelope of the fields active
+//   in both leaves (the minimum on the segment belongs to both active sets): the pieces'
+//   labels (site indices) and the transition points between them, with every root isolated
+//   and every piece's argmin certain in double interval arithmetic. Both leaves read the same
+//   doubles, so the cells' boundaries match exactly. When that cannot be certified the best
+//   estimate is stored and `certified` is false.
+#pragma once
+
+#include "src/fields/field.hpp"
+#include "src/mesh/leaf.hpp"
+
+#include <array>
+#include <vector>
+
+namespace algvor {
+
+struct Segment {
+    int fixed_axis = 0;   ///< 0: vertical segment x = c; 1: horizontal segment y = c
+    double c = 0;
+    double lo = 0, hi = 0; ///< range of the free coordinate
+    int leaf_lo = -1;     ///< the leaf on the low side of the line (left / below), or -1
+    int leaf_hi = -1;     ///< the leaf on the high side (right / above), or -1
+    std::vector<double> cuts;               ///< transition coordinates, increasing
+    std::vector<std::array<int, 2>> pairs;  ///< sites meeting at each cut, ascending
+    std::vector<int> labels;                ///< site of each piece: cuts.size() + 1 of them
+    bool certified = true;
+};
+
+struct SegmentMap {
+    std::vector<Segment> segments;
+    /// sides[leaf][side]: segment indices along that side in counter-clockwise order.
+    std::vector<std::array<std::vector<int>, 4>> sides;
+};
+
+SegmentMap build_segments(const std::vector<LeafMesh>& leaves);
+
+void compute_envelope(Segment& s, const std::vector<LeafMesh>& leaves, const FieldSet& fields);
+
+} // namespace algvor
