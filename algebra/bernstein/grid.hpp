@@ -11,6 +11,8 @@
 #include <array>
 #include <cassert>
 #include <cstddef>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace algvor {
@@ -37,12 +39,15 @@ struct Grid {
     Grid(int n, std::array<int, max_vars> d) { reshape(n, d); }
 
     /// Sets the shape; coefficients are value-initialised only where the size grows.
+    /// Throws std::length_error beyond max_degree (the kernels' scratch is sized for it).
     void reshape(int n, std::array<int, max_vars> d) {
-        assert(n >= 1 && n <= max_vars);
+        if (n < 1 || n > max_vars) throw std::invalid_argument("Grid: 1 to 3 variables");
         nvars = n;
         deg = {0, 0, 0};
         for (int a = 0; a < n; ++a) {
-            assert(d[std::size_t(a)] >= 0 && d[std::size_t(a)] <= max_degree);
+            if (d[std::size_t(a)] < 0 || d[std::size_t(a)] > max_degree)
+                throw std::length_error("Grid: degree " + std::to_string(d[std::size_t(a)]) + " outside 0.." +
+                                        std::to_string(max_degree));
             deg[std::size_t(a)] = d[std::size_t(a)];
         }
         c.resize(count());

@@ -50,7 +50,9 @@ void split(const Patch& p, int axis, double t, Patch& lo, Patch& hi);
 /// (a 1-variable patch restricted gives a 1-variable patch of degree 0: the end value).
 Patch restrict_to_side(const Patch& p, int axis, int side);
 
-/// Partial derivative d/dx_axis, where the patch's box has the given width along axis.
+/// Partial derivative d/dx_axis, where the patch's box has the given width along axis. The
+/// width must be the box's exact width (hi - lo is exact for the dyadic boxes of a
+/// subdivision; for other boxes pass an exact value or use certify/'s exact derivative).
 Patch derivative(const Patch& p, int axis, double width);
 
 /// Degree elevation to degrees deg (each >= the patch's).

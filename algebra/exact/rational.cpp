@@ -3,10 +3,17 @@
 #include <flint/fmpz.h>
 
 #include <cctype>
+#include <cfloat>
 #include <cmath>
 #include <stdexcept>
 
 namespace algvor {
+
+Rational::Rational(long p, unsigned long q) {
+    if (q == 0) throw std::invalid_argument("Rational: zero denominator");
+    fmpq_init(v_);
+    fmpq_set_si(v_, p, q);
+}
 
 Rational Rational::from_double(double d) {
     if (!std::isfinite(d)) throw std::invalid_argument("Rational::from_double: non-finite value");
@@ -95,27 +102,30 @@ bool Rational::parse(const std::string& text, Rational& r) {
     return ok;
 }
 
-double Rational::to_double_down() const {
-    // fmpq_get_d is not in every FLINT: divide with MPFR-free means. mpq_get_d truncates toward
-    // zero, so for negatives step down once.
+namespace {
+// mpq_get_d truncates toward zero (and gives +-inf or 0 out of range); step once outward where
+// that lost something. Beyond the double range the bound is the largest double or infinity.
+double nearest_toward_zero(const fmpq* v) {
     mpq_t q;
     mpq_init(q);
-    fmpq_get_mpq(q, v_);
-    double d = mpq_get_d(q);
+    fmpq_get_mpq(q, v);
+    const double d = mpq_get_d(q);
     mpq_clear(q);
-    Rational back = from_double(d);
-    if (fmpq_cmp(back.v_, v_) > 0) d = std::nextafter(d, -INFINITY);
+    return d;
+}
+} // namespace
+
+double Rational::to_double_down() const {
+    double d = nearest_toward_zero(v_);
+    if (std::isinf(d)) return d > 0 ? DBL_MAX : -INFINITY;
+    if (fmpq_cmp(from_double(d).v_, v_) > 0) d = std::nextafter(d, -INFINITY);
     return d;
 }
 
 double Rational::to_double_up() const {
-    mpq_t q;
-    mpq_init(q);
-    fmpq_get_mpq(q, v_);
-    double d = mpq_get_d(q);
-    mpq_clear(q);
-    Rational back = from_double(d);
-    if (fmpq_cmp(back.v_, v_) < 0) d = std::nextafter(d, INFINITY);
+    double d = nearest_toward_zero(v_);
+    if (std::isinf(d)) return d > 0 ? INFINITY : -DBL_MAX;
+    if (fmpq_cmp(from_double(d).v_, v_) < 0) d = std::nextafter(d, INFINITY);
     return d;
 }
 

@@ -17,7 +17,7 @@ class Rational {
 public:
     Rational() { fmpq_init(v_); }
     Rational(long n) { fmpq_init(v_); fmpq_set_si(v_, n, 1); } // NOLINT: implicit from integers
-    Rational(long p, unsigned long q) { fmpq_init(v_); fmpq_set_si(v_, p, q); }
+    Rational(long p, unsigned long q); ///< p / q, q != 0 (throws std::invalid_argument)
     static Rational from_double(double d); ///< exact; d must be finite
     /// Parses "p/q", an integer, or a decimal with optional exponent ("0.1", "-2.5e-3"),
     /// exactly. Returns false (leaving r unchanged) on malformed text.
