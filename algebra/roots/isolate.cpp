@@ -1,5 +1,7 @@
 #include "algebra/roots/isolate.hpp"
 
+#include "algebra/numeric/rounding.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -42,25 +44,73 @@ struct Piece {
     Patch q;     // the patch over [a, b]
 };
 
+// Enclosure of a 1-variable patch's value at the unit parameter x: de Casteljau in interval
+// arithmetic on the stack (this runs in every refinement step).
+Interval value_at(const Patch& p, double x) {
+    const std::size_t n = std::size_t(p.deg[0]);
+    Interval w[max_degree + 1];
+    UpwardRounding guard;
+    for (std::size_t i = 0; i <= n; ++i) w[i] = {-((-p.c[i]) + p.rad), p.c[i] + p.rad};
+    const Interval t = Interval::point(x), s = isub(Interval::point(1.0), t);
+    for (std::size_t k = 1; k <= n; ++k)
+        for (std::size_t i = 0; i + k <= n; ++i) w[i] = iadd(imul(s, w[i]), imul(t, w[i + 1]));
+    return w[0];
+}
+
 // Sign of the original patch at the unit parameter x, or 0 if undecided.
 int value_sign(const Patch& p, double x) {
-    const Interval v = evaluate_unit(p, &x);
+    const Interval v = value_at(p, x);
     if (v.lo > 0) return 1;
     if (v.hi < 0) return -1;
     return 0;
 }
 
-RootInterval refine(const Patch& p, double a, double b, int bits, int sa, const IsolateOptions& o) {
-    // Bisection: the invariant is sign(f(a)) = sa, sign(f(b)) = -sa, both certain.
-    while (b - a > o.width && bits < 53) {
-        const double m = 0.5 * (a + b); // exact: dyadic with bits + 1 <= 53 bits
-        const int sm = value_sign(p, m);
-        if (sm == 0) break;
-        if (sm == sa)
-            a = m;
-        else
-            b = m;
-        ++bits;
+// Refines an isolating interval [a, b] of p (signs sa at a, -sa at b, both certain) whose
+// patch over [a, b] is q. Interval Newton with the derivative enclosed over [a, b] from q's
+// coefficients: N = m - f(m) / f'([a, b]) contains the root and contracts fast (in one step
+// for a linear f); bisection takes over where Newton stalls. Every accepted interval has
+// certain, opposite signs at its ends, so the result stays certified.
+RootInterval refine(const Patch& p, const Patch& q, double a, double b, int sa, const IsolateOptions& o) {
+    const std::size_t n = std::size_t(q.deg[0]);
+    Interval D{0, 0};
+    {
+        // q'(s) coefficients n (q_{i+1} - q_i), each within 2 n rad; f'(t) = q'(s) / (b - a).
+        UpwardRounding guard;
+        double lo = INFINITY, hi = -INFINITY;
+        for (std::size_t i = 0; i < n; ++i) {
+            const Interval d = imul_si(isub(Interval{q.c[i + 1] - 0.0, q.c[i + 1]}, Interval{q.c[i], q.c[i]}), long(n));
+            lo = std::min(lo, d.lo);
+            hi = std::max(hi, d.hi);
+        }
+        const Interval spread = imul_si(Interval::point(q.rad), long(2 * n));
+        D = idiv(iadd(Interval{lo, hi}, Interval{-spread.hi, spread.hi}), isub(Interval::point(b), Interval::point(a)));
+    }
+    const bool newton = n > 0 && !D.contains_zero();
+    for (int iter = 0; iter < 200 && b - a > o.width; ++iter) {
+        double na = a, nb = b;
+        if (newton) {
+            const double m = 0.5 * a + 0.5 * b;
+            const Interval F = value_at(p, m);
+            Interval N;
+            {
+                UpwardRounding guard;
+                N = isub(Interval::point(m), idiv(F, D));
+            }
+            na = std::max(a, N.lo);
+            nb = std::min(b, N.hi);
+            // Newton's interval holds the root; keep it only if its ends certify that.
+            if (!(na < nb) || nb - na > 0.5 * (b - a) || value_sign(p, na) != sa || value_sign(p, nb) != -sa)
+                na = a, nb = b;
+        }
+        if (na == a && nb == b) {
+            const double m = 0.5 * a + 0.5 * b;
+            if (!(m > a && m < b)) break;
+            const int sm = value_sign(p, m);
+            if (sm == 0) break;
+            (sm == sa ? na : nb) = m;
+        }
+        a = na;
+        b = nb;
     }
     return {a, b, RootInterval::Kind::isolated, 1, b - a <= o.width};
 }
@@ -108,7 +158,7 @@ std::vector<RootInterval> isolate_roots(const Patch& p, const IsolateOptions& o)
         for (std::size_t k = first; k <= last; ++k)
             all_certain = all_certain && coef_sign(q.c[k], q.rad) != 0;
         if (all_certain && v == 1) {
-            out.push_back(refine(p, piece.a, piece.b, piece.bits, coef_sign(q.c[first], q.rad), o));
+            out.push_back(refine(p, q, piece.a, piece.b, coef_sign(q.c[first], q.rad), o));
             continue;
         }
         if (piece.b - piece.a <= o.cluster_width || piece.bits >= 52) {
