@@ -172,8 +172,10 @@ Patch add_sub(const Patch& a, const Patch& b, bool minus) {
     if (a.nvars != b.nvars) throw std::invalid_argument("add: patches differ in variables");
     std::array<int, max_vars> d{0, 0, 0};
     for (int k = 0; k < a.nvars; ++k) d[std::size_t(k)] = std::max(a.deg[std::size_t(k)], b.deg[std::size_t(k)]);
-    const Patch ea = a.deg == d ? a : elevate(a, d);
-    const Patch eb = b.deg == d ? b : elevate(b, d);
+    // Elevate only what needs it (no copies on the common path of equal degrees).
+    Patch ea_store, eb_store;
+    const Patch& ea = a.deg == d ? a : (ea_store = elevate(a, d));
+    const Patch& eb = b.deg == d ? b : (eb_store = elevate(b, d));
     Patch r(a.nvars, d);
     kernel::add(DoubleArith{}, ea, eb, minus, r);
     r.rad = up(up(ea.rad + eb.rad) + up(unit_roundoff * max_abs(r.c)));
@@ -184,16 +186,44 @@ Patch add_sub(const Patch& a, const Patch& b, bool minus) {
 Patch add(const Patch& a, const Patch& b) { return add_sub(a, b, false); }
 Patch sub(const Patch& a, const Patch& b) { return add_sub(a, b, true); }
 
+namespace {
+// One step outward from a round-to-nearest result r of m -/+ rad: |r - exact| <= u |r|, and
+// subtracting |r| 2^-51 + eta (then rounding again) lands below the exact value. Cheaper than
+// std::nextafter, which is a library call on the filter's hot path.
+double step_down(double r) { return r - (std::fabs(r) * 0x1p-51 + eta); }
+double step_up(double r) { return r + (std::fabs(r) * 0x1p-51 + eta); }
+} // namespace
+
 double min_bound(const Patch& p) {
     const double m = *std::min_element(p.c.begin(), p.c.end());
     if (p.rad == 0) return m;
-    return std::nextafter(m - p.rad, -INFINITY); // one ulp covers the rounding of m - rad
+    return step_down(m - p.rad);
 }
 
 double max_bound(const Patch& p) {
     const double m = *std::max_element(p.c.begin(), p.c.end());
     if (p.rad == 0) return m;
-    return std::nextafter(m + p.rad, INFINITY);
+    return step_up(m + p.rad);
+}
+
+Sign sign_of_difference(const Patch& a, const Patch& b) {
+    if (a.nvars != b.nvars || a.deg != b.deg) return sign(sub(a, b));
+    // The coefficients of a - b are the differences, each rounded (error <= u |d|): bound
+    // them without building the patch.
+    double lo = INFINITY, hi = -INFINITY, M = 0;
+    bool all_zero = true;
+    for (std::size_t k = 0; k < a.c.size(); ++k) {
+        const double d = a.c[k] - b.c[k];
+        lo = std::min(lo, d);
+        hi = std::max(hi, d);
+        M = std::max(M, std::fabs(d));
+        all_zero = all_zero && d == 0;
+    }
+    const double rad = up(up(a.rad + b.rad) + up(unit_roundoff * M));
+    if (step_down(lo - rad) > 0) return Sign::positive;
+    if (step_up(hi + rad) < 0) return Sign::negative;
+    if (all_zero && a.rad == 0 && b.rad == 0) return Sign::zero;
+    return Sign::unknown;
 }
 
 Sign sign(const Patch& p) {

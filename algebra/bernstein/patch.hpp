@@ -66,6 +66,8 @@ Patch sub(const Patch& a, const Patch& b);
 double min_bound(const Patch& p);
 double max_bound(const Patch& p);
 Sign sign(const Patch& p);
+/// sign(sub(a, b)) without building the difference when the degrees agree.
+Sign sign_of_difference(const Patch& a, const Patch& b);
 inline bool certainly_positive(const Patch& p) { return sign(p) == Sign::positive; }
 inline bool certainly_negative(const Patch& p) { return sign(p) == Sign::negative; }
 

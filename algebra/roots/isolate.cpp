@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <deque>
 #include <stdexcept>
 
 namespace algvor {
@@ -39,10 +40,11 @@ int max_variations(const std::vector<double>& c, double rad, std::size_t first, 
 }
 
 struct Piece {
-    double a, b; // exact dyadic end points in [0, 1]
-    int bits;    // a and b are multiples of 2^-bits
-    Patch q;     // the patch over [a, b]
+    double a, b;      // exact dyadic end points in [0, 1]
+    int bits;         // a and b are multiples of 2^-bits
+    std::size_t slot; // the patch over [a, b]: pool[slot], or the input for the root piece
 };
+constexpr std::size_t input_slot = std::size_t(-1);
 
 // Enclosure of a 1-variable patch's value at the unit parameter x: de Casteljau in interval
 // arithmetic on the stack (this runs in every refinement step).
@@ -139,13 +141,31 @@ std::vector<RootInterval> isolate_roots(const Patch& p, const IsolateOptions& o)
     const bool root0 = p.rad == 0 && p.c[0] == 0, root1 = p.rad == 0 && p.c[n] == 0;
     if (root0) out.push_back({0, 0, RootInterval::Kind::isolated, 1, true});
 
+    // Pieces' patches live in a pool with stable addresses, recycled through a free list.
+    std::deque<Patch> pool;
+    std::vector<std::size_t> free_slots;
+    auto take = [&]() {
+        if (free_slots.empty()) {
+            pool.emplace_back();
+            return pool.size() - 1;
+        }
+        const std::size_t s = free_slots.back();
+        free_slots.pop_back();
+        return s;
+    };
     std::vector<Piece> stack;
-    stack.push_back({0.0, 1.0, 0, p});
-    Patch lo, hi;
+    stack.push_back({0.0, 1.0, 0, input_slot});
     while (!stack.empty()) {
-        Piece piece = std::move(stack.back());
+        const Piece piece = stack.back();
         stack.pop_back();
-        const Patch& q = piece.q;
+        const Patch& q = piece.slot == input_slot ? p : pool[piece.slot];
+        struct Release {
+            std::vector<std::size_t>& free_slots;
+            std::size_t slot;
+            ~Release() {
+                if (slot != input_slot) free_slots.push_back(slot);
+            }
+        } release{free_slots, piece.slot};
         // A proved root of f at an end of [0, 1] means f = t g (or (1 - t) g) there: the end
         // coefficient is exactly zero in every sub-piece that touches that end, and the other
         // coefficients are positive multiples of g's, so Descartes' rule runs on those.
@@ -166,7 +186,8 @@ std::vector<RootInterval> isolate_roots(const Patch& p, const IsolateOptions& o)
             continue;
         }
         const double m = 0.5 * (piece.a + piece.b);
-        split(q, 0, lo, hi);
+        const std::size_t lo = take(), hi = take();
+        split(q, 0, pool[lo], pool[hi]);
         stack.push_back({m, piece.b, piece.bits + 1, hi});
         stack.push_back({piece.a, m, piece.bits + 1, lo});
     }

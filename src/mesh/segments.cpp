@@ -151,9 +151,9 @@ void compute_envelope(Segment& s, const std::vector<LeafMesh>& leaves, const Fie
         if (k > 0 && !(roots[k - 1].hi < roots[k].lo)) s.certified = false;
     }
     // The argmin at sample points between consecutive roots (and at the ends).
+    std::vector<Interval> v(f.size());
     auto argmin_at = [&](double t, bool& sure) {
         std::size_t best = 0;
-        std::vector<Interval> v(f.size());
         for (std::size_t i = 0; i < f.size(); ++i) {
             v[i] = evaluate_unit(p[i], &t);
             if (v[i].mid() < v[best].mid()) best = i;

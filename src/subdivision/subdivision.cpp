@@ -64,7 +64,7 @@ SubdivisionResult subdivide(const FieldSet& fs, const Box& domain, const Subdivi
             std::vector<bool> dead(count, false);
             for (std::size_t i = 0; i < count; ++i)
                 for (std::size_t j = 0; j < count && !dead[i]; ++j)
-                    if (i != j && !dead[j] && sign(sub(pool[it.first + i], pool[it.first + j])) == Sign::positive)
+                    if (i != j && !dead[j] && sign_of_difference(pool[it.first + i], pool[it.first + j]) == Sign::positive)
                         dead[i] = true;
             std::size_t w = it.first;
             for (std::size_t i = 0; i < count; ++i) {
