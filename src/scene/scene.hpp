@@ -4,15 +4,26 @@
 // - `parse_scene` reads the JSON text of a scene, checks every rule of FORMATS.md, and
 //   returns the validated scene with each site's distance field as an exact polynomial.
 //   Numbers are JSON numbers (taken as the double they parse to, exactly) or strings holding
-//   exact rationals ("1/3", "0.1"). Nothing is computed before the whole scene is valid.
-// - Errors throw `SceneError` whose what() is "PLACE: what is wrong", PLACE naming the spot:
-//   "line 3, column 14" for malformed JSON, "sites[3].M" for a bad site member, "domain",
-//   "eps", "sites" ... The command line prefixes "algvor: error: FILE: ".
+//   exact rationals ("1/3", "0.1"); every number must lie within the range of doubles.
+//   `domain`, `eps`, `max_box` and `location` are doubles: a rational string there is
+//   rounded to the nearest double (and the domain checked after rounding). Nothing is
+//   computed before the whole scene is valid.
+// - Strict: unknown members (of a site or of the top level), a member given twice, and
+//   containers nested deeper than 16 levels are refused, as is a NUL byte anywhere.
+// - Errors throw `SceneError` whose what() starts with the place, then says what is wrong:
+//   "PLACE: what" ("line 3, column 14: ..." for malformed JSON, columns counting UTF-8 code
+//   points; "sites[2]: unknown member 'q'"; "sites[3].f: unexpected 'q' at column 7") or, for
+//   a value that breaks a rule, "PLACE is ..." as in FORMATS.md ("sites[3].M is not positive
+//   definite", "domain is empty (...)"). The command line prefixes "algvor: error: FILE: ".
+//   An empty file is "line 1, column 1: empty file (no JSON value)"; a file that stops early
+//   is "line L, column C: unexpected end of file (the scene is truncated)".
 // - Explicit fields (point, lp, anisotropic, power, moebius, polynomial) are supported; the
 //   implicit types (circle, ellipse, support, implicit) are recognised and refused with a
 //   clear message until the implicit fields land.
 // - Identical sites (equal exact field polynomials): the lower index owns the cell; the
 //   other's index is listed in `duplicates` with its owner, for a warning on standard error.
+//   Found by hashing the canonical polynomials: O(n log n).
+// - Cost: a few microseconds a point site (10^5 sites in well under a second).
 #pragma once
 
 #include "algebra/exact/rational.hpp"
@@ -53,8 +64,8 @@ struct Scene {
 
 /// Parses and validates; throws SceneError.
 Scene parse_scene(const std::string& json_text);
-/// Reads the file and parses it; SceneError messages then start with the file name:
-/// "FILE: PLACE: what". An unreadable file is "FILE: cannot read".
+/// Reads the file (as bytes) and parses it; SceneError messages then start with the file
+/// name: "FILE: PLACE: what". A file that cannot be opened or read is "FILE: cannot read file".
 Scene load_scene(const std::string& path);
 
 } // namespace algvor
