@@ -13,6 +13,7 @@ option(ALGVOR_WERROR "Treat compiler warnings as errors" OFF)
 option(ALGVOR_BUILD_TESTS "Build the Catch2 tests" ON)
 option(ALGVOR_BUILD_EXPERIMENTS "Build the experiments and benchmarks" ON)
 option(ALGVOR_SANITIZE "Build everything with AddressSanitizer and UBSan" OFF)
+option(ALGVOR_BUILD_CORE "Build src/: the diagram pipeline (algvor::core) and the algvor command line" ON)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -69,7 +70,9 @@ message(STATUS "algvor: FLINT ${FLINT_VERSION}, Arb ${Arb_VERSION} "
 # Libraries, in dependency order: src -> certify -> algebra.
 add_subdirectory(algebra)
 add_subdirectory(certify)
-add_subdirectory(src)
+if(ALGVOR_BUILD_CORE)
+    add_subdirectory(src)
+endif()
 
 if(ALGVOR_BUILD_TESTS)
     enable_testing()
