@@ -155,7 +155,15 @@ std::vector<RootInterval> isolate_roots(const Patch& p, const IsolateOptions& o)
     };
     std::vector<Piece> stack;
     stack.push_back({0.0, 1.0, 0, input_slot});
+    // A patch that is zero within its radius on a long stretch (an identically vanishing
+    // difference, say) would be cut down to cluster_width everywhere: past max_pieces the
+    // pieces still open are reported as clusters.
+    long processed = 0;
     while (!stack.empty()) {
+        if (++processed > o.max_pieces) {
+            for (const Piece& rest : stack) out.push_back({rest.a, rest.b, RootInterval::Kind::cluster, int(n), false});
+            break;
+        }
         const Piece piece = stack.back();
         stack.pop_back();
         const Patch& q = piece.slot == input_slot ? p : pool[piece.slot];

@@ -13,7 +13,9 @@
 //     of the value enclosure and stops early, still isolated, where the sign is undecidable.
 //   * `cluster`: roots that could not be separated down to `cluster_width` (a multiple root,
 //     roots closer than the precision allows, or a root at an end that the enclosure cannot
-//     pin down). `max_roots` bounds the number of roots, with multiplicity, that it holds.
+//     pin down), or within the work limit `max_pieces` (a patch that vanishes within its
+//     radius on a whole stretch). `max_roots` bounds the number of roots, with multiplicity,
+//     that it holds.
 // - The certify layer redoes undecided clusters with Arb balls or exactly.
 #pragma once
 
@@ -35,6 +37,7 @@ struct RootInterval {
 struct IsolateOptions {
     double width = 0x1p-40;         ///< target width of refined isolating intervals
     double cluster_width = 0x1p-30; ///< below this an unseparated interval is a cluster
+    long max_pieces = 4096;         ///< work limit; what is still open then is a cluster
 };
 
 std::vector<RootInterval> isolate_roots(const Patch& p, const IsolateOptions& options = {});

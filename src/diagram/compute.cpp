@@ -49,7 +49,7 @@ Diagram compute_diagram(const Scene& scene, const DiagramOptions& opt) {
         t_sub += seconds_since(ts);
         sm = build_segments(sub.leaves);
         for (Segment& s : sm.segments) compute_envelope(s, sub.leaves, fs);
-        const double limit = opt.paper ? d.eps : so.min_box;
+        const double limit = d.eps; // below eps only the subdivision's own vertex clusters go
         std::size_t before = force.size();
         auto big = [&](const LeafMesh& l) { return std::max(l.box.width(0), l.box.width(1)) > limit; };
         auto key = [](const LeafMesh& l) {
