@@ -35,9 +35,10 @@ algvor_library(NAME algvor_core EXPORT_NAME core
     SOURCES ${ALGVOR_CORE_SOURCES}
     DEPS algvor::certify algvor::algebra nlohmann_json::nlohmann_json
     HEADERS src)
+# The GeoJSON writer states the version in its "algvor" member (FORMATS.md).
+target_compile_definitions(algvor_core PRIVATE ALGVOR_VERSION="${PROJECT_VERSION}")
 
-# The command line. For now it offers the algebra demonstration (`algvor demo`); the diagram
-# commands join it on algvor::core.
+# The command line: diagram, random, verify (FORMATS.md), and the algebra demonstration.
 add_executable(algvor cli/main.cpp cli/demo.cpp)
 target_link_libraries(algvor PRIVATE algvor::core algvor::certify algvor::algebra)
 target_compile_definitions(algvor PRIVATE ALGVOR_VERSION="${PROJECT_VERSION}")
