@@ -85,6 +85,7 @@ Diagram compute_diagram(const Scene& scene, const DiagramOptions& opt) {
     d.stats.boxes = sub.boxes;
     d.stats.leaves = sub.leaf_count;
     d.stats.graph_boxes = sub.graph_boxes;
+    d.stats.bisector_boxes = sub.bisector_boxes;
     d.stats.max_depth = sub.max_depth;
     for (const Vertex& v : d.vertices) d.stats.unresolved += v.certificate == Certificate::unresolved;
     if (opt.keep_leaves)

@@ -95,6 +95,13 @@ SubdivisionResult subdivide(const FieldSet& fs, const Box& domain, const Subdivi
         if (paper_leaf_here || (!opt.paper && stop)) {
             ++res.leaf_count;
             if (count >= 2) ++res.graph_boxes;
+            // Bisector boxes: some difference of two active fields may vanish in the box (the
+            // boxes that the paper's Algorithm 3 meshes; its Table 1 may count these).
+            bool crossed = false;
+            for (std::size_t i = 0; i < count && !crossed; ++i)
+                for (std::size_t j = i + 1; j < count && !crossed; ++j)
+                    crossed = sign_of_difference(pool[it.first + i], pool[it.first + j]) == Sign::unknown;
+            if (crossed) ++res.bisector_boxes;
         }
         bool is_leaf = false;
         LeafMesh mesh;
@@ -128,6 +135,11 @@ SubdivisionResult subdivide(const FieldSet& fs, const Box& domain, const Subdivi
         if (!opt.paper && stop) { // certification failed above eps: not a leaf after all
             --res.leaf_count;
             if (count >= 2) --res.graph_boxes;
+            bool crossed = false;
+            for (std::size_t i = 0; i < count && !crossed; ++i)
+                for (std::size_t j = i + 1; j < count && !crossed; ++j)
+                    crossed = sign_of_difference(pool[it.first + i], pool[it.first + j]) == Sign::unknown;
+            if (crossed) --res.bisector_boxes;
         }
 
         // Split at the midpoint of the longest side; hi is processed first so that lo's
