@@ -1,6 +1,7 @@
 #include "src/io/files.hpp"
 
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -43,6 +44,19 @@ struct TempFile {
     }
 };
 
+void write_all(int fd, const char* p, std::size_t left, const std::string& path) {
+    while (left > 0) {
+        const ssize_t n = ::write(fd, p, left);
+        if (n < 0) {
+            if (errno == EINTR)
+                continue;
+            fail(path, "write", errno);
+        }
+        p += n;
+        left -= std::size_t(n);
+    }
+}
+
 } // namespace
 
 void write_file_atomically(const std::string& path, const std::string& content) {
@@ -50,10 +64,30 @@ void write_file_atomically(const std::string& path, const std::string& content) 
                           [&](const FileSink& sink) { sink(content.data(), content.size()); });
 }
 
-void write_file_atomically(const std::string& path,
+/// Writes to what is not a regular file (a character device such as /dev/null or
+/// /dev/stdout, a FIFO) in place: it cannot be replaced, and must not be (as root, a rename
+/// over /dev/null would put a plain file there).
+static void write_in_place(const std::string& path,
                            const std::function<void(const FileSink&)>& produce) {
-    if (path.empty())
-        throw FileError("(empty file name): cannot write: empty path");
+    const int fd = ::open(path.c_str(), O_WRONLY | O_CLOEXEC);
+    if (fd < 0)
+        fail(path, "write", errno);
+    struct Closer {
+        int fd;
+        ~Closer() {
+            if (fd >= 0)
+                ::close(fd);
+        }
+    } closer{fd};
+    produce([&](const char* p, std::size_t left) { write_all(fd, p, left, path); });
+    closer.fd = -1;
+    if (::close(fd) != 0)
+        fail(path, "write", errno);
+}
+
+/// The temporary file beside `path`, then rename(2).
+static void write_replacing(const std::string& path,
+                            const std::function<void(const FileSink&)>& produce) {
     const std::string name = file_name_of(path);
     if (name.empty() || name == "." || name == "..")
         fail(path, "write", EISDIR);
@@ -75,19 +109,7 @@ void write_file_atomically(const std::string& path,
         }
     }
 
-    const FileSink sink = [&](const char* p, std::size_t left) {
-        while (left > 0) {
-            const ssize_t n = ::write(tmp.fd, p, left);
-            if (n < 0) {
-                if (errno == EINTR)
-                    continue;
-                fail(path, "write", errno);
-            }
-            p += n;
-            left -= std::size_t(n);
-        }
-    };
-    produce(sink);
+    produce([&](const char* p, std::size_t left) { write_all(tmp.fd, p, left, path); });
     if (::fsync(tmp.fd) != 0 && errno != EINVAL && errno != EROFS)
         fail(path, "write", errno);
     const int fd = tmp.fd;
@@ -102,6 +124,33 @@ void write_file_atomically(const std::string& path,
     if (::rename(tmp.name.c_str(), path.c_str()) != 0)
         fail(path, "write", errno);
     tmp.keep = true;
+}
+
+void write_file_atomically(const std::string& path,
+                           const std::function<void(const FileSink&)>& produce) {
+    if (path.empty())
+        throw FileError("(empty file name): cannot write: empty path");
+    struct stat st {};
+    const bool exists = ::stat(path.c_str(), &st) == 0; // follows links
+    const int stat_errno = errno;
+    if (exists && !S_ISREG(st.st_mode) && !S_ISDIR(st.st_mode)) {
+        write_in_place(path, produce); // /dev/null, /dev/stdout, a FIFO
+        return;
+    }
+    // A symbolic link stays a link: the file it names is replaced.
+    struct stat lst {};
+    if (::lstat(path.c_str(), &lst) == 0 && S_ISLNK(lst.st_mode)) {
+        if (!exists)
+            fail(path, "write", stat_errno); // a dangling or looping link
+        char* target = ::realpath(path.c_str(), nullptr);
+        if (!target)
+            fail(path, "write", errno);
+        const std::string resolved = target;
+        std::free(target);
+        write_replacing(resolved, produce);
+        return;
+    }
+    write_replacing(path, produce);
 }
 
 std::string read_file(const std::string& path) {

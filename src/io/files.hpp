@@ -10,6 +10,9 @@
 //   message "PATH: cannot write: REASON" (REASON from the system, e.g. "No such file or
 //   directory").
 // - A new file gets the permissions a plain open(2) with mode 0666 would give (umask applies).
+// - A symbolic link stays a link: the file it points to is replaced. What is not a regular
+//   file (/dev/null, /dev/stdout, a FIFO) cannot be replaced and is written in place, with no
+//   atomicity (a rename over /dev/null, as root, would put a plain file there).
 #pragma once
 
 #include <cstddef>

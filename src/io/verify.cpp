@@ -113,12 +113,20 @@ struct Range {
 };
 
 Range enclose(const DoubleField& f, double cx, double cy, double rx, double ry,
-              std::vector<double>& t) {
+              std::vector<double>& work) {
     const int nx = f.dx + 1, ny = f.dy + 1;
-    t = f.c;
+    const std::size_t count = f.c.size();
+    double local[64]; // fields of degree <= 7 in x and y need no heap
+    double* t = local;
+    if (count > 64) {
+        work.resize(count);
+        t = work.data();
+    }
+    for (std::size_t k = 0; k < count; ++k)
+        t[k] = f.c[k];
     // Shift in x: each row (fixed j) by repeated synthetic division at cx.
     for (int j = 0; j < ny; ++j) {
-        double* row = t.data() + std::size_t(nx * j);
+        double* row = t + std::size_t(nx * j);
         for (int k = 0; k < nx - 1; ++k)
             for (int i = nx - 2; i >= k; --i)
                 row[i] += cx * row[i + 1];

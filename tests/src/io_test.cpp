@@ -18,6 +18,8 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <sys/stat.h>
+#include <thread>
 #include <unistd.h>
 
 using namespace algvor;
@@ -318,6 +320,24 @@ TEST_CASE("GeoJSON: round trip, exact numbers, deterministic text", "[io][geojso
     CHECK(bad == 0);
 }
 
+TEST_CASE("GeoJSON: written in pieces of at most 1 MiB", "[io][geojson]") {
+    const GridCase g = grid_case(120, {-2, 2, -2, 2}, 8); // about 10 MB of text
+    std::string whole;
+    std::size_t pieces = 0, largest = 0;
+    write_geojson(g.diagram, [&](const char* p, std::size_t n) {
+        ++pieces;
+        largest = std::max(largest, n);
+        whole.append(p, n);
+    });
+    CHECK(pieces > 5);
+    CHECK(largest <= (std::size_t(1) << 20));
+    CHECK(whole == to_geojson(g.diagram));
+    const Diagram back = from_geojson(whole);
+    CHECK(back.cells.size() == 14400);
+    CHECK(back.edges.size() == g.diagram.edges.size());
+    CHECK(to_geojson(back) == whole);
+}
+
 TEST_CASE("GeoJSON: -0 is written as 0, non-finite numbers are refused", "[io][geojson]") {
     Diagram d = sample_diagram();
     d.vertices[0].p = {-0.0, 0.5};
@@ -474,6 +494,52 @@ TEST_CASE("write_file_atomically: whole file or none", "[io][files]") {
     CHECK(fs::is_directory(dir / "adir"));
     CHECK(entries() == std::set<std::string>{"adir", "out.geojson"});
     CHECK_THROWS_AS(read_file((dir / "nothing").string()), FileError);
+
+    // made in pieces (the GeoJSON as it is written): the same bytes as the whole text; a
+    // producer that fails half-way leaves the old file and no temporary
+    const Diagram d = sample_diagram();
+    write_file_atomically(out.string(), [&](const FileSink& sink) { write_geojson(d, sink); });
+    CHECK(slurp(out) == to_geojson(d));
+    CHECK_THROWS_AS(write_file_atomically(out.string(),
+                                          [&](const FileSink& sink) {
+                                              sink("partial", 7);
+                                              throw std::runtime_error("producer failed");
+                                          }),
+                    std::runtime_error);
+    CHECK(slurp(out) == to_geojson(d));
+    CHECK(entries() == std::set<std::string>{"adir", "out.geojson"});
+    const fs::path fresh = dir / "fresh.geojson";
+    CHECK_THROWS_AS(
+        write_file_atomically(fresh.string(), [&](const FileSink&) { throw std::bad_alloc(); }),
+        std::bad_alloc);
+    CHECK_FALSE(fs::exists(fresh));
+
+    // a symbolic link stays a link, its target is replaced
+    write_file_atomically((dir / "target").string(), "old");
+    fs::create_symlink("target", dir / "link");
+    write_file_atomically((dir / "link").string(), "new");
+    CHECK(fs::is_symlink(dir / "link"));
+    CHECK(slurp(dir / "target") == "new");
+    fs::create_symlink("nowhere", dir / "dangling");
+    CHECK_THROWS_AS(write_file_atomically((dir / "dangling").string(), "x"), FileError);
+    CHECK_FALSE(fs::exists(dir / "nowhere"));
+    for (const char* n : {"target", "link", "dangling"})
+        fs::remove(dir / n);
+
+    // what is not a regular file (a FIFO here; /dev/null alike) is written in place, never
+    // replaced by a plain file
+    const fs::path fifo = dir / "fifo";
+    REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+    std::string got;
+    std::thread reader([&] { got = slurp(fifo); });
+    write_file_atomically(fifo.string(), [&](const FileSink& sink) {
+        sink("through ", 8);
+        sink("the fifo", 8);
+    });
+    reader.join();
+    CHECK(got == "through the fifo");
+    CHECK(fs::is_fifo(fifo));
+    fs::remove(fifo);
 
     // a read-only directory (unless we are root, who may write anyway)
     if (::geteuid() != 0) {
