@@ -206,6 +206,8 @@ void write_geojson(const Diagram& d, const GeoJsonSink& sink) {
     w.integer(s.leaves);
     w.raw(", \"graph_boxes\": ");
     w.integer(s.graph_boxes);
+    w.raw(", \"bisector_boxes\": "); // an extension of FORMATS.md's stats
+    w.integer(s.bisector_boxes);
     w.raw(", \"max_depth\": ");
     w.integer(s.max_depth);
     w.raw(", \"escalations\": {\"ball\": ");
@@ -897,6 +899,8 @@ class Parser {
         s.boxes = integer(member(st, "boxes", sp), sp + ".boxes");
         s.leaves = integer(member(st, "leaves", sp), sp + ".leaves");
         s.graph_boxes = integer(member(st, "graph_boxes", sp), sp + ".graph_boxes");
+        if (const Value* b = st.find("bisector_boxes")) // optional: not in FORMATS.md's list
+            s.bisector_boxes = integer(*b, sp + ".bisector_boxes");
         s.max_depth = int(integer(member(st, "max_depth", sp), sp + ".max_depth"));
         const std::string ep = sp + ".escalations";
         const Value& esc = member(st, "escalations", sp);

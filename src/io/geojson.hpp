@@ -5,8 +5,10 @@
 //   Diagram::cells (site order), as MultiPolygons (an empty cell has `"coordinates": []`),
 //   properties kind "cell", site, area; then the edges (LineString, kind "edge", sites); then
 //   the vertices (Point, kind "vertex", sites, certificate); and last the foreign member
-//   "algvor" with version, domain, eps, max_box and stats. Rings are written as they are held
-//   (closed, outer counter-clockwise, holes clockwise: the Diagram's contract, not re-checked).
+//   "algvor" with version, domain, eps, max_box and stats (FORMATS.md's members, plus
+//   bisector_boxes after graph_boxes: an extension, optional for the reader). Rings are
+//   written as they are held (closed, outer counter-clockwise, holes clockwise: the
+//   Diagram's contract, not re-checked).
 // - Numbers are written in the shortest form that reads back to the same double
 //   (std::to_chars), -0 as 0, so the text is deterministic and exact: the same Diagram gives
 //   byte-identical text, except for the three values of stats.time_s, which are the last

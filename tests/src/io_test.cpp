@@ -83,6 +83,7 @@ Diagram sample_diagram() {
     d.stats.boxes = 1234;
     d.stats.leaves = 900;
     d.stats.graph_boxes = 300;
+    d.stats.bisector_boxes = 350;
     d.stats.max_depth = 11;
     d.stats.escalations_ball = 7;
     d.stats.escalations_exact = 2;
@@ -248,6 +249,7 @@ TEST_CASE("GeoJSON: the FORMATS.md shape", "[io][geojson]") {
     CHECK(s["boxes"] == 1234);
     CHECK(s["leaves"] == 900);
     CHECK(s["graph_boxes"] == 300);
+    CHECK(s["bisector_boxes"] == 350);
     CHECK(s["max_depth"] == 11);
     CHECK(s["escalations"]["ball"] == 7);
     CHECK(s["escalations"]["exact"] == 2);
