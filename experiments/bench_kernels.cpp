@@ -24,7 +24,8 @@ Patch random_patch(int d, unsigned seed) {
     std::mt19937_64 rng(seed);
     std::uniform_real_distribution<double> u(-1, 1);
     Patch p(2, {d, d, 0});
-    for (double& c : p.c) c = u(rng);
+    for (double& c : p.c)
+        c = u(rng);
     p.rad = 1e-15;
     return p;
 }
@@ -61,7 +62,8 @@ void BM_from_power(benchmark::State& st) {
     std::mt19937_64 rng(3);
     std::uniform_real_distribution<double> u(-1, 1);
     Grid<double> power(2, {d, d, 0});
-    for (double& c : power.c) c = u(rng);
+    for (double& c : power.c)
+        c = u(rng);
     const Box box{2, {-2, -2, 0}, {2, 2, 0}};
     for (auto _ : st) {
         Patch p = from_power(power, box);
@@ -75,7 +77,8 @@ void BM_isolate_roots(benchmark::State& st) {
     // prod (x - r_k) with roots spread over (0, 1).
     Polynomial f(1, Rational(1));
     const Polynomial x = Polynomial::variable(1, 0);
-    for (int k = 0; k < d; ++k) f = f * (x - Polynomial(1, Rational(2 * k + 1, 2 * unsigned(d) + 1)));
+    for (int k = 0; k < d; ++k)
+        f = f * (x - Polynomial(1, Rational(2 * k + 1, 2 * unsigned(d) + 1)));
     const Patch p = from_power(f, Box{1, {0, 0, 0}, {1, 0, 0}});
     for (auto _ : st) {
         auto roots = isolate_roots(p);
@@ -86,7 +89,8 @@ BENCHMARK(BM_isolate_roots)->Arg(2)->Arg(8);
 
 void BM_sign(benchmark::State& st) {
     const Patch p = random_patch(int(st.range(0)), 4);
-    for (auto _ : st) benchmark::DoNotOptimize(sign(p));
+    for (auto _ : st)
+        benchmark::DoNotOptimize(sign(p));
 }
 BENCHMARK(BM_sign)->Arg(2)->Arg(8);
 

@@ -29,8 +29,7 @@ struct Box {
     double width(int axis) const { return hi[std::size_t(axis)] - lo[std::size_t(axis)]; }
 };
 
-template <class Num>
-struct Grid {
+template <class Num> struct Grid {
     int nvars = 0;
     std::array<int, max_vars> deg{0, 0, 0};
     std::vector<Num> c;
@@ -41,13 +40,14 @@ struct Grid {
     /// Sets the shape; coefficients are value-initialised only where the size grows.
     /// Throws std::length_error beyond max_degree (the kernels' scratch is sized for it).
     void reshape(int n, std::array<int, max_vars> d) {
-        if (n < 1 || n > max_vars) throw std::invalid_argument("Grid: 1 to 3 variables");
+        if (n < 1 || n > max_vars)
+            throw std::invalid_argument("Grid: 1 to 3 variables");
         nvars = n;
         deg = {0, 0, 0};
         for (int a = 0; a < n; ++a) {
             if (d[std::size_t(a)] < 0 || d[std::size_t(a)] > max_degree)
-                throw std::length_error("Grid: degree " + std::to_string(d[std::size_t(a)]) + " outside 0.." +
-                                        std::to_string(max_degree));
+                throw std::length_error("Grid: degree " + std::to_string(d[std::size_t(a)]) +
+                                        " outside 0.." + std::to_string(max_degree));
             deg[std::size_t(a)] = d[std::size_t(a)];
         }
         c.resize(count());
@@ -57,12 +57,13 @@ struct Grid {
     }
     std::size_t stride(int axis) const {
         std::size_t s = 1;
-        for (int a = 0; a < axis; ++a) s *= std::size_t(deg[std::size_t(a)] + 1);
+        for (int a = 0; a < axis; ++a)
+            s *= std::size_t(deg[std::size_t(a)] + 1);
         return s;
     }
     std::size_t index(int i0, int i1 = 0, int i2 = 0) const {
-        return std::size_t(i0) +
-               std::size_t(deg[0] + 1) * (std::size_t(i1) + std::size_t(deg[1] + 1) * std::size_t(i2));
+        return std::size_t(i0) + std::size_t(deg[0] + 1) *
+                                     (std::size_t(i1) + std::size_t(deg[1] + 1) * std::size_t(i2));
     }
     Num& at(int i0, int i1 = 0, int i2 = 0) { return c[index(i0, i1, i2)]; }
     const Num& at(int i0, int i1 = 0, int i2 = 0) const { return c[index(i0, i1, i2)]; }
@@ -70,13 +71,13 @@ struct Grid {
 
 /// Calls f(base) for the first index of every line of g along `axis` (a line is the
 /// deg[axis]+1 coefficients base, base + stride(axis), ...).
-template <class Num, class F>
-void for_each_line(const Grid<Num>& g, int axis, F&& f) {
+template <class Num, class F> void for_each_line(const Grid<Num>& g, int axis, F&& f) {
     const std::size_t s = g.stride(axis);
     const std::size_t n = std::size_t(g.deg[std::size_t(axis)] + 1);
     const std::size_t total = g.count();
     for (std::size_t outer = 0; outer < total; outer += s * n)
-        for (std::size_t inner = 0; inner < s; ++inner) f(outer + inner);
+        for (std::size_t inner = 0; inner < s; ++inner)
+            f(outer + inner);
 }
 
 } // namespace algvor

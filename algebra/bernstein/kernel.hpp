@@ -25,23 +25,25 @@ namespace algvor::kernel {
 
 /// Binomial coefficient C(n, k) for n <= max_degree (exact in a long and in a double).
 inline long binomial(int n, int k) {
-    if (k < 0 || k > n) return 0;
-    if (k > n - k) k = n - k;
+    if (k < 0 || k > n)
+        return 0;
+    if (k > n - k)
+        k = n - k;
     long r = 1;
-    for (int i = 1; i <= k; ++i) r = r * (n - k + i) / i;
+    for (int i = 1; i <= k; ++i)
+        r = r * (n - k + i) / i;
     return r;
 }
 
 /// Scratch space for one line: on the stack for trivially copyable numbers (doubles,
 /// intervals: no allocation on the subdivision's hot path), a vector otherwise.
-template <class N>
-struct LineScratch {
+template <class N> struct LineScratch {
     std::vector<N> v;
     explicit LineScratch(std::size_t n) : v(n) {}
     N& operator[](std::size_t i) { return v[i]; }
 };
 template <class N>
-    requires std::is_trivially_copyable_v<N>
+requires std::is_trivially_copyable_v<N>
 struct LineScratch<N> {
     std::array<N, max_degree + 1> v;
     explicit LineScratch(std::size_t) {}
@@ -61,11 +63,13 @@ void split(const A& ar, const Grid<typename A::num>& in, int axis, const typenam
     LineScratch<N> w(n + 1);
     auto run = [&](auto step) {
         for_each_line(in, axis, [&](std::size_t base) {
-            for (std::size_t i = 0; i <= n; ++i) ar.set(w[i], in.c[base + i * st]);
+            for (std::size_t i = 0; i <= n; ++i)
+                ar.set(w[i], in.c[base + i * st]);
             ar.set(lo.c[base], w[0]);
             ar.set(hi.c[base + n * st], w[n]);
             for (std::size_t k = 1; k <= n; ++k) {
-                for (std::size_t i = 0; i + k <= n; ++i) step(w[i], w[i + 1]);
+                for (std::size_t i = 0; i + k <= n; ++i)
+                    step(w[i], w[i + 1]);
                 ar.set(lo.c[base + k * st], w[0]);
                 ar.set(hi.c[base + (n - k) * st], w[n - k]);
             }
@@ -79,12 +83,12 @@ void split(const A& ar, const Grid<typename A::num>& in, int axis, const typenam
 
 /// The grid on the side {u_axis = 0} (side = 0) or {u_axis = 1} (side = 1): the coefficients
 /// with index 0 (resp. deg) along `axis`, a grid in one variable fewer. Exact in any arithmetic.
-template <class N>
-Grid<N> restrict_to_side(const Grid<N>& in, int axis, int side) {
+template <class N> Grid<N> restrict_to_side(const Grid<N>& in, int axis, int side) {
     std::array<int, max_vars> d{0, 0, 0};
     int m = 0;
     for (int a = 0; a < in.nvars; ++a)
-        if (a != axis) d[std::size_t(m++)] = in.deg[std::size_t(a)];
+        if (a != axis)
+            d[std::size_t(m++)] = in.deg[std::size_t(a)];
     Grid<N> out(m > 0 ? m : 1, d);
     const std::size_t off = side ? std::size_t(in.deg[std::size_t(axis)]) * in.stride(axis) : 0;
     // Walk the input indices with i_axis fixed, in the output's axis-0-fastest order.
@@ -107,7 +111,8 @@ void derivative(const A& ar, const Grid<typename A::num>& in, int axis,
     d[std::size_t(axis)] = n > 0 ? n - 1 : 0;
     out.reshape(in.nvars, d);
     if (n == 0) {
-        for (auto& v : out.c) ar.zero(v);
+        for (auto& v : out.c)
+            ar.zero(v);
         return;
     }
     const std::size_t si = in.stride(axis), so = out.stride(axis);
@@ -190,7 +195,8 @@ typename A::num evaluate(const A& ar, const Grid<typename A::num>& in, const typ
         for (std::size_t j = 0; j < lines; ++j) {
             N* b = &w[j * (n + 1)];
             for (std::size_t k = 1; k <= n; ++k)
-                for (std::size_t i = 0; i + k <= n; ++i) ar.combine(b[i], b[i], s[a], b[i + 1], t[a]);
+                for (std::size_t i = 0; i + k <= n; ++i)
+                    ar.combine(b[i], b[i], s[a], b[i + 1], t[a]);
             ar.set(w[j], b[0]);
         }
         len = lines;
@@ -202,9 +208,8 @@ typename A::num evaluate(const A& ar, const Grid<typename A::num>& in, const typ
 /// coefficients over the box with lower corners lo[a] and widths w[a], of the same degrees:
 /// per axis, the Taylor shift p(lo + w u) by Horner, then b_i = sum_k C(i,k)/C(n,k) q_k.
 template <class A>
-void power_to_bernstein(const A& ar, const Grid<typename A::num>& power,
-                        const typename A::num* lo, const typename A::num* w,
-                        Grid<typename A::num>& out) {
+void power_to_bernstein(const A& ar, const Grid<typename A::num>& power, const typename A::num* lo,
+                        const typename A::num* w, Grid<typename A::num>& out) {
     using N = typename A::num;
     out = power;
     std::vector<N> q, b;
@@ -216,7 +221,8 @@ void power_to_bernstein(const A& ar, const Grid<typename A::num>& power,
         b.assign(std::size_t(n) + 1, N{});
         for_each_line(out, a, [&](std::size_t base) {
             // Horner: q <- q (lo + w u) + coef_k, from the leading coefficient down.
-            for (auto& v : q) ar.zero(v);
+            for (auto& v : q)
+                ar.zero(v);
             for (int k = n; k >= 0; --k) {
                 for (int j = n - k; j >= 1; --j) {
                     ar.mul(tmp, q[std::size_t(j)], lo[a]);
@@ -234,7 +240,8 @@ void power_to_bernstein(const A& ar, const Grid<typename A::num>& power,
                     ar.add(b[std::size_t(i)], b[std::size_t(i)], tmp);
                 }
             }
-            for (int i = 0; i <= n; ++i) ar.set(out.c[base + std::size_t(i) * st], b[std::size_t(i)]);
+            for (int i = 0; i <= n; ++i)
+                ar.set(out.c[base + std::size_t(i) * st], b[std::size_t(i)]);
         });
     }
 }

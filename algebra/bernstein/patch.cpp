@@ -34,7 +34,8 @@ struct DoubleArith {
 
 double max_abs(const std::vector<double>& c) {
     double m = 0;
-    for (double v : c) m = std::max(m, std::fabs(v));
+    for (double v : c)
+        m = std::max(m, std::fabs(v));
     return m;
 }
 
@@ -62,7 +63,8 @@ Patch from_intervals(const Grid<Interval>& g) {
 } // namespace
 
 Patch from_power(const Grid<Interval>& power, const Box& box) {
-    if (box.nvars != power.nvars) throw std::invalid_argument("from_power: box and polynomial differ in variables");
+    if (box.nvars != power.nvars)
+        throw std::invalid_argument("from_power: box and polynomial differ in variables");
     Grid<Interval> bern;
     {
         UpwardRounding up_guard;
@@ -78,10 +80,14 @@ Patch from_power(const Grid<Interval>& power, const Box& box) {
 
 const char* to_string(Sign s) {
     switch (s) {
-    case Sign::negative: return "negative";
-    case Sign::zero: return "zero";
-    case Sign::positive: return "positive";
-    case Sign::unknown: break;
+    case Sign::negative:
+        return "negative";
+    case Sign::zero:
+        return "zero";
+    case Sign::positive:
+        return "positive";
+    case Sign::unknown:
+        break;
     }
     return "unknown";
 }
@@ -89,7 +95,8 @@ const char* to_string(Sign s) {
 Patch from_power(const Grid<double>& power, const Box& box) {
     Grid<Interval> g(power.nvars, power.deg);
     for (std::size_t k = 0; k < g.c.size(); ++k) {
-        if (!std::isfinite(power.c[k])) throw std::invalid_argument("from_power: non-finite coefficient");
+        if (!std::isfinite(power.c[k]))
+            throw std::invalid_argument("from_power: non-finite coefficient");
         g.c[k] = Interval::point(power.c[k]);
     }
     return from_power(g, box);
@@ -98,7 +105,8 @@ Patch from_power(const Grid<double>& power, const Box& box) {
 Patch from_power(const Polynomial& p, const Box& box, std::array<int, max_vars> min_deg) {
     const Grid<Rational> q = p.dense(min_deg);
     Grid<Interval> g(q.nvars, q.deg);
-    for (std::size_t k = 0; k < g.c.size(); ++k) g.c[k] = {q.c[k].to_double_down(), q.c[k].to_double_up()};
+    for (std::size_t k = 0; k < g.c.size(); ++k)
+        g.c[k] = {q.c[k].to_double_down(), q.c[k].to_double_up()};
     return from_power(g, box);
 }
 
@@ -112,7 +120,8 @@ void split(const Patch& p, int axis, Patch& lo, Patch& hi) {
 }
 
 void split(const Patch& p, int axis, double t, Patch& lo, Patch& hi) {
-    if (!(t > 0 && t < 1)) throw std::invalid_argument("split: t must lie in (0, 1)");
+    if (!(t > 0 && t < 1))
+        throw std::invalid_argument("split: t must lie in (0, 1)");
     // Per level: fl(fl(s a) + fl(t b)) with s = fl(1 - t) errs by at most 5 u M' + 2 eta,
     // M' the largest magnitude at that level (<= M (1 + 5u)^level).
     const double s = 1.0 - t;
@@ -131,18 +140,22 @@ Patch restrict_to_side(const Patch& p, int axis, int side) {
 }
 
 Patch derivative(const Patch& p, int axis, double width) {
-    if (!(width > 0) || !std::isfinite(width)) throw std::invalid_argument("derivative: width must be positive");
+    if (!(width > 0) || !std::isfinite(width))
+        throw std::invalid_argument("derivative: width must be positive");
     // c'_i = fl(fl(n fl(c_{i+1} - c_i)) fl(1/width)): four roundings, so the computed value is
     // within 4.01 u of (n/width)(c_{i+1} - c_i), and |c_{i+1} - c_i| <= 2M; the radius maps to
     // (n/width) 2 rad.
     Patch r;
     kernel::derivative(DoubleArith{}, p, axis, r);
     const double inv = 1.0 / width;
-    for (double& v : r.c) v *= inv;
+    for (double& v : r.c)
+        v *= inv;
     const double n = p.deg[std::size_t(axis)];
     const double f = up(n * up(inv)); // >= n / width
-    r.rad = up(up(f * up(2 * p.rad)) + up(f * up(up(8.02 * unit_roundoff) * max_abs(p.c)))) + 4 * eta;
-    if (n == 0) r.rad = 0; // derivative of a constant in that variable: exactly zero
+    r.rad =
+        up(up(f * up(2 * p.rad)) + up(f * up(up(8.02 * unit_roundoff) * max_abs(p.c)))) + 4 * eta;
+    if (n == 0)
+        r.rad = 0; // derivative of a constant in that variable: exactly zero
     return r;
 }
 
@@ -153,9 +166,11 @@ Patch elevate(const Patch& p, std::array<int, max_vars> deg) {
     double M = max_abs(p.c), e = 0;
     for (int a = 0; a < p.nvars; ++a) {
         const int target = deg[std::size_t(a)];
-        if (target < r.deg[std::size_t(a)]) throw std::invalid_argument("elevate: degree would drop");
+        if (target < r.deg[std::size_t(a)])
+            throw std::invalid_argument("elevate: degree would drop");
         const int steps = target - r.deg[std::size_t(a)];
-        if (steps == 0) continue;
+        if (steps == 0)
+            continue;
         Grid<double> out;
         kernel::elevate(DoubleArith{}, r, a, target, out);
         r.reshape(out.nvars, out.deg);
@@ -169,9 +184,11 @@ Patch elevate(const Patch& p, std::array<int, max_vars> deg) {
 
 namespace {
 Patch add_sub(const Patch& a, const Patch& b, bool minus) {
-    if (a.nvars != b.nvars) throw std::invalid_argument("add: patches differ in variables");
+    if (a.nvars != b.nvars)
+        throw std::invalid_argument("add: patches differ in variables");
     std::array<int, max_vars> d{0, 0, 0};
-    for (int k = 0; k < a.nvars; ++k) d[std::size_t(k)] = std::max(a.deg[std::size_t(k)], b.deg[std::size_t(k)]);
+    for (int k = 0; k < a.nvars; ++k)
+        d[std::size_t(k)] = std::max(a.deg[std::size_t(k)], b.deg[std::size_t(k)]);
     // Elevate only what needs it (no copies on the common path of equal degrees).
     Patch ea_store, eb_store;
     const Patch& ea = a.deg == d ? a : (ea_store = elevate(a, d));
@@ -183,31 +200,42 @@ Patch add_sub(const Patch& a, const Patch& b, bool minus) {
 }
 } // namespace
 
-Patch add(const Patch& a, const Patch& b) { return add_sub(a, b, false); }
-Patch sub(const Patch& a, const Patch& b) { return add_sub(a, b, true); }
+Patch add(const Patch& a, const Patch& b) {
+    return add_sub(a, b, false);
+}
+Patch sub(const Patch& a, const Patch& b) {
+    return add_sub(a, b, true);
+}
 
 namespace {
 // One step outward from a round-to-nearest result r of m -/+ rad: |r - exact| <= u |r|, and
 // subtracting |r| 2^-51 + eta (then rounding again) lands below the exact value. Cheaper than
 // std::nextafter, which is a library call on the filter's hot path.
-double step_down(double r) { return r - (std::fabs(r) * 0x1p-51 + eta); }
-double step_up(double r) { return r + (std::fabs(r) * 0x1p-51 + eta); }
+double step_down(double r) {
+    return r - (std::fabs(r) * 0x1p-51 + eta);
+}
+double step_up(double r) {
+    return r + (std::fabs(r) * 0x1p-51 + eta);
+}
 } // namespace
 
 double min_bound(const Patch& p) {
     const double m = *std::min_element(p.c.begin(), p.c.end());
-    if (p.rad == 0) return m;
+    if (p.rad == 0)
+        return m;
     return step_down(m - p.rad);
 }
 
 double max_bound(const Patch& p) {
     const double m = *std::max_element(p.c.begin(), p.c.end());
-    if (p.rad == 0) return m;
+    if (p.rad == 0)
+        return m;
     return step_up(m + p.rad);
 }
 
 Sign sign_of_difference(const Patch& a, const Patch& b) {
-    if (a.nvars != b.nvars || a.deg != b.deg) return sign(sub(a, b));
+    if (a.nvars != b.nvars || a.deg != b.deg)
+        return sign(sub(a, b));
     // The coefficients of a - b are the differences, each rounded (error <= u |d|): bound
     // them without building the patch.
     double lo = INFINITY, hi = -INFINITY, M = 0;
@@ -220,15 +248,20 @@ Sign sign_of_difference(const Patch& a, const Patch& b) {
         all_zero = all_zero && d == 0;
     }
     const double rad = up(up(a.rad + b.rad) + up(unit_roundoff * M));
-    if (step_down(lo - rad) > 0) return Sign::positive;
-    if (step_up(hi + rad) < 0) return Sign::negative;
-    if (all_zero && a.rad == 0 && b.rad == 0) return Sign::zero;
+    if (step_down(lo - rad) > 0)
+        return Sign::positive;
+    if (step_up(hi + rad) < 0)
+        return Sign::negative;
+    if (all_zero && a.rad == 0 && b.rad == 0)
+        return Sign::zero;
     return Sign::unknown;
 }
 
 Sign sign(const Patch& p) {
-    if (min_bound(p) > 0) return Sign::positive;
-    if (max_bound(p) < 0) return Sign::negative;
+    if (min_bound(p) > 0)
+        return Sign::positive;
+    if (max_bound(p) < 0)
+        return Sign::negative;
     if (p.rad == 0 && std::all_of(p.c.begin(), p.c.end(), [](double v) { return v == 0; }))
         return Sign::zero;
     return Sign::unknown;
@@ -241,7 +274,8 @@ Interval evaluate_intervals(const Patch& p, const Interval* t) {
     for (std::size_t k = 0; k < g.c.size(); ++k)
         g.c[k] = {-((-p.c[k]) + p.rad), p.c[k] + p.rad};
     Interval s[max_vars];
-    for (int a = 0; a < p.nvars; ++a) s[a] = isub(Interval::point(1.0), t[a]);
+    for (int a = 0; a < p.nvars; ++a)
+        s[a] = isub(Interval::point(1.0), t[a]);
     return kernel::evaluate(IntervalArith{}, g, s, t);
 }
 } // namespace
@@ -249,7 +283,8 @@ Interval evaluate_intervals(const Patch& p, const Interval* t) {
 Interval evaluate_unit(const Patch& p, const double* t) {
     Interval ti[max_vars];
     for (int a = 0; a < p.nvars; ++a) {
-        if (!(t[a] >= 0 && t[a] <= 1)) throw std::invalid_argument("evaluate_unit: t outside [0, 1]");
+        if (!(t[a] >= 0 && t[a] <= 1))
+            throw std::invalid_argument("evaluate_unit: t outside [0, 1]");
         ti[a] = Interval::point(t[a]);
     }
     return evaluate_intervals(p, ti);
@@ -271,7 +306,8 @@ Interval evaluate(const Patch& p, const Box& box, const double* point) {
         UpwardRounding up_guard;
         for (int a = 0; a < p.nvars; ++a) {
             const double lo = box.lo[std::size_t(a)], hi = box.hi[std::size_t(a)];
-            if (!(point[a] >= lo && point[a] <= hi)) throw std::invalid_argument("evaluate: point outside the box");
+            if (!(point[a] >= lo && point[a] <= hi))
+                throw std::invalid_argument("evaluate: point outside the box");
             // t = (x - lo) / (hi - lo), enclosed; then clamped to [0, 1], where it belongs.
             const Interval num = isub(Interval::point(point[a]), Interval::point(lo));
             const Interval den = isub(Interval::point(hi), Interval::point(lo));

@@ -38,7 +38,8 @@ Patch from_power(const Grid<double>& power, const Box& box);
 /// Same for monomial coefficients known as enclosures (each exact coefficient in its interval).
 Patch from_power(const Grid<Interval>& power, const Box& box);
 /// Same for an exact polynomial; degrees at least `min_deg` per variable.
-Patch from_power(const Polynomial& p, const Box& box, std::array<int, max_vars> min_deg = {0, 0, 0});
+Patch from_power(const Polynomial& p, const Box& box,
+                 std::array<int, max_vars> min_deg = {0, 0, 0});
 
 /// de Casteljau split at the midpoint of `axis`: lo over [0, 1/2], hi over [1/2, 1].
 /// lo and hi keep their storage when already of the right shape (no allocation).
@@ -68,8 +69,12 @@ double max_bound(const Patch& p);
 Sign sign(const Patch& p);
 /// sign(sub(a, b)) without building the difference when the degrees agree.
 Sign sign_of_difference(const Patch& a, const Patch& b);
-inline bool certainly_positive(const Patch& p) { return sign(p) == Sign::positive; }
-inline bool certainly_negative(const Patch& p) { return sign(p) == Sign::negative; }
+inline bool certainly_positive(const Patch& p) {
+    return sign(p) == Sign::positive;
+}
+inline bool certainly_negative(const Patch& p) {
+    return sign(p) == Sign::negative;
+}
 
 /// Enclosure of the value at a point of the box (coordinates in the box's units).
 Interval evaluate(const Patch& p, const Box& box, const double* point);

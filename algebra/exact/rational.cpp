@@ -10,16 +10,18 @@
 namespace algvor {
 
 Rational::Rational(long p, unsigned long q) {
-    if (q == 0) throw std::invalid_argument("Rational: zero denominator");
+    if (q == 0)
+        throw std::invalid_argument("Rational: zero denominator");
     fmpq_init(v_);
     fmpq_set_si(v_, p, q);
 }
 
 Rational Rational::from_double(double d) {
-    if (!std::isfinite(d)) throw std::invalid_argument("Rational::from_double: non-finite value");
+    if (!std::isfinite(d))
+        throw std::invalid_argument("Rational::from_double: non-finite value");
     Rational r;
     int e = 0;
-    const double m = std::frexp(d, &e); // d = m 2^e, 0.5 <= |m| < 1
+    const double m = std::frexp(d, &e);  // d = m 2^e, 0.5 <= |m| < 1
     const double mi = std::ldexp(m, 53); // an integer, |mi| < 2^53
     fmpz_t num, one;
     fmpz_init(num);
@@ -41,11 +43,13 @@ bool Rational::parse(const std::string& text, Rational& r) {
     std::size_t i = 0, n = text.size();
     auto digits = [&](std::string& out) {
         const std::size_t s = i;
-        while (i < n && std::isdigit(static_cast<unsigned char>(text[i]))) out += text[i++];
+        while (i < n && std::isdigit(static_cast<unsigned char>(text[i])))
+            out += text[i++];
         return i > s;
     };
     bool neg = false;
-    if (i < n && (text[i] == '+' || text[i] == '-')) neg = text[i++] == '-';
+    if (i < n && (text[i] == '+' || text[i] == '-'))
+        neg = text[i++] == '-';
     std::string ip, fp, ep;
     const bool has_int = digits(ip);
     fmpz_t num, den;
@@ -71,9 +75,11 @@ bool Rational::parse(const std::string& text, Rational& r) {
         if ((has_int || has_frac) && i < n && (text[i] == 'e' || text[i] == 'E')) {
             ++i;
             bool eneg = false;
-            if (i < n && (text[i] == '+' || text[i] == '-')) eneg = text[i++] == '-';
+            if (i < n && (text[i] == '+' || text[i] == '-'))
+                eneg = text[i++] == '-';
             exp_ok = digits(ep) && ep.size() <= 6; // |exponent| < 10^6 keeps numbers sane
-            if (exp_ok) ex = (eneg ? -1 : 1) * std::stol(ep);
+            if (exp_ok)
+                ex = (eneg ? -1 : 1) * std::stol(ep);
         }
         if ((has_int || has_frac) && exp_ok && i == n) {
             const std::string all = (ip.empty() ? "0" : ip) + fp;
@@ -94,7 +100,8 @@ bool Rational::parse(const std::string& text, Rational& r) {
         }
     }
     if (ok) {
-        if (neg) fmpz_neg(num, num);
+        if (neg)
+            fmpz_neg(num, num);
         fmpq_set_fmpz_frac(r.v_, num, den);
     }
     fmpz_clear(num);
@@ -117,15 +124,19 @@ double nearest_toward_zero(const fmpq* v) {
 
 double Rational::to_double_down() const {
     double d = nearest_toward_zero(v_);
-    if (std::isinf(d)) return d > 0 ? DBL_MAX : -INFINITY;
-    if (fmpq_cmp(from_double(d).v_, v_) > 0) d = std::nextafter(d, -INFINITY);
+    if (std::isinf(d))
+        return d > 0 ? DBL_MAX : -INFINITY;
+    if (fmpq_cmp(from_double(d).v_, v_) > 0)
+        d = std::nextafter(d, -INFINITY);
     return d;
 }
 
 double Rational::to_double_up() const {
     double d = nearest_toward_zero(v_);
-    if (std::isinf(d)) return d > 0 ? INFINITY : -DBL_MAX;
-    if (fmpq_cmp(from_double(d).v_, v_) < 0) d = std::nextafter(d, INFINITY);
+    if (std::isinf(d))
+        return d > 0 ? INFINITY : -DBL_MAX;
+    if (fmpq_cmp(from_double(d).v_, v_) < 0)
+        d = std::nextafter(d, INFINITY);
     return d;
 }
 

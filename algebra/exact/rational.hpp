@@ -14,19 +14,34 @@
 namespace algvor {
 
 class Rational {
-public:
+  public:
     Rational() { fmpq_init(v_); }
-    Rational(long n) { fmpq_init(v_); fmpq_set_si(v_, n, 1); } // NOLINT: implicit from integers
-    Rational(long p, unsigned long q); ///< p / q, q != 0 (throws std::invalid_argument)
+    Rational(long n) {
+        fmpq_init(v_);
+        fmpq_set_si(v_, n, 1);
+    }                                      // NOLINT: implicit from integers
+    Rational(long p, unsigned long q);     ///< p / q, q != 0 (throws std::invalid_argument)
     static Rational from_double(double d); ///< exact; d must be finite
     /// Parses "p/q", an integer, or a decimal with optional exponent ("0.1", "-2.5e-3"),
     /// exactly. Returns false (leaving r unchanged) on malformed text.
     static bool parse(const std::string& text, Rational& r);
 
-    Rational(const Rational& o) { fmpq_init(v_); fmpq_set(v_, o.v_); }
-    Rational(Rational&& o) noexcept { fmpq_init(v_); fmpq_swap(v_, o.v_); }
-    Rational& operator=(const Rational& o) { fmpq_set(v_, o.v_); return *this; }
-    Rational& operator=(Rational&& o) noexcept { fmpq_swap(v_, o.v_); return *this; }
+    Rational(const Rational& o) {
+        fmpq_init(v_);
+        fmpq_set(v_, o.v_);
+    }
+    Rational(Rational&& o) noexcept {
+        fmpq_init(v_);
+        fmpq_swap(v_, o.v_);
+    }
+    Rational& operator=(const Rational& o) {
+        fmpq_set(v_, o.v_);
+        return *this;
+    }
+    Rational& operator=(Rational&& o) noexcept {
+        fmpq_swap(v_, o.v_);
+        return *this;
+    }
     ~Rational() { fmpq_clear(v_); }
 
     fmpq* get() { return v_; }
@@ -40,13 +55,15 @@ public:
 
     friend bool operator==(const Rational& a, const Rational& b) { return fmpq_equal(a.v_, b.v_); }
     friend bool operator<(const Rational& a, const Rational& b) { return fmpq_cmp(a.v_, b.v_) < 0; }
-    friend bool operator<=(const Rational& a, const Rational& b) { return fmpq_cmp(a.v_, b.v_) <= 0; }
+    friend bool operator<=(const Rational& a, const Rational& b) {
+        return fmpq_cmp(a.v_, b.v_) <= 0;
+    }
     friend Rational operator+(const Rational& a, const Rational& b);
     friend Rational operator-(const Rational& a, const Rational& b);
     friend Rational operator*(const Rational& a, const Rational& b);
     friend Rational operator/(const Rational& a, const Rational& b); ///< b != 0
 
-private:
+  private:
     fmpq_t v_;
 };
 

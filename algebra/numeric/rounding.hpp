@@ -23,17 +23,19 @@ inline constexpr double eta = 0x1p-1074;
 /// An upper bound of the exact value that the round-to-nearest result s >= 0 stands for.
 /// fl(s (1 + 8u)) >= s (1 + 8u)(1 - u) >= s (1 + 2u) >= s / (1 - u) for normal s; + eta for
 /// underflow.
-inline double up(double s) { return s * (1.0 + 0x1p-50) + eta; }
+inline double up(double s) {
+    return s * (1.0 + 0x1p-50) + eta;
+}
 
 /// RAII guard: round toward +inf inside its scope, previous mode restored on exit.
 class UpwardRounding {
-public:
+  public:
     UpwardRounding() : saved_(std::fegetround()) { std::fesetround(FE_UPWARD); }
     ~UpwardRounding() { std::fesetround(saved_); }
     UpwardRounding(const UpwardRounding&) = delete;
     UpwardRounding& operator=(const UpwardRounding&) = delete;
 
-private:
+  private:
     int saved_;
 };
 

@@ -12,17 +12,20 @@ namespace {
 struct Contexts {
     std::array<fmpq_mpoly_ctx_t, max_vars> c;
     Contexts() {
-        for (int n = 1; n <= max_vars; ++n) fmpq_mpoly_ctx_init(c[std::size_t(n - 1)], n, ORD_LEX);
+        for (int n = 1; n <= max_vars; ++n)
+            fmpq_mpoly_ctx_init(c[std::size_t(n - 1)], n, ORD_LEX);
     }
     ~Contexts() {
-        for (auto& x : c) fmpq_mpoly_ctx_clear(x);
+        for (auto& x : c)
+            fmpq_mpoly_ctx_clear(x);
     }
 };
 
 const char* const var_names[max_vars] = {"x", "y", "z"};
 
 void check_nvars(int n) {
-    if (n < 1 || n > max_vars) throw std::invalid_argument("Polynomial: 1 to 3 variables");
+    if (n < 1 || n > max_vars)
+        throw std::invalid_argument("Polynomial: 1 to 3 variables");
 }
 
 } // namespace
@@ -44,12 +47,15 @@ Polynomial::Polynomial(int nvars, const Rational& constant) : Polynomial(nvars) 
 
 Polynomial Polynomial::variable(int nvars, int var) {
     Polynomial p(nvars);
-    if (var < 0 || var >= nvars) throw std::invalid_argument("Polynomial::variable: no such variable");
+    if (var < 0 || var >= nvars)
+        throw std::invalid_argument("Polynomial::variable: no such variable");
     fmpq_mpoly_gen(p.p_, slong(var), p.ctx());
     return p;
 }
 
-Polynomial::Polynomial(const Polynomial& o) : Polynomial(o.nvars_) { fmpq_mpoly_set(p_, o.p_, ctx()); }
+Polynomial::Polynomial(const Polynomial& o) : Polynomial(o.nvars_) {
+    fmpq_mpoly_set(p_, o.p_, ctx());
+}
 Polynomial::Polynomial(Polynomial&& o) noexcept : nvars_(o.nvars_) {
     fmpq_mpoly_init(p_, ctx());
     fmpq_mpoly_swap(p_, o.p_, ctx());
@@ -67,24 +73,31 @@ Polynomial& Polynomial::operator=(Polynomial&& o) noexcept {
     fmpq_mpoly_swap(p_, o.p_, ctx()); // swap is a plain struct swap in FLINT, context-agnostic
     return *this;
 }
-Polynomial::~Polynomial() { fmpq_mpoly_clear(p_, ctx()); }
+Polynomial::~Polynomial() {
+    fmpq_mpoly_clear(p_, ctx());
+}
 
 int Polynomial::degree(int var) const {
-    if (fmpq_mpoly_is_zero(p_, ctx())) return 0;
+    if (fmpq_mpoly_is_zero(p_, ctx()))
+        return 0;
     return int(fmpq_mpoly_degree_si(p_, slong(var), ctx()));
 }
 
-bool Polynomial::is_zero() const { return fmpq_mpoly_is_zero(p_, ctx()); }
+bool Polynomial::is_zero() const {
+    return fmpq_mpoly_is_zero(p_, ctx());
+}
 
 Grid<Rational> Polynomial::dense(std::array<int, max_vars> min_deg) const {
     std::array<int, max_vars> d{0, 0, 0};
-    for (int a = 0; a < nvars_; ++a) d[std::size_t(a)] = std::max(degree(a), min_deg[std::size_t(a)]);
+    for (int a = 0; a < nvars_; ++a)
+        d[std::size_t(a)] = std::max(degree(a), min_deg[std::size_t(a)]);
     Grid<Rational> g(nvars_, d);
     const slong terms = fmpq_mpoly_length(p_, ctx());
     std::vector<ulong> exp(static_cast<std::size_t>(nvars_));
     for (slong k = 0; k < terms; ++k) {
         fmpq_mpoly_get_term_exp_ui(exp.data(), p_, k, ctx());
-        const int i0 = int(exp[0]), i1 = nvars_ > 1 ? int(exp[1]) : 0, i2 = nvars_ > 2 ? int(exp[2]) : 0;
+        const int i0 = int(exp[0]), i1 = nvars_ > 1 ? int(exp[1]) : 0,
+                  i2 = nvars_ > 2 ? int(exp[2]) : 0;
         fmpq_mpoly_get_term_coeff_fmpq(g.at(i0, i1, i2).get(), p_, k, ctx());
     }
     return g;
@@ -94,7 +107,8 @@ Rational Polynomial::evaluate(const Rational* point) const {
     Rational r;
     std::vector<fmpq*> vals(static_cast<std::size_t>(nvars_));
     std::vector<Rational> copy(point, point + nvars_);
-    for (int a = 0; a < nvars_; ++a) vals[std::size_t(a)] = copy[std::size_t(a)].get();
+    for (int a = 0; a < nvars_; ++a)
+        vals[std::size_t(a)] = copy[std::size_t(a)].get();
     fmpq_mpoly_evaluate_all_fmpq(r.get(), p_, vals.data(), ctx());
     return r;
 }
@@ -107,19 +121,22 @@ std::string Polynomial::str() const {
 }
 
 Polynomial operator+(const Polynomial& a, const Polynomial& b) {
-    if (a.nvars_ != b.nvars_) throw std::invalid_argument("Polynomial: variable counts differ");
+    if (a.nvars_ != b.nvars_)
+        throw std::invalid_argument("Polynomial: variable counts differ");
     Polynomial r(a.nvars_);
     fmpq_mpoly_add(r.p_, a.p_, b.p_, r.ctx());
     return r;
 }
 Polynomial operator-(const Polynomial& a, const Polynomial& b) {
-    if (a.nvars_ != b.nvars_) throw std::invalid_argument("Polynomial: variable counts differ");
+    if (a.nvars_ != b.nvars_)
+        throw std::invalid_argument("Polynomial: variable counts differ");
     Polynomial r(a.nvars_);
     fmpq_mpoly_sub(r.p_, a.p_, b.p_, r.ctx());
     return r;
 }
 Polynomial operator*(const Polynomial& a, const Polynomial& b) {
-    if (a.nvars_ != b.nvars_) throw std::invalid_argument("Polynomial: variable counts differ");
+    if (a.nvars_ != b.nvars_)
+        throw std::invalid_argument("Polynomial: variable counts differ");
     Polynomial r(a.nvars_);
     fmpq_mpoly_mul(r.p_, a.p_, b.p_, r.ctx());
     return r;
@@ -142,23 +159,26 @@ namespace {
 //   factor := primary ('^' integer)?             primary := number | var | '(' expr ')'
 // A '/' is only allowed inside a number (p/q). FLINT's parser then builds the polynomial.
 class Checker {
-public:
+  public:
     Checker(const std::string& s, int nvars) : s_(s), nvars_(nvars) {}
 
     std::string run() {
         skip();
-        if (pos_ == s_.size()) fail("empty polynomial");
+        if (pos_ == s_.size())
+            fail("empty polynomial");
         (void)expr();
-        if (pos_ != s_.size()) fail(std::string("unexpected '") + s_[pos_] + "'");
+        if (pos_ != s_.size())
+            fail(std::string("unexpected '") + s_[pos_] + "'");
         return out_;
     }
 
-private:
+  private:
     [[noreturn]] void fail(const std::string& what) const {
         throw PolynomialError(what + " at column " + std::to_string(pos_ + 1));
     }
     void skip() {
-        while (pos_ < s_.size() && std::isspace(static_cast<unsigned char>(s_[pos_]))) ++pos_;
+        while (pos_ < s_.size() && std::isspace(static_cast<unsigned char>(s_[pos_])))
+            ++pos_;
     }
     bool peek(char c) {
         skip();
@@ -196,16 +216,19 @@ private:
             ++pos_;
             skip();
             const std::size_t start = pos_;
-            while (pos_ < s_.size() && std::isdigit(static_cast<unsigned char>(s_[pos_]))) ++pos_;
+            while (pos_ < s_.size() && std::isdigit(static_cast<unsigned char>(s_[pos_])))
+                ++pos_;
             std::string digits = s_.substr(start, pos_ - start);
             // "4.0" is an integer-valued number, accepted where an integer is due.
             if (pos_ < s_.size() && s_[pos_] == '.') {
                 ++pos_;
-                while (pos_ < s_.size() && s_[pos_] == '0') ++pos_;
+                while (pos_ < s_.size() && s_[pos_] == '0')
+                    ++pos_;
                 if (pos_ < s_.size() && std::isdigit(static_cast<unsigned char>(s_[pos_])))
                     fail("exponent must be a non-negative integer");
             }
-            if (digits.empty()) fail("exponent must be a non-negative integer");
+            if (digits.empty())
+                fail("exponent must be a non-negative integer");
             if (digits.size() > 3 || std::stoi(digits) > max_degree)
                 fail("exponent larger than " + std::to_string(max_degree));
             out_ += "^" + std::to_string(std::stoi(digits));
@@ -216,13 +239,15 @@ private:
     }
     int primary() {
         skip();
-        if (pos_ == s_.size()) fail("unexpected end of polynomial");
+        if (pos_ == s_.size())
+            fail("unexpected end of polynomial");
         const char c = s_[pos_];
         if (c == '(') {
             ++pos_;
             out_ += '(';
             const int d = expr();
-            if (!peek(')')) fail("missing ')'");
+            if (!peek(')'))
+                fail("missing ')'");
             ++pos_;
             out_ += ')';
             return d;
@@ -231,7 +256,8 @@ private:
             return 0;
         } else if (c == 'x' || c == 'y' || c == 'z') {
             const int v = c - 'x';
-            if (v >= nvars_) fail(std::string("variable ") + c + " is not allowed here");
+            if (v >= nvars_)
+                fail(std::string("variable ") + c + " is not allowed here");
             ++pos_;
             if (pos_ < s_.size() && std::isalnum(static_cast<unsigned char>(s_[pos_])))
                 fail("unknown name");
@@ -242,24 +268,29 @@ private:
     }
     void number() {
         const std::size_t start = pos_;
-        while (pos_ < s_.size() && (std::isdigit(static_cast<unsigned char>(s_[pos_])) ||
-                                    s_[pos_] == '.'))
+        while (pos_ < s_.size() &&
+               (std::isdigit(static_cast<unsigned char>(s_[pos_])) || s_[pos_] == '.'))
             ++pos_;
         if (pos_ < s_.size() && (s_[pos_] == 'e' || s_[pos_] == 'E')) {
             ++pos_;
-            if (pos_ < s_.size() && (s_[pos_] == '+' || s_[pos_] == '-')) ++pos_;
-            while (pos_ < s_.size() && std::isdigit(static_cast<unsigned char>(s_[pos_]))) ++pos_;
+            if (pos_ < s_.size() && (s_[pos_] == '+' || s_[pos_] == '-'))
+                ++pos_;
+            while (pos_ < s_.size() && std::isdigit(static_cast<unsigned char>(s_[pos_])))
+                ++pos_;
         } else if (pos_ < s_.size() && s_[pos_] == '/') {
             ++pos_;
-            while (pos_ < s_.size() && std::isdigit(static_cast<unsigned char>(s_[pos_]))) ++pos_;
+            while (pos_ < s_.size() && std::isdigit(static_cast<unsigned char>(s_[pos_])))
+                ++pos_;
         }
         Rational q;
         const std::string text = s_.substr(start, pos_ - start);
         const std::size_t save = pos_;
         pos_ = start;
-        if (!Rational::parse(text, q)) fail("malformed number '" + text + "'");
+        if (!Rational::parse(text, q))
+            fail("malformed number '" + text + "'");
         pos_ = save;
-        if (pos_ < s_.size() && (std::isalpha(static_cast<unsigned char>(s_[pos_])) || s_[pos_] == '('))
+        if (pos_ < s_.size() &&
+            (std::isalpha(static_cast<unsigned char>(s_[pos_])) || s_[pos_] == '('))
             fail("implicit multiplication is not allowed; write '*'");
         out_ += "(" + q.str() + ")";
     }

@@ -27,7 +27,7 @@ struct PolynomialError : std::runtime_error {
 };
 
 class Polynomial {
-public:
+  public:
     explicit Polynomial(int nvars = 2);
     Polynomial(int nvars, const Rational& constant);
     static Polynomial variable(int nvars, int var);
@@ -61,7 +61,7 @@ public:
     static const fmpq_mpoly_ctx_struct* context(int nvars);
     const fmpq_mpoly_ctx_struct* ctx() const { return context(nvars_); }
 
-private:
+  private:
     int nvars_;
     fmpq_mpoly_t p_;
 };

@@ -13,9 +13,12 @@ namespace {
 
 // -1, +1, or 0 for a coefficient whose sign the enclosure leaves open.
 int coef_sign(double c, double rad) {
-    if (rad == 0) return c > 0 ? 1 : (c < 0 ? -1 : 0);
-    if (c > 0 && std::nextafter(c - rad, -INFINITY) > 0) return 1;
-    if (c < 0 && std::nextafter(c + rad, INFINITY) < 0) return -1;
+    if (rad == 0)
+        return c > 0 ? 1 : (c < 0 ? -1 : 0);
+    if (c > 0 && std::nextafter(c - rad, -INFINITY) > 0)
+        return 1;
+    if (c < 0 && std::nextafter(c + rad, INFINITY) < 0)
+        return -1;
     return 0;
 }
 
@@ -28,10 +31,13 @@ int max_variations(const std::vector<double>& c, double rad, std::size_t first, 
     for (std::size_t k = first; k <= last; ++k) {
         const int s = coef_sign(c[k], rad);
         // An exactly-zero coefficient (rad == 0, c == 0) does not count in Descartes' rule.
-        if (s == 0 && rad == 0) continue;
+        if (s == 0 && rad == 0)
+            continue;
         int np = neg_inf, nn = neg_inf;
-        if (s >= 0) np = started ? std::max(best_pos, best_neg + 1) : 0;
-        if (s <= 0) nn = started ? std::max(best_neg, best_pos + 1) : 0;
+        if (s >= 0)
+            np = started ? std::max(best_pos, best_neg + 1) : 0;
+        if (s <= 0)
+            nn = started ? std::max(best_neg, best_pos + 1) : 0;
         best_pos = np;
         best_neg = nn;
         started = true;
@@ -52,18 +58,22 @@ Interval value_at(const Patch& p, double x) {
     const std::size_t n = std::size_t(p.deg[0]);
     Interval w[max_degree + 1];
     UpwardRounding guard;
-    for (std::size_t i = 0; i <= n; ++i) w[i] = {-((-p.c[i]) + p.rad), p.c[i] + p.rad};
+    for (std::size_t i = 0; i <= n; ++i)
+        w[i] = {-((-p.c[i]) + p.rad), p.c[i] + p.rad};
     const Interval t = Interval::point(x), s = isub(Interval::point(1.0), t);
     for (std::size_t k = 1; k <= n; ++k)
-        for (std::size_t i = 0; i + k <= n; ++i) w[i] = iadd(imul(s, w[i]), imul(t, w[i + 1]));
+        for (std::size_t i = 0; i + k <= n; ++i)
+            w[i] = iadd(imul(s, w[i]), imul(t, w[i + 1]));
     return w[0];
 }
 
 // Sign of the original patch at the unit parameter x, or 0 if undecided.
 int value_sign(const Patch& p, double x) {
     const Interval v = value_at(p, x);
-    if (v.lo > 0) return 1;
-    if (v.hi < 0) return -1;
+    if (v.lo > 0)
+        return 1;
+    if (v.hi < 0)
+        return -1;
     return 0;
 }
 
@@ -72,7 +82,8 @@ int value_sign(const Patch& p, double x) {
 // coefficients: N = m - f(m) / f'([a, b]) contains the root and contracts fast (in one step
 // for a linear f); bisection takes over where Newton stalls. Every accepted interval has
 // certain, opposite signs at its ends, so the result stays certified.
-RootInterval refine(const Patch& p, const Patch& q, double a, double b, int sa, const IsolateOptions& o) {
+RootInterval refine(const Patch& p, const Patch& q, double a, double b, int sa,
+                    const IsolateOptions& o) {
     const std::size_t n = std::size_t(q.deg[0]);
     Interval D{0, 0};
     {
@@ -80,12 +91,14 @@ RootInterval refine(const Patch& p, const Patch& q, double a, double b, int sa, 
         UpwardRounding guard;
         double lo = INFINITY, hi = -INFINITY;
         for (std::size_t i = 0; i < n; ++i) {
-            const Interval d = imul_si(isub(Interval{q.c[i + 1] - 0.0, q.c[i + 1]}, Interval{q.c[i], q.c[i]}), long(n));
+            const Interval d = imul_si(
+                isub(Interval{q.c[i + 1] - 0.0, q.c[i + 1]}, Interval{q.c[i], q.c[i]}), long(n));
             lo = std::min(lo, d.lo);
             hi = std::max(hi, d.hi);
         }
         const Interval spread = imul_si(Interval::point(q.rad), long(2 * n));
-        D = idiv(iadd(Interval{lo, hi}, Interval{-spread.hi, spread.hi}), isub(Interval::point(b), Interval::point(a)));
+        D = idiv(iadd(Interval{lo, hi}, Interval{-spread.hi, spread.hi}),
+                 isub(Interval::point(b), Interval::point(a)));
     }
     const bool newton = n > 0 && !D.contains_zero();
     for (int iter = 0; iter < 200 && b - a > o.width; ++iter) {
@@ -101,14 +114,17 @@ RootInterval refine(const Patch& p, const Patch& q, double a, double b, int sa, 
             na = std::max(a, N.lo);
             nb = std::min(b, N.hi);
             // Newton's interval holds the root; keep it only if its ends certify that.
-            if (!(na < nb) || nb - na > 0.5 * (b - a) || value_sign(p, na) != sa || value_sign(p, nb) != -sa)
+            if (!(na < nb) || nb - na > 0.5 * (b - a) || value_sign(p, na) != sa ||
+                value_sign(p, nb) != -sa)
                 na = a, nb = b;
         }
         if (na == a && nb == b) {
             const double m = 0.5 * a + 0.5 * b;
-            if (!(m > a && m < b)) break;
+            if (!(m > a && m < b))
+                break;
             const int sm = value_sign(p, m);
-            if (sm == 0) break;
+            if (sm == 0)
+                break;
             (sm == sa ? na : nb) = m;
         }
         a = na;
@@ -120,26 +136,31 @@ RootInterval refine(const Patch& p, const Patch& q, double a, double b, int sa, 
 } // namespace
 
 int max_sign_variations(const Patch& p) {
-    if (p.nvars != 1) throw std::invalid_argument("max_sign_variations: a 1-variable patch is needed");
+    if (p.nvars != 1)
+        throw std::invalid_argument("max_sign_variations: a 1-variable patch is needed");
     return max_variations(p.c, p.rad, 0, p.c.size() - 1);
 }
 
 std::vector<RootInterval> isolate_roots(const Patch& p, const IsolateOptions& o) {
-    if (p.nvars != 1) throw std::invalid_argument("isolate_roots: a 1-variable patch is needed");
+    if (p.nvars != 1)
+        throw std::invalid_argument("isolate_roots: a 1-variable patch is needed");
     std::vector<RootInterval> out;
     const std::size_t n = std::size_t(p.deg[0]);
     if (p.rad == 0 && std::all_of(p.c.begin(), p.c.end(), [](double v) { return v == 0; })) {
-        out.push_back({0, 1, RootInterval::Kind::cluster, int(n) + 1, false}); // the zero polynomial
+        out.push_back(
+            {0, 1, RootInterval::Kind::cluster, int(n) + 1, false}); // the zero polynomial
         return out;
     }
     if (n == 0) {
         // A constant: no root if its sign is certain, else the enclosure admits zero.
-        if (coef_sign(p.c[0], p.rad) == 0) out.push_back({0, 1, RootInterval::Kind::cluster, 0, false});
+        if (coef_sign(p.c[0], p.rad) == 0)
+            out.push_back({0, 1, RootInterval::Kind::cluster, 0, false});
         return out;
     }
     // Exact roots at the ends: f(0) = c_0 and f(1) = c_n, exactly when rad == 0.
     const bool root0 = p.rad == 0 && p.c[0] == 0, root1 = p.rad == 0 && p.c[n] == 0;
-    if (root0) out.push_back({0, 0, RootInterval::Kind::isolated, 1, true});
+    if (root0)
+        out.push_back({0, 0, RootInterval::Kind::isolated, 1, true});
 
     // Pieces' patches live in a pool with stable addresses, recycled through a free list.
     std::deque<Patch> pool;
@@ -161,7 +182,8 @@ std::vector<RootInterval> isolate_roots(const Patch& p, const IsolateOptions& o)
     long processed = 0;
     while (!stack.empty()) {
         if (++processed > o.max_pieces) {
-            for (const Piece& rest : stack) out.push_back({rest.a, rest.b, RootInterval::Kind::cluster, int(n), false});
+            for (const Piece& rest : stack)
+                out.push_back({rest.a, rest.b, RootInterval::Kind::cluster, int(n), false});
             break;
         }
         const Piece piece = stack.back();
@@ -171,7 +193,8 @@ std::vector<RootInterval> isolate_roots(const Patch& p, const IsolateOptions& o)
             std::vector<std::size_t>& free_slots;
             std::size_t slot;
             ~Release() {
-                if (slot != input_slot) free_slots.push_back(slot);
+                if (slot != input_slot)
+                    free_slots.push_back(slot);
             }
         } release{free_slots, piece.slot};
         // A proved root of f at an end of [0, 1] means f = t g (or (1 - t) g) there: the end
@@ -179,9 +202,11 @@ std::vector<RootInterval> isolate_roots(const Patch& p, const IsolateOptions& o)
         // coefficients are positive multiples of g's, so Descartes' rule runs on those.
         const std::size_t first = (piece.a == 0 && root0) ? 1 : 0;
         const std::size_t last = (piece.b == 1 && root1) ? n - 1 : n;
-        if (first > last) continue;
+        if (first > last)
+            continue;
         const int v = max_variations(q.c, q.rad, first, last);
-        if (v == 0) continue;
+        if (v == 0)
+            continue;
         bool all_certain = true;
         for (std::size_t k = first; k <= last; ++k)
             all_certain = all_certain && coef_sign(q.c[k], q.rad) != 0;
@@ -199,9 +224,11 @@ std::vector<RootInterval> isolate_roots(const Patch& p, const IsolateOptions& o)
         stack.push_back({m, piece.b, piece.bits + 1, hi});
         stack.push_back({piece.a, m, piece.bits + 1, lo});
     }
-    if (root1) out.push_back({1, 1, RootInterval::Kind::isolated, 1, true});
+    if (root1)
+        out.push_back({1, 1, RootInterval::Kind::isolated, 1, true});
 
-    std::sort(out.begin(), out.end(), [](const RootInterval& x, const RootInterval& y) { return x.lo < y.lo; });
+    std::sort(out.begin(), out.end(),
+              [](const RootInterval& x, const RootInterval& y) { return x.lo < y.lo; });
     // Clusters that touch (a root sitting on a split point shows up on both sides) merge.
     std::vector<RootInterval> merged;
     for (const RootInterval& r : out) {

@@ -11,7 +11,8 @@ namespace algvor {
 namespace {
 
 std::uint64_t bits(double d) {
-    if (d == 0) d = 0; // -0 and +0 are one point
+    if (d == 0)
+        d = 0; // -0 and +0 are one point
     std::uint64_t u;
     std::memcpy(&u, &d, sizeof u);
     return u;
@@ -21,7 +22,9 @@ struct PointKey {
     std::uint64_t x, y;
     bool operator==(const PointKey& o) const { return x == o.x && y == o.y; }
 };
-PointKey key(Point2 p) { return {bits(p[0]), bits(p[1])}; }
+PointKey key(Point2 p) {
+    return {bits(p[0]), bits(p[1])};
+}
 
 struct EdgeKey {
     int site;
@@ -36,10 +39,12 @@ struct Hash {
         h ^= h >> 33;
         return h;
     }
-    std::size_t operator()(const PointKey& k) const { return std::size_t(mix(k.x * 31 + mix(k.y))); }
+    std::size_t operator()(const PointKey& k) const {
+        return std::size_t(mix(k.x * 31 + mix(k.y)));
+    }
     std::size_t operator()(const EdgeKey& k) const {
-        return std::size_t(mix(std::uint64_t(k.site) * 1000003ULL + mix(k.a.x) * 7 + mix(k.a.y) * 13 + mix(k.b.x) * 17 +
-                               mix(k.b.y)));
+        return std::size_t(mix(std::uint64_t(k.site) * 1000003ULL + mix(k.a.x) * 7 +
+                               mix(k.a.y) * 13 + mix(k.b.x) * 17 + mix(k.b.y)));
     }
 };
 
@@ -47,7 +52,9 @@ bool point_in_ring(Point2 p, const Ring& r) {
     bool in = false;
     for (std::size_t i = 0, j = r.pts.size() - 1; i < r.pts.size(); j = i++) {
         const Point2 &a = r.pts[i], &b = r.pts[j];
-        if ((a[1] > p[1]) != (b[1] > p[1]) && p[0] < (b[0] - a[0]) * (p[1] - a[1]) / (b[1] - a[1]) + a[0]) in = !in;
+        if ((a[1] > p[1]) != (b[1] > p[1]) &&
+            p[0] < (b[0] - a[0]) * (p[1] - a[1]) / (b[1] - a[1]) + a[0])
+            in = !in;
     }
     return in;
 }
@@ -70,13 +77,15 @@ std::vector<Cell> assemble_cells(const std::vector<LeafOutput>& leaves, std::siz
             const std::size_t n = poly.pts.size();
             for (std::size_t i = 0; i < n; ++i) {
                 const Point2 a = poly.pts[i], b = poly.pts[(i + 1) % n];
-                if (a == b) continue;
+                if (a == b)
+                    continue;
                 const EdgeKey e{poly.site, key(a), key(b)}, r{poly.site, key(b), key(a)};
                 where.emplace(e.a, a);
                 where.emplace(e.b, b);
                 auto it = count.find(r);
                 if (it != count.end() && it->second > 0) {
-                    if (--it->second == 0) count.erase(it);
+                    if (--it->second == 0)
+                        count.erase(it);
                 } else {
                     ++count[e];
                 }
@@ -85,23 +94,30 @@ std::vector<Cell> assemble_cells(const std::vector<LeafOutput>& leaves, std::siz
     // Out-edges per site and start point, in a deterministic order.
     std::vector<std::vector<std::pair<PointKey, PointKey>>> per_site(sites);
     for (const auto& [e, c] : count)
-        for (int k = 0; k < c; ++k) per_site[std::size_t(e.site)].push_back({e.a, e.b});
+        for (int k = 0; k < c; ++k)
+            per_site[std::size_t(e.site)].push_back({e.a, e.b});
     std::vector<Cell> cells(sites);
     for (std::size_t s = 0; s < sites; ++s) {
         cells[s].site = int(s);
         auto& edges = per_site[s];
-        if (edges.empty()) continue;
-        auto lt = [](const PointKey& a, const PointKey& b) { return a.x != b.x ? a.x < b.x : a.y < b.y; };
+        if (edges.empty())
+            continue;
+        auto lt = [](const PointKey& a, const PointKey& b) {
+            return a.x != b.x ? a.x < b.x : a.y < b.y;
+        };
         std::sort(edges.begin(), edges.end(), [&](const auto& x, const auto& y) {
-            if (!(x.first == y.first)) return lt(x.first, y.first);
+            if (!(x.first == y.first))
+                return lt(x.first, y.first);
             return lt(x.second, y.second);
         });
         std::unordered_map<PointKey, std::vector<std::size_t>, Hash> out;
-        for (std::size_t i = 0; i < edges.size(); ++i) out[edges[i].first].push_back(i);
+        for (std::size_t i = 0; i < edges.size(); ++i)
+            out[edges[i].first].push_back(i);
         std::vector<bool> used(edges.size(), false);
         std::vector<Ring> rings;
         for (std::size_t e0 = 0; e0 < edges.size(); ++e0) {
-            if (used[e0]) continue;
+            if (used[e0])
+                continue;
             Ring r;
             std::size_t e = e0;
             r.pts.push_back(where[edges[e].first]);
@@ -110,7 +126,8 @@ std::vector<Cell> assemble_cells(const std::vector<LeafOutput>& leaves, std::siz
                 const PointKey to = edges[e].second;
                 const Point2 pt = where[to];
                 r.pts.push_back(pt);
-                if (to == edges[e0].first) break;
+                if (to == edges[e0].first)
+                    break;
                 // Several ways on (a cell touching itself at a point): the first clockwise
                 // from the way back, which keeps each ring simple.
                 const Point2 from = where[edges[e].first];
@@ -118,23 +135,31 @@ std::vector<Cell> assemble_cells(const std::vector<LeafOutput>& leaves, std::siz
                 std::size_t best = edges.size();
                 double best_turn = 0;
                 for (std::size_t cand : out[to]) {
-                    if (used[cand]) continue;
+                    if (used[cand])
+                        continue;
                     const Point2 q = where[edges[cand].second];
                     double turn = back - std::atan2(q[1] - pt[1], q[0] - pt[0]);
-                    while (turn <= 0) turn += 2 * M_PI;
-                    while (turn > 2 * M_PI) turn -= 2 * M_PI;
-                    if (best == edges.size() || turn < best_turn) best = cand, best_turn = turn;
+                    while (turn <= 0)
+                        turn += 2 * M_PI;
+                    while (turn > 2 * M_PI)
+                        turn -= 2 * M_PI;
+                    if (best == edges.size() || turn < best_turn)
+                        best = cand, best_turn = turn;
                 }
-                if (best == edges.size()) break; // open chain: inconsistent input, keep what closes
+                if (best == edges.size())
+                    break; // open chain: inconsistent input, keep what closes
                 e = best;
             }
-            if (r.pts.size() >= 4 && r.pts.front() == r.pts.back()) rings.push_back(std::move(r));
+            if (r.pts.size() >= 4 && r.pts.front() == r.pts.back())
+                rings.push_back(std::move(r));
         }
         // Outer rings and holes.
         std::vector<Ring> outers, holes;
-        for (Ring& r : rings) (ring_area(r) > 0 ? outers : holes).push_back(std::move(r));
+        for (Ring& r : rings)
+            (ring_area(r) > 0 ? outers : holes).push_back(std::move(r));
         std::vector<Polygon> polys(outers.size());
-        for (std::size_t i = 0; i < outers.size(); ++i) polys[i].outer = std::move(outers[i]);
+        for (std::size_t i = 0; i < outers.size(); ++i)
+            polys[i].outer = std::move(outers[i]);
         for (Ring& h : holes) {
             // A test point just inside the hole's first edge on its right (the hole's outside,
             // which is the cell).
@@ -144,14 +169,17 @@ std::vector<Cell> assemble_cells(const std::vector<LeafOutput>& leaves, std::siz
             double best_area = INFINITY;
             for (std::size_t i = 0; i < polys.size(); ++i) {
                 const double A = ring_area(polys[i].outer);
-                if (A < best_area && point_in_ring(m, polys[i].outer)) best = i, best_area = A;
+                if (A < best_area && point_in_ring(m, polys[i].outer))
+                    best = i, best_area = A;
             }
-            if (best < polys.size()) polys[best].holes.push_back(std::move(h));
+            if (best < polys.size())
+                polys[best].holes.push_back(std::move(h));
         }
         double area = 0;
         for (const Polygon& p : polys) {
             area += ring_area(p.outer);
-            for (const Ring& h : p.holes) area += ring_area(h);
+            for (const Ring& h : p.holes)
+                area += ring_area(h);
         }
         cells[s].polygons = std::move(polys);
         cells[s].area = area;
@@ -159,7 +187,8 @@ std::vector<Cell> assemble_cells(const std::vector<LeafOutput>& leaves, std::siz
     return cells;
 }
 
-std::vector<Edge> assemble_edges(const std::vector<LeafOutput>& leaves, const std::vector<Vertex>& vertices) {
+std::vector<Edge> assemble_edges(const std::vector<LeafOutput>& leaves,
+                                 const std::vector<Vertex>& vertices) {
     struct A {
         std::array<int, 2> sites;
         const std::vector<Point2>* pts;
@@ -167,9 +196,11 @@ std::vector<Edge> assemble_edges(const std::vector<LeafOutput>& leaves, const st
     std::vector<A> arcs;
     for (const LeafOutput& lo : leaves)
         for (const ArcPolyline& a : lo.arcs)
-            if (a.pts.size() >= 2 && a.pts.front() != a.pts.back()) arcs.push_back({a.sites, &a.pts});
+            if (a.pts.size() >= 2 && a.pts.front() != a.pts.back())
+                arcs.push_back({a.sites, &a.pts});
     std::unordered_map<PointKey, bool, Hash> is_vertex;
-    for (const Vertex& v : vertices) is_vertex[key(v.p)] = true;
+    for (const Vertex& v : vertices)
+        is_vertex[key(v.p)] = true;
     // End points per (pair, point).
     std::map<std::tuple<int, int, std::uint64_t, std::uint64_t>, std::vector<std::size_t>> ends;
     auto end_key = [&](std::size_t i, bool last) {
@@ -186,16 +217,21 @@ std::vector<Edge> assemble_edges(const std::vector<LeafOutput>& leaves, const st
     // The unused arc of the same pair that continues at p, if exactly one does and p is not a
     // vertex (edges end at vertices).
     auto other_at = [&](std::size_t i, Point2 p) -> long {
-        if (is_vertex.count(key(p))) return -1;
+        if (is_vertex.count(key(p)))
+            return -1;
         const PointKey k = key(p);
         const auto& v = ends[std::make_tuple(arcs[i].sites[0], arcs[i].sites[1], k.x, k.y)];
-        if (v.size() != 2) return -1;
-        if (!used[v[0]] && used[v[1]]) return long(v[0]);
-        if (!used[v[1]] && used[v[0]]) return long(v[1]);
+        if (v.size() != 2)
+            return -1;
+        if (!used[v[0]] && used[v[1]])
+            return long(v[0]);
+        if (!used[v[1]] && used[v[0]])
+            return long(v[1]);
         return -1;
     };
     for (std::size_t i0 = 0; i0 < arcs.size(); ++i0) {
-        if (used[i0]) continue;
+        if (used[i0])
+            continue;
         used[i0] = true;
         std::vector<Point2> pts(*arcs[i0].pts);
         // Extend forward from the last point, then backward from the first.
@@ -203,14 +239,17 @@ std::vector<Edge> assemble_edges(const std::vector<LeafOutput>& leaves, const st
             while (true) {
                 const Point2 p = dir == 0 ? pts.back() : pts.front();
                 const long j = other_at(i0, p);
-                if (j < 0) break;
+                if (j < 0)
+                    break;
                 used[std::size_t(j)] = true;
                 std::vector<Point2> q(*arcs[std::size_t(j)].pts);
                 if (dir == 0) {
-                    if (q.front() != p) std::reverse(q.begin(), q.end());
+                    if (q.front() != p)
+                        std::reverse(q.begin(), q.end());
                     pts.insert(pts.end(), q.begin() + 1, q.end());
                 } else {
-                    if (q.back() != p) std::reverse(q.begin(), q.end());
+                    if (q.back() != p)
+                        std::reverse(q.begin(), q.end());
                     pts.insert(pts.begin(), q.begin(), q.end() - 1);
                 }
             }
@@ -218,7 +257,8 @@ std::vector<Edge> assemble_edges(const std::vector<LeafOutput>& leaves, const st
         out.push_back({arcs[i0].sites, std::move(pts)});
     }
     std::sort(out.begin(), out.end(), [](const Edge& a, const Edge& b) {
-        if (a.sites != b.sites) return a.sites < b.sites;
+        if (a.sites != b.sites)
+            return a.sites < b.sites;
         return a.pts.front() < b.pts.front();
     });
     return out;

@@ -20,7 +20,8 @@ namespace algvor {
 
 std::vector<Cell> assemble_cells(const std::vector<LeafOutput>& leaves, std::size_t sites);
 
-std::vector<Edge> assemble_edges(const std::vector<LeafOutput>& leaves, const std::vector<Vertex>& vertices);
+std::vector<Edge> assemble_edges(const std::vector<LeafOutput>& leaves,
+                                 const std::vector<Vertex>& vertices);
 
 double ring_area(const Ring& r); ///< signed (positive for counter-clockwise)
 

@@ -26,7 +26,8 @@ Diagram compute_diagram(const Scene& scene, const DiagramOptions& opt) {
     d.domain = scene.domain;
     d.eps = opt.eps.value_or(scene.eps);
     d.max_box = opt.max_box.value_or(scene.max_box);
-    const Box domain{2, {scene.domain[0], scene.domain[2], 0}, {scene.domain[1], scene.domain[3], 0}};
+    const Box domain{
+        2, {scene.domain[0], scene.domain[2], 0}, {scene.domain[1], scene.domain[3], 0}};
     // No shared part is subtracted: it would leave linear fields, whose min/max bounds
     // filter far worse than those of squared distances (measured: 100x more boxes at n = 800).
     const FieldSet fs = make_fields(scene, false);
@@ -48,24 +49,30 @@ Diagram compute_diagram(const Scene& scene, const DiagramOptions& opt) {
         sub = subdivide(fs, domain, so);
         t_sub += seconds_since(ts);
         sm = build_segments(sub.leaves);
-        for (Segment& s : sm.segments) compute_envelope(s, sub.leaves, fs);
+        for (Segment& s : sm.segments)
+            compute_envelope(s, sub.leaves, fs);
         const double limit = d.eps; // below eps only the subdivision's own vertex clusters go
         std::size_t before = force.size();
-        auto big = [&](const LeafMesh& l) { return std::max(l.box.width(0), l.box.width(1)) > limit; };
+        auto big = [&](const LeafMesh& l) {
+            return std::max(l.box.width(0), l.box.width(1)) > limit;
+        };
         auto key = [](const LeafMesh& l) {
             return std::array<double, 4>{l.box.lo[0], l.box.hi[0], l.box.lo[1], l.box.hi[1]};
         };
         // Envelopes that could not be certified: split their leaves while they are big.
         for (const Segment& s : sm.segments) {
-            if (s.certified) continue;
+            if (s.certified)
+                continue;
             for (int li : {s.leaf_lo, s.leaf_hi})
-                if (li >= 0 && big(sub.leaves[std::size_t(li)]) && sub.leaves[std::size_t(li)].fields.size() > 1)
+                if (li >= 0 && big(sub.leaves[std::size_t(li)]) &&
+                    sub.leaves[std::size_t(li)].fields.size() > 1)
                     force.insert(key(sub.leaves[std::size_t(li)]));
         }
         out.assign(sub.leaves.size(), LeafOutput{});
         for (std::size_t i = 0; i < sub.leaves.size(); ++i) {
             LeafMesh& leaf = sub.leaves[i];
-            if (mesh_leaf(leaf, int(i), sm, fs, 0.5 * d.eps, out[i])) continue;
+            if (mesh_leaf(leaf, int(i), sm, fs, 0.5 * d.eps, out[i]))
+                continue;
             if (big(leaf) && round < 8) {
                 force.insert(key(leaf));
             } else {
@@ -74,12 +81,15 @@ Diagram compute_diagram(const Scene& scene, const DiagramOptions& opt) {
                 mesh_leaf(leaf, int(i), sm, fs, 0.5 * d.eps, out[i]);
             }
         }
-        if (force.size() == before || round >= 8) break;
+        if (force.size() == before || round >= 8)
+            break;
     }
     const auto tr = std::chrono::steady_clock::now();
     for (const LeafOutput& lo : out)
-        if (lo.vertex) d.vertices.push_back(*lo.vertex);
-    std::sort(d.vertices.begin(), d.vertices.end(), [](const Vertex& a, const Vertex& b) { return a.p < b.p; });
+        if (lo.vertex)
+            d.vertices.push_back(*lo.vertex);
+    std::sort(d.vertices.begin(), d.vertices.end(),
+              [](const Vertex& a, const Vertex& b) { return a.p < b.p; });
     d.cells = assemble_cells(out, scene.sites.size());
     d.edges = assemble_edges(out, d.vertices);
     d.stats.boxes = sub.boxes;
@@ -87,10 +97,12 @@ Diagram compute_diagram(const Scene& scene, const DiagramOptions& opt) {
     d.stats.graph_boxes = sub.graph_boxes;
     d.stats.bisector_boxes = sub.bisector_boxes;
     d.stats.max_depth = sub.max_depth;
-    for (const Vertex& v : d.vertices) d.stats.unresolved += v.certificate == Certificate::unresolved;
+    for (const Vertex& v : d.vertices)
+        d.stats.unresolved += v.certificate == Certificate::unresolved;
     if (opt.keep_leaves)
         for (const LeafMesh& l : sub.leaves)
-            d.leaves.push_back({l.box.lo[0], l.box.hi[0], l.box.lo[1], l.box.hi[1], int(l.fields.size())});
+            d.leaves.push_back(
+                {l.box.lo[0], l.box.hi[0], l.box.lo[1], l.box.hi[1], int(l.fields.size())});
     d.stats.time_subdivision = t_sub;
     d.stats.time_reconstruction = seconds_since(tr);
     d.stats.time_total = seconds_since(t0);

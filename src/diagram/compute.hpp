@@ -20,8 +20,8 @@ namespace algvor {
 struct DiagramOptions {
     std::optional<double> eps;
     std::optional<double> max_box;
-    bool paper = false;      ///< the paper's Algorithms 1-2 exactly (for Table 1)
-    int threads = 1;         ///< accepted; the computation is single-threaded for now
+    bool paper = false;       ///< the paper's Algorithms 1-2 exactly (for Table 1)
+    int threads = 1;          ///< accepted; the computation is single-threaded for now
     bool keep_leaves = false; ///< fill Diagram::leaves (for --svg-boxes)
 };
 

@@ -50,9 +50,9 @@ struct Vertex {
 };
 
 struct Stats {
-    long boxes = 0;       ///< every box the subdivision made, the root included
-    long leaves = 0;      ///< boxes not split further
-    long graph_boxes = 0; ///< leaves holding two or more fields (the paper's Table 1 "boxes")
+    long boxes = 0;          ///< every box the subdivision made, the root included
+    long leaves = 0;         ///< boxes not split further
+    long graph_boxes = 0;    ///< leaves holding two or more fields (the paper's Table 1 "boxes")
     long bisector_boxes = 0; ///< leaves where some bisector of the active fields may pass
     int max_depth = 0;
     long escalations_ball = 0;

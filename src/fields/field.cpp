@@ -11,18 +11,22 @@ namespace {
 Grid<Interval> enclose_coefficients(const Polynomial& f) {
     const Grid<Rational> q = f.dense();
     Grid<Interval> g(2, q.deg);
-    for (std::size_t k = 0; k < q.c.size(); ++k) g.c[k] = {q.c[k].to_double_down(), q.c[k].to_double_up()};
+    for (std::size_t k = 0; k < q.c.size(); ++k)
+        g.c[k] = {q.c[k].to_double_down(), q.c[k].to_double_up()};
     return g;
 }
 
 } // namespace
 
 PolynomialField::PolynomialField(Polynomial f) : f_(std::move(f)) {
-    if (f_.nvars() != 2) throw std::invalid_argument("PolynomialField: a polynomial in x, y is needed");
+    if (f_.nvars() != 2)
+        throw std::invalid_argument("PolynomialField: a polynomial in x, y is needed");
     power_ = enclose_coefficients(f_);
 }
 
-Patch PolynomialField::on_box(const Box& box) const { return from_power(power_, box); }
+Patch PolynomialField::on_box(const Box& box) const {
+    return from_power(power_, box);
+}
 
 Patch PolynomialField::on_segment(int fixed_axis, double c, double lo, double hi) const {
     // g(t) = f(c, t) or f(t, c): Horner in the fixed variable, in interval arithmetic.
@@ -50,7 +54,8 @@ Interval PolynomialField::value(double x, double y) const {
     Interval acc{0, 0};
     for (int j = power_.deg[1]; j >= 0; --j) {
         Interval row{0, 0};
-        for (int i = power_.deg[0]; i >= 0; --i) row = iadd(imul(row, X), power_.at(i, j));
+        for (int i = power_.deg[0]; i >= 0; --i)
+            row = iadd(imul(row, X), power_.at(i, j));
         acc = iadd(imul(acc, Y), row);
     }
     return acc;
@@ -59,9 +64,11 @@ Interval PolynomialField::value(double x, double y) const {
 FieldSet make_fields(const Scene& scene, bool subtract_common) {
     FieldSet out;
     std::vector<bool> dup(scene.sites.size(), false);
-    for (const auto& d : scene.duplicates) dup[std::size_t(d.first)] = true;
+    for (const auto& d : scene.duplicates)
+        dup[std::size_t(d.first)] = true;
     for (std::size_t i = 0; i < scene.sites.size(); ++i)
-        if (!dup[i]) out.participants.push_back(int(i));
+        if (!dup[i])
+            out.participants.push_back(int(i));
 
     // The shared part: the terms of total degree >= 2 of the first participant, if every
     // participant has exactly those terms (f_i - f_0 of total degree <= 1).
@@ -73,7 +80,8 @@ FieldSet make_fields(const Scene& scene, bool subtract_common) {
             for (int i = 0; i <= d0.deg[0]; ++i)
                 if (i + j >= 2 && d0.at(i, j).sign() != 0) {
                     Polynomial term(2, d0.at(i, j));
-                    term = term * Polynomial::variable(2, 0).pow(unsigned(i)) * Polynomial::variable(2, 1).pow(unsigned(j));
+                    term = term * Polynomial::variable(2, 0).pow(unsigned(i)) *
+                           Polynomial::variable(2, 1).pow(unsigned(j));
                     common = common + term;
                 }
         bool shared = !common.is_zero();
@@ -82,14 +90,17 @@ FieldSet make_fields(const Scene& scene, bool subtract_common) {
             const Grid<Rational> dd = diff.dense();
             for (int j = 0; shared && j <= dd.deg[1]; ++j)
                 for (int i = 0; shared && i <= dd.deg[0]; ++i)
-                    if (i + j >= 2 && dd.at(i, j).sign() != 0) shared = false;
+                    if (i + j >= 2 && dd.at(i, j).sign() != 0)
+                        shared = false;
         }
         out.subtracted_common = shared;
-        if (!shared) common = Polynomial(2);
+        if (!shared)
+            common = Polynomial(2);
     }
     out.fields.reserve(scene.sites.size());
     for (const Site& s : scene.sites)
-        out.fields.push_back(std::make_unique<PolynomialField>(out.subtracted_common ? s.field - common : s.field));
+        out.fields.push_back(
+            std::make_unique<PolynomialField>(out.subtracted_common ? s.field - common : s.field));
     return out;
 }
 

@@ -26,7 +26,7 @@
 namespace algvor {
 
 class Field {
-public:
+  public:
     virtual ~Field() = default;
     /// Degree in x (axis 0) or y (axis 1) of the patches this field gives.
     virtual int degree(int axis) const = 0;
@@ -41,7 +41,7 @@ public:
 };
 
 class PolynomialField final : public Field {
-public:
+  public:
     explicit PolynomialField(Polynomial f);
     int degree(int axis) const override { return power_.deg[std::size_t(axis)]; }
     Patch on_box(const Box& box) const override;
@@ -49,7 +49,7 @@ public:
     Interval value(double x, double y) const override;
     const Polynomial& exact() const override { return f_; }
 
-private:
+  private:
     Polynomial f_;
     Grid<Interval> power_; ///< enclosures of the monomial coefficients of f_
 };

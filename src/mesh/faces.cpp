@@ -20,19 +20,22 @@ struct Node {
 };
 
 struct Arc {
-    int from = 0;  ///< node index
-    int to = 0;    ///< node index, or -1: the vertex
+    int from = 0; ///< node index
+    int to = 0;   ///< node index, or -1: the vertex
     std::array<int, 2> sites{0, 0};
     std::vector<Point2> pts; ///< from `from` to `to`
 };
 
 // The leaf boundary, counter-clockwise, with the label of each piece (node k to node k+1).
-void boundary(const LeafMesh& leaf, int li, const SegmentMap& sm, std::vector<Node>& nodes, std::vector<int>& lab) {
+void boundary(const LeafMesh& leaf, int li, const SegmentMap& sm, std::vector<Node>& nodes,
+              std::vector<int>& lab) {
     for (int side = 0; side < 4; ++side) {
         const bool forward = side == bottom || side == right;
         for (int si : sm.sides[std::size_t(li)][std::size_t(side)]) {
             const Segment& s = sm.segments[std::size_t(si)];
-            auto point = [&](double u) -> Point2 { return s.fixed_axis == 0 ? Point2{s.c, u} : Point2{u, s.c}; };
+            auto point = [&](double u) -> Point2 {
+                return s.fixed_axis == 0 ? Point2{s.c, u} : Point2{u, s.c};
+            };
             const double start = forward ? s.lo : s.hi;
             nodes.push_back({point(start), side, false, {0, 0}, start, -1});
             const std::size_t n = s.cuts.size();
@@ -48,13 +51,15 @@ void boundary(const LeafMesh& leaf, int li, const SegmentMap& sm, std::vector<No
 }
 
 // A point of the bisector of sites a, b at graph coordinate g (axis), inside the leaf box.
-bool bisector_point(const FieldSet& fs, int a, int b, int axis, double g, const Box& box, Point2& p) {
+bool bisector_point(const FieldSet& fs, int a, int b, int axis, double g, const Box& box,
+                    Point2& p) {
     const int other = 1 - axis;
     const double lo = box.lo[std::size_t(other)], hi = box.hi[std::size_t(other)];
     const Patch d = sub(fs.fields[std::size_t(a)]->on_segment(axis, g, lo, hi),
                         fs.fields[std::size_t(b)]->on_segment(axis, g, lo, hi));
     const auto roots = isolate_roots(d, IsolateOptions{0x1p-40, 0x1p-34});
-    if (roots.size() != 1 || roots[0].kind != RootInterval::Kind::isolated) return false;
+    if (roots.size() != 1 || roots[0].kind != RootInterval::Kind::isolated)
+        return false;
     const double u = lo + 0.5 * (roots[0].lo + roots[0].hi) * (hi - lo);
     p = axis == 0 ? Point2{g, u} : Point2{u, g};
     return true;
@@ -66,9 +71,11 @@ Interval local_slope(const LeafPair& lp, const Box& box, Point2 p0, Point2 p1) {
     Interval t[2];
     for (int a = 0; a < 2; ++a) {
         const double w = box.width(a);
-        const double lo = std::min(p0[std::size_t(a)], p1[std::size_t(a)]), hi = std::max(p0[std::size_t(a)], p1[std::size_t(a)]);
+        const double lo = std::min(p0[std::size_t(a)], p1[std::size_t(a)]),
+                     hi = std::max(p0[std::size_t(a)], p1[std::size_t(a)]);
         // Widen by a relative 1e-9 to cover rounding of the points and of the division.
-        t[a] = {std::max(0.0, (lo - box.lo[std::size_t(a)]) / w - 1e-9), std::min(1.0, (hi - box.lo[std::size_t(a)]) / w + 1e-9)};
+        t[a] = {std::max(0.0, (lo - box.lo[std::size_t(a)]) / w - 1e-9),
+                std::min(1.0, (hi - box.lo[std::size_t(a)]) / w + 1e-9)};
     }
     const Interval gx = evaluate_range(lp.dx, t), gy = evaluate_range(lp.dy, t);
     UpwardRounding g;
@@ -79,8 +86,8 @@ Interval local_slope(const LeafPair& lp, const Box& box, Point2 p0, Point2 p1) {
 // either its slope enclosure S bounds the deviation from the chord by |S| (g1 - g0) / 2, or
 // the piece is monotone (S of one sign), so it lies in the bounding box of its ends, whose
 // smaller side bounds the deviation.
-void refine(const FieldSet& fs, int a, int b, const LeafPair& lp, const Box& box, double tol, Point2 p0, Point2 p1,
-            int depth, std::vector<Point2>& out) {
+void refine(const FieldSet& fs, int a, int b, const LeafPair& lp, const Box& box, double tol,
+            Point2 p0, Point2 p1, int depth, std::vector<Point2>& out) {
     const int axis = lp.axis;
     const double g0 = p0[std::size_t(axis)], g1 = p1[std::size_t(axis)];
     const double span = std::fabs(g1 - g0);
@@ -101,34 +108,41 @@ void refine(const FieldSet& fs, int a, int b, const LeafPair& lp, const Box& box
     out.push_back(p1);
 }
 
-double angle(Point2 from, Point2 to) { return std::atan2(to[1] - from[1], to[0] - from[0]); }
+double angle(Point2 from, Point2 to) {
+    return std::atan2(to[1] - from[1], to[0] - from[0]);
+}
 
 // Traces the faces with the cell on the left; false on inconsistency.
-bool trace(const std::vector<Node>& nodes, const std::vector<int>& lab, const std::vector<Arc>& arcs,
-           const std::optional<Point2>& v, LeafOutput& out) {
+bool trace(const std::vector<Node>& nodes, const std::vector<int>& lab,
+           const std::vector<Arc>& arcs, const std::optional<Point2>& v, LeafOutput& out) {
     const std::size_t N = nodes.size();
     std::vector<int> at_vertex; // arcs ending at the vertex, sorted by angle at the vertex
     for (std::size_t k = 0; k < arcs.size(); ++k)
-        if (arcs[k].to == -1) at_vertex.push_back(int(k));
+        if (arcs[k].to == -1)
+            at_vertex.push_back(int(k));
     std::vector<double> ang(arcs.size(), 0);
     if (v)
         for (int k : at_vertex) {
             const auto& pts = arcs[std::size_t(k)].pts;
             ang[std::size_t(k)] = angle(*v, pts[pts.size() - 2]);
         }
-    std::sort(at_vertex.begin(), at_vertex.end(), [&](int x, int y) { return ang[std::size_t(x)] < ang[std::size_t(y)]; });
+    std::sort(at_vertex.begin(), at_vertex.end(),
+              [&](int x, int y) { return ang[std::size_t(x)] < ang[std::size_t(y)]; });
     std::vector<bool> seen(N, false);
     for (std::size_t start = 0; start < N; ++start) {
-        if (seen[start]) continue;
+        if (seen[start])
+            continue;
         LabelledPolygon poly;
         poly.site = lab[start];
         std::size_t k = start;
         for (std::size_t guard = 0; guard < 4 * N + 8; ++guard) {
             if (seen[k]) {
-                if (k != start) return false;
+                if (k != start)
+                    return false;
                 break;
             }
-            if (lab[k] != poly.site) return false;
+            if (lab[k] != poly.site)
+                return false;
             seen[k] = true;
             poly.pts.push_back(nodes[k].p);
             const std::size_t next = (k + 1) % N;
@@ -143,14 +157,17 @@ bool trace(const std::vector<Node>& nodes, const std::vector<int>& lab, const st
             if (forward || A.to != -1) {
                 const std::vector<Point2>& pts = A.pts;
                 if (A.to == -1 || forward) {
-                    for (std::size_t i = 1; i + 1 < pts.size(); ++i) poly.pts.push_back(pts[i]);
+                    for (std::size_t i = 1; i + 1 < pts.size(); ++i)
+                        poly.pts.push_back(pts[i]);
                 } else {
-                    for (std::size_t i = pts.size() - 2; i >= 1; --i) poly.pts.push_back(pts[i]);
+                    for (std::size_t i = pts.size() - 2; i >= 1; --i)
+                        poly.pts.push_back(pts[i]);
                 }
             }
             int end_node;
             if (A.to == -1) {
-                if (!v) return false;
+                if (!v)
+                    return false;
                 poly.pts.push_back(*v);
                 // Next arc clockwise around the vertex from the one we came along.
                 const auto it = std::find(at_vertex.begin(), at_vertex.end(), nodes[next].arc);
@@ -158,7 +175,8 @@ bool trace(const std::vector<Node>& nodes, const std::vector<int>& lab, const st
                 const int B = at_vertex[(pos + at_vertex.size() - 1) % at_vertex.size()];
                 const Arc& arcB = arcs[std::size_t(B)];
                 // arcB.pts run from its node to the vertex: walk them backwards.
-                for (std::size_t i = arcB.pts.size() - 2; i >= 1; --i) poly.pts.push_back(arcB.pts[i]);
+                for (std::size_t i = arcB.pts.size() - 2; i >= 1; --i)
+                    poly.pts.push_back(arcB.pts[i]);
                 end_node = arcB.from;
             } else {
                 end_node = forward ? A.to : A.from;
@@ -172,7 +190,8 @@ bool trace(const std::vector<Node>& nodes, const std::vector<int>& lab, const st
 
 } // namespace
 
-bool mesh_leaf(const LeafMesh& leaf, int li, const SegmentMap& sm, const FieldSet& fs, double tol, LeafOutput& out) {
+bool mesh_leaf(const LeafMesh& leaf, int li, const SegmentMap& sm, const FieldSet& fs, double tol,
+               LeafOutput& out) {
     out = LeafOutput{};
     std::vector<Node> nodes;
     std::vector<int> lab;
@@ -187,42 +206,56 @@ bool mesh_leaf(const LeafMesh& leaf, int li, const SegmentMap& sm, const FieldSe
         std::vector<int> sites;
         for (std::size_t k = 0; k < nodes.size(); ++k) {
             sites.push_back(lab[k]);
-            if (!nodes[k].transition) continue;
+            if (!nodes[k].transition)
+                continue;
             nodes[k].arc = int(arcs.size());
             arcs.push_back({int(k), -1, nodes[k].pair, {nodes[k].p, *v}});
         }
         std::sort(sites.begin(), sites.end());
         sites.erase(std::unique(sites.begin(), sites.end()), sites.end());
-        if (arcs.empty()) v.reset();
-        if (!trace(nodes, lab, arcs, v, out)) return false;
-        for (const Arc& a : arcs) out.arcs.push_back({a.sites, a.pts});
-        if (sites.size() >= 3 && v) out.vertex = Vertex{*v, sites, Certificate::unresolved};
+        if (arcs.empty())
+            v.reset();
+        if (!trace(nodes, lab, arcs, v, out))
+            return false;
+        for (const Arc& a : arcs)
+            out.arcs.push_back({a.sites, a.pts});
+        if (sites.size() >= 3 && v)
+            out.vertex = Vertex{*v, sites, Certificate::unresolved};
         return true;
     }
 
     // Match every transition with the leaf's zero of that bisector on that side.
     std::vector<int> zero_node(leaf.zeros.size(), -1);
     for (std::size_t k = 0; k < nodes.size(); ++k) {
-        if (!nodes[k].transition) continue;
+        if (!nodes[k].transition)
+            continue;
         int a = -1, b = -1;
         for (std::size_t i = 0; i < leaf.fields.size(); ++i) {
-            if (leaf.fields[i] == nodes[k].pair[0]) a = int(i);
-            if (leaf.fields[i] == nodes[k].pair[1]) b = int(i);
+            if (leaf.fields[i] == nodes[k].pair[0])
+                a = int(i);
+            if (leaf.fields[i] == nodes[k].pair[1])
+                b = int(i);
         }
-        if (a < 0 || b < 0) return false;
-        if (a > b) std::swap(a, b);
+        if (a < 0 || b < 0)
+            return false;
+        if (a > b)
+            std::swap(a, b);
         const double slack = 1e-9 * std::max(box.width(0), box.width(1));
         int best = -1;
         for (std::size_t z = 0; z < leaf.zeros.size(); ++z) {
             const LeafZero& lz = leaf.zeros[z];
             const LeafPair& lp = leaf.pairs[std::size_t(lz.pair)];
-            if (lp.a != a || lp.b != b || lz.side != nodes[k].side) continue;
-            if (nodes[k].u >= lz.u_lo - slack && nodes[k].u <= lz.u_hi + slack) best = int(z);
+            if (lp.a != a || lp.b != b || lz.side != nodes[k].side)
+                continue;
+            if (nodes[k].u >= lz.u_lo - slack && nodes[k].u <= lz.u_hi + slack)
+                best = int(z);
         }
-        if (best < 0 || zero_node[std::size_t(best)] >= 0) return false;
+        if (best < 0 || zero_node[std::size_t(best)] >= 0)
+            return false;
         zero_node[std::size_t(best)] = int(k);
     }
-    if (leaf.has_vertex) v = leaf.vertex;
+    if (leaf.has_vertex)
+        v = leaf.vertex;
     int vertex_arcs = 0;
     for (const LeafArc& la : leaf.arcs) {
         const int n0 = zero_node[std::size_t(la.z0)];
@@ -232,8 +265,10 @@ bool mesh_leaf(const LeafMesh& leaf, int li, const SegmentMap& sm, const FieldSe
         Arc arc;
         arc.sites = {std::min(sa, sb), std::max(sa, sb)};
         if (la.z1 >= 0) {
-            if ((n0 < 0) != (n1 < 0)) return false; // half visible without a vertex between
-            if (n0 < 0) continue;                   // hidden: a third field is lower all along
+            if ((n0 < 0) != (n1 < 0))
+                return false; // half visible without a vertex between
+            if (n0 < 0)
+                continue; // hidden: a third field is lower all along
             arc.from = n0;
             arc.to = n1;
             arc.pts.push_back(nodes[std::size_t(n0)].p);
@@ -241,7 +276,8 @@ bool mesh_leaf(const LeafMesh& leaf, int li, const SegmentMap& sm, const FieldSe
                    arc.pts);
             arc.pts.back() = nodes[std::size_t(n1)].p;
         } else {
-            if (n0 < 0) continue; // the hidden half of a bisector through the vertex
+            if (n0 < 0)
+                continue; // the hidden half of a bisector through the vertex
             arc.from = n0;
             arc.to = -1;
             arc.pts.push_back(nodes[std::size_t(n0)].p);
@@ -251,14 +287,19 @@ bool mesh_leaf(const LeafMesh& leaf, int li, const SegmentMap& sm, const FieldSe
         }
         const int id = int(arcs.size());
         nodes[std::size_t(arc.from)].arc = id;
-        if (arc.to >= 0) nodes[std::size_t(arc.to)].arc = id;
+        if (arc.to >= 0)
+            nodes[std::size_t(arc.to)].arc = id;
         arcs.push_back(std::move(arc));
     }
     for (const Node& n : nodes)
-        if (n.transition && n.arc < 0) return false;
-    if (leaf.has_vertex && vertex_arcs != 3) return false;
-    if (!trace(nodes, lab, arcs, v, out)) return false;
-    for (const Arc& a : arcs) out.arcs.push_back({a.sites, a.pts});
+        if (n.transition && n.arc < 0)
+            return false;
+    if (leaf.has_vertex && vertex_arcs != 3)
+        return false;
+    if (!trace(nodes, lab, arcs, v, out))
+        return false;
+    for (const Arc& a : arcs)
+        out.arcs.push_back({a.sites, a.pts});
     if (leaf.has_vertex) {
         std::vector<int> sites = leaf.fields;
         std::sort(sites.begin(), sites.end());

@@ -44,7 +44,7 @@ struct LeafOutput {
     std::optional<Vertex> vertex;
 };
 
-bool mesh_leaf(const LeafMesh& leaf, int leaf_index, const SegmentMap& segments, const FieldSet& fields,
-               double tol, LeafOutput& out);
+bool mesh_leaf(const LeafMesh& leaf, int leaf_index, const SegmentMap& segments,
+               const FieldSet& fields, double tol, LeafOutput& out);
 
 } // namespace algvor

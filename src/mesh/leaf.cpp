@@ -11,10 +11,16 @@ namespace algvor {
 namespace {
 
 // Which variable a side fixes, and at which end.
-int fixed_axis(int side) { return side == bottom || side == top ? 1 : 0; }
-int side_end(int side) { return side == right || side == top ? 1 : 0; }
+int fixed_axis(int side) {
+    return side == bottom || side == top ? 1 : 0;
+}
+int side_end(int side) {
+    return side == right || side == top ? 1 : 0;
+}
 
-Interval bounds(const Patch& p) { return {min_bound(p), max_bound(p)}; }
+Interval bounds(const Patch& p) {
+    return {min_bound(p), max_bound(p)};
+}
 
 // Enclosure of -n / d for d of certain sign: the slope of a graph g' = -b_x / b_y.
 Interval neg_quotient(Interval n, Interval d) {
@@ -35,7 +41,8 @@ Krawczyk krawczyk(const Patch& p, const Patch& q, const Box& box, const Interval
     const double a = J[0][0].mid(), b = J[0][1].mid(), c = J[1][0].mid(), d = J[1][1].mid();
     const double det = a * d - b * c;
     Krawczyk r;
-    if (!std::isfinite(det) || det == 0) return r;
+    if (!std::isfinite(det) || det == 0)
+        return r;
     const double Y[2][2] = {{d / det, -b / det}, {-c / det, a / det}};
     Interval X[2] = {{box.lo[0], box.hi[0]}, {box.lo[1], box.hi[1]}};
     // K(X) = m - Y F(m) + (I - Y J)(X - m), in interval arithmetic.
@@ -46,13 +53,17 @@ Krawczyk krawczyk(const Patch& p, const Patch& q, const Box& box, const Interval
         Interval M[2][2];
         for (int i = 0; i < 2; ++i)
             for (int j = 0; j < 2; ++j) {
-                const Interval s = iadd(imul(Interval::point(Y[i][0]), J[0][j]), imul(Interval::point(Y[i][1]), J[1][j]));
+                const Interval s = iadd(imul(Interval::point(Y[i][0]), J[0][j]),
+                                        imul(Interval::point(Y[i][1]), J[1][j]));
                 M[i][j] = isub(Interval::point(i == j ? 1.0 : 0.0), s);
             }
-        const Interval dX[2] = {isub(X[0], Interval::point(m[0])), isub(X[1], Interval::point(m[1]))};
+        const Interval dX[2] = {isub(X[0], Interval::point(m[0])),
+                                isub(X[1], Interval::point(m[1]))};
         for (int i = 0; i < 2; ++i) {
-            const Interval yf = iadd(imul(Interval::point(Y[i][0]), F[0]), imul(Interval::point(Y[i][1]), F[1]));
-            K[i] = iadd(isub(Interval::point(m[i]), yf), iadd(imul(M[i][0], dX[0]), imul(M[i][1], dX[1])));
+            const Interval yf =
+                iadd(imul(Interval::point(Y[i][0]), F[0]), imul(Interval::point(Y[i][1]), F[1]));
+            K[i] = iadd(isub(Interval::point(m[i]), yf),
+                        iadd(imul(M[i][0], dX[0]), imul(M[i][1], dX[1])));
         }
     };
     Interval K[2];
@@ -61,16 +72,19 @@ Krawczyk krawczyk(const Patch& p, const Patch& q, const Box& box, const Interval
         r.result = Krawczyk::none; // every zero in X lies in K(X), which misses X
         return r;
     }
-    if (!(K[0].lo > X[0].lo && K[0].hi < X[0].hi && K[1].lo > X[1].lo && K[1].hi < X[1].hi)) return r;
+    if (!(K[0].lo > X[0].lo && K[0].hi < X[0].hi && K[1].lo > X[1].lo && K[1].hi < X[1].hi))
+        return r;
     // K(X) inside the interior of X: exactly one zero in X. Contract towards it (J encloses the
     // Jacobian on every sub-box, so the same J serves).
     for (int iter = 0; iter < 60; ++iter) {
         const Interval N[2] = {{std::max(K[0].lo, X[0].lo), std::min(K[0].hi, X[0].hi)},
                                {std::max(K[1].lo, X[1].lo), std::min(K[1].hi, X[1].hi)}};
-        const bool progress = N[0].lo > X[0].lo || N[0].hi < X[0].hi || N[1].lo > X[1].lo || N[1].hi < X[1].hi;
+        const bool progress =
+            N[0].lo > X[0].lo || N[0].hi < X[0].hi || N[1].lo > X[1].lo || N[1].hi < X[1].hi;
         X[0] = N[0];
         X[1] = N[1];
-        if (!progress) break;
+        if (!progress)
+            break;
         K_of(K);
     }
     r.result = Krawczyk::unique;
@@ -80,8 +94,8 @@ Krawczyk krawczyk(const Patch& p, const Patch& q, const Box& box, const Interval
 
 } // namespace
 
-bool analyze_leaf(const Box& box, const std::vector<int>& fields, const std::vector<const Patch*>& patches,
-                  LeafMesh& out) {
+bool analyze_leaf(const Box& box, const std::vector<int>& fields,
+                  const std::vector<const Patch*>& patches, LeafMesh& out) {
     out = LeafMesh{};
     out.box = box;
     const std::size_t k0 = fields.size();
@@ -96,28 +110,35 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields, const std::vec
         }
     for (std::size_t i = 0; i < k0; ++i)
         for (std::size_t j = 0; j < k0; ++j) {
-            if (i == j || !alive[i] || !alive[j]) continue;
+            if (i == j || !alive[i] || !alive[j])
+                continue;
             const Sign s = i < j ? sgn[i][j] : sgn[j][i];
             // f_i - f_j > 0 (i < j: s positive; i > j: s negative means f_j - f_i < 0).
-            if ((i < j && s == Sign::positive) || (i > j && s == Sign::negative)) alive[i] = false;
+            if ((i < j && s == Sign::positive) || (i > j && s == Sign::negative))
+                alive[i] = false;
         }
     std::vector<std::size_t> keep;
     for (std::size_t i = 0; i < k0; ++i)
-        if (alive[i]) keep.push_back(i);
-    for (std::size_t i : keep) out.fields.push_back(fields[i]);
+        if (alive[i])
+            keep.push_back(i);
+    for (std::size_t i : keep)
+        out.fields.push_back(fields[i]);
     const std::size_t k = keep.size();
-    if (k <= 1) return true;
-    if (k > 3) return false;
+    if (k <= 1)
+        return true;
+    if (k > 3)
+        return false;
 
     const double w[2] = {box.width(0), box.width(1)};
-    std::vector<const Patch*> bis;           // per pair
-    std::vector<Interval> grad[2];           // per pair: enclosures of b_x and b_y over the box
+    std::vector<const Patch*> bis;              // per pair
+    std::vector<Interval> grad[2];              // per pair: enclosures of b_x and b_y over the box
     const IsolateOptions iso{0x1p-24, 0x1p-34}; // ordering only; transitions come from segments
     for (std::size_t ia = 0; ia < k; ++ia)
         for (std::size_t ib = ia + 1; ib < k; ++ib) {
             const std::size_t i = keep[ia], j = keep[ib];
             const Patch& b = diff[i][j];
-            if (sgn[i][j] != Sign::unknown) continue; // no zero in the box (zero: identical fields, excluded upstream)
+            if (sgn[i][j] != Sign::unknown)
+                continue; // no zero in the box (zero: identical fields, excluded upstream)
             const Patch dx = derivative(b, 0, w[0]), dy = derivative(b, 1, w[1]);
             const Interval gx = bounds(dx), gy = bounds(dy);
             LeafPair lp;
@@ -147,13 +168,14 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields, const std::vec
                 const int fa = fixed_axis(side), free = 1 - fa;
                 const Patch edge = restrict_to_side(b, fa, side_end(side));
                 for (const RootInterval& r : isolate_roots(edge, iso)) {
-                    if (r.kind != RootInterval::Kind::isolated || r.lo == 0 || r.hi == 1 || r.lo == r.hi)
+                    if (r.kind != RootInterval::Kind::isolated || r.lo == 0 || r.hi == 1 ||
+                        r.lo == r.hi)
                         return false; // a cluster, or a zero at a corner: not certified here
                     UpwardRounding g;
-                    const Interval u =
-                        iadd(Interval::point(box.lo[std::size_t(free)]),
-                             imul(Interval{r.lo, r.hi}, isub(Interval::point(box.hi[std::size_t(free)]),
-                                                             Interval::point(box.lo[std::size_t(free)]))));
+                    const Interval u = iadd(Interval::point(box.lo[std::size_t(free)]),
+                                            imul(Interval{r.lo, r.hi},
+                                                 isub(Interval::point(box.hi[std::size_t(free)]),
+                                                      Interval::point(box.lo[std::size_t(free)]))));
                     zs.push_back({pair, side, u.lo, u.hi});
                 }
             }
@@ -162,17 +184,23 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields, const std::vec
             auto coord = [&](const LeafZero& z) -> Interval {
                 const int fa = fixed_axis(z.side);
                 if (fa == lp.axis) {
-                    const double c = side_end(z.side) ? box.hi[std::size_t(fa)] : box.lo[std::size_t(fa)];
+                    const double c =
+                        side_end(z.side) ? box.hi[std::size_t(fa)] : box.lo[std::size_t(fa)];
                     return {c, c};
                 }
                 return {z.u_lo, z.u_hi};
             };
-            std::sort(zs.begin(), zs.end(), [&](const LeafZero& x, const LeafZero& y) { return coord(x).lo < coord(y).lo; });
+            std::sort(zs.begin(), zs.end(), [&](const LeafZero& x, const LeafZero& y) {
+                return coord(x).lo < coord(y).lo;
+            });
             for (std::size_t t = 1; t < zs.size(); ++t)
-                if (!(coord(zs[t - 1]).hi < coord(zs[t]).lo)) return false;
-            if (zs.size() % 2) return false;
+                if (!(coord(zs[t - 1]).hi < coord(zs[t]).lo))
+                    return false;
+            if (zs.size() % 2)
+                return false;
             const int base = int(out.zeros.size());
-            for (const LeafZero& z : zs) out.zeros.push_back(z);
+            for (const LeafZero& z : zs)
+                out.zeros.push_back(z);
             for (std::size_t t = 0; t < zs.size(); t += 2)
                 out.arcs.push_back({pair, base + int(t), base + int(t) + 1});
         }
@@ -181,7 +209,8 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields, const std::vec
     if (k == 3 && out.pairs.size() == 3) {
         const Interval J[2][2] = {{grad[0][0], grad[1][0]}, {grad[0][1], grad[1][1]}};
         const Krawczyk kr = krawczyk(*bis[0], *bis[1], box, J);
-        if (kr.result == Krawczyk::undecided) return false;
+        if (kr.result == Krawczyk::undecided)
+            return false;
         if (kr.result == Krawczyk::unique) {
             out.has_vertex = true;
             out.vertex = {0.5 * (kr.x_lo + kr.x_hi), 0.5 * (kr.y_lo + kr.y_hi)};
@@ -189,13 +218,16 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields, const std::vec
             std::vector<LeafArc> arcs;
             for (const LeafArc& a : out.arcs) {
                 const LeafPair& lp = out.pairs[std::size_t(a.pair)];
-                const double vlo = lp.axis == 0 ? kr.x_lo : kr.y_lo, vhi = lp.axis == 0 ? kr.x_hi : kr.y_hi;
+                const double vlo = lp.axis == 0 ? kr.x_lo : kr.y_lo,
+                             vhi = lp.axis == 0 ? kr.x_hi : kr.y_hi;
                 auto coord = [&](const LeafZero& z, bool upper) {
                     const int fa = fixed_axis(z.side);
-                    if (fa == lp.axis) return side_end(z.side) ? box.hi[std::size_t(fa)] : box.lo[std::size_t(fa)];
+                    if (fa == lp.axis)
+                        return side_end(z.side) ? box.hi[std::size_t(fa)] : box.lo[std::size_t(fa)];
                     return upper ? z.u_hi : z.u_lo;
                 };
-                const LeafZero &z0 = out.zeros[std::size_t(a.z0)], &z1 = out.zeros[std::size_t(a.z1)];
+                const LeafZero &z0 = out.zeros[std::size_t(a.z0)],
+                               &z1 = out.zeros[std::size_t(a.z1)];
                 const double lo = coord(z0, true), hi = coord(z1, false);
                 if (vlo > lo && vhi < hi) {
                     arcs.push_back({a.pair, a.z0, -1});
@@ -209,8 +241,10 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields, const std::vec
             // Each bisector must pass through the vertex exactly once.
             for (std::size_t p = 0; p < 3; ++p) {
                 int halves = 0;
-                for (const LeafArc& a : arcs) halves += a.pair == int(p) && a.z1 == -1;
-                if (halves != 2) return false;
+                for (const LeafArc& a : arcs)
+                    halves += a.pair == int(p) && a.z1 == -1;
+                if (halves != 2)
+                    return false;
             }
             out.arcs = std::move(arcs);
         }

@@ -29,15 +29,15 @@ namespace algvor {
 enum Side : int { bottom = 0, right = 1, top = 2, left = 3 };
 
 struct LeafPair {
-    int a = 0, b = 0;        ///< indices into LeafMesh::fields, a < b
-    int axis = 0;            ///< the bisector is a graph over this axis (0: y = g(x))
-    double slope_width = 0;  ///< width of the enclosure of g' over the box
-    Patch dx, dy;            ///< partial derivatives of the bisector over the box
+    int a = 0, b = 0;       ///< indices into LeafMesh::fields, a < b
+    int axis = 0;           ///< the bisector is a graph over this axis (0: y = g(x))
+    double slope_width = 0; ///< width of the enclosure of g' over the box
+    Patch dx, dy;           ///< partial derivatives of the bisector over the box
 };
 
 struct LeafZero {
-    int pair = 0;            ///< index into LeafMesh::pairs
-    int side = 0;            ///< Side
+    int pair = 0;              ///< index into LeafMesh::pairs
+    int side = 0;              ///< Side
     double u_lo = 0, u_hi = 0; ///< enclosure of the coordinate along the side's free axis
 };
 
@@ -52,15 +52,15 @@ struct LeafMesh {
     std::vector<int> fields;     ///< site indices of the fields that may be minimal here
     std::vector<LeafPair> pairs; ///< bisectors that vanish somewhere in the box
     std::vector<LeafZero> zeros;
-    std::vector<LeafArc> arcs;   ///< candidate arcs; halves at the vertex are listed apart
+    std::vector<LeafArc> arcs; ///< candidate arcs; halves at the vertex are listed apart
     bool has_vertex = false;
     Point2 vertex{0, 0};
-    bool fallback = false;       ///< not proved simple at the size limit (see mesh_leaf)
+    bool fallback = false; ///< not proved simple at the size limit (see mesh_leaf)
 };
 
 /// `fields` are site indices, `patches[k]` the patch of fields[k] over `box`.
 /// On success fills `out` (dominated fields removed) and returns true.
-bool analyze_leaf(const Box& box, const std::vector<int>& fields, const std::vector<const Patch*>& patches,
-                  LeafMesh& out);
+bool analyze_leaf(const Box& box, const std::vector<int>& fields,
+                  const std::vector<const Patch*>& patches, LeafMesh& out);
 
 } // namespace algvor

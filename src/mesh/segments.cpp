@@ -31,9 +31,12 @@ SegmentMap build_segments(const std::vector<LeafMesh>& leaves) {
         rec.push_back({0, b.lo[0], b.lo[1], b.hi[1], li, true});  // left
     }
     std::sort(rec.begin(), rec.end(), [](const SideRecord& a, const SideRecord& b) {
-        if (a.fixed_axis != b.fixed_axis) return a.fixed_axis < b.fixed_axis;
-        if (a.c != b.c) return a.c < b.c;
-        if (a.high_side != b.high_side) return a.high_side < b.high_side;
+        if (a.fixed_axis != b.fixed_axis)
+            return a.fixed_axis < b.fixed_axis;
+        if (a.c != b.c)
+            return a.c < b.c;
+        if (a.high_side != b.high_side)
+            return a.high_side < b.high_side;
         return a.lo < b.lo;
     });
     SegmentMap out;
@@ -50,14 +53,18 @@ SegmentMap build_segments(const std::vector<LeafMesh>& leaves) {
         out.segments.push_back(std::move(s));
         // Sides of the low leaf on this line: its right (axis 0) or top (axis 1) side; of the
         // high leaf: its left or bottom side.
-        if (low_leaf >= 0) out.sides[std::size_t(low_leaf)][axis == 0 ? right : top].push_back(id);
-        if (high_leaf >= 0) out.sides[std::size_t(high_leaf)][axis == 0 ? left : bottom].push_back(id);
+        if (low_leaf >= 0)
+            out.sides[std::size_t(low_leaf)][axis == 0 ? right : top].push_back(id);
+        if (high_leaf >= 0)
+            out.sides[std::size_t(high_leaf)][axis == 0 ? left : bottom].push_back(id);
     };
     for (std::size_t g = 0; g < rec.size();) {
         std::size_t e = g;
-        while (e < rec.size() && rec[e].fixed_axis == rec[g].fixed_axis && rec[e].c == rec[g].c) ++e;
+        while (e < rec.size() && rec[e].fixed_axis == rec[g].fixed_axis && rec[e].c == rec[g].c)
+            ++e;
         std::size_t m = g;
-        while (m < e && !rec[m].high_side) ++m;
+        while (m < e && !rec[m].high_side)
+            ++m;
         // [g, m): leaves below/left of the line; [m, e): above/right, each sorted by lo and
         // pairwise disjoint. Inside the domain both cover the same stretch of the line (a
         // point just left of it and one just right lie in leaves that end and start there);
@@ -66,12 +73,15 @@ SegmentMap build_segments(const std::vector<LeafMesh>& leaves) {
         const double c = rec[g].c;
         if (m == g || m == e) {
             for (std::size_t k = g; k < e; ++k)
-                emit(axis, c, rec[k].lo, rec[k].hi, m == e ? rec[k].leaf : -1, m == e ? -1 : rec[k].leaf);
+                emit(axis, c, rec[k].lo, rec[k].hi, m == e ? rec[k].leaf : -1,
+                     m == e ? -1 : rec[k].leaf);
         } else {
             std::size_t a = g, b = m;
             while (a < m && b < e) {
-                const double lo = std::max(rec[a].lo, rec[b].lo), hi = std::min(rec[a].hi, rec[b].hi);
-                if (lo < hi) emit(axis, c, lo, hi, rec[a].leaf, rec[b].leaf);
+                const double lo = std::max(rec[a].lo, rec[b].lo),
+                             hi = std::min(rec[a].hi, rec[b].hi);
+                if (lo < hi)
+                    emit(axis, c, lo, hi, rec[a].leaf, rec[b].leaf);
                 if (rec[a].hi < rec[b].hi)
                     ++a;
                 else if (rec[b].hi < rec[a].hi)
@@ -88,7 +98,8 @@ SegmentMap build_segments(const std::vector<LeafMesh>& leaves) {
         for (int side = 0; side < 4; ++side) {
             auto& v = s4[std::size_t(side)];
             std::sort(v.begin(), v.end(), [&](int x, int y) {
-                const double ax = out.segments[std::size_t(x)].lo, ay = out.segments[std::size_t(y)].lo;
+                const double ax = out.segments[std::size_t(x)].lo,
+                             ay = out.segments[std::size_t(y)].lo;
                 return side == bottom || side == right ? ax < ay : ax > ay;
             });
         }
@@ -117,15 +128,18 @@ struct Root {
 void compute_envelope(Segment& s, const std::vector<LeafMesh>& leaves, const FieldSet& fs) {
     std::vector<int> f;
     if (s.leaf_lo >= 0 && s.leaf_hi >= 0)
-        f = intersect_sorted(leaves[std::size_t(s.leaf_lo)].fields, leaves[std::size_t(s.leaf_hi)].fields);
+        f = intersect_sorted(leaves[std::size_t(s.leaf_lo)].fields,
+                             leaves[std::size_t(s.leaf_hi)].fields);
     else
-        f = leaves[std::size_t(s.leaf_lo >= 0 ? s.leaf_lo : s.leaf_hi)].fields, std::sort(f.begin(), f.end());
+        f = leaves[std::size_t(s.leaf_lo >= 0 ? s.leaf_lo : s.leaf_hi)].fields,
+        std::sort(f.begin(), f.end());
     s.cuts.clear();
     s.pairs.clear();
     s.labels.clear();
     s.certified = true;
     if (f.empty()) { // cannot happen for a sound filter; keep the tiling with the low leaf's field
-        s.labels.push_back(leaves[std::size_t(s.leaf_lo >= 0 ? s.leaf_lo : s.leaf_hi)].fields.front());
+        s.labels.push_back(
+            leaves[std::size_t(s.leaf_lo >= 0 ? s.leaf_lo : s.leaf_hi)].fields.front());
         s.certified = false;
         return;
     }
@@ -135,20 +149,25 @@ void compute_envelope(Segment& s, const std::vector<LeafMesh>& leaves, const Fie
     }
     std::vector<Patch> p;
     p.reserve(f.size());
-    for (int site : f) p.push_back(fs.fields[std::size_t(site)]->on_segment(s.fixed_axis, s.c, s.lo, s.hi));
+    for (int site : f)
+        p.push_back(fs.fields[std::size_t(site)]->on_segment(s.fixed_axis, s.c, s.lo, s.hi));
     std::vector<Root> roots;
     const IsolateOptions iso{0x1p-42, 0x1p-34};
     for (std::size_t i = 0; i < f.size(); ++i)
         for (std::size_t j = i + 1; j < f.size(); ++j) {
             const Patch d = sub(p[i], p[j]);
-            if (sign(d) == Sign::positive || sign(d) == Sign::negative) continue;
+            if (sign(d) == Sign::positive || sign(d) == Sign::negative)
+                continue;
             for (const RootInterval& r : isolate_roots(d, iso))
-                roots.push_back({r.lo, r.hi, int(i), int(j), r.kind == RootInterval::Kind::cluster || r.lo == 0 || r.hi == 1});
+                roots.push_back({r.lo, r.hi, int(i), int(j),
+                                 r.kind == RootInterval::Kind::cluster || r.lo == 0 || r.hi == 1});
         }
     std::sort(roots.begin(), roots.end(), [](const Root& x, const Root& y) { return x.lo < y.lo; });
     for (std::size_t k = 0; k < roots.size(); ++k) {
-        if (roots[k].cluster) s.certified = false;
-        if (k > 0 && !(roots[k - 1].hi < roots[k].lo)) s.certified = false;
+        if (roots[k].cluster)
+            s.certified = false;
+        if (k > 0 && !(roots[k - 1].hi < roots[k].lo))
+            s.certified = false;
     }
     // The argmin at sample points between consecutive roots (and at the ends).
     std::vector<Interval> v(f.size());
@@ -156,33 +175,41 @@ void compute_envelope(Segment& s, const std::vector<LeafMesh>& leaves, const Fie
         std::size_t best = 0;
         for (std::size_t i = 0; i < f.size(); ++i) {
             v[i] = evaluate_unit(p[i], &t);
-            if (v[i].mid() < v[best].mid()) best = i;
+            if (v[i].mid() < v[best].mid())
+                best = i;
         }
         sure = true;
         for (std::size_t i = 0; i < f.size(); ++i)
-            if (i != best && !(v[best].hi < v[i].lo)) sure = false;
+            if (i != best && !(v[best].hi < v[i].lo))
+                sure = false;
         return best;
     };
     std::vector<double> bounds{0.0};
-    for (const Root& r : roots) bounds.push_back(0.5 * (r.lo + r.hi));
+    for (const Root& r : roots)
+        bounds.push_back(0.5 * (r.lo + r.hi));
     bounds.push_back(1.0);
     std::vector<std::size_t> gap_label;
     for (std::size_t g = 0; g + 1 < bounds.size(); ++g) {
         // Sample between the enclosures (not their midpoints), to stay off the roots.
-        const double a = g == 0 ? 0.0 : roots[g - 1].hi, b = g + 1 == bounds.size() - 1 ? 1.0 : roots[g].lo;
+        const double a = g == 0 ? 0.0 : roots[g - 1].hi,
+                     b = g + 1 == bounds.size() - 1 ? 1.0 : roots[g].lo;
         double t = 0.5 * (a + b);
-        if (!(t >= 0 && t <= 1)) t = 0.5 * (bounds[g] + bounds[g + 1]);
+        if (!(t >= 0 && t <= 1))
+            t = 0.5 * (bounds[g] + bounds[g + 1]);
         bool sure = false;
         gap_label.push_back(argmin_at(t, sure));
-        if (!sure) s.certified = false;
+        if (!sure)
+            s.certified = false;
     }
     s.labels.push_back(f[gap_label[0]]);
     const double len = s.hi - s.lo;
     for (std::size_t k = 0; k < roots.size(); ++k) {
         const std::size_t A = gap_label[k], B = gap_label[k + 1];
-        if (A == B) continue; // a hidden crossing: a third field is lower there
+        if (A == B)
+            continue; // a hidden crossing: a third field is lower there
         const Root& r = roots[k];
-        if (!((std::size_t(r.a) == A && std::size_t(r.b) == B) || (std::size_t(r.a) == B && std::size_t(r.b) == A)))
+        if (!((std::size_t(r.a) == A && std::size_t(r.b) == B) ||
+              (std::size_t(r.a) == B && std::size_t(r.b) == A)))
             s.certified = false; // the label changes at a root of another pair
         s.cuts.push_back(s.lo + 0.5 * (r.lo + r.hi) * len);
         s.pairs.push_back({std::min(f[A], f[B]), std::max(f[A], f[B])});

@@ -22,14 +22,14 @@
 namespace algvor {
 
 struct Segment {
-    int fixed_axis = 0;   ///< 0: vertical segment x = c; 1: horizontal segment y = c
+    int fixed_axis = 0; ///< 0: vertical segment x = c; 1: horizontal segment y = c
     double c = 0;
-    double lo = 0, hi = 0; ///< range of the free coordinate
-    int leaf_lo = -1;     ///< the leaf on the low side of the line (left / below), or -1
-    int leaf_hi = -1;     ///< the leaf on the high side (right / above), or -1
-    std::vector<double> cuts;               ///< transition coordinates, increasing
-    std::vector<std::array<int, 2>> pairs;  ///< sites meeting at each cut, ascending
-    std::vector<int> labels;                ///< site of each piece: cuts.size() + 1 of them
+    double lo = 0, hi = 0;    ///< range of the free coordinate
+    int leaf_lo = -1;         ///< the leaf on the low side of the line (left / below), or -1
+    int leaf_hi = -1;         ///< the leaf on the high side (right / above), or -1
+    std::vector<double> cuts; ///< transition coordinates, increasing
+    std::vector<std::array<int, 2>> pairs; ///< sites meeting at each cut, ascending
+    std::vector<int> labels;               ///< site of each piece: cuts.size() + 1 of them
     bool certified = true;
 };
 

@@ -46,11 +46,13 @@ SubdivisionResult subdivide(const FieldSet& fs, const Box& domain, const Subdivi
             std::size_t best = it.first;
             for (std::size_t k = it.first; k < top; ++k) {
                 const double m = max_bound(pool[k]);
-                if (m < U) U = m, best = k;
+                if (m < U)
+                    U = m, best = k;
             }
             std::size_t w = it.first;
             for (std::size_t k = it.first; k < top; ++k) {
-                if (k != best && min_bound(pool[k]) >= U) continue;
+                if (k != best && min_bound(pool[k]) >= U)
+                    continue;
                 if (w != k) {
                     std::swap(pool[w], pool[k]);
                     ids[w] = ids[k];
@@ -64,11 +66,14 @@ SubdivisionResult subdivide(const FieldSet& fs, const Box& domain, const Subdivi
             std::vector<bool> dead(count, false);
             for (std::size_t i = 0; i < count; ++i)
                 for (std::size_t j = 0; j < count && !dead[i]; ++j)
-                    if (i != j && !dead[j] && sign_of_difference(pool[it.first + i], pool[it.first + j]) == Sign::positive)
+                    if (i != j && !dead[j] &&
+                        sign_of_difference(pool[it.first + i], pool[it.first + j]) ==
+                            Sign::positive)
                         dead[i] = true;
             std::size_t w = it.first;
             for (std::size_t i = 0; i < count; ++i) {
-                if (dead[i]) continue;
+                if (dead[i])
+                    continue;
                 if (w != it.first + i) {
                     std::swap(pool[w], pool[it.first + i]);
                     ids[w] = ids[it.first + i];
@@ -84,24 +89,32 @@ SubdivisionResult subdivide(const FieldSet& fs, const Box& domain, const Subdivi
         // Boxes with more than three fields (a vertex cluster: local) go on down to min_box in
         // the default mode; boxes with two or three that fail the analysis stop at eps (a
         // bisector along a split line would otherwise be refined along its whole length).
-        const double limit = opt.paper || count <= 3 ? opt.eps : std::min(opt.eps, opt.min_box > 0 ? opt.min_box : opt.eps);
+        const double limit = opt.paper || count <= 3
+                                 ? opt.eps
+                                 : std::min(opt.eps, opt.min_box > 0 ? opt.min_box : opt.eps);
         const bool at_eps = size <= limit;
-        const bool forced = opt.force_split &&
-                            opt.force_split->count({it.box.lo[0], it.box.hi[0], it.box.lo[1], it.box.hi[1]}) > 0;
+        const bool forced =
+            opt.force_split &&
+            opt.force_split->count({it.box.lo[0], it.box.hi[0], it.box.lo[1], it.box.hi[1]}) > 0;
         bool stop = count == 1 || size <= opt.eps || (count <= 3 && size <= opt.max_box);
-        if (!opt.paper && count > 3 && !at_eps) stop = false;
-        if (forced && !at_eps) stop = false;
+        if (!opt.paper && count > 3 && !at_eps)
+            stop = false;
+        if (forced && !at_eps)
+            stop = false;
         const bool paper_leaf_here = opt.paper && !it.below_paper_leaf && stop;
         if (paper_leaf_here || (!opt.paper && stop)) {
             ++res.leaf_count;
-            if (count >= 2) ++res.graph_boxes;
+            if (count >= 2)
+                ++res.graph_boxes;
             // Bisector boxes: some difference of two active fields may vanish in the box (the
             // boxes that the paper's Algorithm 3 meshes; its Table 1 may count these).
             bool crossed = false;
             for (std::size_t i = 0; i < count && !crossed; ++i)
                 for (std::size_t j = i + 1; j < count && !crossed; ++j)
-                    crossed = sign_of_difference(pool[it.first + i], pool[it.first + j]) == Sign::unknown;
-            if (crossed) ++res.bisector_boxes;
+                    crossed =
+                        sign_of_difference(pool[it.first + i], pool[it.first + j]) == Sign::unknown;
+            if (crossed)
+                ++res.bisector_boxes;
         }
         bool is_leaf = false;
         LeafMesh mesh;
@@ -113,7 +126,8 @@ SubdivisionResult subdivide(const FieldSet& fs, const Box& domain, const Subdivi
                 is_leaf = true;
             } else {
                 leaf_patches.clear();
-                for (std::size_t k = 0; k < count; ++k) leaf_patches.push_back(&pool[it.first + k]);
+                for (std::size_t k = 0; k < count; ++k)
+                    leaf_patches.push_back(&pool[it.first + k]);
                 if (analyze_leaf(it.box, leaf_fields, leaf_patches, mesh)) {
                     is_leaf = true;
                 } else if (at_eps) {
@@ -126,7 +140,8 @@ SubdivisionResult subdivide(const FieldSet& fs, const Box& domain, const Subdivi
                 }
             }
             // Default mode: a leaf whose analysis dropped fields down to one still counts once.
-            if (is_leaf && !opt.paper && count >= 2 && mesh.fields.size() < 2) --res.graph_boxes;
+            if (is_leaf && !opt.paper && count >= 2 && mesh.fields.size() < 2)
+                --res.graph_boxes;
         }
         if (is_leaf) {
             res.leaves.push_back(std::move(mesh));
@@ -134,12 +149,15 @@ SubdivisionResult subdivide(const FieldSet& fs, const Box& domain, const Subdivi
         }
         if (!opt.paper && stop) { // certification failed above eps: not a leaf after all
             --res.leaf_count;
-            if (count >= 2) --res.graph_boxes;
+            if (count >= 2)
+                --res.graph_boxes;
             bool crossed = false;
             for (std::size_t i = 0; i < count && !crossed; ++i)
                 for (std::size_t j = i + 1; j < count && !crossed; ++j)
-                    crossed = sign_of_difference(pool[it.first + i], pool[it.first + j]) == Sign::unknown;
-            if (crossed) --res.bisector_boxes;
+                    crossed =
+                        sign_of_difference(pool[it.first + i], pool[it.first + j]) == Sign::unknown;
+            if (crossed)
+                --res.bisector_boxes;
         }
 
         // Split at the midpoint of the longest side; hi is processed first so that lo's
@@ -162,7 +180,8 @@ SubdivisionResult subdivide(const FieldSet& fs, const Box& domain, const Subdivi
             split(pool[it.first + k], axis, pool[lo.first + k], pool[hi.first + k]);
             ids[lo.first + k] = ids[hi.first + k] = ids[it.first + k];
         }
-        if (!(opt.paper && lo.below_paper_leaf)) res.boxes += 2;
+        if (!(opt.paper && lo.below_paper_leaf))
+            res.boxes += 2;
         stack.push_back(lo);
         stack.push_back(hi);
     }

@@ -37,13 +37,14 @@ struct SubdivisionOptions {
 struct SubdivisionResult {
     std::vector<LeafMesh> leaves;
     long boxes = 0;
-    long leaf_count = 0;  ///< leaves in the statistics' sense (paper mode: the paper's leaves)
+    long leaf_count = 0; ///< leaves in the statistics' sense (paper mode: the paper's leaves)
     long graph_boxes = 0;
     long bisector_boxes = 0; ///< leaves where a difference of two active fields may vanish
     int max_depth = 0;
     long fallback_leaves = 0;
 };
 
-SubdivisionResult subdivide(const FieldSet& fields, const Box& domain, const SubdivisionOptions& options);
+SubdivisionResult subdivide(const FieldSet& fields, const Box& domain,
+                            const SubdivisionOptions& options);
 
 } // namespace algvor
