@@ -14,19 +14,6 @@
 
 namespace algvor {
 
-const char* certificate_name(Certificate c) {
-    switch (c) {
-    case Certificate::interval:
-        return "interval";
-    case Certificate::ball:
-        return "ball";
-    case Certificate::exact:
-        return "exact";
-    case Certificate::unresolved:
-        return "unresolved";
-    }
-    return "unresolved";
-}
 
 namespace {
 
@@ -185,7 +172,7 @@ void write_geojson(const Diagram& d, const GeoJsonSink& sink) {
         w.raw("}, \"properties\": {\"kind\": \"vertex\", \"sites\": ");
         w.sites(v.sites.data(), v.sites.size());
         w.raw(", \"certificate\": \"");
-        w.raw(certificate_name(v.certificate));
+        w.raw(to_string(v.certificate));
         w.raw("\"}}");
     }
 
@@ -312,7 +299,7 @@ Certificate certificate_of(const Value& v, const std::string& place) {
     const std::string& s = string_of(v, place);
     for (Certificate c :
          {Certificate::interval, Certificate::ball, Certificate::exact, Certificate::unresolved})
-        if (s == certificate_name(c))
+        if (s == to_string(c))
             return c;
     bad(place, "is not one of interval, ball, exact, unresolved");
 }

@@ -42,7 +42,4 @@ using GeoJsonSink = std::function<void(const char* data, std::size_t size)>;
 void write_geojson(const Diagram& d, const GeoJsonSink& sink);
 Diagram from_geojson(const std::string& text);
 
-/// The certificate's name in the GeoJSON ("interval", "ball", "exact", "unresolved").
-const char* certificate_name(Certificate c);
-
 } // namespace algvor
