@@ -5,6 +5,7 @@
 #include "algebra/bernstein/patch.hpp"
 
 #include "algebra/bernstein/kernel.hpp"
+#include "algebra/exact/rational.hpp"
 #include "algebra/numeric/rounding.hpp"
 
 #include <algorithm>
@@ -103,11 +104,31 @@ Patch from_power(const Grid<double>& power, const Box& box) {
 }
 
 Patch from_power(const Polynomial& p, const Box& box, std::array<int, max_vars> min_deg) {
+    // The input is exact: convert exactly, then round. Interval arithmetic through the Taylor
+    // shift can lose many digits (roots far from the origin: rad 1e7 where max |b| is 44);
+    // the exact route leaves one rounding per coefficient.
     const Grid<Rational> q = p.dense(min_deg);
-    Grid<Interval> g(q.nvars, q.deg);
-    for (std::size_t k = 0; k < g.c.size(); ++k)
-        g.c[k] = {q.c[k].to_double_down(), q.c[k].to_double_up()};
-    return from_power(g, box);
+    if (box.nvars != q.nvars)
+        throw std::invalid_argument("from_power: box and polynomial differ in variables");
+    Rational lo[max_vars], w[max_vars];
+    for (int a = 0; a < box.nvars; ++a) {
+        lo[a] = Rational::from_double(box.lo[std::size_t(a)]);
+        w[a] = Rational::from_double(box.hi[std::size_t(a)]) - lo[a];
+    }
+    Grid<Rational> bern;
+    kernel::power_to_bernstein(RationalArith{}, q, lo, w, bern);
+    Patch r(q.nvars, q.deg);
+    double rad = 0;
+    for (std::size_t k = 0; k < bern.c.size(); ++k) {
+        const double c = bern.c[k].to_double_down();
+        if (!std::isfinite(c) || !std::isfinite(bern.c[k].to_double_up()))
+            throw std::overflow_error("Bernstein conversion overflowed the double range");
+        r.c[k] = c;
+        Rational err = bern.c[k] - Rational::from_double(c); // >= 0
+        rad = std::max(rad, err.to_double_up());
+    }
+    r.rad = rad;
+    return r;
 }
 
 void split(const Patch& p, int axis, Patch& lo, Patch& hi) {

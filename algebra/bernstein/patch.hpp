@@ -37,7 +37,8 @@ struct Patch : Grid<double> {
 Patch from_power(const Grid<double>& power, const Box& box);
 /// Same for monomial coefficients known as enclosures (each exact coefficient in its interval).
 Patch from_power(const Grid<Interval>& power, const Box& box);
-/// Same for an exact polynomial; degrees at least `min_deg` per variable.
+/// Same for an exact polynomial, converted exactly and then rounded (rad is the largest
+/// rounding); degrees at least `min_deg` per variable.
 Patch from_power(const Polynomial& p, const Box& box,
                  std::array<int, max_vars> min_deg = {0, 0, 0});
 

@@ -184,34 +184,41 @@ class Checker {
         skip();
         return pos_ < s_.size() && s_[pos_] == c;
     }
-    // Each rule returns an upper bound of its total degree, so that a text such as
-    // ((x+y)^40)^40 is refused before FLINT expands it.
-    int expr() {
+    // Each rule returns upper bounds of its degree in each variable, so that a text such as
+    // ((x+y)^40)^40 or x^30*x^30 is refused, with its column, before FLINT expands it.
+    using Deg = std::array<long, max_vars>;
+    Deg expr() {
         if (peek('+') || peek('-')) {
             out_ += s_[pos_++];
         }
-        int d = term();
+        Deg d = term();
         while (peek('+') || peek('-')) {
             out_ += s_[pos_++];
-            d = std::max(d, term());
+            const Deg e = term();
+            for (int v = 0; v < max_vars; ++v)
+                d[std::size_t(v)] = std::max(d[std::size_t(v)], e[std::size_t(v)]);
         }
         return d;
     }
-    int term() {
-        int d = factor();
+    Deg term() {
+        Deg d = factor();
         while (peek('*')) {
             out_ += s_[pos_++];
-            d += factor();
+            const Deg e = factor();
+            for (int v = 0; v < max_vars; ++v)
+                d[std::size_t(v)] += e[std::size_t(v)];
             check_degree(d);
         }
         return d;
     }
-    void check_degree(long d) const {
-        if (d > long(max_degree) * nvars_)
-            fail("degree larger than " + std::to_string(max_degree) + " per variable");
+    void check_degree(const Deg& d) const {
+        for (int v = 0; v < max_vars; ++v)
+            if (d[std::size_t(v)] > max_degree)
+                fail("degree in " + std::string(1, char('x' + v)) + " larger than " +
+                     std::to_string(max_degree));
     }
-    int factor() {
-        int d = primary();
+    Deg factor() {
+        Deg d = primary();
         if (peek('^')) {
             ++pos_;
             skip();
@@ -232,12 +239,13 @@ class Checker {
             if (digits.size() > 3 || std::stoi(digits) > max_degree)
                 fail("exponent larger than " + std::to_string(max_degree));
             out_ += "^" + std::to_string(std::stoi(digits));
-            check_degree(long(d) * std::stoi(digits));
-            d *= std::stoi(digits);
+            for (int v = 0; v < max_vars; ++v)
+                d[std::size_t(v)] *= std::stoi(digits);
+            check_degree(d);
         }
         return d;
     }
-    int primary() {
+    Deg primary() {
         skip();
         if (pos_ == s_.size())
             fail("unexpected end of polynomial");
@@ -245,7 +253,7 @@ class Checker {
         if (c == '(') {
             ++pos_;
             out_ += '(';
-            const int d = expr();
+            const Deg d = expr();
             if (!peek(')'))
                 fail("missing ')'");
             ++pos_;
@@ -253,7 +261,7 @@ class Checker {
             return d;
         } else if (std::isdigit(static_cast<unsigned char>(c)) || c == '.') {
             number();
-            return 0;
+            return Deg{0, 0, 0};
         } else if (c == 'x' || c == 'y' || c == 'z') {
             const int v = c - 'x';
             if (v >= nvars_)
@@ -262,7 +270,9 @@ class Checker {
             if (pos_ < s_.size() && std::isalnum(static_cast<unsigned char>(s_[pos_])))
                 fail("unknown name");
             out_ += c;
-            return 1;
+            Deg d{0, 0, 0};
+            d[std::size_t(v)] = 1;
+            return d;
         }
         fail(std::string("unexpected '") + c + "'");
     }

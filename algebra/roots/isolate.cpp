@@ -157,10 +157,24 @@ std::vector<RootInterval> isolate_roots(const Patch& p, const IsolateOptions& o)
             out.push_back({0, 1, RootInterval::Kind::cluster, 0, false});
         return out;
     }
-    // Exact roots at the ends: f(0) = c_0 and f(1) = c_n, exactly when rad == 0.
-    const bool root0 = p.rad == 0 && p.c[0] == 0, root1 = p.rad == 0 && p.c[n] == 0;
+    // Exact roots at the ends, when rad == 0: f has a root of multiplicity m0 at 0 if its
+    // first m0 coefficients are exactly zero (f = t^m0 g), likewise m1 at 1. A simple one is
+    // an isolated point interval, a multiple one a cluster.
+    std::size_t m0 = 0, m1 = 0;
+    if (p.rad == 0) {
+        while (m0 < n && p.c[m0] == 0)
+            ++m0;
+        while (m1 < n - m0 && p.c[n - m1] == 0)
+            ++m1;
+    }
+    const bool root0 = m0 > 0, root1 = m1 > 0;
+    auto end_root = [](double t, std::size_t m) {
+        return RootInterval{t, t,
+                            m == 1 ? RootInterval::Kind::isolated : RootInterval::Kind::cluster,
+                            int(m), m == 1};
+    };
     if (root0)
-        out.push_back({0, 0, RootInterval::Kind::isolated, 1, true});
+        out.push_back(end_root(0, m0));
 
     // Pieces' patches live in a pool with stable addresses, recycled through a free list.
     std::deque<Patch> pool;
@@ -200,18 +214,33 @@ std::vector<RootInterval> isolate_roots(const Patch& p, const IsolateOptions& o)
         // A proved root of f at an end of [0, 1] means f = t g (or (1 - t) g) there: the end
         // coefficient is exactly zero in every sub-piece that touches that end, and the other
         // coefficients are positive multiples of g's, so Descartes' rule runs on those.
-        const std::size_t first = (piece.a == 0 && root0) ? 1 : 0;
-        const std::size_t last = (piece.b == 1 && root1) ? n - 1 : n;
+        const bool at0 = piece.a == 0 && root0, at1 = piece.b == 1 && root1;
+        const std::size_t first = at0 ? m0 : 0;
+        const std::size_t last = at1 ? n - m1 : n;
         if (first > last)
             continue;
         const int v = max_variations(q.c, q.rad, first, last);
         if (v == 0)
             continue;
-        bool all_certain = true;
-        for (std::size_t k = first; k <= last; ++k)
-            all_certain = all_certain && coef_sign(q.c[k], q.rad) != 0;
+        bool all_certain = true, none_certain = true;
+        for (std::size_t k = first; k <= last; ++k) {
+            const bool certain = coef_sign(q.c[k], q.rad) != 0;
+            all_certain = all_certain && certain;
+            none_certain = none_certain && !certain;
+        }
         if (all_certain && v == 1) {
-            out.push_back(refine(p, q, piece.a, piece.b, coef_sign(q.c[first], q.rad), o));
+            RootInterval r = refine(p, q, piece.a, piece.b, coef_sign(q.c[first], q.rad), o);
+            // Still touching a proved end root: the two could not be told apart. One cluster
+            // then holds both (the end's point entry is dropped when merging below).
+            if ((at0 && r.lo == 0) || (at1 && r.hi == 1))
+                r = {r.lo, r.hi, RootInterval::Kind::cluster, int(at0 ? m0 : m1) + 1, false};
+            out.push_back(r);
+            continue;
+        }
+        if (none_certain) {
+            // The enclosure decides no coefficient here: no sub-piece can decide more, so the
+            // piece is a cluster now (and the work limit stays for the pieces that can).
+            out.push_back({piece.a, piece.b, RootInterval::Kind::cluster, v, false});
             continue;
         }
         if (piece.b - piece.a <= o.cluster_width || piece.bits >= 52) {
@@ -225,13 +254,25 @@ std::vector<RootInterval> isolate_roots(const Patch& p, const IsolateOptions& o)
         stack.push_back({piece.a, m, piece.bits + 1, lo});
     }
     if (root1)
-        out.push_back({1, 1, RootInterval::Kind::isolated, 1, true});
+        out.push_back(end_root(1, m1));
 
-    std::sort(out.begin(), out.end(),
-              [](const RootInterval& x, const RootInterval& y) { return x.lo < y.lo; });
-    // Clusters that touch (a root sitting on a split point shows up on both sides) merge.
+    std::sort(out.begin(), out.end(), [](const RootInterval& x, const RootInterval& y) {
+        return x.lo != y.lo ? x.lo < y.lo : x.hi < y.hi;
+    });
+    // Clusters that touch (a root sitting on a split point shows up on both sides) merge; a
+    // proved end root inside a cluster is already counted by it.
+    using Kind = RootInterval::Kind;
+    auto point_in = [](const RootInterval& pt, const RootInterval& c) {
+        return pt.lo == pt.hi && c.kind == Kind::cluster && c.lo <= pt.lo && pt.hi <= c.hi;
+    };
     std::vector<RootInterval> merged;
     for (const RootInterval& r : out) {
+        if (!merged.empty() && point_in(merged.back(), r)) {
+            merged.back() = r;
+            continue;
+        }
+        if (!merged.empty() && point_in(r, merged.back()))
+            continue;
         if (!merged.empty() && merged.back().kind == RootInterval::Kind::cluster &&
             r.kind == RootInterval::Kind::cluster && merged.back().hi >= r.lo) {
             merged.back().hi = std::max(merged.back().hi, r.hi);
