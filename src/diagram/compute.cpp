@@ -51,9 +51,11 @@ Diagram compute_diagram(const Scene& scene, const DiagramOptions& opt) {
         sm = build_segments(sub.leaves);
         for (Segment& s : sm.segments)
             compute_envelope(s, sub.leaves, fs);
-        const double limit = d.eps; // below eps only the subdivision's own vertex clusters go
-        std::size_t before = force.size();
+        // The same limits as the subdivision's: leaves around a vertex (three or more fields)
+        // may be split down to min_box, leaves with two fields down to eps.
+        const std::size_t before = force.size();
         auto big = [&](const LeafMesh& l) {
+            const double limit = opt.paper || l.fields.size() <= 2 ? d.eps : so.min_box;
             return std::max(l.box.width(0), l.box.width(1)) > limit;
         };
         auto key = [](const LeafMesh& l) {

@@ -86,10 +86,10 @@ SubdivisionResult subdivide(const FieldSet& fs, const Box& domain, const Subdivi
         const double size = std::max(it.box.width(0), it.box.width(1));
         // The paper stops at eps; the default mode keeps splitting boxes it cannot prove
         // simple down to min_box.
-        // Boxes with more than three fields (a vertex cluster: local) go on down to min_box in
-        // the default mode; boxes with two or three that fail the analysis stop at eps (a
-        // bisector along a split line would otherwise be refined along its whole length).
-        const double limit = opt.paper || count <= 3
+        // Boxes with three or more fields (around a vertex: local) go on down to min_box in
+        // the default mode; boxes with two that fail the analysis stop at eps (a bisector
+        // along a split line would otherwise be refined along its whole length).
+        const double limit = opt.paper || count <= 2
                                  ? opt.eps
                                  : std::min(opt.eps, opt.min_box > 0 ? opt.min_box : opt.eps);
         const bool at_eps = size <= limit;
