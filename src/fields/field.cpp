@@ -25,6 +25,12 @@ PolynomialField::PolynomialField(Polynomial f) : f_(std::move(f)) {
 }
 
 Patch PolynomialField::on_box(const Box& box) const {
+    // Interval arithmetic through the Taylor shift loses digits that grow with the degree and
+    // the box (an l_8 field on [-2, 2]^2: rad 1.6e-9 against values of 1e-7 near its site,
+    // enough to stop every certificate there). Above degree 2 the conversion is exact, then
+    // rounded once (rad 1e-13); quadratic fields keep the cheaper interval route.
+    if (std::max(power_.deg[0], power_.deg[1]) > 2)
+        return from_power(f_, box);
     return from_power(power_, box);
 }
 
