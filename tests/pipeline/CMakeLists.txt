@@ -1,0 +1,34 @@
+# Whole-pipeline tests (label `pipeline`): random and constructed scenes through
+# compute_diagram, checked against the exact fields and, where CGAL is installed, against
+# CGAL's exact Delaunay and regular triangulations (CGAL is a test oracle only; the library
+# never links it). Run them in a Release build: ctest -L pipeline.
+set(_pipeline_tests tiling_test topology_test invariance_test)
+foreach(_test IN LISTS _pipeline_tests)
+    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_test}.cpp)
+        algvor_add_test(NAME pipeline.${_test}
+            SOURCES ${_test}.cpp
+            LABELS pipeline
+            DEPS algvor::core
+            TIMEOUT 900)
+    endif()
+endforeach()
+unset(_pipeline_tests)
+
+# The GeoJSON comparison of the invariance test needs the writer.
+if(TARGET pipeline.invariance_test AND EXISTS ${PROJECT_SOURCE_DIR}/src/io/geojson.cpp)
+    target_compile_definitions(pipeline.invariance_test PRIVATE ALGVOR_TEST_GEOJSON=1)
+endif()
+
+find_package(CGAL QUIET)
+if(CGAL_FOUND AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cgal_test.cpp)
+    algvor_add_test(NAME pipeline.cgal_test
+        SOURCES cgal_test.cpp
+        LABELS pipeline cgal
+        DEPS algvor::core CGAL::CGAL GMP::GMP MPFR::MPFR
+        TIMEOUT 900)
+    # GCC 12 warns inside Boost.Tuple for CGAL's Weighted_point_2 (maybe-uninitialized, a
+    # false positive in a system header instantiated here); keep -Werror builds working.
+    target_compile_options(pipeline.cgal_test PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
+elseif(NOT CGAL_FOUND)
+    message(STATUS "algvor: CGAL not found, pipeline.cgal_test is not built")
+endif()

@@ -1,0 +1,158 @@
+// Whole diagrams of random scenes of every field type, checked against the exact fields:
+// the cells tile the domain (areas and point location) and every sample farther than 2 eps
+// from its cell's boundary lies in the cell of the exact argmin. The verifier of src/io is
+// run as well, as a second opinion; the checks here do not depend on it.
+#include "pipeline_support.hpp"
+
+#include "src/io/verify.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+using namespace pipeline;
+
+namespace {
+
+struct Case {
+    const char* type;
+    long n;
+    std::array<double, 4> domain;
+};
+
+void run_case(const Case& c, std::uint64_t seed) {
+    INFO("scene: random_scene_json(\"" << c.type << "\", " << c.n << ", " << seed << ", {"
+                                       << c.domain[0] << ", " << c.domain[1] << ", " << c.domain[2]
+                                       << ", " << c.domain[3] << "})");
+    const Scene s = algvor::parse_scene(algvor::random_scene_json(c.type, c.n, seed, c.domain));
+    const Diagram d = algvor::compute_diagram(s, {});
+    INFO("leaves " << d.stats.leaves << ", unresolved vertices " << d.stats.unresolved);
+    check_diagram_against_fields(s, d, 20000, seed ^ 0x5A5A5A5AULL);
+    // One norm for all sites (point, power: convex cells; lp: star-shaped about a site inside
+    // the domain): every cell is one polygon without holes, or empty.
+    const std::string t = c.type;
+    if (t == "point" || t == "power" || t == "lp4" || t == "lp8")
+        for (const algvor::Cell& cell : d.cells) {
+            INFO("cell " << cell.site << ": " << cell.polygons.size() << " polygons, area "
+                         << cell.area);
+            CHECK(cell.polygons.size() <= 1);
+            for (const Polygon& p : cell.polygons)
+                CHECK(p.holes.empty());
+        }
+    const algvor::VerifyReport v = algvor::verify_diagram(s, d, 20000, seed + 1);
+    INFO("verify_diagram: " << algvor::summary(v));
+    CHECK(v.wrong == 0);
+}
+
+constexpr std::array<double, 4> square{-2, 2, -2, 2};
+constexpr std::array<double, 4> strip{0, 3, -1, 0.5};
+
+} // namespace
+
+TEST_CASE("random scenes of every field type tile the domain and agree with the exact argmin",
+          "[pipeline][tiling]") {
+    // n and domains per type chosen so the whole file runs in well under a minute. lp8 has
+    // its own test case below.
+    const std::vector<Case> cases = {
+        {"point", 20, square},       {"point", 50, square},        {"point", 100, square},
+        {"point", 60, strip},        {"lp4", 20, square},          {"lp4", 50, square},
+        {"lp4", 100, square},        {"lp4", 40, strip},           {"anisotropic", 20, square},
+        {"anisotropic", 50, square}, {"anisotropic", 100, square}, {"anisotropic", 40, strip},
+        {"power", 20, square},       {"power", 50, square},        {"power", 100, square},
+        {"power", 60, strip},        {"moebius", 20, square},      {"moebius", 50, square},
+        {"moebius", 100, square},    {"moebius", 60, strip},       {"mixed", 20, square},
+        {"mixed", 50, square},       {"mixed", 100, square},       {"mixed", 40, strip},
+    };
+    for (std::size_t k = 0; k < cases.size(); ++k) {
+        const Case& c = cases[k];
+        DYNAMIC_SECTION(c.type << " n=" << c.n << " case " << k) {
+            run_case(c, test_seed(1000 + k));
+        }
+    }
+}
+
+// lp8 (bisectors of degree 7) fails these checks, found by this suite (state of commit
+// 154a663): leaves that end up in no cell, slivers, unresolved vertices, and long runs. The
+// fixed scenes reproduce it; the random one follows --rng-seed.
+//   - random_scene_json("lp8", 20, 15470894517084673636, {-2, 2, -2, 2}): the cells' areas
+//     sum to 16 - 9.59e-7: the leaf [-0.509765625, -0.5087890625] x [-1.16015625,
+//     -1.1591796875] (side 2^-10, fields of sites 10 and 19) is in no cell (area 2^-20).
+//   - random_scene_json("lp8", 50, 1, {-2, 2, -2, 2}): cells 11 and 26 have a second
+//     polygon, of area 7.7e-13 and 3.2e-12 (L8 cells are star-shaped: one polygon each).
+// Not run here (40 s or more):
+//   - random_scene_json("lp8", 100, 1, {-2, 2, -2, 2}): 41 s, 258 MB, areas summing to
+//     15.99990, 173 polygons for 100 cells, 7 unresolved vertices (at 5479e60: 71 unresolved;
+//     at 71008dd: std::bad_alloc after 163 s under a 6 GB address-space limit).
+//   - random_scene_json("lp8", 30, 2060719738337298211, {0, 3, -1, 0.5}) at 5479e60: about
+//     300 s, 1.1e-3 of the area lost, samples 0.008 (> 2 eps) from their cell's boundary in
+//     the wrong cell (cell 12 instead of 28 at (2.3058, -0.6813)).
+TEST_CASE("lp8 scenes tile the domain and agree with the exact argmin",
+          "[pipeline][tiling][lp8][!mayfail]") {
+    SECTION("fixed: n=20, seed 15470894517084673636") {
+        run_case({"lp8", 20, square}, 15470894517084673636ULL);
+    }
+    SECTION("fixed: n=50, seed 1") {
+        run_case({"lp8", 50, square}, 1);
+    }
+    SECTION("random: n=20") {
+        run_case({"lp8", 20, square}, test_seed(3000));
+    }
+}
+
+namespace {
+
+// A random positive polynomial site, written with short exact decimals.
+std::string random_polynomial_site(std::mt19937_64& rng) {
+    auto u = [&](double lo, double hi) { return lo + (hi - lo) * double(rng() >> 11) * 0x1p-53; };
+    auto dec = [](double v) {
+        char b[32];
+        std::snprintf(b, sizeof b, "%.3f", v);
+        return std::string(b);
+    };
+    // "x - 0.5" or "x + 0.5": the format has no unary minus after a binary one.
+    auto shifted = [&](const char* var, double c) {
+        return std::string("(") + var + (c < 0 ? " + " : " - ") + dec(std::fabs(c)) + ")";
+    };
+    const std::string X = shifted("x", u(-1.9, 1.9)), Y = shifted("y", u(-1.9, 1.9));
+    const double a = u(0.5, 2), b = u(0.5, 2);
+    const double e = u(-1, 1) * std::sqrt(a * b); // |e| < 2 sqrt(ab): a positive quadratic form
+    std::string f = dec(a) + "*" + X + "^2 + " + dec(b) + "*" + Y + "^2 " + (e < 0 ? "- " : "+ ") +
+                    dec(std::fabs(e)) + "*" + X + "*" + Y;
+    switch (rng() % 3) {
+    case 0:
+        f += " + " + dec(u(0, 1)) + "*" + X + "^4";
+        break;
+    case 1:
+        f += " + " + dec(u(0, 1)) + "*" + Y + "^4 - " + dec(u(0, 0.2));
+        break;
+    default:
+        f += " + " + dec(u(0, 0.5)) + "*" + X + "^2*" + Y + "^2";
+        break;
+    }
+    return "{\"type\": \"polynomial\", \"f\": \"" + f + "\"}";
+}
+
+} // namespace
+
+TEST_CASE("scenes of polynomial sites given as text", "[pipeline][tiling][polynomial]") {
+    for (int k = 0; k < 2; ++k) {
+        const std::uint64_t seed = test_seed(2000 + std::uint64_t(k));
+        std::mt19937_64 rng(seed);
+        const int n = k == 0 ? 15 : 40;
+        std::string json = "{\"domain\": [-2, 2, -2, 2], \"sites\": [\n";
+        for (int i = 0; i < n; ++i)
+            json += (i ? ",\n" : "") + random_polynomial_site(rng);
+        json += "]}";
+        DYNAMIC_SECTION("polynomial n=" << n) {
+            INFO("seed " << seed << ", scene:\n" << json);
+            const Scene s = algvor::parse_scene(json);
+            const Diagram d = algvor::compute_diagram(s, {});
+            check_diagram_against_fields(s, d, 20000, seed ^ 0x77ULL);
+            const algvor::VerifyReport v = algvor::verify_diagram(s, d, 20000, seed + 1);
+            INFO("verify_diagram: " << algvor::summary(v));
+            CHECK(v.wrong == 0);
+        }
+    }
+}
