@@ -255,6 +255,22 @@ void compare(const Scene& s, const Diagram& d, const Oracle& o, const std::vecto
                 << ", " << q[1] << ") missing;";
         }
     }
+    // Three sites have one circumcentre (power centre): a triple twice is one vertex reported
+    // twice.
+    std::map<std::vector<int>, int> seen;
+    long repeated = 0;
+    for (const algvor::Vertex& v : d.vertices)
+        if (++seen[v.sites] == 2) {
+            ++repeated;
+            bad << " sites";
+            for (int i : v.sites)
+                bad << " " << i;
+            bad << " have more than one vertex:";
+            for (const algvor::Vertex& w : d.vertices)
+                if (w.sites == v.sites)
+                    bad << " (" << w.p[0] << ", " << w.p[1] << ") "
+                        << algvor::to_string(w.certificate) << ";";
+        }
     long empty_clusters = 0;
     for (const Cluster& c : clusters)
         empty_clusters += c.absorbed == 0;
@@ -264,6 +280,7 @@ void compare(const Scene& s, const Diagram& d, const Oracle& o, const std::vecto
     CHECK(unmatched == 0);
     CHECK(far == 0);
     CHECK(lost == 0);
+    CHECK(repeated == 0);
     CHECK(empty_clusters == 0);
     CHECK(long(d.vertices.size() - clusters.size()) + absorbed == long(o.vertices.size()));
     if (!clusters.empty())
@@ -382,5 +399,32 @@ TEST_CASE("power scenes against CGAL's exact regular triangulation", "[pipeline]
     SECTION("n = 1000") {
         for (std::uint64_t k = 0; k < 2; ++k)
             run_power(1000, test_seed(1100 + k));
+    }
+}
+
+// Found by this suite with other --rng-seed values (about 3 runs in 60 fail): vertices of
+// three sites reported twice, or reported where CGAL has none, next to a vertex that the
+// pipeline could not certify (`unresolved`, stats.unresolved > 0).
+//  - --rng-seed 101: random_scene_json("point", 2000, 2721812927302036256): the vertex of
+//    sites 321, 1876, 1966 comes out twice, certified (interval) at (-0.99858860482367406,
+//    -1.5072835082002145) and as a three-site `unresolved` vertex at (-0.99858665466308594,
+//    -1.5072841644287109), 2.1e-6 away: 3838 vertices for CGAL's 3837.
+//  - --rng-seed 160: random_scene_json("point", 1000, 6868541282411989461): sites 118, 354,
+//    971 get two `unresolved` vertices, (1.1778583526611328, 1.8744716644287109) and
+//    (1.1778583526611328, 1.8744754791259766), 3.8e-6 apart.
+//  - --rng-seed 140: random_scene_json("point", 200, 13460646608335127660): next to a
+//    four-site vertex that rightly stands for two CGAL vertices 9.8e-9 apart (edge 119-177),
+//    an extra three-site vertex (59, 119, 166) at (-1.1328525543212891, 1.5022563934326172)
+//    that is no Voronoi vertex.
+TEST_CASE("point scenes with a vertex reported twice or spuriously",
+          "[pipeline][cgal][point][!mayfail]") {
+    SECTION("n = 2000, seed 2721812927302036256") {
+        run_point(2000, 2721812927302036256ULL);
+    }
+    SECTION("n = 1000, seed 6868541282411989461") {
+        run_point(1000, 6868541282411989461ULL);
+    }
+    SECTION("n = 200, seed 13460646608335127660") {
+        run_point(200, 13460646608335127660ULL);
     }
 }
