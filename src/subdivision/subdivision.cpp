@@ -102,20 +102,6 @@ SubdivisionResult subdivide(const FieldSet& fs, const Box& domain, const Subdivi
         if (forced && !at_eps)
             stop = false;
         const bool paper_leaf_here = opt.paper && !it.below_paper_leaf && stop;
-        if (paper_leaf_here || (!opt.paper && stop)) {
-            ++res.leaf_count;
-            if (count >= 2)
-                ++res.graph_boxes;
-            // Bisector boxes: some difference of two active fields may vanish in the box (the
-            // boxes that the paper's Algorithm 3 meshes; its Table 1 may count these).
-            bool crossed = false;
-            for (std::size_t i = 0; i < count && !crossed; ++i)
-                for (std::size_t j = i + 1; j < count && !crossed; ++j)
-                    crossed =
-                        sign_of_difference(pool[it.first + i], pool[it.first + j]) == Sign::unknown;
-            if (crossed)
-                ++res.bisector_boxes;
-        }
         bool is_leaf = false;
         LeafMesh mesh;
         if (stop) {
@@ -139,25 +125,26 @@ SubdivisionResult subdivide(const FieldSet& fs, const Box& domain, const Subdivi
                     is_leaf = true;
                 }
             }
-            // Default mode: a leaf whose analysis dropped fields down to one still counts once.
-            if (is_leaf && !opt.paper && count >= 2 && mesh.fields.size() < 2)
-                --res.graph_boxes;
         }
-        if (is_leaf) {
-            res.leaves.push_back(std::move(mesh));
-            continue;
-        }
-        if (!opt.paper && stop) { // certification failed above eps: not a leaf after all
-            --res.leaf_count;
-            if (count >= 2)
-                --res.graph_boxes;
+        // Statistics: the paper's leaves in paper mode (boxes below them are its meshing's
+        // refinement), the actual leaves otherwise, with the fields left after the analysis.
+        if (paper_leaf_here || (!opt.paper && is_leaf)) {
+            ++res.leaf_count;
+            if ((opt.paper ? count : mesh.fields.size()) >= 2)
+                ++res.graph_boxes;
+            // Bisector boxes: some difference of two active fields may vanish in the box (the
+            // boxes that the paper's Algorithm 3 meshes; its Table 1 may count these).
             bool crossed = false;
             for (std::size_t i = 0; i < count && !crossed; ++i)
                 for (std::size_t j = i + 1; j < count && !crossed; ++j)
                     crossed =
                         sign_of_difference(pool[it.first + i], pool[it.first + j]) == Sign::unknown;
             if (crossed)
-                --res.bisector_boxes;
+                ++res.bisector_boxes;
+        }
+        if (is_leaf) {
+            res.leaves.push_back(std::move(mesh));
+            continue;
         }
 
         // Split at the midpoint of the longest side; hi is processed first so that lo's
