@@ -1,5 +1,9 @@
 # algvor experiments and benchmarks (google-benchmark; found by the top level).
-# Stub: each experiment is added once its source exists.
+#   bench_kernels   Google Benchmark of the algebra kernels
+#   table1          the paper's Table 1 beside ours (papers/emm2013/)
+#   figures         the paper's Figures 1 and 5, an Apollonius diagram and one of ellipses
+#   bench_diagram   scaling beyond the paper (fresh processes, peak memory) and CGAL ratios
+# scripts/reproduce.sh runs the last three and assembles papers/emm2013/REPRODUCTION.md.
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_kernels.cpp)
     # bench_kernels.cpp provides its own main (BENCHMARK_MAIN()).
@@ -8,17 +12,32 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_kernels.cpp)
     algvor_set_warnings(bench_kernels)
 endif()
 
-# bench_diagram: whole diagrams beside the paper's Table 1 and CGAL (a plain main; CGAL,
-# header-only, is an optional baseline here and never a dependency of the library).
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_diagram.cpp AND TARGET algvor::core)
-    add_executable(bench_diagram bench_diagram.cpp)
-    target_link_libraries(bench_diagram PRIVATE algvor::core)
-    algvor_set_warnings(bench_diagram)
-    string(TOUPPER "${CMAKE_BUILD_TYPE}" _bench_bt)
-    target_compile_definitions(bench_diagram PRIVATE
+if(TARGET algvor::core)
+    # What the reproduction programs share (machine record, the paper's data, timed runs).
+    string(TOUPPER "${CMAKE_BUILD_TYPE}" _exp_bt)
+    add_library(algvor_experiments STATIC harness.cpp)
+    target_link_libraries(algvor_experiments PUBLIC algvor::core)
+    target_compile_definitions(algvor_experiments PRIVATE
         ALGVOR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-        ALGVOR_BENCH_FLAGS="${CMAKE_BUILD_TYPE} ${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_bench_bt}}")
-    unset(_bench_bt)
+        ALGVOR_BENCH_FLAGS="${CMAKE_BUILD_TYPE} ${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_exp_bt}}")
+    unset(_exp_bt)
+    algvor_set_warnings(algvor_experiments)
+    foreach(_exp table1 figures)
+        if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_exp}.cpp)
+            add_executable(${_exp} ${_exp}.cpp)
+            target_link_libraries(${_exp} PRIVATE algvor_experiments)
+            algvor_set_warnings(${_exp})
+        endif()
+    endforeach()
+    unset(_exp)
+endif()
+
+# bench_diagram: scaling beyond the paper and CGAL ratios (CGAL, header-only, is an optional
+# baseline here and never a dependency of the library).
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_diagram.cpp AND TARGET algvor_experiments)
+    add_executable(bench_diagram bench_diagram.cpp)
+    target_link_libraries(bench_diagram PRIVATE algvor_experiments)
+    algvor_set_warnings(bench_diagram)
     find_package(CGAL QUIET)
     if(CGAL_FOUND)
         target_link_libraries(bench_diagram PRIVATE CGAL::CGAL GMP::GMP MPFR::MPFR)

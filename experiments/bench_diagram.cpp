@@ -1,34 +1,42 @@
-// bench_diagram: timings of whole diagrams on random point scenes, beside the paper's Table 1
-// and beside CGAL.
+// bench_diagram: beyond the paper. Scaling of whole diagrams to 10^6 sites, and the same
+// scenes beside CGAL, as ratios.
 //
-//   bench_diagram [--quick] [--huge] [--csv FILE] [--no-cgal]
+//   bench_diagram [--quick] [--out DIR] [--limit S] [--memory-gb G] [--no-cgal]
 //
-// (a) Table 1 (Euclidean row): random `point` scenes in [-2, 2]^2, eps 0.001, max_box 0.05,
-//     n = 50, 100, 200, 400, 800; three seeds each, three runs each (the median is kept),
-//     in `--paper` mode (the paper's Algorithms 1-2 as published) and in the default mode;
-//     time and graph_boxes (the paper's "boxes") beside the paper's figures, with ratios.
-// (b) Scaling, default mode, one thread: n = 800, 10^4, 10^5 (and 10^6 with --huge). Each n
-//     runs in a fresh process (this program re-executed with --child), which reports its own
-//     peak resident set (VmHWM of /proc/self/status, read after the computation: a fresh
-//     exec starts a new address space, so nothing of the parent's is counted) and its
-//     resident set before the computation (the scene alone). The time is that of the first
-//     (cold) run; for n <= 20000 a second (warm) run follows. The log-log slope of the cold
-//     time against n is fitted by least squares. With --huge, 10^6 is skipped when the peak
-//     extrapolated from the last n (linear in n) would not fit in MemAvailable.
-// (c) CGAL's Delaunay triangulation (Exact_predicates_inexact_constructions_kernel: exact
-//     predicates, so an exact triangulation) with every Voronoi cell clipped to the domain
-//     (half-planes of the Delaunay neighbours, in doubles), timed in the same process on the
-//     same scenes: the baseline of the ratio algvor / CGAL.
-// --quick: n = 50, 100, 200 with one seed and one run for (a), n = 800 and 10^4 for (b); it
-// finishes in well under a minute. Output: Markdown on standard output, and CSV rows (one
-// per measured scene) to FILE with --csv.
-#include "src/diagram/compute.hpp"
+// (a) Scaling, default mode, one thread: `point` and `anisotropic` scenes
+//     (random_scene_json(type, n, 1, [-2, 2]^2), eps 0.001, max_box 0.05) for n = 10^3, 10^4,
+//     10^5, 10^6 (quick: 10^3 and 10^4 for point, 10^3 for anisotropic). Each n runs in a
+//     fresh process (this program re-executed with --child, which makes the scene itself), so
+//     its peak resident set (VmHWM, read after the computation) counts nothing of the
+//     parent's; it also reports its resident set with the scene alone. The time is that of the
+//     first (cold) run; for n <= 20000 a second (warm) run follows. The child runs under a
+//     wall-clock limit (S, default 900 s; killed past it) and an address-space limit
+//     (RLIMIT_AS, G GB, default 8). Before a run, the peak memory and time are extrapolated
+//     from the largest n measured so far (memory linear in n; time with the log-log slope
+//     measured so far, at least 1); an n whose extrapolation exceeds a limit is not run, and
+//     the table says so with the numbers it was judged on. The log-log slope of the cold time
+//     against n is fitted by least squares.
+// (b) CGAL, in the same child process and on the same scene, right after algvor:
+//     - point: Delaunay_triangulation_2 (Epick: exact predicates) with every Voronoi cell
+//       clipped to the domain (half-planes of the Delaunay neighbours, in doubles);
+//     - power: Regular_triangulation_2 (Epick) with every power cell clipped likewise
+//       (n = 10^3, 10^4, 10^5; quick: 10^3);
+//     - circle: Apollonius_graph_2 (the graph only: its cells are bounded by hyperbolic arcs),
+//       run when the library accepts circle scenes, and reported as pending until then.
+//     The sum of the clipped cells' areas is a check (the domain's area, 16).
+// Outputs in DIR (default out/scaling): scaling.csv (one row per run, with the machine),
+// scaling.json, scaling.md. A progress line per run goes to standard error.
+#include "experiments/harness.hpp"
+
+#include "src/io/files.hpp"
 #include "src/scene/random.hpp"
-#include "src/scene/scene.hpp"
 
 #if ALGVOR_BENCH_CGAL
+#include <CGAL/Apollonius_graph_2.h>
+#include <CGAL/Apollonius_graph_traits_2.h>
 #include <CGAL/Delaunay_triangulation_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Regular_triangulation_2.h>
 #endif
 
 #include <algorithm>
@@ -38,14 +46,17 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <fstream>
-#include <limits>
+#include <filesystem>
 #include <memory>
 #include <sstream>
 #include <string>
-#include <thread>
+#include <sys/resource.h>
 #include <unistd.h>
 #include <vector>
+
+using namespace algvor;
+using namespace algvor::experiments;
+using nlohmann::json;
 
 namespace {
 
@@ -57,139 +68,206 @@ double seconds(Clock::time_point t0) {
 
 constexpr std::array<double, 4> domain{-2, 2, -2, 2};
 
-algvor::Scene point_scene(long n, std::uint64_t seed) {
-    return algvor::parse_scene(algvor::random_scene_json("point", n, seed, domain));
-}
-
-algvor::DiagramOptions options(bool paper) {
-    algvor::DiagramOptions o;
-    o.eps = 0.001;
-    o.max_box = 0.05;
-    o.paper = paper;
-    o.threads = 1;
-    return o;
-}
-
-struct Run {
-    double time = 0; ///< wall-clock seconds of compute_diagram (median over runs)
-    long boxes = 0, leaves = 0, graph_boxes = 0, unresolved = 0;
-    double area = 0;
+// A site for the CGAL baselines, read from the scene's JSON text (independent of the
+// library's parser): location, and the weight w (power) or radius r (circle).
+struct Weighted {
+    double x = 0, y = 0, w = 0;
 };
 
-Run run_algvor(const algvor::Scene& s, bool paper, int repeats) {
-    std::vector<double> times;
-    Run r;
-    for (int k = 0; k < repeats; ++k) {
-        const auto t0 = Clock::now();
-        const algvor::Diagram d = algvor::compute_diagram(s, options(paper));
-        times.push_back(seconds(t0));
-        r.boxes = d.stats.boxes;
-        r.leaves = d.stats.leaves;
-        r.graph_boxes = d.stats.graph_boxes;
-        r.unresolved = d.stats.unresolved;
-        r.area = 0;
-        for (const algvor::Cell& c : d.cells)
-            r.area += c.area;
+std::vector<Weighted> weighted_sites(const std::string& text) {
+    const json j = json::parse(text);
+    std::vector<Weighted> out;
+    for (const json& s : j.at("sites")) {
+        Weighted w;
+        const json& p = s.contains("p") ? s.at("p") : s.at("c");
+        w.x = p.at(0).get<double>();
+        w.y = p.at(1).get<double>();
+        if (s.contains("w"))
+            w.w = s.at("w").get<double>();
+        if (s.contains("r"))
+            w.w = s.at("r").get<double>();
+        out.push_back(w);
     }
-    std::sort(times.begin(), times.end());
-    r.time = times[times.size() / 2];
-    return r;
+    return out;
 }
+
+// The domain cut by the half-planes a.x <= b, one per neighbour; returns the area.
+struct Clipper {
+    std::vector<std::array<double, 2>> poly, out;
+    void reset() {
+        poly = {{domain[0], domain[2]},
+                {domain[1], domain[2]},
+                {domain[1], domain[3]},
+                {domain[0], domain[3]}};
+    }
+    void cut(double ax, double ay, double b) {
+        out.clear();
+        for (std::size_t i = 0; i < poly.size(); ++i) {
+            const auto& u = poly[i];
+            const auto& w = poly[(i + 1) % poly.size()];
+            const double su = ax * u[0] + ay * u[1] - b, sw = ax * w[0] + ay * w[1] - b;
+            if (su <= 0)
+                out.push_back(u);
+            if ((su < 0 && sw > 0) || (su > 0 && sw < 0)) {
+                const double t = su / (su - sw);
+                out.push_back({u[0] + t * (w[0] - u[0]), u[1] + t * (w[1] - u[1])});
+            }
+        }
+        poly.swap(out);
+    }
+    double area() const {
+        double a = 0;
+        for (std::size_t i = 0; i < poly.size(); ++i) {
+            const auto& u = poly[i];
+            const auto& w = poly[(i + 1) % poly.size()];
+            a += 0.5 * (u[0] * w[1] - w[0] * u[1]);
+        }
+        return a;
+    }
+};
+
+struct CgalRun {
+    double time = -1; ///< seconds; -1 when not run
+    double area = -1; ///< sum of the clipped cells (the domain's area), -1 for the graph only
+    std::string what = "none";
+};
 
 #if ALGVOR_BENCH_CGAL
 using K = CGAL::Exact_predicates_inexact_constructions_kernel;
-using Delaunay = CGAL::Delaunay_triangulation_2<K>;
 
-struct CgalRun {
-    double time = 0; ///< triangulation + clipped cells
-    double area = 0; ///< sum of the clipped cells' areas (a check: the domain's)
-};
-
-// Delaunay triangulation of the sites, then each site's Voronoi cell as the domain cut by
-// the bisector half-planes of its Delaunay neighbours.
-CgalRun run_cgal(const algvor::Scene& s, int repeats) {
+// Delaunay triangulation, then each site's cell as the domain cut by the bisectors of its
+// Delaunay neighbours.
+CgalRun cgal_delaunay(const std::vector<Weighted>& sites) {
+    using Delaunay = CGAL::Delaunay_triangulation_2<K>;
     std::vector<K::Point_2> pts;
-    pts.reserve(s.sites.size());
-    for (const algvor::Site& site : s.sites)
-        pts.emplace_back((*site.location)[0], (*site.location)[1]);
-    std::vector<double> times;
+    for (const Weighted& s : sites)
+        pts.emplace_back(s.x, s.y);
     CgalRun r;
-    for (int k = 0; k < repeats; ++k) {
-        const auto t0 = Clock::now();
-        Delaunay dt(pts.begin(), pts.end());
-        double total = 0;
-        std::vector<std::array<double, 2>> poly, out;
-        for (auto v = dt.finite_vertices_begin(); v != dt.finite_vertices_end(); ++v) {
-            const double px = v->point().x(), py = v->point().y();
-            poly = {{domain[0], domain[2]},
-                    {domain[1], domain[2]},
-                    {domain[1], domain[3]},
-                    {domain[0], domain[3]}};
-            auto c = dt.incident_vertices(v), end = c;
-            do {
-                if (dt.is_infinite(c))
-                    continue;
-                const double qx = c->point().x(), qy = c->point().y();
-                const double ax = qx - px, ay = qy - py;
-                const double b = 0.5 * (qx * qx + qy * qy - px * px - py * py);
-                out.clear();
-                for (std::size_t i = 0; i < poly.size(); ++i) {
-                    const auto& u = poly[i];
-                    const auto& w = poly[(i + 1) % poly.size()];
-                    const double su = ax * u[0] + ay * u[1] - b, sw = ax * w[0] + ay * w[1] - b;
-                    if (su <= 0)
-                        out.push_back(u);
-                    if ((su < 0 && sw > 0) || (su > 0 && sw < 0)) {
-                        const double t = su / (su - sw);
-                        out.push_back({u[0] + t * (w[0] - u[0]), u[1] + t * (w[1] - u[1])});
-                    }
-                }
-                poly.swap(out);
-            } while (++c != end && !poly.empty());
-            for (std::size_t i = 0; i < poly.size(); ++i) {
-                const auto& u = poly[i];
-                const auto& w = poly[(i + 1) % poly.size()];
-                total += 0.5 * (u[0] * w[1] - w[0] * u[1]);
-            }
-        }
-        times.push_back(seconds(t0));
-        r.area = total;
+    r.what = "Delaunay_triangulation_2 + clipped cells";
+    const auto t0 = Clock::now();
+    Delaunay dt(pts.begin(), pts.end());
+    double total = 0;
+    Clipper c;
+    for (auto v = dt.finite_vertices_begin(); v != dt.finite_vertices_end(); ++v) {
+        const double px = v->point().x(), py = v->point().y();
+        c.reset();
+        auto q = dt.incident_vertices(v), end = q;
+        do {
+            if (dt.is_infinite(q))
+                continue;
+            const double qx = q->point().x(), qy = q->point().y();
+            c.cut(qx - px, qy - py, 0.5 * (qx * qx + qy * qy - px * px - py * py));
+        } while (++q != end && !c.poly.empty());
+        total += c.area();
     }
-    std::sort(times.begin(), times.end());
-    r.time = times[times.size() / 2];
+    r.time = seconds(t0);
+    r.area = total;
+    return r;
+}
+
+// Regular triangulation of the weighted points (p, w^2), then each non-hidden site's power
+// cell: |x - p|^2 - W_p <= |x - q|^2 - W_q for its neighbours q.
+CgalRun cgal_regular(const std::vector<Weighted>& sites) {
+    using Regular = CGAL::Regular_triangulation_2<K>;
+    std::vector<K::Weighted_point_2> pts;
+    for (const Weighted& s : sites)
+        pts.emplace_back(K::Point_2(s.x, s.y), s.w * s.w);
+    CgalRun r;
+    r.what = "Regular_triangulation_2 + clipped power cells";
+    const auto t0 = Clock::now();
+    Regular rt(pts.begin(), pts.end());
+    double total = 0;
+    Clipper c;
+    for (auto v = rt.finite_vertices_begin(); v != rt.finite_vertices_end(); ++v) {
+        const double px = v->point().x(), py = v->point().y(), wp = v->point().weight();
+        c.reset();
+        auto q = rt.incident_vertices(v), end = q;
+        do {
+            if (rt.is_infinite(q))
+                continue;
+            const double qx = q->point().x(), qy = q->point().y(), wq = q->point().weight();
+            c.cut(qx - px, qy - py, 0.5 * (qx * qx + qy * qy - px * px - py * py - wq + wp));
+        } while (++q != end && !c.poly.empty());
+        total += c.area();
+    }
+    r.time = seconds(t0);
+    r.area = total;
+    return r;
+}
+
+CgalRun cgal_apollonius(const std::vector<Weighted>& sites) {
+    using Traits = CGAL::Apollonius_graph_traits_2<K>;
+    using AG = CGAL::Apollonius_graph_2<Traits>;
+    CgalRun r;
+    r.what = "Apollonius_graph_2 (graph only)";
+    const auto t0 = Clock::now();
+    AG ag;
+    for (const Weighted& s : sites)
+        ag.insert(AG::Site_2(K::Point_2(s.x, s.y), s.w));
+    r.time = seconds(t0);
+    r.area = -1;
     return r;
 }
 #endif
 
-long status_kb(const char* field) {
-    std::ifstream in("/proc/self/status");
-    std::string line;
-    const std::size_t len = std::strlen(field);
-    while (std::getline(in, line))
-        if (line.compare(0, len, field) == 0)
-            return std::atol(line.c_str() + len + 1);
-    return -1;
+CgalRun run_cgal(const std::string& type, const std::string& text) {
+#if ALGVOR_BENCH_CGAL
+    const std::vector<Weighted> sites = weighted_sites(text);
+    if (type == "point")
+        return cgal_delaunay(sites);
+    if (type == "power")
+        return cgal_regular(sites);
+    if (type == "circle")
+        return cgal_apollonius(sites);
+#else
+    (void)type;
+    (void)text;
+#endif
+    return {};
 }
 
-long meminfo_kb(const char* field) {
-    std::ifstream in("/proc/meminfo");
-    std::string line;
-    const std::size_t len = std::strlen(field);
-    while (std::getline(in, line))
-        if (line.compare(0, len, field) == 0)
-            return std::atol(line.c_str() + len + 1);
-    return -1;
+DiagramOptions options() {
+    DiagramOptions o;
+    o.eps = 0.001;
+    o.max_box = 0.05;
+    o.threads = 1;
+    return o;
 }
 
-std::string cpu_model() {
-    std::ifstream in("/proc/cpuinfo");
-    std::string line;
-    while (std::getline(in, line))
-        if (line.rfind("model name", 0) == 0) {
-            const std::size_t at = line.find(':');
-            return at == std::string::npos ? line : line.substr(at + 2);
+// One measurement in this fresh process; prints one RESULT line for the parent.
+int child_main(const std::string& type, long n, bool cgal, double memory_gb) {
+    const rlim_t bytes = rlim_t(memory_gb * 1073741824.0);
+    const rlimit lim{bytes, bytes};
+    setrlimit(RLIMIT_AS, &lim);
+    try {
+        const std::string text = random_scene_json(type, n, 1, domain);
+        const Scene s = parse_scene(text);
+        const long rss_scene = rss_kb();
+        const Run r = run_diagram(s, options(), 1);
+        long hwm = 0;
+        {
+            std::FILE* f = std::fopen("/proc/self/status", "r");
+            char line[256];
+            while (f && std::fgets(line, sizeof line, f))
+                if (std::strncmp(line, "VmHWM:", 6) == 0)
+                    hwm = std::atol(line + 6);
+            if (f)
+                std::fclose(f);
         }
-    return "unknown";
+        // A second, warm run (allocator pools grown, pages mapped) where it is cheap.
+        const double warm = n <= 20000 ? run_diagram(s, options(), 1).median() : -1;
+        const CgalRun c = cgal ? run_cgal(type, text) : CgalRun{};
+        std::printf("RESULT %.6f %ld %ld %ld %ld %d %ld %ld %.17g %.6f %.6f %.17g\n", r.median(),
+                    r.stats.boxes, r.stats.leaves, r.stats.graph_boxes, r.stats.unresolved,
+                    r.stats.max_depth, rss_scene, hwm, r.area, c.time, warm, c.area);
+    } catch (const std::bad_alloc&) {
+        std::printf("OOM\n");
+        return 3;
+    } catch (const std::exception& e) {
+        std::printf("ERR %s\n", e.what());
+        return 4;
+    }
+    return 0;
 }
 
 std::string command_output(const std::string& cmd) {
@@ -200,236 +278,255 @@ std::string command_output(const std::string& cmd) {
     char buf[4096];
     while (std::fgets(buf, sizeof buf, p.get()))
         out += buf;
-    while (!out.empty() && (out.back() == '\n' || out.back() == '\r'))
-        out.pop_back();
     return out;
 }
 
-// Table 1 of the paper, Euclidean row.
-struct PaperRow {
-    long n;
-    double time;
-    long boxes;
+struct Measure {
+    std::string part, type, status = "ok", cgal_what;
+    long n = 0;
+    bool ok = false;
+    double time = 0, warm = -1, area = 0, cgal_time = -1, cgal_area = -1, wall = 0;
+    long boxes = 0, leaves = 0, graph_boxes = 0, unresolved = 0, rss_scene = 0, hwm = 0;
+    int max_depth = 0;
 };
-constexpr PaperRow paper_table1[] = {
-    {50, 0.87, 2008}, {100, 1.9, 2981}, {200, 3.9, 4210}, {400, 7.5, 5975}, {800, 13.9, 8222}};
 
-// One scaling measurement in this (fresh) process; prints one line for the parent.
-int child_main(long n, std::uint64_t seed, bool cgal) {
-    const algvor::Scene s = point_scene(n, seed);
-    const long rss_scene = status_kb("VmRSS:");
-    const Run r = run_algvor(s, false, 1);
-    const long hwm = status_kb("VmHWM:");
-    // A second, warm run (allocator pools grown, pages mapped) where it is cheap.
-    const double warm = n <= 20000 ? run_algvor(s, false, 1).time : -1;
-    double cgal_time = -1;
-#if ALGVOR_BENCH_CGAL
-    if (cgal)
-        cgal_time = run_cgal(s, 1).time;
-#else
-    (void)cgal;
-#endif
-    std::printf("RESULT %.6f %ld %ld %ld %ld %ld %ld %.17g %.6f %.6f\n", r.time, r.boxes, r.leaves,
-                r.graph_boxes, r.unresolved, rss_scene, hwm, r.area, cgal_time, warm);
-    return 0;
-}
-
-std::string fmt(const char* f, double v) {
-    char b[64];
-    std::snprintf(b, sizeof b, f, v);
-    return b;
+std::string cgal_name(const std::string& type) {
+    return type == "point"    ? "Delaunay_triangulation_2 + clipped cells"
+           : type == "power"  ? "Regular_triangulation_2 + clipped power cells"
+           : type == "circle" ? "Apollonius_graph_2 (graph only)"
+                              : "none";
 }
 
 } // namespace
 
 int main(int argc, char** argv) {
-    bool quick = false, huge = false, cgal = ALGVOR_BENCH_CGAL != 0;
-    std::string csv_path;
+    bool quick = false, cgal = ALGVOR_BENCH_CGAL != 0;
+    double limit = 900, memory_gb = 8;
+    std::string out = "out/scaling";
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
+        const bool has = i + 1 < argc;
         if (a == "--quick") {
             quick = true;
-        } else if (a == "--huge") {
-            huge = true;
         } else if (a == "--no-cgal") {
             cgal = false;
-        } else if (a == "--csv" && i + 1 < argc) {
-            csv_path = argv[++i];
-        } else if (a == "--child" && i + 3 < argc) {
-            return child_main(std::atol(argv[i + 1]), std::strtoull(argv[i + 2], nullptr, 10),
-                              std::string(argv[i + 3]) == "1");
+        } else if (a == "--out" && has) {
+            out = argv[++i];
+        } else if (a == "--limit" && has) {
+            limit = std::atof(argv[++i]);
+        } else if (a == "--memory-gb" && has) {
+            memory_gb = std::atof(argv[++i]);
+        } else if (a == "--child" && i + 4 < argc) {
+            return child_main(argv[i + 1], std::atol(argv[i + 2]), std::string(argv[i + 3]) == "1",
+                              std::atof(argv[i + 4]));
         } else {
-            std::fprintf(stderr,
-                         "usage: bench_diagram [--quick] [--huge] [--no-cgal] [--csv FILE]\n");
+            std::fprintf(stderr, "usage: bench_diagram [--quick] [--out DIR] [--limit S] "
+                                 "[--memory-gb G] [--no-cgal]\n");
             return 2;
         }
     }
-    std::string csv =
-        "part,mode,n,seed,time_s,boxes,leaves,graph_boxes,unresolved,area,peak_rss_kb,scene_rss_kb,"
-        "cgal_time_s,paper_time_s,paper_boxes\n";
-    auto csv_row = [&](const std::string& part, const std::string& mode, long n, std::uint64_t seed,
-                       const Run& r, long peak, long scene_rss, double cgal_t, double ptime,
-                       long pboxes) {
-        std::ostringstream o;
-        o.precision(9);
-        o << part << "," << mode << "," << n << "," << seed << "," << r.time << "," << r.boxes
-          << "," << r.leaves << "," << r.graph_boxes << "," << r.unresolved << "," << r.area << ","
-          << peak << "," << scene_rss << "," << cgal_t << "," << ptime << "," << pboxes << "\n";
-        csv += o.str();
-    };
-
     char exe[4096] = {0};
     const ssize_t exe_len = readlink("/proc/self/exe", exe, sizeof exe - 1);
     if (exe_len <= 0) {
         std::fprintf(stderr, "bench_diagram: cannot read /proc/self/exe\n");
         return 1;
     }
+    elapsed();
+    const Machine m = machine();
 
-    std::printf("# bench_diagram%s\n\n", quick ? " --quick" : "");
-    std::printf("- machine: %s, nproc %u (sysconf %ld)\n", cpu_model().c_str(),
-                std::thread::hardware_concurrency(), sysconf(_SC_NPROCESSORS_ONLN));
-    std::printf("- compiler: %s %s; flags: %s\n",
-#if defined(__clang__)
-                "clang",
-#else
-                "gcc",
-#endif
-                __VERSION__, ALGVOR_BENCH_FLAGS);
-    std::printf("- algvor: %s\n", command_output("git -C '" ALGVOR_SOURCE_DIR
-                                                 "' describe --always --dirty 2>/dev/null")
-                                      .c_str());
-    std::printf("- CGAL baseline: %s\n",
-                cgal ? "Delaunay_triangulation_2, Epick, cells clipped to the domain" : "off");
-    std::printf("- scenes: random_scene_json(\"point\", n, seed, [-2, 2, -2, 2]), eps 0.001, "
-                "max_box 0.05, one thread\n\n");
-    std::fflush(stdout);
-
-    // (a) Table 1.
-    const std::vector<long> ns_a =
-        quick ? std::vector<long>{50, 100, 200} : std::vector<long>{50, 100, 200, 400, 800};
-    const int seeds_a = quick ? 1 : 3, runs_a = quick ? 1 : 3;
-    std::printf("## (a) Table 1, Euclidean row: paper vs --paper vs default (%d seed(s), median of "
-                "%d run(s) "
-                "each, mean over seeds)\n\n",
-                seeds_a, runs_a);
-    std::printf("| n | paper time s | paper boxes | --paper time s | --paper graph_boxes | time "
-                "ratio | boxes ratio "
-                "| default time s | default graph_boxes | time ratio | boxes ratio | CGAL time s | "
-                "default / CGAL |\n");
-    std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
-    std::fflush(stdout);
-    for (long n : ns_a) {
-        const PaperRow* pr = nullptr;
-        for (const PaperRow& p : paper_table1)
-            if (p.n == n)
-                pr = &p;
-        double tp = 0, td = 0, tc = 0, bp = 0, bd = 0;
-        for (int k = 0; k < seeds_a; ++k) {
-            const std::uint64_t seed = std::uint64_t(k + 1);
-            const algvor::Scene s = point_scene(n, seed);
-            const Run p = run_algvor(s, true, runs_a);
-            const Run d = run_algvor(s, false, runs_a);
-            double c = -1;
-#if ALGVOR_BENCH_CGAL
-            if (cgal)
-                c = run_cgal(s, runs_a).time;
-#endif
-            tp += p.time / seeds_a;
-            td += d.time / seeds_a;
-            tc += c / seeds_a;
-            bp += double(p.graph_boxes) / seeds_a;
-            bd += double(d.graph_boxes) / seeds_a;
-            csv_row("a", "paper", n, seed, p, -1, -1, c, pr ? pr->time : -1, pr ? pr->boxes : -1);
-            csv_row("a", "default", n, seed, d, -1, -1, c, pr ? pr->time : -1, pr ? pr->boxes : -1);
-        }
-        std::printf("| %ld | %s | %ld | %s | %.0f | %s | %s | %s | %.0f | %s | %s | %s | %s |\n", n,
-                    fmt("%.2f", pr->time).c_str(), pr->boxes, fmt("%.3f", tp).c_str(), bp,
-                    fmt("%.3f", tp / pr->time).c_str(), fmt("%.2f", bp / double(pr->boxes)).c_str(),
-                    fmt("%.3f", td).c_str(), bd, fmt("%.3f", td / pr->time).c_str(),
-                    fmt("%.2f", bd / double(pr->boxes)).c_str(),
-                    cgal ? fmt("%.5f", tc).c_str() : "-",
-                    cgal ? fmt("%.0f", td / tc).c_str() : "-");
-        std::fflush(stdout);
+    struct Series {
+        std::string part, type;
+        std::vector<long> ns;
+    };
+    std::vector<Series> series;
+    if (quick) {
+        series = {{"scaling", "point", {1000, 10000}},
+                  {"scaling", "anisotropic", {1000}},
+                  {"cgal", "power", {1000}},
+                  {"cgal", "circle", {1000}}};
+    } else {
+        series = {{"scaling", "point", {1000, 10000, 100000, 1000000}},
+                  {"scaling", "anisotropic", {1000, 10000, 100000, 1000000}},
+                  {"cgal", "power", {1000, 10000, 100000}},
+                  {"cgal", "circle", {1000, 10000}}};
     }
 
-    // (b) Scaling, each n in a fresh process.
-    std::vector<long> ns_b =
-        quick ? std::vector<long>{800, 10000} : std::vector<long>{800, 10000, 100000};
-    if (huge)
-        ns_b.push_back(1000000);
-    std::printf(
-        "\n## (b) Scaling, default mode, one thread (each n in a fresh process; seed 1)\n\n");
-    std::printf("| n | time s (cold) | time s (warm) | boxes | leaves | graph_boxes | unresolved | "
-                "peak RSS MB | scene-only RSS MB "
-                "| CGAL time s | algvor / CGAL |\n");
-    std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
-    std::fflush(stdout);
-    std::vector<double> lx, ly;
-    double kb_per_site = 0;
-    for (long n : ns_b) {
-        if (n >= 1000000 && kb_per_site > 0) {
-            // Refuse a run that would not fit: the peak grows linearly with n.
-            const double need = kb_per_site * double(n),
-                         avail = double(meminfo_kb("MemAvailable:"));
-            if (avail > 0 && need > 0.9 * avail) {
-                std::printf("| %ld | skipped: needs about %.1f GB (%.1f KB a site at the last n), "
-                            "MemAvailable %.1f GB |\n",
-                            n, need / 1048576, kb_per_site, avail / 1048576);
-                continue;
+    std::vector<Measure> all;
+    std::vector<std::pair<std::string, double>> slopes;
+    for (const Series& s : series) {
+        std::vector<double> xs, ts;
+        double kb_per_site = 0, last_n = 0, last_t = 0;
+        std::string stop;
+        for (long n : s.ns) {
+            Measure r;
+            r.part = s.part;
+            r.type = s.type;
+            r.n = n;
+            r.cgal_what = cgal ? cgal_name(s.type) : "off";
+            if (s.type == "circle") {
+                try {
+                    (void)random_scene_json("circle", 2, 1, domain);
+                } catch (const std::exception& e) {
+                    r.status = std::string("pending: the library refuses circle scenes (\"") +
+                               e.what() + "\")";
+                }
             }
+            if (r.status == "ok" && !stop.empty())
+                r.status = "not run: " + stop;
+            if (r.status == "ok" && last_n > 0) {
+                const double need_gb = kb_per_site * double(n) / 1048576;
+                const double slope = xs.size() >= 2 ? std::max(1.0, loglog_slope(xs, ts)) : 1.0;
+                const double need_s = last_t * std::pow(double(n) / last_n, slope);
+                const double avail_gb = double(mem_available_kb()) / 1048576;
+                if (need_gb > memory_gb || need_gb > 0.8 * avail_gb)
+                    r.status = format("not run: would need about %.1f GB (%.1f KB a site "
+                                      "measured at n = %.0f), over the limit of %.0f GB "
+                                      "(MemAvailable %.1f GB)",
+                                      need_gb, kb_per_site, last_n, memory_gb, avail_gb);
+                else if (need_s > limit)
+                    r.status = format("not run: would take about %.0f s (%.1f s at n = %.0f, "
+                                      "slope %.2f), over the limit of %.0f s",
+                                      need_s, last_t, last_n, slope, limit);
+            }
+            if (r.status == "ok") {
+                const std::string cmd =
+                    format("timeout -s KILL %.0f '%s' --child %s %ld %d %g 2>&1", limit,
+                           std::string(exe, std::size_t(exe_len)).c_str(), s.type.c_str(), n,
+                           cgal ? 1 : 0, memory_gb);
+                const auto t0 = Clock::now();
+                const std::string o = command_output(cmd);
+                r.wall = seconds(t0);
+                const std::size_t at = o.find("RESULT ");
+                if (at != std::string::npos) {
+                    std::istringstream in(o.substr(at + 7));
+                    in >> r.time >> r.boxes >> r.leaves >> r.graph_boxes >> r.unresolved >>
+                        r.max_depth >> r.rss_scene >> r.hwm >> r.area >> r.cgal_time >> r.warm >>
+                        r.cgal_area;
+                    r.ok = bool(in);
+                    if (!r.ok)
+                        r.status = "failed: unreadable result";
+                } else if (o.find("OOM") != std::string::npos) {
+                    r.status = format("out of memory at the limit of %.0f GB", memory_gb);
+                } else if (r.wall >= limit - 1) {
+                    r.status = format("stopped at the time limit of %.0f s", limit);
+                } else {
+                    std::string msg = o.substr(0, o.find('\n'));
+                    r.status = "failed: " + (msg.empty() ? std::string("no output") : msg);
+                }
+                if (r.ok) {
+                    xs.push_back(double(n));
+                    ts.push_back(r.time);
+                    kb_per_site = double(r.hwm) / double(n);
+                    last_n = double(n);
+                    last_t = r.time;
+                } else {
+                    stop = format("n = %ld was ", n) + r.status;
+                }
+            }
+            std::fprintf(stderr, "bench_diagram: %s %s n=%ld: %s (elapsed %.0f s)\n",
+                         s.part.c_str(), s.type.c_str(), n,
+                         r.ok ? format("%.2f s, peak %.0f MB, CGAL %.4f s", r.time,
+                                       double(r.hwm) / 1024, r.cgal_time)
+                                    .c_str()
+                              : r.status.c_str(),
+                         elapsed());
+            all.push_back(r);
         }
-        const std::string cmd = "'" + std::string(exe, std::size_t(exe_len)) + "' --child " +
-                                std::to_string(n) + " 1 " + (cgal ? "1" : "0");
-        const std::string out = command_output(cmd);
-        const std::size_t at = out.find("RESULT ");
-        if (at == std::string::npos) {
-            std::printf("| %ld | child failed: %s |\n", n, out.c_str());
+        if (xs.size() >= 2)
+            slopes.emplace_back(s.type, loglog_slope(xs, ts));
+    }
+
+    // Outputs.
+    std::string csv = "part,type,n,status,time_s,warm_time_s,boxes,leaves,graph_boxes,max_depth,"
+                      "unresolved,area,peak_rss_kb,scene_rss_kb,wall_s,cgal,cgal_time_s,"
+                      "cgal_area,algvor_over_cgal," +
+                      machine_csv_header() + "\n";
+    json rows = json::array();
+    for (const Measure& r : all) {
+        const double ratio = r.ok && r.cgal_time > 0 ? r.time / r.cgal_time : -1;
+        if (r.ok)
+            csv += r.part + "," + r.type + "," + std::to_string(r.n) + ",ok," +
+                   format("%.6f,%.6f,%ld,%ld,%ld,%d,%ld,%.12g,%ld,%ld,%.3f,", r.time, r.warm,
+                          r.boxes, r.leaves, r.graph_boxes, r.max_depth, r.unresolved, r.area,
+                          r.hwm, r.rss_scene, r.wall) +
+                   csv_field(r.cgal_what) + "," +
+                   format("%.6f,%.12g,%.3f,", r.cgal_time, r.cgal_area, ratio) +
+                   machine_csv_values(m) + "\n";
+        else
+            csv += r.part + "," + r.type + "," + std::to_string(r.n) + "," + csv_field(r.status) +
+                   ",,,,,,,,,,," + format("%.3f,", r.wall) + csv_field(r.cgal_what) + ",,,," +
+                   machine_csv_values(m) + "\n";
+        json j = {{"part", r.part},
+                  {"type", r.type},
+                  {"n", r.n},
+                  {"status", r.status},
+                  {"cgal", r.cgal_what}};
+        if (r.ok)
+            j.update({{"time_s", r.time},
+                      {"warm_time_s", r.warm},
+                      {"boxes", r.boxes},
+                      {"leaves", r.leaves},
+                      {"graph_boxes", r.graph_boxes},
+                      {"max_depth", r.max_depth},
+                      {"unresolved", r.unresolved},
+                      {"area", r.area},
+                      {"peak_rss_kb", r.hwm},
+                      {"scene_rss_kb", r.rss_scene},
+                      {"cgal_time_s", r.cgal_time},
+                      {"cgal_area", r.cgal_area},
+                      {"algvor_over_cgal", ratio}});
+        rows.push_back(j);
+    }
+    std::string md = format("Measured %s on %s (%u cores, %.0f GB), %s, flags `%s`, algvor `%s`; "
+                            "one thread; random scenes of seed 1 in [-2, 2]^2, eps 0.001, max "
+                            "box 0.05, default mode. Limits per run: %.0f s wall-clock, %.0f GB "
+                            "address space.%s\n\n",
+                            m.date.c_str(), m.cpu.c_str(), m.cores, m.memory_gb, m.compiler.c_str(),
+                            m.flags.c_str(), m.revision.c_str(), limit, memory_gb,
+                            quick ? " **Quick mode.**" : "");
+    md += "| sites | n | algvor s (cold) | warm s | boxes | leaves | graph_boxes | max depth | "
+          "unresolved | peak RSS MB | KB / site | CGAL | CGAL s | algvor / CGAL |\n";
+    md += "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    for (const Measure& r : all) {
+        if (!r.ok) {
+            md +=
+                format("| %s | %ld | **%s** |||||||||||\n", r.type.c_str(), r.n, r.status.c_str());
             continue;
         }
-        Run r;
-        long rss_scene = 0, hwm = 0;
-        double cgal_t = -1;
-        std::istringstream in(out.substr(at + 7));
-        double warm = -1;
-        in >> r.time >> r.boxes >> r.leaves >> r.graph_boxes >> r.unresolved >> rss_scene >> hwm >>
-            r.area >> cgal_t >> warm;
-        csv_row("b", "default", n, 1, r, hwm, rss_scene, cgal_t, -1, -1);
-        if (warm > 0) {
-            Run w = r;
-            w.time = warm;
-            csv_row("b", "default-warm", n, 1, w, hwm, rss_scene, cgal_t, -1, -1);
-        }
-        kb_per_site = double(hwm) / double(n);
-        lx.push_back(std::log(double(n)));
-        ly.push_back(std::log(r.time));
-        std::printf("| %ld | %s | %s | %ld | %ld | %ld | %ld | %s | %s | %s | %s |\n", n,
-                    fmt("%.3f", r.time).c_str(), warm > 0 ? fmt("%.3f", warm).c_str() : "-",
-                    r.boxes, r.leaves, r.graph_boxes, r.unresolved,
-                    fmt("%.1f", double(hwm) / 1024).c_str(),
-                    fmt("%.1f", double(rss_scene) / 1024).c_str(),
-                    cgal_t >= 0 ? fmt("%.4f", cgal_t).c_str() : "-",
-                    cgal_t > 0 ? fmt("%.0f", r.time / cgal_t).c_str() : "-");
-        std::fflush(stdout);
+        md += format("| %s | %ld | %.3f | %s | %ld | %ld | %ld | %d | %ld | %.0f | %.1f | %s | "
+                     "%s | %s |\n",
+                     r.type.c_str(), r.n, r.time, r.warm > 0 ? format("%.3f", r.warm).c_str() : "-",
+                     r.boxes, r.leaves, r.graph_boxes, r.max_depth, r.unresolved,
+                     double(r.hwm) / 1024, double(r.hwm) / double(r.n), r.cgal_what.c_str(),
+                     r.cgal_time > 0 ? format("%.4f", r.cgal_time).c_str() : "-",
+                     r.cgal_time > 0 ? format("%.0f", r.time / r.cgal_time).c_str() : "-");
     }
-    if (lx.size() >= 2) {
-        double mx = 0, my = 0;
-        for (std::size_t k = 0; k < lx.size(); ++k)
-            mx += lx[k] / double(lx.size()), my += ly[k] / double(lx.size());
-        double sxy = 0, sxx = 0;
-        for (std::size_t k = 0; k < lx.size(); ++k)
-            sxy += (lx[k] - mx) * (ly[k] - my), sxx += (lx[k] - mx) * (lx[k] - mx);
-        std::printf(
-            "\nlog-log slope of the cold time against n (least squares over %zu points): %.3f\n",
-            lx.size(), sxy / sxx);
+    md += "\n";
+    for (const auto& [type, slope] : slopes)
+        md += format("- log-log slope of the cold time against n, %s: %.2f\n", type.c_str(), slope);
+    md += "- CGAL's clipped cells sum to the domain's area (16) in every run where they are "
+          "computed: ";
+    bool areas_ok = true;
+    for (const Measure& r : all)
+        if (r.ok && r.cgal_area >= 0 && std::abs(r.cgal_area - 16) > 1e-6)
+            areas_ok = false;
+    md += areas_ok ? "yes.\n" : "**no** (see scaling.csv).\n";
+
+    try {
+        std::filesystem::create_directories(out);
+        write_file_atomically(out + "/scaling.csv", csv);
+        write_file_atomically(out + "/scaling.json", json{{"machine", to_json(m)},
+                                                          {"mode", quick ? "quick" : "full"},
+                                                          {"limit_s", limit},
+                                                          {"memory_gb", memory_gb},
+                                                          {"rows", rows}}
+                                                             .dump(1) +
+                                                         "\n");
+        write_file_atomically(out + "/scaling.md", md);
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "bench_diagram: error: %s\n", e.what());
+        return 1;
     }
-    if (!csv_path.empty()) {
-        std::ofstream f(csv_path);
-        f << csv;
-        if (!f) {
-            std::fprintf(stderr, "bench_diagram: cannot write %s\n", csv_path.c_str());
-            return 1;
-        }
-        std::printf("\nCSV: %s\n", csv_path.c_str());
-    }
+    std::fprintf(stderr, "bench_diagram: wrote %s/scaling.{csv,json,md}\n", out.c_str());
     return 0;
 }

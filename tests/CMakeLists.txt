@@ -54,3 +54,8 @@ endif()
 if(ALGVOR_BUILD_CORE AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/CMakeLists.txt)
     add_subdirectory(pipeline)
 endif()
+# The reproduction harness's quick mode (needs the experiments: table1 and figures).
+if(ALGVOR_BUILD_CORE AND ALGVOR_BUILD_EXPERIMENTS AND
+   EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/experiments/CMakeLists.txt)
+    add_subdirectory(experiments)
+endif()
