@@ -7,5 +7,6 @@ algvor_library(NAME algvor_certify EXPORT_NAME certify
         arb/ball_patch.cpp
         exact/rational_patch.cpp
         exact/resultant.cpp
+        exact/implicitize.cpp
     DEPS algvor::algebra Arb::Arb MPFR::MPFR
     HEADERS certify)

@@ -8,6 +8,7 @@
 set(ALGVOR_CORE_SOURCES scene/scene.cpp scene/random.cpp)
 set(ALGVOR_CORE_OPTIONAL_SOURCES
     fields/field.cpp
+    fields/implicit.cpp
     subdivision/subdivision.cpp
     mesh/segments.cpp
     mesh/leaf.cpp

@@ -156,7 +156,10 @@ namespace {
 
 // Recursive-descent check of the grammar, which also rewrites numbers for FLINT:
 //   expr := ['+'|'-'] term (('+'|'-') term)*     term := factor ('*' factor)*
-//   factor := primary ('^' integer)?             primary := number | var | '(' expr ')'
+//   factor := ('+'|'-') factor | primary ('^' integer)?
+//   primary := number | var | '(' expr ')'
+// A sign after an operator ("x*-2", "x - -y", "2^2*-x^3") binds to the factor after it, the
+// power included: -x^2 is -(x^2), as after the leading sign of expr.
 // A '/' is only allowed inside a number (p/q). FLINT's parser then builds the polynomial.
 class Checker {
   public:
@@ -218,6 +221,14 @@ class Checker {
                      std::to_string(max_degree));
     }
     Deg factor() {
+        if (peek('+') || peek('-')) {
+            // FLINT's parser takes no sign after an operator: write it as a product by -1.
+            const bool minus = s_[pos_++] == '-';
+            out_ += minus ? "(-1)*(" : "(";
+            const Deg d = factor();
+            out_ += ')';
+            return d;
+        }
         Deg d = primary();
         if (peek('^')) {
             ++pos_;

@@ -1,5 +1,7 @@
 #include "src/fields/field.hpp"
 
+#include "src/fields/implicit.hpp"
+
 #include "algebra/numeric/rounding.hpp"
 
 #include <algorithm>
@@ -79,7 +81,7 @@ FieldSet make_fields(const Scene& scene, bool subtract_common) {
     // The shared part: the terms of total degree >= 2 of the first participant, if every
     // participant has exactly those terms (f_i - f_0 of total degree <= 1).
     Polynomial common(2);
-    if (subtract_common && !out.participants.empty()) {
+    if (subtract_common && !out.participants.empty() && !has_implicit_sites(scene)) {
         const Polynomial& f0 = scene.sites[std::size_t(out.participants[0])].field;
         const Grid<Rational> d0 = f0.dense();
         for (int j = 0; j <= d0.deg[1]; ++j)
@@ -104,9 +106,14 @@ FieldSet make_fields(const Scene& scene, bool subtract_common) {
             common = Polynomial(2);
     }
     out.fields.reserve(scene.sites.size());
-    for (const Site& s : scene.sites)
+    for (const Site& s : scene.sites) {
+        if (is_implicit(s.type)) {
+            out.fields.push_back(std::make_unique<ImplicitField>(s));
+            continue;
+        }
         out.fields.push_back(
             std::make_unique<PolynomialField>(out.subtracted_common ? s.field - common : s.field));
+    }
     return out;
 }
 

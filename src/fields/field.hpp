@@ -8,7 +8,8 @@
 //     value enclosures at points, from which the meshing forms differences of two fields,
 //     their partial derivatives (gradient enclosures) and their roots.
 //   Everything downstream works on "the difference of two fields on a box", so any mix of
-//   field types works, and implicit fields can join by implementing this interface.
+//   field types works. Implicit fields (src/fields/implicit.hpp) implement it with constant
+//   enclosures (degree-0 patches); the meshing does not handle them yet (stage 2).
 // - `PolynomialField` is every explicit field (point, lp, anisotropic, power, moebius,
 //   polynomial): its exact polynomial, and enclosures of its monomial coefficients from
 //   which all double-level patches are built (rigorously, in interval arithmetic).
@@ -62,7 +63,8 @@ struct FieldSet {
 };
 
 /// Fields of the scene's sites; `subtract_common` subtracts the terms of degree >= 2 that
-/// all participating fields share, when they all share them.
+/// all participating fields share, when they all share them (never with implicit sites,
+/// which become ImplicitFields).
 FieldSet make_fields(const Scene& scene, bool subtract_common);
 
 } // namespace algvor

@@ -71,7 +71,15 @@ void put_point(std::string& out, double x, double y) {
     out += "]";
 }
 
-enum class Kind { point, lp4, lp6, lp8, anisotropic, power, moebius };
+void put_centre(std::string& out, double x, double y) {
+    out += "\"c\": [";
+    put_number(out, x);
+    out += ", ";
+    put_number(out, y);
+    out += "]";
+}
+
+enum class Kind { point, lp4, lp6, lp8, anisotropic, power, moebius, circle, ellipse };
 
 struct Drawer {
     std::array<double, 4> domain;
@@ -140,6 +148,29 @@ struct Drawer {
             put_number(out, w);
             break;
         }
+        case Kind::circle: {
+            const double r = uniform(rng, 0, 0.02 * longer);
+            out += "\"circle\", ";
+            put_centre(out, x, y);
+            out += ", \"r\": ";
+            put_number(out, r);
+            break;
+        }
+        case Kind::ellipse: {
+            // a in [0.005 L, 0.03 L], b = a times a ratio in [0.2, 1], angle in [0, pi).
+            const double a = uniform(rng, 0.005 * longer, 0.03 * longer);
+            const double b = a * uniform(rng, 0.2, 1.0);
+            const double angle = 3.14159265358979323846 * uniform01(rng);
+            out += "\"ellipse\", ";
+            put_centre(out, x, y);
+            out += ", \"a\": ";
+            put_number(out, a);
+            out += ", \"b\": ";
+            put_number(out, b);
+            out += ", \"angle\": ";
+            put_number(out, angle);
+            break;
+        }
         }
         out += "}";
     }
@@ -148,16 +179,13 @@ struct Drawer {
 } // namespace
 
 const std::vector<std::string>& random_scene_types() {
-    static const std::vector<std::string> types = {"point", "lp4",     "lp8",  "anisotropic",
-                                                   "power", "moebius", "mixed"};
+    static const std::vector<std::string> types = {
+        "point", "lp4", "lp8", "anisotropic", "power", "moebius", "circle", "ellipse", "mixed"};
     return types;
 }
 
 std::string random_scene_json(const std::string& type, long n, std::uint64_t seed,
                               std::array<double, 4> domain) {
-    if (type == "circle" || type == "ellipse")
-        throw std::invalid_argument("random scenes of type '" + type +
-                                    "' (an implicit field) are not supported yet");
     Kind kind = Kind::point;
     bool mixed = false;
     if (type == "point")
@@ -172,12 +200,16 @@ std::string random_scene_json(const std::string& type, long n, std::uint64_t see
         kind = Kind::power;
     else if (type == "moebius")
         kind = Kind::moebius;
+    else if (type == "circle")
+        kind = Kind::circle;
+    else if (type == "ellipse")
+        kind = Kind::ellipse;
     else if (type == "mixed")
         mixed = true;
     else
         throw std::invalid_argument("unknown random scene type '" + type +
                                     "' (one of point, lp4, lp8, anisotropic, power, moebius, "
-                                    "mixed)");
+                                    "circle, ellipse, mixed)");
     if (n < 1)
         throw std::invalid_argument("a random scene needs n >= 1 sites");
     for (double d : domain)

@@ -10,9 +10,8 @@
 //   libm transcendental (their results differ between standard libraries).
 // - Every number is printed with %.17g, so that the scene's doubles are exactly the ones drawn.
 // - The text is a valid scene (parse_scene accepts it); one site per line.
-// - Types: point, lp4, lp8, anisotropic, power, moebius, mixed. circle and ellipse (implicit
-//   fields) throw std::invalid_argument "... not supported yet"; any other type, n < 1 or an
-//   empty or non-finite domain throw std::invalid_argument.
+// - Types: point, lp4, lp8, anisotropic, power, moebius, circle, ellipse, mixed; any other
+//   type, n < 1 or an empty or non-finite domain throw std::invalid_argument.
 #pragma once
 
 #include <array>
@@ -25,7 +24,8 @@ namespace algvor {
 std::string random_scene_json(const std::string& type, long n, std::uint64_t seed,
                               std::array<double, 4> domain);
 
-/// The types random_scene_json accepts (point, lp4, lp8, anisotropic, power, moebius, mixed).
+/// The types random_scene_json accepts (point, lp4, lp8, anisotropic, power, moebius, circle,
+/// ellipse, mixed).
 const std::vector<std::string>& random_scene_types();
 
 } // namespace algvor

@@ -8,6 +8,8 @@
 // by coefficient (no polynomial products, no text). Cost: a few microseconds a point site.
 #include "src/scene/scene.hpp"
 
+#include "certify/exact/implicitize.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <flint/fmpq_mpoly.h>
@@ -332,11 +334,12 @@ std::uint64_t field_hash(const Polynomial& f) {
     std::uint64_t h = mix(0, std::uint64_t(terms));
     h = mix(h, fmpz_fdiv_ui(fmpq_numref(A->content), prime));
     h = mix(h, fmpz_fdiv_ui(fmpq_denref(A->content), prime));
-    ulong exps[2] = {0, 0};
+    ulong exps[max_vars] = {0, 0, 0};
+    h = mix(h, std::uint64_t(f.nvars()));
     for (slong k = 0; k < terms; ++k) {
         fmpz_mpoly_get_term_exp_ui(exps, A->zpoly, k, zctx);
-        h = mix(h, exps[0]);
-        h = mix(h, exps[1]);
+        for (int v = 0; v < f.nvars(); ++v)
+            h = mix(h, exps[v]);
         h = mix(h, fmpz_fdiv_ui(A->zpoly->coeffs + k, prime));
     }
     return h;
@@ -359,12 +362,28 @@ const std::vector<SiteRule>& site_rules() {
         {"power", SiteType::power, {"p", "w"}, {}},
         {"moebius", SiteType::moebius, {"p", "v", "w"}, {}},
         {"polynomial", SiteType::polynomial, {"f"}, {}},
+        {"circle", SiteType::circle, {"c", "r"}, {}},
+        {"ellipse", SiteType::ellipse, {"c", "a", "b"}, {"angle"}},
+        {"support", SiteType::support, {"c", "fourier"}, {}},
+        {"implicit", SiteType::implicit, {"g"}, {}},
     };
     return rules;
 }
 
-bool is_implicit_type(const std::string& t) {
-    return t == "circle" || t == "ellipse" || t == "support" || t == "implicit";
+/// Most Fourier coefficients of a support function: 8 harmonics, an implicit equation of
+/// degree 18 in x, y and 16 in z (the resultant then takes well under a second).
+constexpr std::size_t max_fourier = 17;
+
+/// The exact rotation by `angle` (mod pi): cosine (1 - t^2) / (1 + t^2), sine 2t / (1 + t^2),
+/// t the double nearest to tan(angle' / 2), angle' = angle reduced to [-pi/2, pi/2] (an
+/// ellipse is symmetric under a half turn), so |t| <= 1 and the rotation is within a few
+/// units of 1e-16 radians of the angle given.
+void rational_rotation(double angle, Rational& rc, Rational& rs) {
+    const double reduced = std::remainder(angle, 3.14159265358979323846);
+    const Rational t = Rational::from_double(std::tan(reduced / 2));
+    const Rational one(1), t2 = t * t;
+    rc = (one - t2) / (one + t2);
+    rs = (Rational(2) * t) / (one + t2);
 }
 
 /// Validates one element of `sites` and builds its field.
@@ -381,8 +400,6 @@ class SiteBuilder {
         if (type->kind != Kind::string)
             fail(place + ".type", std::string("expected a string, found ") + kind_name(*type));
         const std::string& name = type->text;
-        if (is_implicit_type(name))
-            fail(place, "type '" + name + "' (an implicit field) is not supported yet");
         const SiteRule* rule = nullptr;
         for (const auto& r : site_rules())
             if (name == r.name)
@@ -418,6 +435,8 @@ class SiteBuilder {
             }
             return site;
         }
+        if (is_implicit(rule->type))
+            return build_implicit(t, s, rule->type);
 
         const Node& pj = *t.member(s, "p");
         if (pj.kind != Kind::array || pj.size != 2)
@@ -478,12 +497,109 @@ class SiteBuilder {
             break;
         }
         case SiteType::polynomial:
+        case SiteType::circle:
+        case SiteType::ellipse:
+        case SiteType::support:
+        case SiteType::implicit:
             break; // handled above
         }
         return site;
     }
 
   private:
+    Site build_implicit(const Tree& t, const Node& s, SiteType type) {
+        Site site;
+        site.type = type;
+        auto im = std::make_shared<ImplicitSite>();
+        if (type == SiteType::implicit) {
+            const Node& gj = *t.member(s, "g");
+            if (gj.kind != Kind::string)
+                fail(t.place(gj),
+                     std::string("expected a string holding a polynomial in x, y, z, found ") +
+                         kind_name(gj));
+            try {
+                im->g = Polynomial::parse(gj.text, 3);
+            } catch (const PolynomialError& e) {
+                fail(t.place(gj), e.what());
+            }
+            const int d = im->g.degree(2);
+            if (d < 1)
+                throw SceneError(t.place(gj) +
+                                 " does not contain z (the distance is a root in z)");
+            // The coefficient of z^d: a polynomial in x, y that must be a nonzero constant.
+            const Grid<Rational> dense = im->g.dense();
+            for (int j = 0; j <= dense.deg[1]; ++j)
+                for (int i = 0; i <= dense.deg[0]; ++i)
+                    if ((i > 0 || j > 0) && dense.at(i, j, d).sign() != 0)
+                        throw SceneError(t.place(gj) + " has a coefficient of z^" +
+                                         std::to_string(d) +
+                                         " that depends on x, y (a nonzero constant is needed "
+                                         "for a root bound)");
+            site.implicit = std::move(im);
+            return site;
+        }
+        const Node& cj = *t.member(s, "c");
+        if (cj.kind != Kind::array || cj.size != 2)
+            fail(t.place(cj), "expected [x, y], two numbers");
+        const Number cx = read_number(t, t.element(cj, 0));
+        const Number cy = read_number(t, t.element(cj, 1));
+        site.location = std::array<double, 2>{cx.nearest, cy.nearest};
+        im->cx = cx.exact;
+        im->cy = cy.exact;
+        switch (type) {
+        case SiteType::circle: {
+            const Node& rj = *t.member(s, "r");
+            im->r = read_number(t, rj).exact;
+            if (im->r.sign() < 0)
+                throw SceneError(t.place(rj) + " is negative");
+            im->g = circle_offset(im->cx, im->cy, im->r);
+            break;
+        }
+        case SiteType::ellipse: {
+            const Node& aj = *t.member(s, "a");
+            const Node& bj = *t.member(s, "b");
+            im->a = read_number(t, aj).exact;
+            im->b = read_number(t, bj).exact;
+            if (im->b.sign() <= 0)
+                throw SceneError(t.place(bj) + " is not positive");
+            if (im->a < im->b)
+                throw SceneError(t.place(bj) + " exceeds a (a >= b > 0 is required)");
+            const Node* anglej = t.member(s, "angle");
+            const double angle = anglej ? read_number(t, *anglej).nearest : 0.0;
+            rational_rotation(angle, im->rc, im->rs);
+            im->g = ellipse_offset(im->cx, im->cy, im->a, im->b, im->rc, im->rs);
+            break;
+        }
+        case SiteType::support: {
+            const Node& fj = *t.member(s, "fourier");
+            if (fj.kind != Kind::array || fj.size % 2 == 0 ||
+                std::size_t(fj.size) > max_fourier)
+                fail(t.place(fj), "expected an array of 1, 3, 5, ... or " +
+                                      std::to_string(max_fourier) +
+                                      " numbers (f0, then a cosine and a sine coefficient for "
+                                      "each harmonic)");
+            for (int k = 0; k < fj.size; ++k)
+                im->fourier.push_back(read_number(t, t.element(fj, k)).exact);
+            // h + h'' = f0 + sum_k (1 - k^2) (f(2k-1) cos kt + f(2k) sin kt).
+            std::vector<Rational> curvature = im->fourier;
+            for (std::size_t i = 1; i < curvature.size(); ++i) {
+                const long k = long((i + 1) / 2);
+                curvature[i] = curvature[i] * Rational(1 - k * k);
+            }
+            if (!trig_positive(curvature))
+                throw SceneError(t.place(fj) +
+                                 " does not define a convex curve (h + h'' is not positive "
+                                 "for every t)");
+            im->g = support_offset(im->cx, im->cy, im->fourier);
+            break;
+        }
+        default:
+            break;
+        }
+        site.implicit = std::move(im);
+        return site;
+    }
+
     QuadraticWriter quadratic_;
     const Rational zero_{0}, one_{1};
     const Polynomial x_ = Polynomial::variable(2, 0);
@@ -637,11 +753,26 @@ class SceneSax : public nlohmann::json_sax<json> {
     SiteBuilder builder_;
 };
 
+/// The polynomial that determines a site's field: f, or g for implicit sites.
+const Polynomial& identity(const Site& s) {
+    return s.implicit ? s.implicit->g : s.field;
+}
+
+/// Equal fields: the same polynomial, and for implicit sites the same type too (a circle and
+/// an `implicit` site with the same cone take different roots).
+bool same_field(const Site& a, const Site& b) {
+    if (is_implicit(a.type) != is_implicit(b.type))
+        return false;
+    if (!is_implicit(a.type))
+        return a.field == b.field;
+    return a.type == b.type && a.implicit->g == b.implicit->g;
+}
+
 void find_duplicates(Scene& scene) {
     const std::size_t n = scene.sites.size();
     std::vector<std::pair<std::uint64_t, int>> keys(n);
     for (std::size_t i = 0; i < n; ++i)
-        keys[i] = {field_hash(scene.sites[i].field), int(i)};
+        keys[i] = {field_hash(identity(scene.sites[i])), int(i)};
     std::sort(keys.begin(), keys.end());
     std::vector<int> owners; // the distinct fields among one run of equal hashes
     for (std::size_t a = 0; a < n;) {
@@ -652,9 +783,10 @@ void find_duplicates(Scene& scene) {
             owners.clear();
             for (std::size_t k = a; k < b; ++k) { // ascending index within the run
                 const int i = keys[k].second;
-                const auto& f = scene.sites[std::size_t(i)].field;
+                const Site& si = scene.sites[std::size_t(i)];
                 const auto o = std::find_if(owners.begin(), owners.end(), [&](int j) {
-                    return scene.sites[std::size_t(j)].field == f;
+                    const Site& sj = scene.sites[std::size_t(j)];
+                    return same_field(si, sj);
                 });
                 if (o == owners.end())
                     owners.push_back(i);
@@ -683,8 +815,26 @@ const char* to_string(SiteType t) {
         return "moebius";
     case SiteType::polynomial:
         return "polynomial";
+    case SiteType::circle:
+        return "circle";
+    case SiteType::ellipse:
+        return "ellipse";
+    case SiteType::support:
+        return "support";
+    case SiteType::implicit:
+        return "implicit";
     }
     return "?";
+}
+
+bool is_implicit(SiteType t) {
+    return t == SiteType::circle || t == SiteType::ellipse || t == SiteType::support ||
+           t == SiteType::implicit;
+}
+
+bool has_implicit_sites(const Scene& scene) {
+    return std::any_of(scene.sites.begin(), scene.sites.end(),
+                       [](const Site& s) { return is_implicit(s.type); });
 }
 
 Scene parse_scene(const std::string& json_text) {

@@ -17,9 +17,23 @@
 //   definite", "domain is empty (...)"). The command line prefixes "algvor: error: FILE: ".
 //   An empty file is "line 1, column 1: empty file (no JSON value)"; a file that stops early
 //   is "line L, column C: unexpected end of file (the scene is truncated)".
-// - Explicit fields (point, lp, anisotropic, power, moebius, polynomial) are supported; the
-//   implicit types (circle, ellipse, support, implicit) are recognised and refused with a
-//   clear message until the implicit fields land.
+// - Explicit fields (point, lp, anisotropic, power, moebius, polynomial) get their exact
+//   polynomial in `field`. Implicit fields (circle, ellipse, support, implicit) get, in
+//   `implicit`, their exact g(x, y, z) (certify/exact/implicitize.hpp derives it for circles,
+//   ellipses and support curves) and their defining numbers; their `field` stays zero.
+//   Validation: circle r >= 0; ellipse a >= b > 0; support: an odd number (1 to 17) of
+//   Fourier coefficients whose h + h'' > 0 is proved exactly (Sturm's theorem on its rational
+//   form, certify/exact/implicitize.hpp `trig_positive`), not sampled; implicit: g parses in
+//   x, y, z, has positive degree in z, and its coefficient of the highest power of z is a
+//   nonzero constant (so that a root bound holds over the whole plane).
+// - An ellipse's `angle` (default 0) is taken modulo pi and realised as an exact rational
+//   rotation: cosine (1 - t^2) / (1 + t^2), sine 2t / (1 + t^2), t the double nearest to
+//   tan(angle / 2). It differs from the angle given by about 1e-16 radians; every later
+//   computation (implicit equation, values) uses that same rotation.
+// - Overlapping implicit sites (intersecting or nested circles and ellipses) are accepted:
+//   the signed distances are defined everywhere, and a site inside another site's curve has
+//   the smaller distance only where its own curve is nearer (a nested circle may have an
+//   empty cell).
 // - Identical sites (equal exact field polynomials): the lower index owns the cell; the
 //   other's index is listed in `duplicates` with its owner, for a warning on standard error.
 //   Found by hashing the canonical polynomials: O(n log n).
@@ -30,6 +44,7 @@
 #include "algebra/poly/polynomial.hpp"
 
 #include <array>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -42,16 +57,43 @@ struct SceneError : std::runtime_error {
     using std::runtime_error::runtime_error;
 };
 
-enum class SiteType { point, lp, anisotropic, power, moebius, polynomial };
+enum class SiteType {
+    point,
+    lp,
+    anisotropic,
+    power,
+    moebius,
+    polynomial,
+    circle,
+    ellipse,
+    support,
+    implicit
+};
 const char* to_string(SiteType t);
+/// circle, ellipse, support and implicit: a distance given implicitly by g(x, y, z) = 0.
+bool is_implicit(SiteType t);
+
+/// What an implicit site is made of (the numbers exactly as the scene gives them).
+struct ImplicitSite {
+    Polynomial g{3};      ///< g(x, y, z): the distance at q is one of its roots in z
+    Rational cx, cy;      ///< centre (circle, ellipse, support)
+    Rational r;           ///< circle: radius
+    Rational a, b;        ///< ellipse: semi-axes, a >= b > 0
+    Rational rc{1}, rs{0}; ///< ellipse: the exact rational rotation (rc^2 + rs^2 = 1)
+    std::vector<Rational> fourier; ///< support: f0, f1, f2, ... (odd count)
+};
 
 struct Site {
     SiteType type = SiteType::point;
-    /// The site's location for drawing (p of point-like sites); none for `polynomial`.
+    /// The site's location for drawing (p of point-like sites, c of circles, ellipses and
+    /// support curves); none for `polynomial` and `implicit`.
     std::optional<std::array<double, 2>> location;
-    /// The distance field f(x, y), exact (2 variables).
+    /// The distance field f(x, y), exact (2 variables); zero for implicit sites.
     Polynomial field{2};
+    /// The implicit description, for implicit sites only (shared: sites are copied).
+    std::shared_ptr<const ImplicitSite> implicit;
 };
+
 
 struct Scene {
     std::array<double, 4> domain{0, 0, 0, 0}; ///< xmin, xmax, ymin, ymax (exact doubles)
@@ -61,6 +103,9 @@ struct Scene {
     /// (duplicate index, owner index) for sites whose field equals an earlier site's.
     std::vector<std::pair<int, int>> duplicates;
 };
+
+/// Whether any site of the scene is implicit.
+bool has_implicit_sites(const Scene& scene);
 
 /// Parses and validates; throws SceneError.
 Scene parse_scene(const std::string& json_text);

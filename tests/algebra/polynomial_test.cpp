@@ -94,6 +94,22 @@ TEST_CASE("parse accepts the scene format and reads numbers exactly", "[polynomi
     CHECK(P("0.000000000000000000001", 1) == C(1, Rational(1)) * P("1e-21", 1));
 }
 
+TEST_CASE("parse takes a sign after a binary operator as the sign of the next factor",
+          "[polynomial][parse]") {
+    const Polynomial x = X(2), y = Y(2);
+    CHECK(P("x*-2", 2) == C(2, -2) * x);
+    CHECK(P("x - -y", 2) == x + y);
+    CHECK(P("x + -y", 2) == x - y);
+    CHECK(P("x*+y", 2) == x * y);
+    CHECK(P("x + +1", 1) == X(1) + C(1, 1)); // refused before this fix
+    CHECK(P("2*-x^2", 2) == C(2, -2) * x * x); // the power binds tighter than the sign
+    CHECK(P("y^2*-x^3*-1", 2) == y * y * x.pow(3));
+    CHECK(P("(z+1)*-(z-1)", 3) == C(3, 1) - Z(3).pow(2));
+    CHECK(P("x*--2", 2) == C(2, 2) * x);
+    CHECK_THROWS_AS(P("x*-", 2), PolynomialError);
+    CHECK_THROWS_AS(P("x^-2", 2), PolynomialError); // still no negative exponent
+}
+
 TEST_CASE("parse refuses malformed text with a PolynomialError naming the column",
           "[polynomial][parse]") {
     struct Bad {
@@ -129,7 +145,6 @@ TEST_CASE("parse refuses malformed text with a PolynomialError naming the column
         {"x)", 1, 2},            //
         {"2(x)", 1, 2},          //
         {"x^2^3", 1, 4},         //
-        {"x + +1", 1, 5},        // a sign only at the start of an expression
     };
     for (const auto& b : bad) {
         const std::string msg = parse_error(b.text, b.nvars);

@@ -208,13 +208,8 @@ TEST_CASE("scene: site structure errors", "[scene][errors]") {
     });
 }
 
-TEST_CASE("scene: implicit site types are recognised and refused", "[scene][errors]") {
-    for (const char* t : {"circle", "ellipse", "support", "implicit"}) {
-        INFO(t);
-        CHECK(error_of(with_site(std::string(R"({"type": ")") + t + R"(", "c": [0, 0]})")) ==
-              std::string("sites[1]: type '") + t + "' (an implicit field) is not supported yet");
-    }
-    // FORMATS.md's example scene names one at sites[5].
+TEST_CASE("scene: implicit sites parse into their exact g", "[scene][implicit]") {
+    // FORMATS.md's example scene, whole.
     const std::string formats_example = R"({
   "domain": [-2, 2, -2, 2], "eps": 0.001, "max_box": 0.05,
   "sites": [
@@ -224,11 +219,115 @@ TEST_CASE("scene: implicit site types are recognised and refused", "[scene][erro
     {"type": "power",       "p": [0.0, 0.5], "w": 0.1},
     {"type": "moebius",     "p": [-1.0, 0.5], "v": 1.5, "w": 0.2},
     {"type": "circle",      "c": [0.5, 0.5], "r": 0.1},
-    {"type": "polynomial",  "f": "(x-1)^2 + 2*(y+0.5)^4"}
+    {"type": "ellipse",     "c": [-0.5, 0.2], "a": 0.3, "b": 0.1, "angle": 0.5},
+    {"type": "support",     "c": [1.2, -1.2], "fourier": [0.3, 0.0, 0.0, 0.05, 0.02]},
+    {"type": "polynomial",  "f": "(x-1)^2 + 2*(y+0.5)^4"},
+    {"type": "implicit",    "g": "(x-0.2)^2 + (y-0.1)^2 - (z+0.05)^2"}
   ]
 })";
-    CHECK(error_of(formats_example) ==
-          "sites[5]: type 'circle' (an implicit field) is not supported yet");
+    const Scene s = parse_scene(formats_example);
+    REQUIRE(s.sites.size() == 10);
+    CHECK(has_implicit_sites(s));
+    CHECK(s.duplicates.empty());
+    for (int i : {5, 6, 7, 9}) {
+        INFO(i);
+        CHECK(is_implicit(s.sites[std::size_t(i)].type));
+        REQUIRE(s.sites[std::size_t(i)].implicit);
+        CHECK(s.sites[std::size_t(i)].implicit->g.nvars() == 3);
+    }
+    CHECK(!is_implicit(s.sites[8].type));
+    const Polynomial& circle = s.sites[5].implicit->g;
+    // r is the double nearest 0.1, exactly: g at (0.5 + r, 0.5, 0) vanishes only for it.
+    const Rational r = Rational::from_double(0.1);
+    const Rational on[3] = {Rational(1, 2) + r + r, Rational(1, 2), r};
+    CHECK(circle.evaluate(on).sign() == 0);
+    const Rational off[3] = {Rational(1, 2) + Rational(1, 5), Rational(1, 2), Rational(1, 10)};
+    CHECK(circle.evaluate(off).sign() != 0);
+    // The double 0.1 of a JSON number, exactly, in the circle; "0.05" in g is exact.
+    CHECK(s.sites[5].implicit->r == Rational::from_double(0.1));
+    CHECK(s.sites[9].implicit->g == Polynomial::parse("(x-1/5)^2+(y-1/10)^2-(z+1/20)^2", 3));
+    CHECK(s.sites[5].location == std::array<double, 2>{0.5, 0.5});
+    CHECK(!s.sites[9].location);
+    // The rotation is exact and within 1e-15 of the angle given.
+    const ImplicitSite& e = *s.sites[6].implicit;
+    CHECK(e.rc * e.rc + e.rs * e.rs == Rational(1));
+    CHECK(std::abs(e.rc.to_double_down() - std::cos(0.5)) < 1e-15);
+    CHECK(std::abs(e.rs.to_double_down() - std::sin(0.5)) < 1e-15);
+    CHECK(e.g.degree(2) == 8);
+    CHECK(s.sites[7].implicit->g.degree(2) == 4);
+    // An angle is taken modulo pi: 0.5 + pi gives the same ellipse, hence the same g.
+    const Scene t = parse_scene(with_site(
+        R"({"type": "ellipse", "c": [-0.5, 0.2], "a": 0.3, "b": 0.1, "angle": 3.641592653589793})"));
+    CHECK(t.sites[1].implicit->g == e.g);
+    // Identical implicit sites are duplicates; a circle and an implicit site with its cone are
+    // not (they take different roots).
+    const Scene d = parse_scene(R"({"domain": [-2, 2, -2, 2], "sites": [
+        {"type": "circle", "c": ["1/5", "1/10"], "r": "1/20"},
+        {"type": "implicit", "g": "(x-0.2)^2 + (y-0.1)^2 - (z+0.05)^2"},
+        {"type": "circle", "c": ["1/5", "1/10"], "r": 0.05},
+        {"type": "circle", "c": ["1/5", "1/10"], "r": "0.05"}]})");
+    CHECK(d.duplicates == std::vector<std::pair<int, int>>{{3, 0}});
+}
+
+TEST_CASE("scene: bad implicit sites are refused with their place", "[scene][implicit][errors]") {
+    check_all({
+        {with_site(R"({"type": "circle", "c": [0, 0], "r": -0.1})"), "sites[1].r is negative"},
+        {with_site(R"({"type": "circle", "c": [0, 0]})"), "sites[1]: missing member 'r'"},
+        {with_site(R"({"type": "circle", "p": [0, 0], "r": 1})"),
+         "sites[1]: unknown member 'p'"},
+        {with_site(R"({"type": "circle", "c": [0], "r": 1})"),
+         "sites[1].c: expected [x, y], two numbers"},
+        {with_site(R"({"type": "ellipse", "c": [0, 0], "a": 0.1, "b": 0.3})"),
+         "sites[1].b exceeds a (a >= b > 0 is required)"},
+        {with_site(R"({"type": "ellipse", "c": [0, 0], "a": 0.1, "b": 0})"),
+         "sites[1].b is not positive"},
+        {with_site(R"({"type": "ellipse", "c": [0, 0], "a": 0.1, "b": -0.05})"),
+         "sites[1].b is not positive"},
+        {with_site(R"({"type": "ellipse", "c": [0, 0], "a": 0.1})"),
+         "sites[1]: missing member 'b'"},
+        {with_site(R"({"type": "ellipse", "c": [0, 0], "a": 0.1, "b": 0.05, "angle": "x"})"),
+         std::string("sites[1].angle: \"x\"") +
+             R"( is not a number (a string holds an exact rational such as "1/3" or "0.1"))"},
+        // h = 1 + 0.4 cos 2t: h + h'' = 1 - 1.2 cos 2t < 0 at t = 0.
+        {with_site(R"({"type": "support", "c": [0, 0], "fourier": [1, 0, 0, 0.4, 0]})"),
+         "sites[1].fourier does not define a convex curve (h + h'' is not positive for every t)"},
+        // h + h'' = 1 - 3 (1/3) cos 2t = 1 - cos 2t: zero at t = 0 and pi, positive elsewhere
+        // (a sampled test could miss it; the exact one must not).
+        {with_site(R"({"type": "support", "c": [0, 0], "fourier": [1, 0, 0, "1/3", 0]})"),
+         "sites[1].fourier does not define a convex curve (h + h'' is not positive for every t)"},
+        // 1 - 8 (1/8) sin 3t... = 1 - sin 3t: touches 0 at t = pi/6 only.
+        {with_site(R"({"type": "support", "c": [0, 0], "fourier": [1, 0, 0, 0, 0, 0, "1/8"]})"),
+         "sites[1].fourier does not define a convex curve (h + h'' is not positive for every t)"},
+        {with_site(R"({"type": "support", "c": [0, 0], "fourier": [-0.1]})"),
+         "sites[1].fourier does not define a convex curve (h + h'' is not positive for every t)"},
+        {with_site(R"({"type": "support", "c": [0, 0], "fourier": [1, 0]})"),
+         "sites[1].fourier: expected an array of 1, 3, 5, ... or 17 numbers (f0, then a cosine "
+         "and a sine coefficient for each harmonic)"},
+        {with_site(R"({"type": "support", "c": [0, 0], "fourier": []})"),
+         "sites[1].fourier: expected an array of 1, 3, 5, ... or 17 numbers (f0, then a cosine "
+         "and a sine coefficient for each harmonic)"},
+        {with_site(R"({"type": "implicit", "g": "x^2 + y^2 - (z+"})"),
+         "sites[1].g: unexpected end of polynomial at column 16"},
+        {with_site(R"({"type": "implicit", "g": "x^2 + w"})"),
+         "sites[1].g: unexpected 'w' at column 7"},
+        {with_site(R"({"type": "implicit", "g": 3})"),
+         "sites[1].g: expected a string holding a polynomial in x, y, z, found a number"},
+        {with_site(R"({"type": "implicit", "g": "x^2 + y^2 - 1"})"),
+         "sites[1].g does not contain z (the distance is a root in z)"},
+        {with_site(R"({"type": "implicit", "g": "x*z^2 - 1"})"),
+         "sites[1].g has a coefficient of z^2 that depends on x, y (a nonzero constant is "
+         "needed for a root bound)"},
+        {with_site(R"({"type": "polynomial", "f": "x + z"})"),
+         "sites[1].f: variable z is not allowed here at column 5"},
+    });
+    // Convex support functions pass: h = 1 + 0.3 cos 2t (h + h'' = 1 - 0.9 cos 2t > 0) and
+    // one touching the bound from above (1 - (1/3 - 1/300) 3 cos 2t > 0).
+    CHECK_NOTHROW(parse_scene(
+        with_site(R"({"type": "support", "c": [0, 0], "fourier": [1, 0, 0, 0.3, 0]})")));
+    CHECK_NOTHROW(parse_scene(
+        with_site(R"({"type": "support", "c": [0, 0], "fourier": [1, 0, 0, "99/300", 0]})")));
+    // The parser fix reaches scenes: a sign after an operator.
+    CHECK_NOTHROW(parse_scene(with_site(R"({"type": "implicit", "g": "x^2 + y^2*-1 + -z"})")));
 }
 
 TEST_CASE("scene: site value errors", "[scene][errors]") {
@@ -738,10 +837,6 @@ TEST_CASE("random: the documented distributions", "[random]") {
 }
 
 TEST_CASE("random: refused requests", "[random]") {
-    CHECK_THROWS_WITH(random_scene_json("circle", 10, 1, square),
-                      "random scenes of type 'circle' (an implicit field) are not supported yet");
-    CHECK_THROWS_WITH(random_scene_json("ellipse", 10, 1, square),
-                      "random scenes of type 'ellipse' (an implicit field) are not supported yet");
     CHECK_THROWS_AS(random_scene_json("lp6", 10, 1, square), std::invalid_argument);
     CHECK_THROWS_AS(random_scene_json("point", 0, 1, square), std::invalid_argument);
     CHECK_THROWS_AS(random_scene_json("point", 10, 1, {1, 0, 0, 1}), std::invalid_argument);

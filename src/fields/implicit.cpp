@@ -1,0 +1,424 @@
+// Implicit distance fields. See implicit.hpp for what is proved and how.
+#include "src/fields/implicit.hpp"
+
+#include "algebra/numeric/rounding.hpp"
+#include "algebra/roots/isolate.hpp"
+
+#include <flint/fmpq_mpoly.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <optional>
+
+namespace algvor {
+
+namespace {
+
+constexpr double inf = std::numeric_limits<double>::infinity();
+
+Interval enclose(const Rational& q) {
+    return {q.to_double_down(), q.to_double_up()};
+}
+
+Grid<Interval> enclose_coefficients(const Polynomial& g) {
+    const Grid<Rational> q = g.dense();
+    Grid<Interval> out(q.nvars, q.deg);
+    for (std::size_t k = 0; k < q.c.size(); ++k)
+        out.c[k] = enclose(q.c[k]);
+    return out;
+}
+
+Polynomial partial(const Polynomial& g, int var) {
+    Polynomial d(g.nvars());
+    fmpq_mpoly_derivative(d.get(), g.get(), var, g.ctx());
+    return d;
+}
+
+/// sqrt of an enclosure of a nonnegative number (negative parts clipped: callers pass sums of
+/// squares). A correctly rounded sqrt, in whatever mode, is within one ulp: step out by one.
+Interval isqrt(const Interval& a) {
+    const double lo = a.lo > 0 ? std::nextafter(std::sqrt(a.lo), 0.0) : 0.0;
+    const double hi = std::nextafter(std::sqrt(std::max(a.hi, 0.0)), inf);
+    return {std::max(lo, 0.0), hi};
+}
+
+/// Under an UpwardRounding guard: the coefficients in z of g(x, y, z), for x, y enclosed.
+Grid<Interval> coefficients_in_z(const Grid<Interval>& g, const Interval& X, const Interval& Y) {
+    Grid<Interval> out(1, {g.deg[2], 0, 0});
+    for (int k = 0; k <= g.deg[2]; ++k) {
+        Interval acc{0, 0};
+        for (int j = g.deg[1]; j >= 0; --j) {
+            Interval row{0, 0};
+            for (int i = g.deg[0]; i >= 0; --i)
+                row = iadd(imul(row, X), g.at(i, j, k));
+            acc = iadd(imul(acc, Y), row);
+        }
+        out.c[std::size_t(k)] = acc;
+    }
+    return out;
+}
+
+/// z = lo + t w for the unit parameters [t0, t1] of an interval [lo, lo + w] (guard held).
+Interval from_unit(const Interval& I, double t0, double t1) {
+    const Interval w = isub(Interval::point(I.hi), Interval::point(I.lo));
+    const Interval a = iadd(Interval::point(I.lo), imul(Interval::point(t0), w));
+    const Interval b = iadd(Interval::point(I.lo), imul(Interval::point(t1), w));
+    return {std::max(a.lo, I.lo), std::min(b.hi, I.hi)};
+}
+
+double magnitude(const Interval& a) {
+    return std::max(std::fabs(a.lo), std::fabs(a.hi));
+}
+
+Patch constant_patch(const Interval& r, int nvars) {
+    Patch p(nvars, {0, 0, 0});
+    if (!(std::isfinite(r.lo) && std::isfinite(r.hi))) {
+        p.c[0] = 0; // unbounded: a valid, useless enclosure
+        p.rad = inf;
+        return p;
+    }
+    p.c[0] = r.mid();
+    p.rad = up(std::max(r.hi - p.c[0], p.c[0] - r.lo));
+    return p;
+}
+
+} // namespace
+
+ImplicitField::ImplicitField(const Site& site) : type_(site.type), im_(site.implicit) {
+    if (!im_ || !is_implicit(type_))
+        throw std::invalid_argument("ImplicitField: not an implicit site");
+    g_ = enclose_coefficients(im_->g);
+    gx_ = enclose_coefficients(partial(im_->g, 0));
+    gy_ = enclose_coefficients(partial(im_->g, 1));
+    gz_ = enclose_coefficients(partial(im_->g, 2));
+    cx_ = enclose(im_->cx);
+    cy_ = enclose(im_->cy);
+    r_ = enclose(im_->r);
+    UpwardRounding guard;
+    if (type_ == SiteType::ellipse) {
+        const Interval a = enclose(im_->a), b = enclose(im_->b);
+        a2_ = imul(a, a);
+        b2_ = imul(b, b);
+        rc_ = enclose(im_->rc);
+        rs_ = enclose(im_->rs);
+        // h + h'' is the radius of curvature, between b^2/a and a^2/b, and b <= h <= a, so
+        // |h''| <= a^2 / b.
+        k2_ = idiv(a2_, b).hi;
+    } else if (type_ == SiteType::support) {
+        for (const Rational& f : im_->fourier)
+            fourier_.push_back(enclose(f));
+        K_ = int(fourier_.size() / 2);
+        Interval s{0, 0};
+        for (std::size_t i = 1; i < fourier_.size(); ++i) {
+            const long k = long((i + 1) / 2);
+            s = iadd(s, imul_si(Interval::point(magnitude(fourier_[i])), k * k));
+        }
+        k2_ = s.hi;
+    }
+}
+
+Interval ImplicitField::phi(double x, double y, const Interval& c, const Interval& s) const {
+    // Guard held by the caller. phi = n . (q - c) - h(n).
+    const Interval dx = isub(Interval::point(x), cx_), dy = isub(Interval::point(y), cy_);
+    const Interval lin = iadd(imul(c, dx), imul(s, dy));
+    Interval h{0, 0};
+    if (type_ == SiteType::ellipse) {
+        const Interval pu = iadd(imul(c, rc_), imul(s, rs_));
+        const Interval pv = isub(imul(s, rc_), imul(c, rs_));
+        h = isqrt(iadd(imul(a2_, imul(pu, pu)), imul(b2_, imul(pv, pv))));
+    } else {
+        h = fourier_[0];
+        Interval ck = c, sk = s; // cos kt, sin kt by complex powers
+        for (int k = 1; k <= K_; ++k) {
+            h = iadd(h, iadd(imul(fourier_[std::size_t(2 * k - 1)], ck),
+                             imul(fourier_[std::size_t(2 * k)], sk)));
+            const Interval nc = isub(imul(ck, c), imul(sk, s));
+            const Interval ns = iadd(imul(sk, c), imul(ck, s));
+            ck = nc;
+            sk = ns;
+        }
+    }
+    return isub(lin, h);
+}
+
+Interval ImplicitField::support_window(double x, double y) const {
+    // Branch and bound for max_t phi(t) over the directions n(s) = ((1 - s^2), 2 s) / (1 + s^2)
+    // and -n(s), s in [-1, 1]: the two halves of the circle. Between samples s0 < s1 the angle
+    // changes by 2 (atan s1 - atan s0) <= 2 (s1 - s0), and phi exceeds the larger end value by
+    // at most K2 gap^2 / 8 (K2 >= sup |phi''| = sup |n . (q - c) + h''|).
+    UpwardRounding guard;
+    const double k2 =
+        iadd(iadd(Interval::point(k2_), Interval::point(magnitude(isub(Interval::point(x), cx_)))),
+             Interval::point(magnitude(isub(Interval::point(y), cy_))))
+            .hi;
+    auto direction = [&](double s, int half) {
+        const Interval S = Interval::point(s);
+        const Interval den = iadd(Interval::point(1), imul(S, S));
+        Interval c = idiv(isub(Interval::point(1), imul(S, S)), den);
+        Interval sn = idiv(imul_si(S, 2), den);
+        if (half < 0) {
+            c = ineg(c);
+            sn = ineg(sn);
+        }
+        return phi(x, y, c, sn);
+    };
+    struct Gap {
+        double s0, s1;
+        int half;
+        Interval p0, p1;
+    };
+    std::vector<Gap> gaps, next;
+    constexpr int start = 32;
+    for (int half : {1, -1}) {
+        Interval prev = direction(-1.0, half);
+        for (int j = 1; j <= 2 * start; ++j) {
+            const double s = -1.0 + double(j) / start;
+            const Interval cur = direction(s, half);
+            gaps.push_back({s - 1.0 / start, s, half, prev, cur});
+            prev = cur;
+        }
+    }
+    double L = -inf, U = inf;
+    for (int level = 0; level < 60; ++level) {
+        L = -inf;
+        for (const Gap& g : gaps)
+            L = std::max({L, g.p0.lo, g.p1.lo});
+        next.clear();
+        U = -inf;
+        for (const Gap& g : gaps) {
+            const Interval gap = imul_si(isub(Interval::point(g.s1), Interval::point(g.s0)), 2);
+            const double ub = iadd(Interval::point(std::max(g.p0.hi, g.p1.hi)),
+                                   idiv_si(imul(Interval::point(k2), imul(gap, gap)), 8))
+                                  .hi;
+            if (ub >= L) {
+                next.push_back(g);
+                U = std::max(U, ub);
+            }
+        }
+        // 2^-24 of the scale: enough to separate the distance from the other critical values
+        // in all but near-ties, which the caller refines further.
+        if (U - L <= 0x1p-24 * (1 + std::fabs(L)) || next.size() > 2048)
+            break;
+        gaps.clear();
+        for (const Gap& g : next) {
+            const double m = 0.5 * (g.s0 + g.s1);
+            const Interval pm = direction(m, g.half);
+            gaps.push_back({g.s0, m, g.half, g.p0, pm});
+            gaps.push_back({m, g.s1, g.half, pm, g.p1});
+        }
+    }
+    return {L, U};
+}
+
+Interval ImplicitField::refine_in(double x, double y, Interval w, bool first_only) const {
+    // The roots of g(q, .) in the window w; the distance is one of them (first_only: the
+    // first), so their hull within w encloses it.
+    Grid<Interval> coef;
+    {
+        UpwardRounding guard;
+        coef = coefficients_in_z(g_, Interval::point(x), Interval::point(y));
+    }
+    if (!(w.hi > w.lo))
+        return w;
+    if (!first_only) {
+        const Patch p = from_power(coef, Box{1, {w.lo, 0, 0}, {w.hi, 0, 0}});
+        const std::vector<RootInterval> roots = isolate_roots(p);
+        if (roots.empty())
+            return w;
+        UpwardRounding guard;
+        return from_unit(w, roots.front().lo, roots.back().hi);
+    }
+    // The smallest root >= 0 in [0, B]: search from slightly below 0, so that a root at 0
+    // itself is inside the window and isolated rather than an end that the enclosure cannot
+    // pin down; roots proved negative are skipped.
+    if (coef.c[0].lo == 0 && coef.c[0].hi == 0)
+        return {0, 0}; // g(q, 0) = 0 exactly
+    const double below = -0x1p-20 * w.hi;
+    const Interval sw{below, w.hi};
+    const Patch p = from_power(coef, Box{1, {sw.lo, 0, 0}, {sw.hi, 0, 0}});
+    const std::vector<RootInterval> roots = isolate_roots(p);
+    UpwardRounding guard;
+    for (std::size_t k = 0; k < roots.size(); ++k) {
+        const Interval z = from_unit(sw, roots[k].lo, roots[k].hi);
+        if (z.hi < 0)
+            continue;
+        if (z.lo >= 0)
+            return z;
+        // Straddles 0: the root(s) there may be negative; then the next root is the answer.
+        const double hi =
+            k + 1 < roots.size() ? from_unit(sw, roots[k + 1].lo, roots[k + 1].hi).hi : z.hi;
+        return {0, hi};
+    }
+    return {inf, inf};
+}
+
+Interval ImplicitField::value(double x, double y) const {
+    switch (type_) {
+    case SiteType::circle: {
+        UpwardRounding guard;
+        const Interval dx = isub(Interval::point(x), cx_), dy = isub(Interval::point(y), cy_);
+        return isub(isqrt(iadd(imul(dx, dx), imul(dy, dy))), r_);
+    }
+    case SiteType::implicit: {
+        Interval B;
+        {
+            UpwardRounding guard;
+            const Grid<Interval> coef =
+                coefficients_in_z(g_, Interval::point(x), Interval::point(y));
+            // Cauchy: every root has |z| < 1 + max_k |a_k| / |a_d| (a_d a nonzero constant).
+            const int d = coef.deg[0];
+            double m = 0;
+            for (int k = 0; k < d; ++k)
+                m = std::max(m, magnitude(coef.c[std::size_t(k)]));
+            const double ad = std::min(std::fabs(coef.c[std::size_t(d)].lo),
+                                       std::fabs(coef.c[std::size_t(d)].hi));
+            B = {0, iadd(Interval::point(1), idiv(Interval::point(m), Interval::point(ad))).hi};
+        }
+        return refine_in(x, y, B, true);
+    }
+    default: {
+        Interval w = support_window(x, y);
+        const Interval z = refine_in(x, y, w, false);
+        return {std::max(w.lo, z.lo), std::min(w.hi, z.hi)};
+    }
+    }
+}
+
+Interval ImplicitField::window(const Box& box) const {
+    const double mx = 0.5 * (box.lo[0] + box.hi[0]), my = 0.5 * (box.lo[1] + box.hi[1]);
+    if (type_ != SiteType::implicit) {
+        // d is 1-Lipschitz: within the half-diagonal of its value at the centre (mx, my may be
+        // rounded: the half-diagonal is taken from the rounded centre to the far corners).
+        const Interval v = value(mx, my);
+        UpwardRounding guard;
+        const double hx = std::max(box.hi[0] - mx, mx - box.lo[0]);
+        const double hy = std::max(box.hi[1] - my, my - box.lo[1]);
+        const double R = isqrt(iadd(imul(Interval::point(hx), Interval::point(hx)),
+                                    imul(Interval::point(hy), Interval::point(hy))))
+                             .hi;
+        Interval I = {isub(Interval::point(v.lo), Interval::point(R)).lo,
+                      iadd(Interval::point(v.hi), Interval::point(R)).hi};
+        if (type_ == SiteType::circle)
+            I.lo = std::max(I.lo, -r_.hi);
+        return I;
+    }
+    // implicit: [0, B], B a Cauchy bound over the box; +infinity on top unless a root in
+    // [0, B] is proved for every q (g(q, 0) of certain sign, opposite to a_d's, or zero).
+    Interval g0;
+    const double B = cauchy_bound(box, g0);
+    const Interval ad = g_.at(0, 0, g_.deg[2]);
+    const bool exists = (ad.lo > 0 && g0.hi <= 0) || (ad.hi < 0 && g0.lo >= 0);
+    return {0, exists ? B : inf};
+}
+
+double ImplicitField::cauchy_bound(const Box& box, Interval& g0) const {
+    // Every root has |z| < 1 + max_k sup |a_k| / |a_d| over the box (a_d a nonzero constant).
+    const int d = g_.deg[2];
+    double m = 0;
+    g0 = {0, 0};
+    for (int k = 0; k < d; ++k) {
+        Grid<Interval> slice(2, {g_.deg[0], g_.deg[1], 0});
+        for (int j = 0; j <= g_.deg[1]; ++j)
+            for (int i = 0; i <= g_.deg[0]; ++i)
+                slice.at(i, j) = g_.at(i, j, k);
+        const Patch p = from_power(slice, box);
+        const Interval bound{min_bound(p), max_bound(p)};
+        m = std::max(m, magnitude(bound));
+        if (k == 0)
+            g0 = bound;
+    }
+    UpwardRounding guard;
+    const Interval ad = g_.at(0, 0, d);
+    const double amin = std::min(std::fabs(ad.lo), std::fabs(ad.hi));
+    return iadd(Interval::point(1), idiv(Interval::point(m), Interval::point(amin))).hi;
+}
+
+Interval ImplicitField::range(const Box& box) const {
+    const Interval I = window(box);
+    const bool bounded = std::isfinite(I.hi);
+    Interval search = I;
+    if (!bounded) { // the lower end is still searched for in [0, B]
+        Interval g0;
+        search.hi = cauchy_bound(box, g0);
+    }
+    const Patch p = from_power(
+        g_, Box{3, {box.lo[0], box.lo[1], search.lo}, {box.hi[0], box.hi[1], search.hi}});
+    // The envelopes m_g and M_g: per power of the z Bernstein basis, the least and greatest
+    // coefficient over the (x, y) grid.
+    const int dz = p.deg[2];
+    Patch mg(1, {dz, 0, 0}), Mg(1, {dz, 0, 0});
+    mg.rad = Mg.rad = p.rad;
+    for (int k = 0; k <= dz; ++k) {
+        double lo = inf, hi = -inf;
+        for (int j = 0; j <= p.deg[1]; ++j)
+            for (int i = 0; i <= p.deg[0]; ++i) {
+                lo = std::min(lo, p.at(i, j, k));
+                hi = std::max(hi, p.at(i, j, k));
+            }
+        mg.c[std::size_t(k)] = lo;
+        Mg.c[std::size_t(k)] = hi;
+    }
+    IsolateOptions opt;
+    opt.width = opt.cluster_width = 0x1p-24;
+    // Roots in I can only be where m_g <= 0 <= M_g. At an end where m_g > 0 (M_g < 0) the
+    // first (last) such place is the first (last) root of m_g (M_g).
+    auto end_root = [&](int end) -> std::optional<double> {
+        const std::size_t k = end == 0 ? 0 : std::size_t(dz);
+        const Patch* which = nullptr;
+        if (mg.c[k] - mg.rad > 0)
+            which = &mg;
+        else if (Mg.c[k] + Mg.rad < 0)
+            which = &Mg;
+        if (!which)
+            return end == 0 ? 0.0 : 1.0;
+        const auto roots = isolate_roots(*which, opt);
+        if (roots.empty())
+            return std::nullopt; // g has one sign on box x I: no root there
+        return end == 0 ? roots.front().lo : roots.back().hi;
+    };
+    const auto t0 = end_root(0);
+    const auto t1 = end_root(1);
+    if (!t0 || !t1) // no root in I for any q of the box: only possible for `implicit`
+        return bounded ? I : Interval{inf, inf};
+    UpwardRounding guard;
+    const Interval z = from_unit(search, *t0, *t1);
+    return {z.lo, bounded ? z.hi : inf};
+}
+
+std::array<Interval, 2> ImplicitField::gradient(const Box& box) const {
+    const Interval J = range(box);
+    const bool lipschitz = type_ != SiteType::implicit;
+    const Interval all = lipschitz ? Interval{-1, 1} : Interval{-inf, inf};
+    if (!(std::isfinite(J.lo) && std::isfinite(J.hi)))
+        return {all, all};
+    const Box b3{3, {box.lo[0], box.lo[1], J.lo}, {box.hi[0], box.hi[1], J.hi}};
+    auto bounds = [&](const Grid<Interval>& g) {
+        const Patch p = from_power(g, b3);
+        return Interval{min_bound(p), max_bound(p)};
+    };
+    const Interval gz = bounds(gz_);
+    if (gz.contains_zero())
+        return {all, all};
+    const Interval gx = bounds(gx_), gy = bounds(gy_);
+    UpwardRounding guard;
+    std::array<Interval, 2> out = {ineg(idiv(gx, gz)), ineg(idiv(gy, gz))};
+    if (lipschitz)
+        for (Interval& v : out)
+            v = {std::max(v.lo, -1.0), std::min(v.hi, 1.0)};
+    return out;
+}
+
+Patch ImplicitField::on_box(const Box& box) const {
+    return constant_patch(range(box), 2);
+}
+
+Patch ImplicitField::on_segment(int fixed_axis, double c, double lo, double hi) const {
+    Box b{2, {0, 0, 0}, {0, 0, 0}};
+    b.lo[std::size_t(fixed_axis)] = b.hi[std::size_t(fixed_axis)] = c;
+    b.lo[std::size_t(1 - fixed_axis)] = lo;
+    b.hi[std::size_t(1 - fixed_axis)] = hi;
+    return constant_patch(range(b), 1);
+}
+
+} // namespace algvor

@@ -1,0 +1,77 @@
+// Implicit distance fields (the paper's Section 3): circle, ellipse, support, implicit.
+//
+// Contract
+// - An `ImplicitField` stands for the distance d(q) of one implicit site (scene.hpp), a root
+//   in z of its exact g(x, y, z) (certify/exact/implicitize.hpp). Which root (FORMATS.md):
+//   * circle: |q - c| - r, the larger root of the cone; negative inside the circle.
+//   * ellipse, support: the signed Euclidean distance to a convex curve,
+//     d(q) = max_t phi(t), phi(t) = n(t) . (q - c) - h(t), n(t) = (cos t, sin t), h the
+//     support function (for the ellipse h(t) = sqrt(a^2 (n . u)^2 + b^2 (n . v)^2), u, v its
+//     axes). Negative inside.
+//   * implicit: the smallest root z >= 0 of g(q, z); +infinity where there is none.
+// - `value(x, y)`: an enclosure of d(q), proved as follows. circle: closed form in interval
+//   arithmetic. ellipse, support: a branch and bound over the circle of directions gives
+//   [L, U] with L <= max phi <= U (L from interval values of phi at sampled directions, U
+//   from those plus the bound |phi''| <= K2 times gap^2 / 8 over each gap between samples);
+//   that window is what proves which root is the distance: the roots of g(q, .) in it are
+//   then isolated (Descartes, algebra/roots) and their hull, within [L, U], is the answer,
+//   tight to about 2^-40 of the window when one root is there. Spurious roots of g (other
+//   critical values of phi, the negated ones of the even ellipse equation) cannot be taken:
+//   only roots inside the proved window count. implicit: the roots of g(q, .) in [0, B], B a
+//   Cauchy bound; the first isolating interval holds the smallest.
+// - `range(box)`: the paper's Section 3.1 field bound. I = a window of the distances over
+//   the box (value at the centre +- the half-diagonal, d being 1-Lipschitz, for circle,
+//   ellipse, support; [0, B] with B a Cauchy bound over the box for implicit), the 3-variate
+//   Bernstein patch of g over box x I, the coefficient envelopes m_g(z) = sum_k min_ij
+//   c_ijk B_k(z) and M_g(z) (max), and their first/last roots in I bound the roots in I of
+//   g(q, .) for every q in the box, hence d. `on_box` returns that range as a degree-0 patch
+//   (mid +- rad), which is what the filter of Algorithm 2 reads. For `implicit` the upper end
+//   is +infinity unless a root is proved for every q of the box (g(q, 0) of certain sign,
+//   opposite to that of the leading coefficient).
+// - `gradient(box)`: enclosures of (d_x, d_y) over the box by implicit differentiation,
+//   -g_x / g_z and -g_y / g_z over box x J, J = range(box). Valid where g_z excludes 0 on
+//   box x J: then g(q, .) has at most one root in J, so d is that smooth branch. Otherwise
+//   [-inf, inf] (circle, ellipse, support intersect with [-1, 1]: d is 1-Lipschitz).
+// - `exact()` is g (3 variables). degree(axis) is 0: the patches are constant enclosures.
+// - Never throws on valid input; an enclosure that cannot be decided is wide, not wrong.
+#pragma once
+
+#include "src/fields/field.hpp"
+
+#include <array>
+
+namespace algvor {
+
+class ImplicitField final : public Field {
+  public:
+    explicit ImplicitField(const Site& site); ///< site.implicit must be set
+    int degree(int) const override { return 0; }
+    Patch on_box(const Box& box) const override;
+    Patch on_segment(int fixed_axis, double c, double lo, double hi) const override;
+    Interval value(double x, double y) const override;
+    const Polynomial& exact() const override { return im_->g; }
+
+    /// Enclosure of d over the box (Section 3.1).
+    Interval range(const Box& box) const;
+    /// Enclosures of the partial derivatives of d over the box.
+    std::array<Interval, 2> gradient(const Box& box) const;
+    SiteType type() const { return type_; }
+
+  private:
+    Interval window(const Box& box) const;
+    double cauchy_bound(const Box& box, Interval& g0) const;
+    Interval support_window(double x, double y) const;
+    Interval refine_in(double x, double y, Interval w, bool first_only) const;
+    Interval phi(double x, double y, const Interval& c, const Interval& s) const;
+
+    SiteType type_;
+    std::shared_ptr<const ImplicitSite> im_;
+    Grid<Interval> g_;            ///< monomial coefficients of g, enclosed
+    Grid<Interval> gx_, gy_, gz_; ///< of its partial derivatives
+    Interval cx_, cy_, r_, a2_, b2_, rc_, rs_;
+    std::vector<Interval> fourier_;
+    double k2_ = 0; ///< sup |h''| (rounded up)
+    int K_ = 1;     ///< harmonics of the support function
+};
+
+} // namespace algvor
