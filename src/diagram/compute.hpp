@@ -6,8 +6,10 @@
 //   of cells and of the Voronoi graph. It is a pure function of the scene and the options:
 //   the same input gives the same Diagram, bit for bit, for any thread count.
 // - eps and max_box: the options override the scene's.
-// - It never throws for a valid scene; degenerate places it cannot prove become vertices
-//   with certificate `unresolved` (counted in stats), and no cell is lost.
+// - It never throws for a valid scene of explicit sites; degenerate places it cannot prove
+//   become vertices with certificate `unresolved` (counted in stats), and no cell is lost.
+// - Scenes with implicit sites (circle, ellipse, support, implicit) throw SceneError naming
+//   the first one: their bisectors are not meshed yet.
 #pragma once
 
 #include "src/diagram/diagram.hpp"
