@@ -218,6 +218,78 @@ bool trig_positive(const std::vector<Rational>& u) {
     return roots == 0;
 }
 
+namespace {
+
+/// f (3 variables, z absent) as a squarefree polynomial in x, y, made monic.
+Polynomial squarefree_in_xy(const Polynomial& f) {
+    if (f.is_zero() || f.degree(2) != 0)
+        throw EliminationError("bisector: the elimination vanishes identically");
+    fmpq_mpoly_factor_t fac;
+    fmpq_mpoly_factor_init(fac, f.ctx());
+    if (!fmpq_mpoly_factor_squarefree(fac, f.get(), f.ctx())) {
+        fmpq_mpoly_factor_clear(fac, f.ctx());
+        throw EliminationError("bisector: FLINT could not factor");
+    }
+    Polynomial kept(3, Rational(1));
+    for (slong i = 0; i < fac->num; ++i)
+        fmpq_mpoly_mul(kept.get(), kept.get(), fac->poly + i, f.ctx());
+    fmpq_mpoly_factor_clear(fac, f.ctx());
+    Polynomial out(2);
+    const slong n = fmpq_mpoly_length(kept.get(), kept.ctx());
+    ulong e3[3];
+    fmpq_t c;
+    fmpq_init(c);
+    for (slong k = 0; k < n; ++k) {
+        fmpq_mpoly_get_term_exp_ui(e3, kept.get(), k, kept.ctx());
+        fmpq_mpoly_get_term_coeff_fmpq(c, kept.get(), k, kept.ctx());
+        const ulong e2[2] = {e3[0], e3[1]};
+        fmpq_mpoly_push_term_fmpq_ui(out.get(), c, e2, out.ctx());
+    }
+    fmpq_clear(c);
+    fmpq_mpoly_sort_terms(out.get(), out.ctx());
+    fmpq_mpoly_combine_like_terms(out.get(), out.ctx());
+    fmpq_mpoly_make_monic(out.get(), out.get(), out.ctx());
+    return out;
+}
+
+} // namespace
+
+Polynomial bisector_polynomial(const Polynomial& ga, const Polynomial& gb) {
+    if (ga.nvars() != 3 || gb.nvars() != 3)
+        throw std::invalid_argument("bisector_polynomial: polynomials in x, y, z are needed");
+    return squarefree_in_xy(resultant(ga, gb, 2));
+}
+
+Polynomial bisector_polynomial_explicit(const Polynomial& g, const Polynomial& f) {
+    if (g.nvars() != 3 || f.nvars() != 2)
+        throw std::invalid_argument(
+            "bisector_polynomial_explicit: g in x, y, z and f in x, y are needed");
+    // f as a polynomial in 3 variables (z absent), then g(x, y, f).
+    Polynomial f3(3);
+    {
+        const slong n = fmpq_mpoly_length(f.get(), f.ctx());
+        ulong e2[2];
+        fmpq_t c;
+        fmpq_init(c);
+        for (slong k = 0; k < n; ++k) {
+            fmpq_mpoly_get_term_exp_ui(e2, f.get(), k, f.ctx());
+            fmpq_mpoly_get_term_coeff_fmpq(c, f.get(), k, f.ctx());
+            const ulong e3[3] = {e2[0], e2[1], 0};
+            fmpq_mpoly_push_term_fmpq_ui(f3.get(), c, e3, f3.ctx());
+        }
+        fmpq_clear(c);
+        fmpq_mpoly_sort_terms(f3.get(), f3.ctx());
+        fmpq_mpoly_combine_like_terms(f3.get(), f3.ctx());
+    }
+    const Polynomial x = Polynomial::variable(3, 0), y = Polynomial::variable(3, 1);
+    const fmpq_mpoly_struct* vals[3] = {x.get(), y.get(), f3.get()};
+    Polynomial r(3);
+    if (!fmpq_mpoly_compose_fmpq_mpoly(
+            r.get(), g.get(), const_cast<fmpq_mpoly_struct* const*>(vals), g.ctx(), r.ctx()))
+        throw EliminationError("bisector_polynomial_explicit: FLINT could not compose");
+    return squarefree_in_xy(r);
+}
+
 Polynomial circle_offset(const Rational& cx, const Rational& cy, const Rational& r) {
     if (r.sign() < 0)
         throw std::invalid_argument("circle_offset: negative radius");

@@ -48,6 +48,20 @@ Polynomial ellipse_offset(const Rational& cx, const Rational& cy, const Rational
 Polynomial support_offset(const Rational& cx, const Rational& cy,
                           const std::vector<Rational>& fourier);
 
+/// Bisector polynomials, for meshing pairs that involve implicit fields (not used by the
+/// meshing yet): polynomials in x, y (2 variables) whose zero set contains the bisector.
+/// - of two implicit fields: Res_z(g_a, g_b), squarefree, its constant factor dropped. It also
+///   vanishes where other roots of g_a and g_b agree (spurious branches: a caller keeps only
+///   the points where the value enclosures of both fields agree).
+/// - of an implicit and an explicit field: g(x, y, f(x, y)), squarefree.
+/// Degrees found (x and y each): circle-circle 2 (the hyperbola; the resultant is its
+/// square), ellipse-circle 12, support (K = 2)-circle 10, ellipse-point field 16,
+/// ellipse-ellipse 28 (about 2 s).
+/// EliminationError when the result vanishes identically (g_a, g_b share a factor) or FLINT
+/// fails; std::invalid_argument for wrong variable counts.
+Polynomial bisector_polynomial(const Polynomial& ga, const Polynomial& gb);
+Polynomial bisector_polynomial_explicit(const Polynomial& g, const Polynomial& f);
+
 /// The largest k with f(2k-1) or f(2k) nonzero, at least 1: the highest harmonic of h.
 int support_harmonics(const std::vector<Rational>& fourier);
 

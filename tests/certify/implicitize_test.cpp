@@ -230,3 +230,41 @@ TEST_CASE("implicitize: trigonometric polynomials, rational form and exact posit
     CHECK(trig_positive({R(1), R(0), R(0), R(0), R(0), R(0), R(999, 1000)}));
     CHECK(!trig_positive({R(1), R(0), R(0), R(0), R(0), R(0), R(1001, 1000)}));
 }
+
+TEST_CASE("implicitize: bisector polynomials vanish on bisector points", "[implicitize]") {
+    // Circles c1 = (0, 0), r1 = 3/2 and c2 = (3, 0), r2 = 1/2: q = (3, 4) has |q - c1| = 5 and
+    // |q - c2| = 4, so both distances are 7/2: on the Apollonius bisector.
+    const Polynomial g1 = circle_offset(R(0), R(0), R(3, 2)),
+                     g2 = circle_offset(R(3), R(0), R(1, 2));
+    const Polynomial b = bisector_polynomial(g1, g2);
+    CHECK(b.nvars() == 2);
+    const Rational on[2] = {R(3), R(4)};
+    CHECK(b.evaluate(on).sign() == 0);
+    const Rational off[2] = {R(3), R(5)};
+    CHECK(b.evaluate(off).sign() != 0);
+    CHECK(b.degree(0) <= 4);
+    // The same circles: the cones share a factor; refused, not a zero polynomial.
+    CHECK_THROWS_AS(bisector_polynomial(g1, g1), EliminationError);
+
+    // A circle against the explicit field f = |q - p|^2 (units as the scene defines them):
+    // c = (0, 0), r = 1, p = (5, 0): at q = (3, 4), d_circle = 4 and f = 4 + 16 = 20: not equal;
+    // at q = (0, 3) d = 2 and f = 25 + 9: no. Use f = (x - 5)^2 + y^2 - 16 instead: at q = (3, 4)
+    // f = 4 = d_circle.
+    const Polynomial f = Polynomial::parse("(x-5)^2 + y^2 - 16", 2);
+    const Polynomial g = circle_offset(R(0), R(0), R(1));
+    const Polynomial be = bisector_polynomial_explicit(g, f);
+    CHECK(be.evaluate(on).sign() == 0);
+    CHECK(be.evaluate(off).sign() != 0);
+
+    // Ellipse against circle: a point of the ellipse's major axis at x = 1, distance 1 - a to
+    // the ellipse (a = 3/10, b = 1/10, centred at 0) and to the circle (c = (2, 0), r = 3/10):
+    // 2 - 1 - 3/10 = 7/10 = 1 - 3/10.
+    const Polynomial ge = ellipse_offset(R(0), R(0), R(3, 10), R(1, 10), R(1), R(0));
+    const Polynomial gc = circle_offset(R(2), R(0), R(3, 10));
+    const Polynomial bec = bisector_polynomial(ge, gc);
+    const Rational axis[2] = {R(1), R(0)};
+    CHECK(bec.evaluate(axis).sign() == 0);
+    const Rational beside[2] = {R(11, 10), R(0)};
+    CHECK(bec.evaluate(beside).sign() != 0);
+    CHECK(bec.degree(0) <= 16);
+}
