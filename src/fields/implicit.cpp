@@ -10,6 +10,7 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <stdexcept>
 
 namespace algvor {
 
@@ -69,6 +70,23 @@ Interval from_unit(const Interval& I, double t0, double t1) {
 
 double magnitude(const Interval& a) {
     return std::max(std::fabs(a.lo), std::fabs(a.hi));
+}
+
+/// Fujiwara's bound (guard held): every root of sum_k a_k z^k has |z| <= 2 max_k
+/// |a_k / a_d|^(1 / (d - k)), given upper bounds `mags` of |a_k| (k < d) and a_d, a nonzero
+/// constant. Far tighter than Cauchy's 1 + max |a_k / a_d| for high degrees (z^48 - x^48 - 1
+/// at x = 1.5: 3 against 2.8e8, whose powers overflow). pow is within an ulp or two and
+/// 1 / (d - k) is rounded: a relative margin of 2^-30 covers both (|log| <= 745 for doubles).
+double root_bound(const std::vector<double>& mags, const Interval& ad) {
+    const double amin = std::min(std::fabs(ad.lo), std::fabs(ad.hi));
+    const int d = int(mags.size()) - 1;
+    double m = 0;
+    for (int k = 0; k < d; ++k) {
+        const double q = idiv(Interval::point(mags[std::size_t(k)]), Interval::point(amin)).hi;
+        if (q > 0)
+            m = std::max(m, std::pow(q, 1.0 / double(d - k)));
+    }
+    return imul(Interval::point(2 * m), Interval::point(1 + 0x1p-30)).hi;
 }
 
 Patch constant_patch(const Interval& r, int nvars) {
@@ -222,7 +240,12 @@ Interval ImplicitField::refine_in(double x, double y, Interval w, bool first_onl
     if (!(w.hi > w.lo))
         return w;
     if (!first_only) {
-        const Patch p = from_power(coef, Box{1, {w.lo, 0, 0}, {w.hi, 0, 0}});
+        Patch p;
+        try {
+            p = from_power(coef, Box{1, {w.lo, 0, 0}, {w.hi, 0, 0}});
+        } catch (const std::overflow_error&) {
+            return w; // beyond doubles: the proved window is still an enclosure
+        }
         const std::vector<RootInterval> roots = isolate_roots(p);
         if (roots.empty())
             return w;
@@ -236,7 +259,12 @@ Interval ImplicitField::refine_in(double x, double y, Interval w, bool first_onl
         return {0, 0}; // g(q, 0) = 0 exactly
     const double below = -0x1p-20 * w.hi;
     const Interval sw{below, w.hi};
-    const Patch p = from_power(coef, Box{1, {sw.lo, 0, 0}, {sw.hi, 0, 0}});
+    Patch p;
+    try {
+        p = from_power(coef, Box{1, {sw.lo, 0, 0}, {sw.hi, 0, 0}});
+    } catch (const std::overflow_error&) {
+        return {0, inf};
+    }
     const std::vector<RootInterval> roots = isolate_roots(p);
     UpwardRounding guard;
     for (std::size_t k = 0; k < roots.size(); ++k) {
@@ -266,14 +294,10 @@ Interval ImplicitField::value(double x, double y) const {
             UpwardRounding guard;
             const Grid<Interval> coef =
                 coefficients_in_z(g_, Interval::point(x), Interval::point(y));
-            // Cauchy: every root has |z| < 1 + max_k |a_k| / |a_d| (a_d a nonzero constant).
-            const int d = coef.deg[0];
-            double m = 0;
-            for (int k = 0; k < d; ++k)
-                m = std::max(m, magnitude(coef.c[std::size_t(k)]));
-            const double ad = std::min(std::fabs(coef.c[std::size_t(d)].lo),
-                                       std::fabs(coef.c[std::size_t(d)].hi));
-            B = {0, iadd(Interval::point(1), idiv(Interval::point(m), Interval::point(ad))).hi};
+            std::vector<double> mags;
+            for (const Interval& a : coef.c)
+                mags.push_back(magnitude(a));
+            B = {0, root_bound(mags, g_.at(0, 0, g_.deg[2]))};
         }
         return refine_in(x, y, B, true);
     }
@@ -303,19 +327,19 @@ Interval ImplicitField::window(const Box& box) const {
             I.lo = std::max(I.lo, -r_.hi);
         return I;
     }
-    // implicit: [0, B], B a Cauchy bound over the box; +infinity on top unless a root in
+    // implicit: [0, B], B a root bound over the box; +infinity on top unless a root in
     // [0, B] is proved for every q (g(q, 0) of certain sign, opposite to a_d's, or zero).
     Interval g0;
-    const double B = cauchy_bound(box, g0);
+    const double B = root_bound_on(box, g0);
     const Interval ad = g_.at(0, 0, g_.deg[2]);
     const bool exists = (ad.lo > 0 && g0.hi <= 0) || (ad.hi < 0 && g0.lo >= 0);
     return {0, exists ? B : inf};
 }
 
-double ImplicitField::cauchy_bound(const Box& box, Interval& g0) const {
-    // Every root has |z| < 1 + max_k sup |a_k| / |a_d| over the box (a_d a nonzero constant).
+double ImplicitField::root_bound_on(const Box& box, Interval& g0) const {
+    // sup |a_k| over the box for every coefficient a_k(x, y) of z^k.
     const int d = g_.deg[2];
-    double m = 0;
+    std::vector<double> mags(std::size_t(d + 1), 0.0);
     g0 = {0, 0};
     for (int k = 0; k < d; ++k) {
         Grid<Interval> slice(2, {g_.deg[0], g_.deg[1], 0});
@@ -324,23 +348,30 @@ double ImplicitField::cauchy_bound(const Box& box, Interval& g0) const {
                 slice.at(i, j) = g_.at(i, j, k);
         const Patch p = from_power(slice, box);
         const Interval bound{min_bound(p), max_bound(p)};
-        m = std::max(m, magnitude(bound));
+        mags[std::size_t(k)] = magnitude(bound);
         if (k == 0)
             g0 = bound;
     }
     UpwardRounding guard;
-    const Interval ad = g_.at(0, 0, d);
-    const double amin = std::min(std::fabs(ad.lo), std::fabs(ad.hi));
-    return iadd(Interval::point(1), idiv(Interval::point(m), Interval::point(amin))).hi;
+    return root_bound(mags, g_.at(0, 0, d));
 }
 
 Interval ImplicitField::range(const Box& box) const {
+    try {
+        return bounded_range(box);
+    } catch (const std::overflow_error&) {
+        // Patches beyond the double range (huge coordinates or coefficients): no bound.
+        return {-inf, inf};
+    }
+}
+
+Interval ImplicitField::bounded_range(const Box& box) const {
     const Interval I = window(box);
     const bool bounded = std::isfinite(I.hi);
     Interval search = I;
     if (!bounded) { // the lower end is still searched for in [0, B]
         Interval g0;
-        search.hi = cauchy_bound(box, g0);
+        search.hi = root_bound_on(box, g0);
     }
     const Patch p = from_power(
         g_, Box{3, {box.lo[0], box.lo[1], search.lo}, {box.hi[0], box.hi[1], search.hi}});
@@ -394,8 +425,12 @@ std::array<Interval, 2> ImplicitField::gradient(const Box& box) const {
         return {all, all};
     const Box b3{3, {box.lo[0], box.lo[1], J.lo}, {box.hi[0], box.hi[1], J.hi}};
     auto bounds = [&](const Grid<Interval>& g) {
-        const Patch p = from_power(g, b3);
-        return Interval{min_bound(p), max_bound(p)};
+        try {
+            const Patch p = from_power(g, b3);
+            return Interval{min_bound(p), max_bound(p)};
+        } catch (const std::overflow_error&) {
+            return Interval{-inf, inf};
+        }
     };
     const Interval gz = bounds(gz_);
     if (gz.contains_zero())

@@ -18,10 +18,10 @@
 //   tight to about 2^-40 of the window when one root is there. Spurious roots of g (other
 //   critical values of phi, the negated ones of the even ellipse equation) cannot be taken:
 //   only roots inside the proved window count. implicit: the roots of g(q, .) in [0, B], B a
-//   Cauchy bound; the first isolating interval holds the smallest.
+//   root bound (Fujiwara's); the first isolating interval holds the smallest.
 // - `range(box)`: the paper's Section 3.1 field bound. I = a window of the distances over
 //   the box (value at the centre +- the half-diagonal, d being 1-Lipschitz, for circle,
-//   ellipse, support; [0, B] with B a Cauchy bound over the box for implicit), the 3-variate
+//   ellipse, support; [0, B] with B a root bound over the box for implicit), the 3-variate
 //   Bernstein patch of g over box x I, the coefficient envelopes m_g(z) = sum_k min_ij
 //   c_ijk B_k(z) and M_g(z) (max), and their first/last roots in I bound the roots in I of
 //   g(q, .) for every q in the box, hence d. `on_box` returns that range as a degree-0 patch
@@ -33,7 +33,10 @@
 //   box x J: then g(q, .) has at most one root in J, so d is that smooth branch. Otherwise
 //   [-inf, inf] (circle, ellipse, support intersect with [-1, 1]: d is 1-Lipschitz).
 // - `exact()` is g (3 variables). degree(axis) is 0: the patches are constant enclosures.
-// - Never throws on valid input; an enclosure that cannot be decided is wide, not wrong.
+// - Never throws on valid input; an enclosure that cannot be decided is wide, not wrong
+//   (patches that overflow the double range give [-inf, inf] ranges, and values keep their
+//   proved window). High degrees in z (tens) give valid but wide value enclosures: there is
+//   no escalation to Arb or exact arithmetic here yet.
 #pragma once
 
 #include "src/fields/field.hpp"
@@ -58,8 +61,10 @@ class ImplicitField final : public Field {
     SiteType type() const { return type_; }
 
   private:
+    Interval bounded_range(const Box& box) const;
     Interval window(const Box& box) const;
-    double cauchy_bound(const Box& box, Interval& g0) const;
+    /// A bound of the roots in z over the box; g0 gets the range of g(., ., 0) there.
+    double root_bound_on(const Box& box, Interval& g0) const;
     Interval support_window(double x, double y) const;
     Interval refine_in(double x, double y, Interval w, bool first_only) const;
     Interval phi(double x, double y, const Interval& c, const Interval& s) const;

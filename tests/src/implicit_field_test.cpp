@@ -271,3 +271,29 @@ TEST_CASE("implicit field: make_fields builds implicit fields beside explicit on
     CHECK(fs.fields[1]->value(1, 2).contains(0.8));
     CHECK(fs.fields[1]->exact().nvars() == 3);
 }
+
+TEST_CASE("implicit field: extreme inputs give wide enclosures, not exceptions", "[implicit]") {
+    const Scene e = scene_of(R"({"type": "ellipse", "c": [0, 0], "a": 0.3, "b": 0.1})");
+    const ImplicitField fe(e.sites[0]);
+    // Far beyond the domain: the distance is about |q| (1.4e200); the enclosure holds it.
+    const Interval v = fe.value(1e200, 1e200);
+    CHECK(v.lo <= 1.41421356e200);
+    CHECK(v.hi >= 1.41421356e200);
+    const Interval r = fe.range(Box{2, {1e200, 1e200, 0}, {1.0001e200, 1.0001e200, 0}});
+    CHECK(r.lo <= v.lo);
+    CHECK(r.hi >= v.hi);
+    const auto g = fe.gradient(Box{2, {1e200, 1e200, 0}, {1.0001e200, 1.0001e200, 0}});
+    CHECK(g[0].contains(std::sqrt(0.5)));
+    // A circle whose cone overflows in doubles.
+    const Scene c = scene_of(R"({"type": "circle", "c": [1e300, 0], "r": 1e300})");
+    const ImplicitField fc(c.sites[0]);
+    CHECK(fc.value(0, 0).contains(0));
+    CHECK(fc.range(Box{2, {0, 0, 0}, {0.01, 0.01, 0}}).contains(0));
+    // An implicit g of degree 48 in z (the root bound must not overflow; the enclosure is
+    // valid but wide: degree 48 in doubles cannot resolve it, and no escalation exists yet).
+    const Scene h = scene_of(R"({"type": "implicit", "g": "z^48 - x^48 - 1"})");
+    const ImplicitField fh(h.sites[0]);
+    const double truth = std::pow(std::pow(1.5, 48) + 1, 1.0 / 48);
+    CHECK(fh.value(1.5, 0.2).contains(truth));
+    CHECK(fh.range(Box{2, {1.5, 0.2, 0}, {1.51, 0.21, 0}}).contains(truth));
+}
