@@ -761,6 +761,12 @@ TEST_CASE("random: deterministic, valid, and of the requested type", "[random]")
           "{\"domain\": [-2, 2, -2, 2],\n \"sites\": [\n"
           "  {\"type\": \"point\", \"p\": [-1.4644934239498695, -1.4543718545352111]},\n"
           "  {\"type\": \"point\", \"p\": [-0.19514038462184757, -1.9159030863330919]}\n ]}\n");
+    CHECK(random_scene_json("circle", 2, 1, square) ==
+          "{\"domain\": [-2, 2, -2, 2],\n \"sites\": [\n"
+          "  {\"type\": \"circle\", \"c\": [-1.4644934239498695, -1.4543718545352111], "
+          "\"r\": 0.036097192307563052},\n"
+          "  {\"type\": \"circle\", \"c\": [-1.9159030863330919, -0.59640754486832215], "
+          "\"r\": 0.072908643832894152}\n ]}\n");
     CHECK(random_scene_json("mixed", 2, 7, square) ==
           "{\"domain\": [-2, 2, -2, 2],\n \"sites\": [\n"
           "  {\"type\": \"anisotropic\", \"p\": [1.0175412166114319, 1.7972048115705768], "
@@ -810,6 +816,33 @@ TEST_CASE("random: the documented distributions", "[random]") {
         // theta uniform in [0, pi): the off-diagonal entry's sign is + or - equally often.
         CHECK(std::abs(positive_offdiag - n / 2) < 5 * std::sqrt(n / 4.0));
         CHECK(parse_scene(text).sites.size() == std::size_t(n)); // every M is SPD exactly
+    }
+    SECTION("circle: r uniform in [0, L/50]") {
+        const auto j = nlohmann::json::parse(random_scene_json("circle", n, 9, dom));
+        double sr = 0;
+        for (const auto& site : j["sites"]) {
+            const double r = num(site["r"]);
+            CHECK((r >= 0 && r <= 0.02 * L));
+            sr += r;
+        }
+        CHECK(std::abs(sr / n - 0.01 * L) < 0.001 * L);
+    }
+    SECTION("ellipse: a uniform in [L/200, 3L/100], b/a uniform in [0.2, 1], angle in [0, pi)") {
+        const long m = 200; // each ellipse costs a resultant when parsed
+        const std::string text = random_scene_json("ellipse", m, 9, dom);
+        const auto j = nlohmann::json::parse(text);
+        double sratio = 0, sangle = 0;
+        for (const auto& site : j["sites"]) {
+            const double a = num(site["a"]), b = num(site["b"]), t = num(site["angle"]);
+            CHECK((a >= 0.005 * L && a <= 0.03 * L));
+            CHECK((b > 0 && b <= a && b >= 0.2 * a * (1 - 1e-15)));
+            CHECK((t >= 0 && t < M_PI));
+            sratio += b / a;
+            sangle += t;
+        }
+        CHECK(std::abs(sratio / m - 0.6) < 0.05);
+        CHECK(std::abs(sangle / m - M_PI / 2) < 0.25);
+        CHECK(parse_scene(text).sites.size() == std::size_t(m)); // valid: b <= a exactly
     }
     SECTION("power: w uniform in [0, L/10]") {
         const auto j = nlohmann::json::parse(random_scene_json("power", n, 9, dom));
