@@ -524,8 +524,7 @@ class SiteBuilder {
             }
             const int d = im->g.degree(2);
             if (d < 1)
-                throw SceneError(t.place(gj) +
-                                 " does not contain z (the distance is a root in z)");
+                throw SceneError(t.place(gj) + " does not contain z (the distance is a root in z)");
             // The coefficient of z^d: a polynomial in x, y that must be a nonzero constant.
             const Grid<Rational> dense = im->g.dense();
             for (int j = 0; j <= dense.deg[1]; ++j)
@@ -572,8 +571,7 @@ class SiteBuilder {
         }
         case SiteType::support: {
             const Node& fj = *t.member(s, "fourier");
-            if (fj.kind != Kind::array || fj.size % 2 == 0 ||
-                std::size_t(fj.size) > max_fourier)
+            if (fj.kind != Kind::array || fj.size % 2 == 0 || std::size_t(fj.size) > max_fourier)
                 fail(t.place(fj), "expected an array of 1, 3, 5, ... or " +
                                       std::to_string(max_fourier) +
                                       " numbers (f0, then a cosine and a sine coefficient for "

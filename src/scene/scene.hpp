@@ -75,11 +75,11 @@ bool is_implicit(SiteType t);
 
 /// What an implicit site is made of (the numbers exactly as the scene gives them).
 struct ImplicitSite {
-    Polynomial g{3};      ///< g(x, y, z): the distance at q is one of its roots in z
-    Rational cx, cy;      ///< centre (circle, ellipse, support)
-    Rational r;           ///< circle: radius
-    Rational a, b;        ///< ellipse: semi-axes, a >= b > 0
-    Rational rc{1}, rs{0}; ///< ellipse: the exact rational rotation (rc^2 + rs^2 = 1)
+    Polynomial g{3};               ///< g(x, y, z): the distance at q is one of its roots in z
+    Rational cx, cy;               ///< centre (circle, ellipse, support)
+    Rational r;                    ///< circle: radius
+    Rational a, b;                 ///< ellipse: semi-axes, a >= b > 0
+    Rational rc{1}, rs{0};         ///< ellipse: the exact rational rotation (rc^2 + rs^2 = 1)
     std::vector<Rational> fourier; ///< support: f0, f1, f2, ... (odd count)
 };
 
@@ -93,7 +93,6 @@ struct Site {
     /// The implicit description, for implicit sites only (shared: sites are copied).
     std::shared_ptr<const ImplicitSite> implicit;
 };
-
 
 struct Scene {
     std::array<double, 4> domain{0, 0, 0, 0}; ///< xmin, xmax, ymin, ymax (exact doubles)

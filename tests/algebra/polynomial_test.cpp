@@ -101,7 +101,7 @@ TEST_CASE("parse takes a sign after a binary operator as the sign of the next fa
     CHECK(P("x - -y", 2) == x + y);
     CHECK(P("x + -y", 2) == x - y);
     CHECK(P("x*+y", 2) == x * y);
-    CHECK(P("x + +1", 1) == X(1) + C(1, 1)); // refused before this fix
+    CHECK(P("x + +1", 1) == X(1) + C(1, 1));   // refused before this fix
     CHECK(P("2*-x^2", 2) == C(2, -2) * x * x); // the power binds tighter than the sign
     CHECK(P("y^2*-x^3*-1", 2) == y * y * x.pow(3));
     CHECK(P("(z+1)*-(z-1)", 3) == C(3, 1) - Z(3).pow(2));

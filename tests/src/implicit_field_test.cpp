@@ -195,6 +195,18 @@ TEST_CASE("implicit field: Section 3.1 ranges and gradients enclose sampled valu
             const Patch p = f.on_box(box);
             CHECK(min_bound(p) <= r.lo);
             CHECK(r.hi <= max_bound(p));
+            // The segment enclosures along the box's left and bottom sides.
+            const Patch left = f.on_segment(0, box.lo[0], box.lo[1], box.hi[1]);
+            const Patch bottom = f.on_segment(1, box.lo[1], box.lo[0], box.hi[0]);
+            for (int k = 0; k <= 8; ++k) {
+                const double t = k / 8.0;
+                const Interval vl = f.value(box.lo[0], box.lo[1] + t * box.width(1));
+                const Interval vb = f.value(box.lo[0] + t * box.width(0), box.lo[1]);
+                CHECK(min_bound(left) <= vl.lo);
+                CHECK(vl.hi <= max_bound(left));
+                CHECK(min_bound(bottom) <= vb.lo);
+                CHECK(vb.hi <= max_bound(bottom));
+            }
             std::uniform_real_distribution<double> ux(box.lo[0], box.hi[0]),
                 uy(box.lo[1], box.hi[1]);
             double vmin = INFINITY, vmax = -INFINITY;

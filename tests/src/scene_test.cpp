@@ -273,8 +273,7 @@ TEST_CASE("scene: bad implicit sites are refused with their place", "[scene][imp
     check_all({
         {with_site(R"({"type": "circle", "c": [0, 0], "r": -0.1})"), "sites[1].r is negative"},
         {with_site(R"({"type": "circle", "c": [0, 0]})"), "sites[1]: missing member 'r'"},
-        {with_site(R"({"type": "circle", "p": [0, 0], "r": 1})"),
-         "sites[1]: unknown member 'p'"},
+        {with_site(R"({"type": "circle", "p": [0, 0], "r": 1})"), "sites[1]: unknown member 'p'"},
         {with_site(R"({"type": "circle", "c": [0], "r": 1})"),
          "sites[1].c: expected [x, y], two numbers"},
         {with_site(R"({"type": "ellipse", "c": [0, 0], "a": 0.1, "b": 0.3})"),
