@@ -19,8 +19,11 @@ if(TARGET algvor::core)
     target_link_libraries(algvor_experiments PUBLIC algvor::core)
     target_compile_definitions(algvor_experiments PRIVATE
         ALGVOR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-        ALGVOR_BENCH_FLAGS="${CMAKE_BUILD_TYPE} ${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_exp_bt}}")
+        ALGVOR_BENCH_FLAGS="${CMAKE_BUILD_TYPE} ${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_exp_bt}}"
+        ALGVOR_CLI_EXE="$<TARGET_FILE:algvor>")
     unset(_exp_bt)
+    # cli_refusal runs the command line: build it first.
+    add_dependencies(algvor_experiments algvor)
     algvor_set_warnings(algvor_experiments)
     foreach(_exp table1 figures)
         if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_exp}.cpp)

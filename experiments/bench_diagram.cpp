@@ -22,7 +22,8 @@
 //     - power: Regular_triangulation_2 (Epick) with every power cell clipped likewise
 //       (n = 10^3, 10^4, 10^5; quick: 10^3);
 //     - circle: Apollonius_graph_2 (the graph only: its cells are bounded by hyperbolic arcs),
-//       run when the library accepts circle scenes, and reported as pending until then.
+//       run when `algvor diagram` accepts circle scenes (cli_refusal), and reported as pending,
+//       with the refusal, until then.
 //     The sum of the clipped cells' areas is a check (the domain's area, 16).
 // Outputs in DIR (default out/scaling): scaling.csv (one row per run, with the machine),
 // scaling.json, scaling.md. A progress line per run goes to standard error.
@@ -364,8 +365,11 @@ int main(int argc, char** argv) {
             r.n = n;
             r.cgal_what = cgal ? cgal_name(s.type) : "off";
             if (s.type == "circle") {
+                // Timed only where the command line computes circle diagrams (cli_refusal).
                 try {
-                    (void)random_scene_json("circle", 2, 1, domain);
+                    if (const auto no = cli_refusal(random_scene_json("circle", 16, 1, domain)))
+                        r.status =
+                            "pending: `algvor diagram` refuses circle scenes: \"" + *no + "\"";
                 } catch (const std::exception& e) {
                     r.status = std::string("pending: the library refuses circle scenes (\"") +
                                e.what() + "\")";

@@ -15,8 +15,10 @@
 //   they are level sets of the lower envelope, spaced by h in the site's own distance. They are
 //   traced by marching squares on a grid of the fields' value enclosures (midpoints) with a
 //   2-pixel step; a piece of curve is kept when the lower envelope at its midpoint is f_i.
-// - apollonius.svg, ellipses.svg: when the library refuses these scenes (the implicit fields
-//   are not there yet) no picture is made and the refusal is reported as pending.
+// - apollonius.svg, ellipses.svg: when the library cannot draw these scenes, or the `algvor`
+//   command line refuses to compute their diagrams (the implicit fields' meshing is not there
+//   yet), no picture is made and the refusal is reported, word for word, as pending. Every
+//   figure's scene passes that same check (cli_refusal) before it is drawn.
 // Output: the SVGs, the scenes, and figures.md (one section per figure: what it shows, the
 // scene, the statistics, or why it is pending). Exit status: 0 done (pending figures
 // included), 2 bad usage or settings, 1 failure.
@@ -231,6 +233,14 @@ int main(int argc, char** argv) {
                              "made until the library accepts the scene.\n\n",
                              type.c_str(), n, static_cast<unsigned long long>(seed), e.what());
                 std::fprintf(stderr, "figures: %s pending: %s\n", key, e.what());
+                continue;
+            }
+            if (const std::optional<std::string> no = cli_refusal(text)) {
+                md += format("**Pending**: the scene is drawn (`algvor random --type %s --n %ld "
+                             "--seed %llu`), but `algvor diagram` refuses it: \"%s\". No picture "
+                             "is made until the command line accepts the scene.\n\n",
+                             type.c_str(), n, static_cast<unsigned long long>(seed), no->c_str());
+                std::fprintf(stderr, "figures: %s pending: %s\n", key, no->c_str());
                 continue;
             }
             const std::string scene_file = std::string(key) + "-scene.json";

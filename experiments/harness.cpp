@@ -149,6 +149,44 @@ nlohmann::json read_settings(const std::string& path) {
     }
 }
 
+std::optional<std::string> cli_refusal(const std::string& scene_text) {
+    char dir[] = "/tmp/algvor-probe-XXXXXX";
+    if (!mkdtemp(dir))
+        throw std::runtime_error("cli_refusal: cannot make a temporary directory");
+    const std::string scene = std::string(dir) + "/scene.json";
+    {
+        std::ofstream f(scene);
+        f << scene_text;
+    }
+    std::string out;
+    {
+        std::unique_ptr<FILE, int (*)(FILE*)> p(
+            popen(("'" ALGVOR_CLI_EXE "' diagram '" + scene + "' -o '" + dir +
+                   "/out.geojson' --quiet 2>&1")
+                      .c_str(),
+                  "r"),
+            pclose);
+        if (!p)
+            throw std::runtime_error("cli_refusal: cannot run " ALGVOR_CLI_EXE);
+        char buf[4096];
+        while (std::fgets(buf, sizeof buf, p.get()))
+            out += buf;
+        const int status = pclose(p.release());
+        std::remove(scene.c_str());
+        std::remove((std::string(dir) + "/out.geojson").c_str());
+        ::rmdir(dir);
+        if (WIFEXITED(status) && WEXITSTATUS(status) == 0)
+            return std::nullopt;
+    }
+    while (!out.empty() && (out.back() == '\n' || out.back() == '\r'))
+        out.pop_back();
+    // The CLI names the temporary file; the scene's place and reason are what matter.
+    const std::size_t at = out.find(scene);
+    if (at != std::string::npos)
+        out.replace(at, scene.size(), "SCENE");
+    return out.empty() ? std::string("algvor diagram failed without a message") : out;
+}
+
 double Run::median() const {
     return experiments::median(times);
 }

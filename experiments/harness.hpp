@@ -21,6 +21,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -51,6 +52,14 @@ struct PaperRow {
 std::vector<PaperRow> read_paper_table(const std::string& path);
 /// The row for (type, n), or nullptr.
 const PaperRow* find_paper_row(const std::vector<PaperRow>& table, const std::string& type, long n);
+
+/// Whether the `algvor` command line (the build's own binary) computes diagrams of this scene:
+/// it runs `algvor diagram` on the scene text (written to a temporary file) and returns the
+/// error line it printed when it refused (exit status 2), or nothing when it accepted. The
+/// harness draws and times only what the command line accepts: the library may evaluate
+/// fields (the implicit ones, say) that its meshing cannot prove yet, and the CLI is where that
+/// is decided.
+std::optional<std::string> cli_refusal(const std::string& scene_text);
 
 /// settings.json, parsed (its shape is checked where it is read).
 nlohmann::json read_settings(const std::string& path);
