@@ -10,7 +10,7 @@
 //     its peak resident set (VmHWM, read after the computation) counts nothing of the
 //     parent's; it also reports its resident set with the scene alone. The time is that of the
 //     first (cold) run; for n <= 20000 a second (warm) run follows. The child runs under a
-//     wall-clock limit (S, default 900 s; killed past it) and an address-space limit
+//     wall-clock limit (S, default 600 s; killed past it) and an address-space limit
 //     (RLIMIT_AS, G GB, default 8). Before a run, the peak memory and time are extrapolated
 //     from the largest n measured so far (memory linear in n; time with the log-log slope
 //     measured so far, at least 1); an n whose extrapolation exceeds a limit is not run, and
@@ -302,7 +302,7 @@ std::string cgal_name(const std::string& type) {
 
 int main(int argc, char** argv) {
     bool quick = false, cgal = ALGVOR_BENCH_CGAL != 0;
-    double limit = 900, memory_gb = 8;
+    double limit = 600, memory_gb = 8;
     std::string out = "out/scaling";
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
