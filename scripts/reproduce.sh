@@ -10,7 +10,9 @@
 #   bash scripts/reproduce.sh --quick    quick mode (about a minute on 2 cores) into
 #                                        out/reproduce-quick/
 #   options: --out DIR (another output directory), --parts table1,figures,scaling (rerun only
-#            these; the report is reassembled from whatever DIR holds), --no-build
+#            these; the report is reassembled from whatever DIR holds), --no-build;
+#            the part `rerun` (not in the default list) measures Table 1 again for the three
+#            fast types into DIR/results/rerun/, to see how much the times moved with the load
 #
 # Needs a configured release build (it runs `cmake --preset release` and builds the four
 # programs it uses unless --no-build). PNGs need rsvg-convert (librsvg2-bin).
@@ -52,6 +54,12 @@ if has table1; then
     "$bin/table1" "${qflag[@]}" --out "$out/results"
     echo "- Table 1: load average $l0 at the start, $(load) at the end ($(date -u +%H:%MZ))" > "$out/results/load-table1.txt"
 fi
+if has rerun; then
+    echo "reproduce: Table 1 again, point, anisotropic, l_4 (timing rerun)" >&2
+    l0=$(load)
+    "$bin/table1" "${qflag[@]}" --types point,anisotropic,lp4 --out "$out/results/rerun"
+    echo "- Table 1 rerun: load average $l0 at the start, $(load) at the end ($(date -u +%H:%MZ))" > "$out/results/load-rerun.txt"
+fi
 if has figures; then
     echo "reproduce: figures" >&2
     "$bin/figures" --out "$out/figures"
@@ -89,10 +97,19 @@ command -v rsvg-convert >/dev/null || pngs_missing="(rsvg-convert was missing: o
     echo
     cat "$out/results/load-table1.txt" 2>/dev/null || echo "- Table 1: not recorded"
     cat "$out/results/load-scaling.txt" 2>/dev/null || echo "- scaling: not recorded"
+    cat "$out/results/load-rerun.txt" 2>/dev/null || true
     echo
     echo "## Table 1"
     echo
     part "$out/results/table1.md"
+    if [[ -f "$out/results/rerun/table1.md" ]]; then
+        echo "### Timing rerun of the three fast types (\`--parts rerun\`)"
+        echo
+        echo "The same scenes measured again later, to show how much the times move with the"
+        echo "machine's load; the statistics are identical by construction (deterministic)."
+        echo
+        sed -n '1,/^$/p;/^| diagram | n | paper s/,/^$/p' "$out/results/rerun/table1.md"
+    fi
     echo "## Figures"
     echo
     echo "$pngs_missing"
