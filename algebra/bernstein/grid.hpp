@@ -4,15 +4,22 @@
 // - A `Grid<Num>` holds the (deg[0]+1) x ... x (deg[nvars-1]+1) coefficients of a tensor
 //   polynomial, axis 0 fastest: index(i0, i1, i2) = i0 + (deg0+1) (i1 + (deg1+1) i2).
 //   Which basis (Bernstein over [0,1]^nvars, or monomials) is the holder's business.
+// - Trivially copyable coefficients (doubles, intervals) live in a SmallVector whose inline
+//   buffer holds a degree-(2,2) grid: the patches of the quadratic fields (point, power,
+//   anisotropic, Moebius) never allocate, and a patch stays small (112 bytes) where the
+//   meshing keeps many. Other numbers (rationals, balls) live in a vector.
 // - `Box` is an axis-aligned box in 1..3 variables with double corners. Boxes of a
 //   subdivision are dyadic refinements of the domain, so their corners are exact doubles.
 #pragma once
+
+#include "algebra/bernstein/small_vector.hpp"
 
 #include <array>
 #include <cassert>
 #include <cstddef>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace algvor {
@@ -29,10 +36,16 @@ struct Box {
     double width(int axis) const { return hi[std::size_t(axis)] - lo[std::size_t(axis)]; }
 };
 
+/// Coefficient storage of a Grid<Num> (see the contract above).
+template <class Num>
+using GridStorage = std::conditional_t<std::is_trivially_copyable_v<Num>,
+                                       SmallVector<Num, 9>,
+                                       std::vector<Num>>;
+
 template <class Num> struct Grid {
     int nvars = 0;
     std::array<int, max_vars> deg{0, 0, 0};
-    std::vector<Num> c;
+    GridStorage<Num> c;
 
     Grid() = default;
     Grid(int n, std::array<int, max_vars> d) { reshape(n, d); }
@@ -40,6 +53,8 @@ template <class Num> struct Grid {
     /// Sets the shape; coefficients are value-initialised only where the size grows.
     /// Throws std::length_error beyond max_degree (the kernels' scratch is sized for it).
     void reshape(int n, std::array<int, max_vars> d) {
+        if (n == nvars && d == deg && c.size() == count())
+            return; // the common case of a reused patch: already of that shape
         if (n < 1 || n > max_vars)
             throw std::invalid_argument("Grid: 1 to 3 variables");
         nvars = n;

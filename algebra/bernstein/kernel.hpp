@@ -60,6 +60,26 @@ void split(const A& ar, const Grid<typename A::num>& in, int axis, const typenam
     hi.reshape(in.nvars, in.deg);
     const std::size_t n = std::size_t(in.deg[std::size_t(axis)]);
     const std::size_t st = in.stride(axis);
+    if constexpr (std::is_trivially_copyable_v<N>) {
+        if (n == 2 && !t) {
+            // Quadratic lines at the midpoint (the common fields), unrolled: the same
+            // operations in the same order as the loop below.
+            for_each_line(in, axis, [&](std::size_t base) {
+                const N c0 = in.c[base], c1 = in.c[base + st], c2 = in.c[base + 2 * st];
+                N l1, m, l2;
+                ar.half_sum(l1, c0, c1);
+                ar.half_sum(m, c1, c2);
+                ar.half_sum(l2, l1, m);
+                lo.c[base] = c0;
+                lo.c[base + st] = l1;
+                lo.c[base + 2 * st] = l2;
+                hi.c[base] = l2;
+                hi.c[base + st] = m;
+                hi.c[base + 2 * st] = c2;
+            });
+            return;
+        }
+    }
     LineScratch<N> w(n + 1);
     auto run = [&](auto step) {
         for_each_line(in, axis, [&](std::size_t base) {
@@ -186,7 +206,7 @@ template <class A>
 typename A::num evaluate(const A& ar, const Grid<typename A::num>& in, const typename A::num* s,
                          const typename A::num* t) {
     using N = typename A::num;
-    std::vector<N> w(in.c);
+    GridStorage<N> w(in.c);
     std::size_t len = w.size();
     for (int a = 0; a < in.nvars; ++a) {
         const std::size_t n = std::size_t(in.deg[std::size_t(a)]);
@@ -212,17 +232,15 @@ void power_to_bernstein(const A& ar, const Grid<typename A::num>& power, const t
                         const typename A::num* w, Grid<typename A::num>& out) {
     using N = typename A::num;
     out = power;
-    std::vector<N> q, b;
     N tmp, tmp2;
     for (int a = 0; a < power.nvars; ++a) {
         const int n = power.deg[std::size_t(a)];
         const std::size_t st = out.stride(a);
-        q.assign(std::size_t(n) + 1, N{});
-        b.assign(std::size_t(n) + 1, N{});
+        LineScratch<N> q(std::size_t(n) + 1), b(std::size_t(n) + 1);
         for_each_line(out, a, [&](std::size_t base) {
             // Horner: q <- q (lo + w u) + coef_k, from the leading coefficient down.
-            for (auto& v : q)
-                ar.zero(v);
+            for (int j = 0; j <= n; ++j)
+                ar.zero(q[std::size_t(j)]);
             for (int k = n; k >= 0; --k) {
                 for (int j = n - k; j >= 1; --j) {
                     ar.mul(tmp, q[std::size_t(j)], lo[a]);

@@ -6,6 +6,7 @@
 
 #include "algebra/bernstein/kernel.hpp"
 #include "algebra/exact/rational.hpp"
+#include "algebra/numeric/interval_ops.hpp"
 #include "algebra/numeric/rounding.hpp"
 
 #include <algorithm>
@@ -33,7 +34,7 @@ struct DoubleArith {
     }
 };
 
-double max_abs(const std::vector<double>& c) {
+double max_abs(const GridStorage<double>& c) {
     double m = 0;
     for (double v : c)
         m = std::max(m, std::fabs(v));
@@ -72,11 +73,49 @@ Patch from_power(const Grid<Interval>& power, const Box& box) {
         Interval lo[max_vars], w[max_vars];
         for (int a = 0; a < box.nvars; ++a) {
             lo[a] = Interval::point(box.lo[std::size_t(a)]);
-            w[a] = isub(Interval::point(box.hi[std::size_t(a)]), lo[a]);
+            w[a] = iops::sub(Interval::point(box.hi[std::size_t(a)]), lo[a]);
         }
-        kernel::power_to_bernstein(IntervalArith{}, power, lo, w, bern);
+        kernel::power_to_bernstein(iops::Arith{}, power, lo, w, bern);
     }
     return from_intervals(bern);
+}
+
+Patch from_power_on_line(const Grid<Interval>& power, int fixed_axis, double c, double lo,
+                         double hi) {
+    if (power.nvars != 2 || (fixed_axis != 0 && fixed_axis != 1))
+        throw std::invalid_argument("from_power_on_line: a 2-variable polynomial is needed");
+    const int free_axis = 1 - fixed_axis;
+    const int nf = power.deg[std::size_t(free_axis)], nc = power.deg[std::size_t(fixed_axis)];
+    Grid<Interval> g(1, {nf, 0, 0}), bern;
+    UpwardRounding up_guard;
+    const Interval cc = Interval::point(c);
+    for (int j = 0; j <= nf; ++j) {
+        Interval acc{0, 0};
+        for (int i = nc; i >= 0; --i) {
+            const Interval& a = fixed_axis == 0 ? power.at(i, j) : power.at(j, i);
+            acc = iops::add(iops::mul(acc, cc), a);
+        }
+        g.c[std::size_t(j)] = acc;
+    }
+    const Interval l = Interval::point(lo), w = iops::sub(Interval::point(hi), l);
+    if (nf == 2) {
+        // power_to_bernstein unrolled for a quadratic (segments of the common fields): the
+        // Taylor shift q(u) = g(l + w u) and b = (q0, q0 + q1/2, q0 + q1 + q2), with the
+        // kernel's operations in the kernel's order (its products and sums with exact zeros
+        // and its exact binomial weights 1/1 and 2/2 dropped), so the enclosure is the same.
+        const Interval a0 = g.c[0], a1 = g.c[1], a2 = g.c[2];
+        const Interval t = iops::add(iops::mul(a2, l), a1); // q0 after two Horner steps
+        const Interval q2 = iops::mul(iops::mul(a2, w), w);
+        const Interval q1 = iops::add(iops::mul(iops::mul(a2, w), l), iops::mul(t, w));
+        const Interval q0 = iops::add(iops::mul(t, l), a0);
+        bern.reshape(1, {2, 0, 0});
+        bern.c[0] = q0;
+        bern.c[1] = iops::add(q0, {-((-q1.lo) / 2.0), q1.hi / 2.0});
+        bern.c[2] = iops::add(iops::add(q0, q1), q2);
+    } else {
+        kernel::power_to_bernstein(iops::Arith{}, g, &l, &w, bern);
+    }
+    return from_intervals(bern); // its guard nests in this one
 }
 
 const char* to_string(Sign s) {
@@ -291,13 +330,26 @@ Sign sign(const Patch& p) {
 namespace {
 Interval evaluate_intervals(const Patch& p, const Interval* t) {
     UpwardRounding up_guard;
+    Interval s[max_vars];
+    for (int a = 0; a < p.nvars; ++a)
+        s[a] = iops::sub(Interval::point(1.0), t[a]);
+    if (p.nvars == 1) {
+        // One line: de Casteljau on the stack (segment envelopes evaluate these by the
+        // thousand).
+        const std::size_t n = std::size_t(p.deg[0]);
+        Interval w[max_degree + 1];
+        for (std::size_t i = 0; i <= n; ++i)
+            w[i] = {-((-p.c[i]) + p.rad), p.c[i] + p.rad};
+        const iops::Arith ar;
+        for (std::size_t k = 1; k <= n; ++k)
+            for (std::size_t i = 0; i + k <= n; ++i)
+                ar.combine(w[i], w[i], s[0], w[i + 1], t[0]);
+        return w[0];
+    }
     Grid<Interval> g(p.nvars, p.deg);
     for (std::size_t k = 0; k < g.c.size(); ++k)
         g.c[k] = {-((-p.c[k]) + p.rad), p.c[k] + p.rad};
-    Interval s[max_vars];
-    for (int a = 0; a < p.nvars; ++a)
-        s[a] = isub(Interval::point(1.0), t[a]);
-    return kernel::evaluate(IntervalArith{}, g, s, t);
+    return kernel::evaluate(iops::Arith{}, g, s, t);
 }
 } // namespace
 
@@ -330,8 +382,8 @@ Interval evaluate(const Patch& p, const Box& box, const double* point) {
             if (!(point[a] >= lo && point[a] <= hi))
                 throw std::invalid_argument("evaluate: point outside the box");
             // t = (x - lo) / (hi - lo), enclosed; then clamped to [0, 1], where it belongs.
-            const Interval num = isub(Interval::point(point[a]), Interval::point(lo));
-            const Interval den = isub(Interval::point(hi), Interval::point(lo));
+            const Interval num = iops::sub(Interval::point(point[a]), Interval::point(lo));
+            const Interval den = iops::sub(Interval::point(hi), Interval::point(lo));
             Interval q{-((-num.lo) / den.hi), num.hi / den.lo};
             ti[a] = {std::max(0.0, q.lo), std::min(1.0, q.hi)};
         }

@@ -37,6 +37,12 @@ struct Patch : Grid<double> {
 Patch from_power(const Grid<double>& power, const Box& box);
 /// Same for monomial coefficients known as enclosures (each exact coefficient in its interval).
 Patch from_power(const Grid<Interval>& power, const Box& box);
+/// The 1-variable enclosure over [lo, hi] of the restriction t -> f(c, t) (fixed_axis 0) or
+/// t -> f(t, c) (fixed_axis 1) of the 2-variable polynomial f whose monomial coefficients
+/// lie in `power`: Horner in the fixed variable, then the conversion above, all in interval
+/// arithmetic under one guard (a field's patch on a side segment).
+Patch from_power_on_line(const Grid<Interval>& power, int fixed_axis, double c, double lo,
+                         double hi);
 /// Same for an exact polynomial, converted exactly and then rounded (rad is the largest
 /// rounding); degrees at least `min_deg` per variable.
 Patch from_power(const Polynomial& p, const Box& box,

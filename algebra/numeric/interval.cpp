@@ -2,6 +2,8 @@
 // which run under the caller's UpwardRounding guard.
 #include "algebra/numeric/interval.hpp"
 
+#include "algebra/numeric/interval_ops.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -14,31 +16,27 @@ double Interval::width_up() const {
 }
 
 Interval iadd(const Interval& a, const Interval& b) {
-    return {-((-a.lo) - b.lo), a.hi + b.hi};
+    return iops::add(a, b);
 }
 
 Interval isub(const Interval& a, const Interval& b) {
-    return {-(b.hi - a.lo), a.hi - b.lo};
+    return iops::sub(a, b);
 }
 
 Interval imul(const Interval& a, const Interval& b) {
-    // hi = max of the four products rounded up; lo = -(max of the negated products rounded up).
-    const double p1 = a.lo * b.lo, p2 = a.lo * b.hi, p3 = a.hi * b.lo, p4 = a.hi * b.hi;
-    const double n1 = (-a.lo) * b.lo, n2 = (-a.lo) * b.hi, n3 = (-a.hi) * b.lo, n4 = (-a.hi) * b.hi;
-    return {-std::max(std::max(n1, n2), std::max(n3, n4)),
-            std::max(std::max(p1, p2), std::max(p3, p4))};
+    return iops::mul(a, b);
 }
 
 Interval imul_si(const Interval& a, long k) {
-    return imul(a, Interval::point(double(k)));
+    Interval r;
+    iops::Arith{}.mul_si(r, a, k);
+    return r;
 }
 
 Interval idiv_si(const Interval& a, long k) {
-    // k is exact as a double for |k| < 2^53, which every caller (binomials of degree <= 64) meets.
-    const double d = double(k);
-    if (d > 0)
-        return {-((-a.lo) / d), a.hi / d};
-    return {-((-a.hi) / d), a.lo / d};
+    Interval r;
+    iops::Arith{}.div_si(r, a, k);
+    return r;
 }
 
 Interval ihull(const Interval& a, const Interval& b) {
@@ -64,12 +62,11 @@ void IntervalArith::set_si(num& r, long k) const {
 }
 
 void IntervalArith::half_sum(num& r, const num& a, const num& b) const {
-    const Interval s = iadd(a, b);
-    r = {-((-s.lo) * 0.5), s.hi * 0.5};
+    iops::Arith{}.half_sum(r, a, b);
 }
 
 void IntervalArith::combine(num& r, const num& a, const num& s, const num& b, const num& t) const {
-    r = iadd(imul(s, a), imul(t, b));
+    iops::Arith{}.combine(r, a, s, b, t);
 }
 
 } // namespace algvor

@@ -28,6 +28,38 @@ inline double up(double s) {
 }
 
 /// RAII guard: round toward +inf inside its scope, previous mode restored on exit.
+/// On x86-64 it sets the SSE control register (where doubles are computed) and the x87
+/// control word (long double, and what std::fegetround reports) directly, as fesetround does,
+/// without the two library calls; a guard nested in an upward one writes nothing.
+#if defined(__x86_64__) && defined(__GNUC__)
+class UpwardRounding {
+  public:
+    UpwardRounding() {
+        asm volatile("stmxcsr %0" : "=m"(mxcsr_));
+        asm volatile("fnstcw %0" : "=m"(x87_));
+        if ((mxcsr_ & 0x6000u) == 0x4000u && (x87_ & 0x0c00u) == 0x0800u)
+            return; // already upward: nothing to set, nothing to restore
+        changed_ = true;
+        const unsigned mx = (mxcsr_ & ~0x6000u) | 0x4000u;
+        const unsigned short cw = static_cast<unsigned short>((x87_ & ~0x0c00u) | 0x0800u);
+        asm volatile("ldmxcsr %0" : : "m"(mx) : "memory");
+        asm volatile("fldcw %0" : : "m"(cw) : "memory");
+    }
+    ~UpwardRounding() {
+        if (!changed_)
+            return;
+        asm volatile("ldmxcsr %0" : : "m"(mxcsr_) : "memory");
+        asm volatile("fldcw %0" : : "m"(x87_) : "memory");
+    }
+    UpwardRounding(const UpwardRounding&) = delete;
+    UpwardRounding& operator=(const UpwardRounding&) = delete;
+
+  private:
+    unsigned mxcsr_ = 0;
+    unsigned short x87_ = 0;
+    bool changed_ = false;
+};
+#else
 class UpwardRounding {
   public:
     UpwardRounding() : saved_(std::fegetround()) { std::fesetround(FE_UPWARD); }
@@ -38,5 +70,6 @@ class UpwardRounding {
   private:
     int saved_;
 };
+#endif
 
 } // namespace algvor

@@ -1,10 +1,10 @@
 #include "algebra/roots/isolate.hpp"
 
+#include "algebra/numeric/interval_ops.hpp"
 #include "algebra/numeric/rounding.hpp"
 
 #include <algorithm>
 #include <cmath>
-#include <deque>
 #include <stdexcept>
 
 namespace algvor {
@@ -12,19 +12,18 @@ namespace algvor {
 namespace {
 
 // -1, +1, or 0 for a coefficient whose sign the enclosure leaves open.
+// The comparisons are exact: c - rad > 0 if and only if c > rad (no rounding to bound).
 int coef_sign(double c, double rad) {
-    if (rad == 0)
-        return c > 0 ? 1 : (c < 0 ? -1 : 0);
-    if (c > 0 && std::nextafter(c - rad, -INFINITY) > 0)
+    if (c > rad)
         return 1;
-    if (c < 0 && std::nextafter(c + rad, INFINITY) < 0)
+    if (-c > rad)
         return -1;
     return 0;
 }
 
 // Largest number of sign variations over sign choices for the undecided coefficients in
 // c[first .. last]: a dynamic programme over the last sign taken.
-int max_variations(const std::vector<double>& c, double rad, std::size_t first, std::size_t last) {
+int max_variations(const GridStorage<double>& c, double rad, std::size_t first, std::size_t last) {
     const int neg_inf = -1000000;
     int best_pos = neg_inf, best_neg = neg_inf; // best count ending with + / with -
     bool started = false;
@@ -60,10 +59,10 @@ Interval value_at(const Patch& p, double x) {
     UpwardRounding guard;
     for (std::size_t i = 0; i <= n; ++i)
         w[i] = {-((-p.c[i]) + p.rad), p.c[i] + p.rad};
-    const Interval t = Interval::point(x), s = isub(Interval::point(1.0), t);
+    const Interval t = Interval::point(x), s = iops::sub(Interval::point(1.0), t);
     for (std::size_t k = 1; k <= n; ++k)
         for (std::size_t i = 0; i + k <= n; ++i)
-            w[i] = iadd(imul(s, w[i]), imul(t, w[i + 1]));
+            w[i] = iops::combine_nonneg(w[i], s, w[i + 1], t);
     return w[0];
 }
 
@@ -91,14 +90,15 @@ RootInterval refine(const Patch& p, const Patch& q, double a, double b, int sa,
         UpwardRounding guard;
         double lo = INFINITY, hi = -INFINITY;
         for (std::size_t i = 0; i < n; ++i) {
-            const Interval d = imul_si(
-                isub(Interval{q.c[i + 1] - 0.0, q.c[i + 1]}, Interval{q.c[i], q.c[i]}), long(n));
+            const Interval d = iops::mul_point(
+                iops::sub(Interval{q.c[i + 1] - 0.0, q.c[i + 1]}, Interval{q.c[i], q.c[i]}),
+                double(n));
             lo = std::min(lo, d.lo);
             hi = std::max(hi, d.hi);
         }
-        const Interval spread = imul_si(Interval::point(q.rad), long(2 * n));
-        D = idiv(iadd(Interval{lo, hi}, Interval{-spread.hi, spread.hi}),
-                 isub(Interval::point(b), Interval::point(a)));
+        const Interval spread = iops::mul_point(Interval::point(q.rad), double(2 * n));
+        D = idiv(iops::add(Interval{lo, hi}, Interval{-spread.hi, spread.hi}),
+                 iops::sub(Interval::point(b), Interval::point(a)));
     }
     const bool newton = n > 0 && !D.contains_zero();
     for (int iter = 0; iter < 200 && b - a > o.width; ++iter) {
@@ -109,7 +109,7 @@ RootInterval refine(const Patch& p, const Patch& q, double a, double b, int sa,
             Interval N;
             {
                 UpwardRounding guard;
-                N = isub(Interval::point(m), idiv(F, D));
+                N = iops::sub(Interval::point(m), idiv(F, D));
             }
             na = std::max(a, N.lo);
             nb = std::min(b, N.hi);
@@ -176,9 +176,11 @@ std::vector<RootInterval> isolate_roots(const Patch& p, const IsolateOptions& o)
     if (root0)
         out.push_back(end_root(0, m0));
 
-    // Pieces' patches live in a pool with stable addresses, recycled through a free list.
-    std::deque<Patch> pool;
-    std::vector<std::size_t> free_slots;
+    // Pieces' patches live in a pool, recycled through a free list. It grows only when a
+    // piece is split (most calls of the meshing isolate at once), and growing moves the
+    // patches: they are addressed by slot, and no reference is held across `take`.
+    std::vector<Patch> pool;
+    SmallVector<std::size_t, 16> free_slots;
     auto take = [&]() {
         if (free_slots.empty()) {
             pool.emplace_back();
@@ -188,7 +190,7 @@ std::vector<RootInterval> isolate_roots(const Patch& p, const IsolateOptions& o)
         free_slots.pop_back();
         return s;
     };
-    std::vector<Piece> stack;
+    SmallVector<Piece, 16> stack;
     stack.push_back({0.0, 1.0, 0, input_slot});
     // A patch that is zero within its radius on a long stretch (an identically vanishing
     // difference, say) would be cut down to cluster_width everywhere: past max_pieces the
@@ -204,7 +206,7 @@ std::vector<RootInterval> isolate_roots(const Patch& p, const IsolateOptions& o)
         stack.pop_back();
         const Patch& q = piece.slot == input_slot ? p : pool[piece.slot];
         struct Release {
-            std::vector<std::size_t>& free_slots;
+            SmallVector<std::size_t, 16>& free_slots;
             std::size_t slot;
             ~Release() {
                 if (slot != input_slot)
@@ -248,8 +250,8 @@ std::vector<RootInterval> isolate_roots(const Patch& p, const IsolateOptions& o)
             continue;
         }
         const double m = 0.5 * (piece.a + piece.b);
-        const std::size_t lo = take(), hi = take();
-        split(q, 0, pool[lo], pool[hi]);
+        const std::size_t lo = take(), hi = take(); // may move the pool: q is read again
+        split(piece.slot == input_slot ? p : pool[piece.slot], 0, pool[lo], pool[hi]);
         stack.push_back({m, piece.b, piece.bits + 1, hi});
         stack.push_back({piece.a, m, piece.bits + 1, lo});
     }
@@ -265,25 +267,29 @@ std::vector<RootInterval> isolate_roots(const Patch& p, const IsolateOptions& o)
     auto point_in = [](const RootInterval& pt, const RootInterval& c) {
         return pt.lo == pt.hi && c.kind == Kind::cluster && c.lo <= pt.lo && pt.hi <= c.hi;
     };
-    std::vector<RootInterval> merged;
-    for (const RootInterval& r : out) {
-        if (!merged.empty() && point_in(merged.back(), r)) {
-            merged.back() = r;
+    // In place: out[0, w) is the merged prefix.
+    std::size_t w = 0;
+    for (std::size_t k = 0; k < out.size(); ++k) {
+        const RootInterval r = out[k];
+        RootInterval* last = w > 0 ? &out[w - 1] : nullptr;
+        if (last && point_in(*last, r)) {
+            *last = r;
             continue;
         }
-        if (!merged.empty() && point_in(r, merged.back()))
+        if (last && point_in(r, *last))
             continue;
-        if (!merged.empty() && merged.back().kind == RootInterval::Kind::cluster &&
-            r.kind == RootInterval::Kind::cluster && merged.back().hi >= r.lo) {
-            merged.back().hi = std::max(merged.back().hi, r.hi);
+        if (last && last->kind == RootInterval::Kind::cluster &&
+            r.kind == RootInterval::Kind::cluster && last->hi >= r.lo) {
+            last->hi = std::max(last->hi, r.hi);
             // Each piece's bound counts the roots in it, so the sum bounds the union; a
             // nonzero polynomial of degree n has at most n roots.
-            merged.back().max_roots = std::min(merged.back().max_roots + r.max_roots, int(n));
+            last->max_roots = std::min(last->max_roots + r.max_roots, int(n));
         } else {
-            merged.push_back(r);
+            out[w++] = r;
         }
     }
-    return merged;
+    out.resize(w);
+    return out;
 }
 
 } // namespace algvor

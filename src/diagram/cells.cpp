@@ -25,12 +25,12 @@ struct PointKey {
 PointKey key(Point2 p) {
     return {bits(p[0]), bits(p[1])};
 }
-
-struct EdgeKey {
-    int site;
-    PointKey a, b;
-    bool operator==(const EdgeKey& o) const { return site == o.site && a == o.a && b == o.b; }
-};
+Point2 point(const PointKey& k) {
+    double x, y;
+    std::memcpy(&x, &k.x, sizeof x);
+    std::memcpy(&y, &k.y, sizeof y);
+    return {x, y};
+}
 
 struct Hash {
     static std::uint64_t mix(std::uint64_t h) {
@@ -41,10 +41,6 @@ struct Hash {
     }
     std::size_t operator()(const PointKey& k) const {
         return std::size_t(mix(k.x * 31 + mix(k.y)));
-    }
-    std::size_t operator()(const EdgeKey& k) const {
-        return std::size_t(mix(std::uint64_t(k.site) * 1000003ULL + mix(k.a.x) * 7 +
-                               mix(k.a.y) * 13 + mix(k.b.x) * 17 + mix(k.b.y)));
     }
 };
 
@@ -69,50 +65,89 @@ double ring_area(const Ring& r) {
 }
 
 std::vector<Cell> assemble_cells(const std::vector<LeafOutput>& leaves, std::size_t sites) {
-    // Directed edges per site, opposite pairs cancelled.
-    std::unordered_map<EdgeKey, int, Hash> count;
-    std::unordered_map<PointKey, Point2, Hash> where;
+    // The polygons of each site (a counting sort by site), so that each cell is assembled
+    // from its own edges: a few hundred, sorted, instead of one hash table over all edges of
+    // the diagram (whose nodes were a tenth of the run time).
+    std::vector<std::size_t> first(sites + 1, 0);
     for (const LeafOutput& lo : leaves)
-        for (const LabelledPolygon& poly : lo.polygons) {
+        for (const LabelledPolygon& poly : lo.polygons)
+            ++first[std::size_t(poly.site) + 1];
+    for (std::size_t s = 0; s < sites; ++s)
+        first[s + 1] += first[s];
+    std::vector<const LabelledPolygon*> by_site(first[sites]);
+    {
+        std::vector<std::size_t> next(first.begin(), first.end() - 1);
+        for (const LeafOutput& lo : leaves)
+            for (const LabelledPolygon& poly : lo.polygons)
+                by_site[next[std::size_t(poly.site)]++] = &poly;
+    }
+    auto lt = [](const PointKey& a, const PointKey& b) {
+        return a.x != b.x ? a.x < b.x : a.y < b.y;
+    };
+    // A directed edge a -> b, stored as its end points in key order and a direction.
+    struct Undirected {
+        PointKey lo, hi;
+        int dir; // +1: lo -> hi
+    };
+    std::vector<Undirected> und;
+    std::vector<std::pair<PointKey, PointKey>> edges;
+    std::vector<Cell> cells(sites);
+    for (std::size_t s = 0; s < sites; ++s) {
+        cells[s].site = int(s);
+        // Directed edges of the site's polygons, opposite pairs cancelled: what is left of
+        // each segment is its net count, in the direction of its sign.
+        und.clear();
+        for (std::size_t k = first[s]; k < first[s + 1]; ++k) {
+            const LabelledPolygon& poly = *by_site[k];
             const std::size_t n = poly.pts.size();
             for (std::size_t i = 0; i < n; ++i) {
                 const Point2 a = poly.pts[i], b = poly.pts[(i + 1) % n];
                 if (a == b)
                     continue;
-                const EdgeKey e{poly.site, key(a), key(b)}, r{poly.site, key(b), key(a)};
-                where.emplace(e.a, a);
-                where.emplace(e.b, b);
-                auto it = count.find(r);
-                if (it != count.end() && it->second > 0) {
-                    if (--it->second == 0)
-                        count.erase(it);
-                } else {
-                    ++count[e];
-                }
+                const PointKey ka = key(a), kb = key(b);
+                if (ka == kb)
+                    continue; // -0 and +0: one point
+                if (lt(ka, kb))
+                    und.push_back({ka, kb, 1});
+                else
+                    und.push_back({kb, ka, -1});
             }
         }
-    // Out-edges per site and start point, in a deterministic order.
-    std::vector<std::vector<std::pair<PointKey, PointKey>>> per_site(sites);
-    for (const auto& [e, c] : count)
-        for (int k = 0; k < c; ++k)
-            per_site[std::size_t(e.site)].push_back({e.a, e.b});
-    std::vector<Cell> cells(sites);
-    for (std::size_t s = 0; s < sites; ++s) {
-        cells[s].site = int(s);
-        auto& edges = per_site[s];
+        std::sort(und.begin(), und.end(), [&](const Undirected& x, const Undirected& y) {
+            if (!(x.lo == y.lo))
+                return lt(x.lo, y.lo);
+            return lt(x.hi, y.hi);
+        });
+        edges.clear();
+        for (std::size_t i = 0; i < und.size();) {
+            std::size_t j = i;
+            int net = 0;
+            while (j < und.size() && und[j].lo == und[i].lo && und[j].hi == und[i].hi)
+                net += und[j++].dir;
+            for (int c = 0; c < std::abs(net); ++c)
+                edges.push_back(net > 0 ? std::pair{und[i].lo, und[i].hi}
+                                        : std::pair{und[i].hi, und[i].lo});
+            i = j;
+        }
         if (edges.empty())
             continue;
-        auto lt = [](const PointKey& a, const PointKey& b) {
-            return a.x != b.x ? a.x < b.x : a.y < b.y;
-        };
+        // Out-edges per start point, in a deterministic order: contiguous once sorted.
         std::sort(edges.begin(), edges.end(), [&](const auto& x, const auto& y) {
             if (!(x.first == y.first))
                 return lt(x.first, y.first);
             return lt(x.second, y.second);
         });
-        std::unordered_map<PointKey, std::vector<std::size_t>, Hash> out;
-        for (std::size_t i = 0; i < edges.size(); ++i)
-            out[edges[i].first].push_back(i);
+        auto out_edges = [&](const PointKey& p) {
+            const auto lo = std::lower_bound(
+                edges.begin(), edges.end(), p,
+                [&](const std::pair<PointKey, PointKey>& e, const PointKey& q) {
+                    return lt(e.first, q);
+                });
+            std::size_t b = std::size_t(lo - edges.begin()), e = b;
+            while (e < edges.size() && edges[e].first == p)
+                ++e;
+            return std::pair{b, e};
+        };
         std::vector<bool> used(edges.size(), false);
         std::vector<Ring> rings;
         for (std::size_t e0 = 0; e0 < edges.size(); ++e0) {
@@ -120,24 +155,25 @@ std::vector<Cell> assemble_cells(const std::vector<LeafOutput>& leaves, std::siz
                 continue;
             Ring r;
             std::size_t e = e0;
-            r.pts.push_back(where[edges[e].first]);
+            r.pts.push_back(point(edges[e].first));
             while (true) {
                 used[e] = true;
                 const PointKey to = edges[e].second;
-                const Point2 pt = where[to];
+                const Point2 pt = point(to);
                 r.pts.push_back(pt);
                 if (to == edges[e0].first)
                     break;
                 // Several ways on (a cell touching itself at a point): the first clockwise
                 // from the way back, which keeps each ring simple.
-                const Point2 from = where[edges[e].first];
+                const Point2 from = point(edges[e].first);
                 const double back = std::atan2(from[1] - pt[1], from[0] - pt[0]);
                 std::size_t best = edges.size();
                 double best_turn = 0;
-                for (std::size_t cand : out[to]) {
+                const auto [cb, ce] = out_edges(to);
+                for (std::size_t cand = cb; cand < ce; ++cand) {
                     if (used[cand])
                         continue;
-                    const Point2 q = where[edges[cand].second];
+                    const Point2 q = point(edges[cand].second);
                     double turn = back - std::atan2(q[1] - pt[1], q[0] - pt[0]);
                     while (turn <= 0)
                         turn += 2 * M_PI;

@@ -38,22 +38,7 @@ Patch PolynomialField::on_box(const Box& box) const {
 
 Patch PolynomialField::on_segment(int fixed_axis, double c, double lo, double hi) const {
     // g(t) = f(c, t) or f(t, c): Horner in the fixed variable, in interval arithmetic.
-    const int free_axis = 1 - fixed_axis;
-    const int nf = power_.deg[std::size_t(free_axis)], nc = power_.deg[std::size_t(fixed_axis)];
-    Grid<Interval> g(1, {nf, 0, 0});
-    {
-        UpwardRounding guard;
-        const Interval cc = Interval::point(c);
-        for (int j = 0; j <= nf; ++j) {
-            Interval acc{0, 0};
-            for (int i = nc; i >= 0; --i) {
-                const Interval& a = fixed_axis == 0 ? power_.at(i, j) : power_.at(j, i);
-                acc = iadd(imul(acc, cc), a);
-            }
-            g.c[std::size_t(j)] = acc;
-        }
-    }
-    return from_power(g, Box{1, {lo, 0, 0}, {hi, 0, 0}});
+    return from_power_on_line(power_, fixed_axis, c, lo, hi);
 }
 
 Interval PolynomialField::value(double x, double y) const {

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <map>
 
 namespace algvor {
@@ -109,10 +110,18 @@ SegmentMap build_segments(const std::vector<LeafMesh>& leaves) {
 
 namespace {
 
-std::vector<int> intersect_sorted(const std::vector<int>& a, const std::vector<int>& b) {
-    std::vector<int> sa(a), sb(b), r;
-    std::sort(sa.begin(), sa.end());
-    std::sort(sb.begin(), sb.end());
+using Sites = SmallVector<int, 8>;
+
+Sites sorted(const std::vector<int>& a) {
+    Sites r;
+    r.assign(a.data(), a.data() + a.size());
+    std::sort(r.begin(), r.end());
+    return r;
+}
+
+Sites intersect_sorted(const std::vector<int>& a, const std::vector<int>& b) {
+    const Sites sa = sorted(a), sb = sorted(b);
+    Sites r;
     std::set_intersection(sa.begin(), sa.end(), sb.begin(), sb.end(), std::back_inserter(r));
     return r;
 }
@@ -126,13 +135,10 @@ struct Root {
 } // namespace
 
 void compute_envelope(Segment& s, const std::vector<LeafMesh>& leaves, const FieldSet& fs) {
-    std::vector<int> f;
-    if (s.leaf_lo >= 0 && s.leaf_hi >= 0)
-        f = intersect_sorted(leaves[std::size_t(s.leaf_lo)].fields,
-                             leaves[std::size_t(s.leaf_hi)].fields);
-    else
-        f = leaves[std::size_t(s.leaf_lo >= 0 ? s.leaf_lo : s.leaf_hi)].fields,
-        std::sort(f.begin(), f.end());
+    const Sites f = s.leaf_lo >= 0 && s.leaf_hi >= 0
+                        ? intersect_sorted(leaves[std::size_t(s.leaf_lo)].fields,
+                                           leaves[std::size_t(s.leaf_hi)].fields)
+                        : sorted(leaves[std::size_t(s.leaf_lo >= 0 ? s.leaf_lo : s.leaf_hi)].fields);
     s.cuts.clear();
     s.pairs.clear();
     s.labels.clear();
@@ -147,11 +153,13 @@ void compute_envelope(Segment& s, const std::vector<LeafMesh>& leaves, const Fie
         s.labels.push_back(f[0]);
         return;
     }
-    std::vector<Patch> p;
-    p.reserve(f.size());
-    for (int site : f)
-        p.push_back(fs.fields[std::size_t(site)]->on_segment(s.fixed_axis, s.c, s.lo, s.hi));
-    std::vector<Root> roots;
+    // The fields' patches on the segment: on the stack for the usual two to four fields.
+    Patch p_small[4];
+    std::vector<Patch> p_big(f.size() > 4 ? f.size() : 0);
+    Patch* p = f.size() > 4 ? p_big.data() : p_small;
+    for (std::size_t i = 0; i < f.size(); ++i)
+        p[i] = fs.fields[std::size_t(f[i])]->on_segment(s.fixed_axis, s.c, s.lo, s.hi);
+    SmallVector<Root, 8> roots;
     const IsolateOptions iso{0x1p-42, 0x1p-34};
     for (std::size_t i = 0; i < f.size(); ++i)
         for (std::size_t j = i + 1; j < f.size(); ++j) {
@@ -170,7 +178,7 @@ void compute_envelope(Segment& s, const std::vector<LeafMesh>& leaves, const Fie
             s.certified = false;
     }
     // The argmin at sample points between consecutive roots (and at the ends).
-    std::vector<Interval> v(f.size());
+    SmallVector<Interval, 8> v(f.size());
     auto argmin_at = [&](double t, bool& sure) {
         std::size_t best = 0;
         for (std::size_t i = 0; i < f.size(); ++i) {
@@ -184,11 +192,11 @@ void compute_envelope(Segment& s, const std::vector<LeafMesh>& leaves, const Fie
                 sure = false;
         return best;
     };
-    std::vector<double> bounds{0.0};
+    SmallVector<double, 8> bounds{0.0};
     for (const Root& r : roots)
         bounds.push_back(0.5 * (r.lo + r.hi));
     bounds.push_back(1.0);
-    std::vector<std::size_t> gap_label;
+    SmallVector<std::size_t, 8> gap_label;
     for (std::size_t g = 0; g + 1 < bounds.size(); ++g) {
         // Sample between the enclosures (not their midpoints), to stay off the roots.
         const double a = g == 0 ? 0.0 : roots[g - 1].hi,

@@ -11,8 +11,12 @@
 //   and every piece's argmin certain in double interval arithmetic. Both leaves read the same
 //   doubles, so the cells' boundaries match exactly. When that cannot be certified the best
 //   estimate is stored and `certified` is false.
+// - The per-segment and per-side lists are small vectors (most segments have no transition
+//   and most sides one or two segments): a diagram has about 4.5 segments per leaf, and one
+//   heap block per list was a large part of the time and of the memory per site.
 #pragma once
 
+#include "algebra/bernstein/small_vector.hpp"
 #include "src/fields/field.hpp"
 #include "src/mesh/leaf.hpp"
 
@@ -27,16 +31,16 @@ struct Segment {
     double lo = 0, hi = 0;    ///< range of the free coordinate
     int leaf_lo = -1;         ///< the leaf on the low side of the line (left / below), or -1
     int leaf_hi = -1;         ///< the leaf on the high side (right / above), or -1
-    std::vector<double> cuts; ///< transition coordinates, increasing
-    std::vector<std::array<int, 2>> pairs; ///< sites meeting at each cut, ascending
-    std::vector<int> labels;               ///< site of each piece: cuts.size() + 1 of them
+    SmallVector<double, 1> cuts;                 ///< transition coordinates, increasing
+    SmallVector<std::array<int, 2>, 1> pairs;    ///< sites meeting at each cut, ascending
+    SmallVector<int, 2> labels;                  ///< site of each piece: cuts.size() + 1
     bool certified = true;
 };
 
 struct SegmentMap {
     std::vector<Segment> segments;
     /// sides[leaf][side]: segment indices along that side in counter-clockwise order.
-    std::vector<std::array<std::vector<int>, 4>> sides;
+    std::vector<std::array<SmallVector<int, 2>, 4>> sides;
 };
 
 SegmentMap build_segments(const std::vector<LeafMesh>& leaves);
