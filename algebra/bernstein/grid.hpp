@@ -56,13 +56,12 @@ template <class Num> struct Grid {
         if (n == nvars && d == deg && c.size() == count())
             return; // the common case of a reused patch: already of that shape
         if (n < 1 || n > max_vars)
-            throw std::invalid_argument("Grid: 1 to 3 variables");
+            bad_shape(n, -1);
         nvars = n;
         deg = {0, 0, 0};
         for (int a = 0; a < n; ++a) {
             if (d[std::size_t(a)] < 0 || d[std::size_t(a)] > max_degree)
-                throw std::length_error("Grid: degree " + std::to_string(d[std::size_t(a)]) +
-                                        " outside 0.." + std::to_string(max_degree));
+                bad_shape(n, d[std::size_t(a)]);
             deg[std::size_t(a)] = d[std::size_t(a)];
         }
         c.resize(count());
@@ -82,6 +81,15 @@ template <class Num> struct Grid {
     }
     Num& at(int i0, int i1 = 0, int i2 = 0) { return c[index(i0, i1, i2)]; }
     const Num& at(int i0, int i1 = 0, int i2 = 0) const { return c[index(i0, i1, i2)]; }
+
+  private:
+    // Out of line and cold: keeps the string building off reshape's fast path.
+    [[noreturn, gnu::cold, gnu::noinline]] static void bad_shape(int n, int degree) {
+        if (n < 1 || n > max_vars)
+            throw std::invalid_argument("Grid: 1 to 3 variables");
+        throw std::length_error("Grid: degree " + std::to_string(degree) + " outside 0.." +
+                                std::to_string(max_degree));
+    }
 };
 
 /// Calls f(base) for the first index of every line of g along `axis` (a line is the

@@ -45,9 +45,14 @@ template <class N> struct LineScratch {
 template <class N>
 requires std::is_trivially_copyable_v<N>
 struct LineScratch<N> {
-    std::array<N, max_degree + 1> v;
+    // Left uninitialised (a union member is not constructed): intervals have default member
+    // initialisers, and zeroing 49 of them cost more than a quadratic's de Casteljau.
+    union Storage {
+        Storage() {}
+        N v[max_degree + 1];
+    } s;
     explicit LineScratch(std::size_t) {}
-    N& operator[](std::size_t i) { return v[i]; }
+    N& operator[](std::size_t i) { return s.v[i]; }
 };
 
 /// de Casteljau split of every line along `axis` at parameter t (s = 1 - t), or at the

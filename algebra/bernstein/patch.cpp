@@ -337,7 +337,7 @@ Interval evaluate_intervals(const Patch& p, const Interval* t) {
         // One line: de Casteljau on the stack (segment envelopes evaluate these by the
         // thousand).
         const std::size_t n = std::size_t(p.deg[0]);
-        Interval w[max_degree + 1];
+        kernel::LineScratch<Interval> w(n + 1);
         for (std::size_t i = 0; i <= n; ++i)
             w[i] = {-((-p.c[i]) + p.rad), p.c[i] + p.rad};
         const iops::Arith ar;

@@ -1,5 +1,6 @@
 #include "algebra/roots/isolate.hpp"
 
+#include "algebra/bernstein/kernel.hpp"
 #include "algebra/numeric/interval_ops.hpp"
 #include "algebra/numeric/rounding.hpp"
 
@@ -55,7 +56,7 @@ constexpr std::size_t input_slot = std::size_t(-1);
 // arithmetic on the stack (this runs in every refinement step).
 Interval value_at(const Patch& p, double x) {
     const std::size_t n = std::size_t(p.deg[0]);
-    Interval w[max_degree + 1];
+    kernel::LineScratch<Interval> w(n + 1);
     UpwardRounding guard;
     for (std::size_t i = 0; i <= n; ++i)
         w[i] = {-((-p.c[i]) + p.rad), p.c[i] + p.rad};
