@@ -42,7 +42,16 @@ SegmentMap build_segments(const std::vector<LeafMesh>& leaves) {
     });
     SegmentMap out;
     out.sides.resize(leaves.size());
+    // Two passes over the lines: the first counts the segments, so that the vector is
+    // allocated once at its size (growing by doubling left up to half of it unused, at the
+    // peak of the memory use).
+    bool counting = true;
+    std::size_t total = 0;
     auto emit = [&](int axis, double c, double lo, double hi, int low_leaf, int high_leaf) {
+        if (counting) {
+            ++total;
+            return;
+        }
         const int id = int(out.segments.size());
         Segment s;
         s.fixed_axis = axis;
@@ -59,6 +68,10 @@ SegmentMap build_segments(const std::vector<LeafMesh>& leaves) {
         if (high_leaf >= 0)
             out.sides[std::size_t(high_leaf)][axis == 0 ? left : bottom].push_back(id);
     };
+    for (int pass = 0; pass < 2; ++pass) {
+    counting = pass == 0;
+    if (!counting)
+        out.segments.reserve(total);
     for (std::size_t g = 0; g < rec.size();) {
         std::size_t e = g;
         while (e < rec.size() && rec[e].fixed_axis == rec[g].fixed_axis && rec[e].c == rec[g].c)
@@ -92,6 +105,7 @@ SegmentMap build_segments(const std::vector<LeafMesh>& leaves) {
             }
         }
         g = e;
+    }
     }
     // Counter-clockwise order: bottom and right sides by increasing coordinate (as emitted,
     // lines sorted by lo within each line), top and left by decreasing.
