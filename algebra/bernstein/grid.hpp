@@ -38,9 +38,8 @@ struct Box {
 
 /// Coefficient storage of a Grid<Num> (see the contract above).
 template <class Num>
-using GridStorage = std::conditional_t<std::is_trivially_copyable_v<Num>,
-                                       SmallVector<Num, 9>,
-                                       std::vector<Num>>;
+using GridStorage =
+    std::conditional_t<std::is_trivially_copyable_v<Num>, SmallVector<Num, 9>, std::vector<Num>>;
 
 template <class Num> struct Grid {
     int nvars = 0;

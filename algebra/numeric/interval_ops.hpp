@@ -30,8 +30,7 @@ inline Interval sub(const Interval& a, const Interval& b) {
 inline Interval mul(const Interval& a, const Interval& b) {
     // hi = max of the four products rounded up; lo = -(max of the negated products rounded up).
     const double p1 = a.lo * b.lo, p2 = a.lo * b.hi, p3 = a.hi * b.lo, p4 = a.hi * b.hi;
-    const double n1 = (-a.lo) * b.lo, n2 = (-a.lo) * b.hi, n3 = (-a.hi) * b.lo,
-                 n4 = (-a.hi) * b.hi;
+    const double n1 = (-a.lo) * b.lo, n2 = (-a.lo) * b.hi, n3 = (-a.hi) * b.lo, n4 = (-a.hi) * b.hi;
     return {-std::max(std::max(n1, n2), std::max(n3, n4)),
             std::max(std::max(p1, p2), std::max(p3, p4))};
 }

@@ -138,11 +138,9 @@ std::vector<Cell> assemble_cells(const std::vector<LeafOutput>& leaves, std::siz
             return lt(x.second, y.second);
         });
         auto out_edges = [&](const PointKey& p) {
-            const auto lo = std::lower_bound(
-                edges.begin(), edges.end(), p,
-                [&](const std::pair<PointKey, PointKey>& e, const PointKey& q) {
-                    return lt(e.first, q);
-                });
+            const auto lo = std::lower_bound(edges.begin(), edges.end(), p,
+                                             [&](const std::pair<PointKey, PointKey>& e,
+                                                 const PointKey& q) { return lt(e.first, q); });
             std::size_t b = std::size_t(lo - edges.begin()), e = b;
             while (e < edges.size() && edges[e].first == p)
                 ++e;

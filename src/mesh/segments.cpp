@@ -69,43 +69,43 @@ SegmentMap build_segments(const std::vector<LeafMesh>& leaves) {
             out.sides[std::size_t(high_leaf)][axis == 0 ? left : bottom].push_back(id);
     };
     for (int pass = 0; pass < 2; ++pass) {
-    counting = pass == 0;
-    if (!counting)
-        out.segments.reserve(total);
-    for (std::size_t g = 0; g < rec.size();) {
-        std::size_t e = g;
-        while (e < rec.size() && rec[e].fixed_axis == rec[g].fixed_axis && rec[e].c == rec[g].c)
-            ++e;
-        std::size_t m = g;
-        while (m < e && !rec[m].high_side)
-            ++m;
-        // [g, m): leaves below/left of the line; [m, e): above/right, each sorted by lo and
-        // pairwise disjoint. Inside the domain both cover the same stretch of the line (a
-        // point just left of it and one just right lie in leaves that end and start there);
-        // on the domain's boundary only one list is there.
-        const int axis = rec[g].fixed_axis;
-        const double c = rec[g].c;
-        if (m == g || m == e) {
-            for (std::size_t k = g; k < e; ++k)
-                emit(axis, c, rec[k].lo, rec[k].hi, m == e ? rec[k].leaf : -1,
-                     m == e ? -1 : rec[k].leaf);
-        } else {
-            std::size_t a = g, b = m;
-            while (a < m && b < e) {
-                const double lo = std::max(rec[a].lo, rec[b].lo),
-                             hi = std::min(rec[a].hi, rec[b].hi);
-                if (lo < hi)
-                    emit(axis, c, lo, hi, rec[a].leaf, rec[b].leaf);
-                if (rec[a].hi < rec[b].hi)
-                    ++a;
-                else if (rec[b].hi < rec[a].hi)
-                    ++b;
-                else
-                    ++a, ++b;
+        counting = pass == 0;
+        if (!counting)
+            out.segments.reserve(total);
+        for (std::size_t g = 0; g < rec.size();) {
+            std::size_t e = g;
+            while (e < rec.size() && rec[e].fixed_axis == rec[g].fixed_axis && rec[e].c == rec[g].c)
+                ++e;
+            std::size_t m = g;
+            while (m < e && !rec[m].high_side)
+                ++m;
+            // [g, m): leaves below/left of the line; [m, e): above/right, each sorted by lo and
+            // pairwise disjoint. Inside the domain both cover the same stretch of the line (a
+            // point just left of it and one just right lie in leaves that end and start there);
+            // on the domain's boundary only one list is there.
+            const int axis = rec[g].fixed_axis;
+            const double c = rec[g].c;
+            if (m == g || m == e) {
+                for (std::size_t k = g; k < e; ++k)
+                    emit(axis, c, rec[k].lo, rec[k].hi, m == e ? rec[k].leaf : -1,
+                         m == e ? -1 : rec[k].leaf);
+            } else {
+                std::size_t a = g, b = m;
+                while (a < m && b < e) {
+                    const double lo = std::max(rec[a].lo, rec[b].lo),
+                                 hi = std::min(rec[a].hi, rec[b].hi);
+                    if (lo < hi)
+                        emit(axis, c, lo, hi, rec[a].leaf, rec[b].leaf);
+                    if (rec[a].hi < rec[b].hi)
+                        ++a;
+                    else if (rec[b].hi < rec[a].hi)
+                        ++b;
+                    else
+                        ++a, ++b;
+                }
             }
+            g = e;
         }
-        g = e;
-    }
     }
     // Counter-clockwise order: bottom and right sides by increasing coordinate (as emitted,
     // lines sorted by lo within each line), top and left by decreasing.
@@ -149,10 +149,11 @@ struct Root {
 } // namespace
 
 void compute_envelope(Segment& s, const std::vector<LeafMesh>& leaves, const FieldSet& fs) {
-    const Sites f = s.leaf_lo >= 0 && s.leaf_hi >= 0
-                        ? intersect_sorted(leaves[std::size_t(s.leaf_lo)].fields,
-                                           leaves[std::size_t(s.leaf_hi)].fields)
-                        : sorted(leaves[std::size_t(s.leaf_lo >= 0 ? s.leaf_lo : s.leaf_hi)].fields);
+    const Sites f =
+        s.leaf_lo >= 0 && s.leaf_hi >= 0
+            ? intersect_sorted(leaves[std::size_t(s.leaf_lo)].fields,
+                               leaves[std::size_t(s.leaf_hi)].fields)
+            : sorted(leaves[std::size_t(s.leaf_lo >= 0 ? s.leaf_lo : s.leaf_hi)].fields);
     s.cuts.clear();
     s.pairs.clear();
     s.labels.clear();

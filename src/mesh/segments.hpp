@@ -27,13 +27,13 @@ namespace algvor {
 
 struct Segment {
     double c = 0;
-    double lo = 0, hi = 0; ///< range of the free coordinate
-    int leaf_lo = -1;      ///< the leaf on the low side of the line (left / below), or -1
-    int leaf_hi = -1;      ///< the leaf on the high side (right / above), or -1
-    int fixed_axis = 0;    ///< 0: vertical segment x = c; 1: horizontal segment y = c
-    SmallVector<double, 1> cuts;                 ///< transition coordinates, increasing
-    SmallVector<std::array<int, 2>, 1> pairs;    ///< sites meeting at each cut, ascending
-    SmallVector<int, 2> labels;                  ///< site of each piece: cuts.size() + 1
+    double lo = 0, hi = 0;       ///< range of the free coordinate
+    int leaf_lo = -1;            ///< the leaf on the low side of the line (left / below), or -1
+    int leaf_hi = -1;            ///< the leaf on the high side (right / above), or -1
+    int fixed_axis = 0;          ///< 0: vertical segment x = c; 1: horizontal segment y = c
+    SmallVector<double, 1> cuts; ///< transition coordinates, increasing
+    SmallVector<std::array<int, 2>, 1> pairs; ///< sites meeting at each cut, ascending
+    SmallVector<int, 2> labels;               ///< site of each piece: cuts.size() + 1
     bool certified = true;
 };
 
