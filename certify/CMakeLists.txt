@@ -8,5 +8,6 @@ algvor_library(NAME algvor_certify EXPORT_NAME certify
         exact/rational_patch.cpp
         exact/resultant.cpp
         exact/implicitize.cpp
+        ladder/ladder.cpp
     DEPS algvor::algebra Arb::Arb MPFR::MPFR
     HEADERS certify)

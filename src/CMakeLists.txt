@@ -13,6 +13,7 @@ set(ALGVOR_CORE_OPTIONAL_SOURCES
     mesh/segments.cpp
     mesh/leaf.cpp
     mesh/faces.cpp
+    mesh/degenerate.cpp
     diagram/cells.cpp
     diagram/compute.cpp
     diagram/diagram.cpp

@@ -5,12 +5,15 @@
 #include "src/diagram/compute.hpp"
 
 #include "src/diagram/cells.hpp"
+#include "src/mesh/degenerate.hpp"
 #include "src/mesh/faces.hpp"
 #include "src/subdivision/subdivision.hpp"
 
 #include <algorithm>
 #include <chrono>
+#include <map>
 #include <set>
+#include <string>
 
 namespace algvor {
 
@@ -46,8 +49,19 @@ Diagram compute_diagram(const Scene& scene, const DiagramOptions& opt) {
     so.max_box = d.max_box;
     so.paper = opt.paper;
     so.min_box = d.eps / 256;
-    std::set<std::array<double, 4>> force;
+    std::set<std::array<double, 4>> force, force_exact;
     so.force_split = &force;
+    LinearForms lf;
+    LadderCounts counts;
+    LeafLadder ladder;
+    ladder.fields = &fs;
+    ladder.counts = &counts;
+    if (opt.escalate) {
+        lf = linear_forms(fs);
+        so.linear = &lf;
+        so.force_exact = &force_exact;
+        so.ladder = &ladder;
+    }
 
     SubdivisionResult sub;
     SegmentMap sm;
@@ -62,7 +76,7 @@ Diagram compute_diagram(const Scene& scene, const DiagramOptions& opt) {
             compute_envelope(s, sub.leaves, fs);
         // The same limits as the subdivision's: leaves around a vertex (three or more fields)
         // may be split down to min_box, leaves with two fields down to eps.
-        const std::size_t before = force.size();
+        const std::size_t before = force.size() + force_exact.size();
         auto big = [&](const LeafMesh& l) {
             const double limit = opt.paper || l.fields.size() <= 2 ? d.eps : so.min_box;
             return std::max(l.box.width(0), l.box.width(1)) > limit;
@@ -70,35 +84,95 @@ Diagram compute_diagram(const Scene& scene, const DiagramOptions& opt) {
         auto key = [](const LeafMesh& l) {
             return std::array<double, 4>{l.box.lo[0], l.box.hi[0], l.box.lo[1], l.box.hi[1]};
         };
-        // Envelopes that could not be certified: split their leaves while they are big.
+        // A leaf of one family of linear bisectors can go to the exact rung.
+        auto linear = [&](const LeafMesh& l) {
+            return so.linear && l.fields.size() > 1 &&
+                   one_family(lf, l.fields.data(), l.fields.size());
+        };
+        // Envelopes that could not be certified: split their leaves while they are big; next
+        // to an exact leaf (whose degenerate data the doubles cannot certify) go exact.
         for (const Segment& s : sm.segments) {
             if (s.certified)
                 continue;
-            for (int li : {s.leaf_lo, s.leaf_hi})
-                if (li >= 0 && big(sub.leaves[std::size_t(li)]) &&
-                    sub.leaves[std::size_t(li)].fields.size() > 1)
-                    force.insert(key(sub.leaves[std::size_t(li)]));
+            const bool by_exact = (s.leaf_lo >= 0 && sub.leaves[std::size_t(s.leaf_lo)].exact) ||
+                                  (s.leaf_hi >= 0 && sub.leaves[std::size_t(s.leaf_hi)].exact);
+            for (int li : {s.leaf_lo, s.leaf_hi}) {
+                if (li < 0)
+                    continue;
+                const LeafMesh& l = sub.leaves[std::size_t(li)];
+                if (l.exact || l.fields.size() <= 1)
+                    continue;
+                if (by_exact && linear(l))
+                    force_exact.insert(key(l));
+                else if (big(l))
+                    force.insert(key(l));
+            }
         }
         out.assign(sub.leaves.size(), LeafOutput{});
+        std::vector<int> want_exact;
         for (std::size_t i = 0; i < sub.leaves.size(); ++i) {
             LeafMesh& leaf = sub.leaves[i];
-            if (mesh_leaf(leaf, int(i), sm, fs, 0.5 * d.eps, out[i]))
+            if (leaf.exact) {
+                want_exact.clear();
+                if (mesh_linear_leaf(sub.leaves, int(i), sm, lf, out[i], want_exact))
+                    continue;
+                bool asked = false;
+                for (int w : want_exact)
+                    if (linear(sub.leaves[std::size_t(w)]) && round < 8) {
+                        force_exact.insert(key(sub.leaves[std::size_t(w)]));
+                        asked = true;
+                    }
+                if (asked)
+                    continue; // rerun with the neighbour exact
+                leaf.exact = false;
+            } else if (mesh_leaf(leaf, int(i), sm, fs, 0.5 * d.eps, out[i])) {
                 continue;
-            if (big(leaf) && round < 8) {
+            }
+            if (big(leaf) && round < 8 && !linear(leaf)) {
                 force.insert(key(leaf));
+            } else if (linear(leaf) && round < 8 && !force_exact.count(key(leaf))) {
+                force_exact.insert(key(leaf));
             } else {
                 leaf.fallback = true;
+                leaf.exact = false;
                 ++sub.fallback_leaves;
                 mesh_leaf(leaf, int(i), sm, fs, 0.5 * d.eps, out[i]);
             }
         }
-        if (force.size() == before || round >= 8)
+        if (force.size() + force_exact.size() == before || round >= 8)
             break;
     }
     const auto tr = std::chrono::steady_clock::now();
     for (const LeafOutput& lo : out)
         if (lo.vertex)
             d.vertices.push_back(*lo.vertex);
+    // Exact incidences of all exact leaves, merged by exact point: three or more sites meet
+    // there (inside the domain) make one vertex.
+    {
+        struct Merged {
+            Point2 p;
+            std::vector<int> sites;
+            bool inside;
+        };
+        std::map<std::pair<std::string, std::string>, Merged> at;
+        const Rational x0 = Rational::from_double(scene.domain[0]),
+                       x1 = Rational::from_double(scene.domain[1]),
+                       y0 = Rational::from_double(scene.domain[2]),
+                       y1 = Rational::from_double(scene.domain[3]);
+        for (const LeafOutput& lo : out)
+            for (const ExactIncidence& e : lo.incidences) {
+                auto [it, fresh] = at.try_emplace({e.x.str(), e.y.str()});
+                if (fresh)
+                    it->second = {e.p, {}, x0 < e.x && e.x < x1 && y0 < e.y && e.y < y1};
+                it->second.sites.insert(it->second.sites.end(), e.sites.begin(), e.sites.end());
+            }
+        for (auto& [k, m] : at) {
+            std::sort(m.sites.begin(), m.sites.end());
+            m.sites.erase(std::unique(m.sites.begin(), m.sites.end()), m.sites.end());
+            if (m.inside && m.sites.size() >= 3)
+                d.vertices.push_back({m.p, m.sites, Certificate::exact});
+        }
+    }
     std::sort(d.vertices.begin(), d.vertices.end(),
               [](const Vertex& a, const Vertex& b) { return a.p < b.p; });
     d.cells = assemble_cells(out, scene.sites.size());
@@ -108,6 +182,14 @@ Diagram compute_diagram(const Scene& scene, const DiagramOptions& opt) {
     d.stats.graph_boxes = sub.graph_boxes;
     d.stats.bisector_boxes = sub.bisector_boxes;
     d.stats.max_depth = sub.max_depth;
+    // Decisions per rung (over all reruns of the subdivision): signs on balls and in
+    // rationals, and the exact leaves of the final subdivision.
+    d.stats.escalations_ball = counts.ball;
+    d.stats.escalations_exact = counts.exact;
+    for (const LeafMesh& l : sub.leaves)
+        d.stats.exact_leaves += l.exact;
+    d.stats.escalations_exact += d.stats.exact_leaves;
+    d.stats.ladder_undecided = counts.undecided;
     for (const Vertex& v : d.vertices)
         d.stats.unresolved += v.certificate == Certificate::unresolved;
     if (opt.keep_leaves)

@@ -10,6 +10,9 @@
 //   become vertices with certificate `unresolved` (counted in stats), and no cell is lost.
 // - Scenes with implicit sites (circle, ellipse, support, implicit) throw SceneError naming
 //   the first one: their bisectors are not meshed yet.
+// - Vertices found by exact leaves (mesh/degenerate.hpp) are merged over all leaves by their
+//   exact coordinates: a vertex on a corner shared by several leaves comes out once, with the
+//   sites of all of them, certificate `exact`.
 #pragma once
 
 #include "src/diagram/diagram.hpp"
@@ -25,6 +28,9 @@ struct DiagramOptions {
     bool paper = false;       ///< the paper's Algorithms 1-2 exactly (for Table 1)
     int threads = 1;          ///< accepted; the computation is single-threaded for now
     bool keep_leaves = false; ///< fill Diagram::leaves (for --svg-boxes)
+    /// The certification ladder above doubles (the exact rung for linear bisectors); off:
+    /// what doubles cannot decide becomes `unresolved` (for measuring what the ladder costs).
+    bool escalate = true;
 };
 
 Diagram compute_diagram(const Scene& scene, const DiagramOptions& options);

@@ -55,9 +55,11 @@ struct Stats {
     long graph_boxes = 0;    ///< leaves holding two or more fields (the paper's Table 1 "boxes")
     long bisector_boxes = 0; ///< leaves where some bisector of the active fields may pass
     int max_depth = 0;
-    long escalations_ball = 0;
-    long escalations_exact = 0;
-    long unresolved = 0; ///< number of vertices with certificate unresolved
+    long escalations_ball = 0;  ///< signs decided on Arb balls (certify/ladder)
+    long escalations_exact = 0; ///< signs decided in rationals, plus exact_leaves
+    long exact_leaves = 0;      ///< leaves meshed exactly (linear bisectors, mesh/degenerate)
+    long ladder_undecided = 0;  ///< signs that no rung decided (the box was split)
+    long unresolved = 0;        ///< number of vertices with certificate unresolved
     double time_subdivision = 0, time_reconstruction = 0, time_total = 0; ///< seconds
 };
 

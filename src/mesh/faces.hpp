@@ -18,10 +18,12 @@
 // - A fallback leaf (not proved simple at the size limit) is meshed as a star from its centre,
 //   which keeps the tiling; its centre becomes an `unresolved` vertex when three or more
 //   sites meet there.
+// - Exact leaves (LeafMesh::exact) are meshed by mesh_linear_leaf (degenerate.hpp), not here.
 // - Returns false if the leaf's data are inconsistent (the caller splits it, or at the limit
 //   meshes it as a fallback).
 #pragma once
 
+#include "algebra/exact/rational.hpp"
 #include "src/mesh/segments.hpp"
 
 #include <optional>
@@ -38,10 +40,19 @@ struct ArcPolyline {
     std::vector<Point2> pts;        ///< at least two points
 };
 
+/// An exact point of an exact leaf (degenerate.hpp) with the sites of the leaf's cells that
+/// contain it; `p` is the double the leaf used for it.
+struct ExactIncidence {
+    Rational x, y;
+    Point2 p{0, 0};
+    std::vector<int> sites; ///< ascending
+};
+
 struct LeafOutput {
     std::vector<LabelledPolygon> polygons;
     std::vector<ArcPolyline> arcs;
     std::optional<Vertex> vertex;
+    std::vector<ExactIncidence> incidences; ///< exact leaves only; merged over all leaves
 };
 
 bool mesh_leaf(const LeafMesh& leaf, int leaf_index, const SegmentMap& segments,

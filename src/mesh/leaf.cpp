@@ -95,7 +95,12 @@ Krawczyk krawczyk(const Patch& p, const Patch& q, const Box& box, const Interval
 } // namespace
 
 bool analyze_leaf(const Box& box, const std::vector<int>& fields,
-                  const std::vector<const Patch*>& patches, LeafMesh& out) {
+                  const std::vector<const Patch*>& patches, LeafMesh& out,
+                  const LeafLadder* ladder) {
+    auto exact_bisector = [&](std::size_t i, std::size_t j) {
+        return ladder->fields->fields[std::size_t(fields[i])]->exact() -
+               ladder->fields->fields[std::size_t(fields[j])]->exact();
+    };
     out = LeafMesh{};
     out.box = box;
     const std::size_t k0 = fields.size();
@@ -107,6 +112,9 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields,
         for (std::size_t j = i + 1; j < k0; ++j) {
             diff[i][j] = sub(*patches[i], *patches[j]);
             sgn[i][j] = sign(diff[i][j]);
+            if (sgn[i][j] == Sign::unknown && ladder && precision_may_decide(diff[i][j]))
+                sgn[i][j] =
+                    ladder_sign(exact_bisector(i, j), box, -1, ladder->options, *ladder->counts);
         }
     for (std::size_t i = 0; i < k0; ++i)
         for (std::size_t j = 0; j < k0; ++j) {
@@ -140,7 +148,18 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields,
             if (sgn[i][j] != Sign::unknown)
                 continue; // no zero in the box (zero: identical fields, excluded upstream)
             const Patch dx = derivative(b, 0, w[0]), dy = derivative(b, 1, w[1]);
-            const Interval gx = bounds(dx), gy = bounds(dy);
+            Interval gx = bounds(dx), gy = bounds(dy);
+            // Neither partial derivative of certain sign in doubles: the ladder, for the
+            // ones whose failure is only their radius.
+            if (ladder && !(gy.lo > 0 || gy.hi < 0) && !(gx.lo > 0 || gx.hi < 0)) {
+                for (int axis : {1, 0}) {
+                    Interval& g = axis == 1 ? gy : gx;
+                    if (precision_may_decide(axis == 1 ? dy : dx) &&
+                        ladder_sign(exact_bisector(i, j), box, axis, ladder->options,
+                                    *ladder->counts, &g) != Sign::unknown)
+                        break;
+                }
+            }
             LeafPair lp;
             lp.a = int(ia);
             lp.b = int(ib);

@@ -19,7 +19,9 @@
 #pragma once
 
 #include "algebra/bernstein/patch.hpp"
+#include "certify/ladder/ladder.hpp"
 #include "src/diagram/diagram.hpp"
+#include "src/fields/field.hpp"
 
 #include <vector>
 
@@ -56,11 +58,22 @@ struct LeafMesh {
     bool has_vertex = false;
     Point2 vertex{0, 0};
     bool fallback = false; ///< not proved simple at the size limit (see mesh_leaf)
+    bool exact = false;    ///< meshed exactly in rationals (one family of linear bisectors)
+};
+
+/// The certification ladder for the signs that the double patches cannot decide because of
+/// their radius (certify/ladder/ladder.hpp): pairwise differences (dominance) and the partial
+/// derivatives of the bisectors (graph test), redone from the fields' exact polynomials.
+struct LeafLadder {
+    const FieldSet* fields = nullptr;
+    LadderOptions options;
+    LadderCounts* counts = nullptr;
 };
 
 /// `fields` are site indices, `patches[k]` the patch of fields[k] over `box`.
 /// On success fills `out` (dominated fields removed) and returns true.
 bool analyze_leaf(const Box& box, const std::vector<int>& fields,
-                  const std::vector<const Patch*>& patches, LeafMesh& out);
+                  const std::vector<const Patch*>& patches, LeafMesh& out,
+                  const LeafLadder* ladder = nullptr);
 
 } // namespace algvor

@@ -30,6 +30,18 @@ SubdivisionResult subdivide(const FieldSet& fs, const Box& domain, const Subdivi
     std::vector<Item> stack;
     stack.push_back({domain, 0, 0, n, false});
     res.boxes = 1;
+    // f_a - f_b > 0 on the box: in doubles, then, where only the radius stops them, on the
+    // ladder.
+    auto dominated = [&](const Box& box, std::size_t a, std::size_t b) {
+        const Sign s = sign_of_difference(pool[a], pool[b]);
+        if (s != Sign::unknown || !opt.ladder)
+            return s == Sign::positive;
+        if (!precision_may_decide_difference(pool[a], pool[b]))
+            return false;
+        return ladder_sign(fs.fields[std::size_t(ids[a])]->exact() -
+                               fs.fields[std::size_t(ids[b])]->exact(),
+                           box, -1, opt.ladder->options, *opt.ladder->counts) == Sign::positive;
+    };
     std::vector<const Patch*> leaf_patches;
     std::vector<int> leaf_fields;
 
@@ -66,9 +78,7 @@ SubdivisionResult subdivide(const FieldSet& fs, const Box& domain, const Subdivi
             std::vector<bool> dead(count, false);
             for (std::size_t i = 0; i < count; ++i)
                 for (std::size_t j = 0; j < count && !dead[i]; ++j)
-                    if (i != j && !dead[j] &&
-                        sign_of_difference(pool[it.first + i], pool[it.first + j]) ==
-                            Sign::positive)
+                    if (i != j && !dead[j] && dominated(it.box, it.first + i, it.first + j))
                         dead[i] = true;
             std::size_t w = it.first;
             for (std::size_t i = 0; i < count; ++i) {
@@ -89,7 +99,10 @@ SubdivisionResult subdivide(const FieldSet& fs, const Box& domain, const Subdivi
         // Boxes with three or more fields (around a vertex: local) go on down to min_box in
         // the default mode; boxes with two that fail the analysis stop at eps (a bisector
         // along a split line would otherwise be refined along its whole length).
-        const double limit = opt.paper || count <= 2
+        // A family of linear bisectors is decided exactly at eps instead.
+        const bool linear =
+            opt.linear && count > 1 && one_family(*opt.linear, &ids[it.first], count);
+        const double limit = opt.paper || count <= 2 || linear
                                  ? opt.eps
                                  : std::min(opt.eps, opt.min_box > 0 ? opt.min_box : opt.eps);
         const bool at_eps = size <= limit;
@@ -101,6 +114,11 @@ SubdivisionResult subdivide(const FieldSet& fs, const Box& domain, const Subdivi
             stop = false;
         if (forced && !at_eps)
             stop = false;
+        const bool exact_forced =
+            linear && opt.force_exact &&
+            opt.force_exact->count({it.box.lo[0], it.box.hi[0], it.box.lo[1], it.box.hi[1]}) > 0;
+        if (exact_forced)
+            stop = true;
         const bool paper_leaf_here = opt.paper && !it.below_paper_leaf && stop;
         bool is_leaf = false;
         LeafMesh mesh;
@@ -114,7 +132,19 @@ SubdivisionResult subdivide(const FieldSet& fs, const Box& domain, const Subdivi
                 leaf_patches.clear();
                 for (std::size_t k = 0; k < count; ++k)
                     leaf_patches.push_back(&pool[it.first + k]);
-                if (analyze_leaf(it.box, leaf_fields, leaf_patches, mesh)) {
+                if (!exact_forced &&
+                    analyze_leaf(it.box, leaf_fields, leaf_patches, mesh, opt.ladder)) {
+                    is_leaf = true;
+                } else if (linear && (at_eps || exact_forced ||
+                                      bisector_on_boundary(*opt.linear, it.box, leaf_fields))) {
+                    // The exact rung: the fields left by the analysis (dominated ones dropped
+                    // in doubles, which is certain), or all of them.
+                    std::vector<int> f = mesh.fields.empty() ? leaf_fields : mesh.fields;
+                    mesh = LeafMesh{};
+                    mesh.box = it.box;
+                    mesh.fields = std::move(f);
+                    mesh.exact = true;
+                    ++res.exact_leaves;
                     is_leaf = true;
                 } else if (at_eps) {
                     mesh = LeafMesh{};

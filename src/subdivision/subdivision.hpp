@@ -11,10 +11,20 @@
 //   (in paper mode below the paper's leaf, which the statistics keep counting as the leaf),
 //   down to eps, where it becomes a `fallback` leaf. The default mode also drops fields
 //   dominated by another (pairwise difference of certain sign) when at most 4 remain.
+// - The exact rung (when `linear` is given): a stopped box whose fields are of one family of
+//   linear bisectors (mesh/degenerate.hpp) and that the double analysis cannot prove simple
+//   becomes an `exact` leaf, meshed in rationals, at eps or at once when an exact test shows
+//   why doubles cannot decide (a bisector on a side line, three bisectors meeting on the
+//   boundary); boxes of such a family with four or more fields stop at eps (not min_box):
+//   whatever meets there is decided exactly. Boxes in `force_exact` become exact leaves.
+// - With `ladder`, a pairwise difference (dominance) or a bisector's derivative that doubles
+//   cannot sign because of the radius alone is redone on balls and in rationals
+//   (certify/ladder/ladder.hpp); its counts say how often each level decided.
 // - Leaves come out in a deterministic order that depends only on the input.
 #pragma once
 
 #include "src/fields/field.hpp"
+#include "src/mesh/degenerate.hpp"
 #include "src/mesh/leaf.hpp"
 
 #include <array>
@@ -32,6 +42,12 @@ struct SubdivisionOptions {
     /// Smallest box side in the default mode: boxes not proved simple are split past eps
     /// down to this (issue: near-degenerate vertices); in paper mode eps is the limit.
     double min_box = 0;
+    /// The families of linear bisectors; nullptr: no exact rung (doubles and fallbacks only).
+    const LinearForms* linear = nullptr;
+    /// Boxes that must be exact leaves: a neighbour's exact meshing disagreed with them.
+    const std::set<std::array<double, 4>>* force_exact = nullptr;
+    /// The ball and exact rungs for signs (dominance, graph tests); nullptr: doubles only.
+    const LeafLadder* ladder = nullptr;
 };
 
 struct SubdivisionResult {
@@ -42,6 +58,7 @@ struct SubdivisionResult {
     long bisector_boxes = 0; ///< leaves where a difference of two active fields may vanish
     int max_depth = 0;
     long fallback_leaves = 0;
+    long exact_leaves = 0; ///< leaves decided by the exact rung
 };
 
 SubdivisionResult subdivide(const FieldSet& fields, const Box& domain,

@@ -32,3 +32,12 @@ if(CGAL_FOUND AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cgal_test.cpp)
 elseif(NOT CGAL_FOUND)
     message(STATUS "algvor: CGAL not found, pipeline.cgal_test is not built")
 endif()
+
+if(CGAL_FOUND AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/degenerate_test.cpp)
+    algvor_add_test(NAME pipeline.degenerate_test
+        SOURCES degenerate_test.cpp
+        LABELS pipeline cgal
+        DEPS algvor::core CGAL::CGAL GMP::GMP MPFR::MPFR
+        TIMEOUT 900)
+    target_compile_options(pipeline.degenerate_test PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
+endif()

@@ -402,9 +402,10 @@ TEST_CASE("power scenes against CGAL's exact regular triangulation", "[pipeline]
     }
 }
 
-// Found by this suite with other --rng-seed values (about 3 runs in 60 fail): vertices of
+// Found by this suite with other --rng-seed values (about 3 runs in 60 failed before the
+// exact rung of the ladder, src/mesh/degenerate.hpp, decided such places): vertices of
 // three sites reported twice, or reported where CGAL has none, next to a vertex that the
-// pipeline could not certify (`unresolved`, stats.unresolved > 0).
+// pipeline could not certify (`unresolved`, stats.unresolved > 0). Kept as regressions.
 //  - --rng-seed 101: random_scene_json("point", 2000, 2721812927302036256): the vertex of
 //    sites 321, 1876, 1966 comes out twice, certified (interval) at (-0.99858860482367406,
 //    -1.5072835082002145) and as a three-site `unresolved` vertex at (-0.99858665466308594,
@@ -417,7 +418,7 @@ TEST_CASE("power scenes against CGAL's exact regular triangulation", "[pipeline]
 //    an extra three-site vertex (59, 119, 166) at (-1.1328525543212891, 1.5022563934326172)
 //    that is no Voronoi vertex.
 TEST_CASE("point scenes with a vertex reported twice or spuriously",
-          "[pipeline][cgal][point][!mayfail]") {
+          "[pipeline][cgal][point]") {
     SECTION("n = 2000, seed 2721812927302036256") {
         run_point(2000, 2721812927302036256ULL);
     }

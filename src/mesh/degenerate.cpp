@@ -1,0 +1,353 @@
+#include "src/mesh/degenerate.hpp"
+
+#include <algorithm>
+#include <map>
+#include <string>
+
+namespace algvor {
+
+namespace {
+
+struct QPoint {
+    Rational x, y;
+};
+bool same(const QPoint& a, const QPoint& b) {
+    return a.x == b.x && a.y == b.y;
+}
+
+// a x + b y + c, exactly.
+struct Line {
+    Rational a, b, c;
+};
+Rational eval(const Line& h, const QPoint& p) {
+    return h.a * p.x + h.b * p.y + h.c;
+}
+// l_i - l_j: <= 0 where site i is at most as far as site j.
+Line bisector(const LinearForms& lf, int i, int j) {
+    const auto &u = lf.l[std::size_t(i)], &v = lf.l[std::size_t(j)];
+    return {u[1] - v[1], u[2] - v[2], u[0] - v[0]};
+}
+
+// Sutherland-Hodgman against {h <= 0} on a convex polygon (possibly a segment or a point),
+// exactly; consecutive repeats removed.
+std::vector<QPoint> clip(const std::vector<QPoint>& P, const Line& h) {
+    std::vector<QPoint> out;
+    const std::size_t n = P.size();
+    std::vector<int> s(n);
+    for (std::size_t k = 0; k < n; ++k)
+        s[k] = eval(h, P[k]).sign();
+    for (std::size_t k = 0; k < n; ++k) {
+        const QPoint &u = P[k], &v = P[(k + 1) % n];
+        const int su = s[k], sv = s[(k + 1) % n];
+        if (su <= 0)
+            out.push_back(u);
+        if ((su < 0 && sv > 0) || (su > 0 && sv < 0)) {
+            const Rational hu = eval(h, u), hv = eval(h, v);
+            const Rational t = hu / (hu - hv);
+            out.push_back({u.x + t * (v.x - u.x), u.y + t * (v.y - u.y)});
+        }
+    }
+    std::vector<QPoint> r;
+    for (QPoint& q : out)
+        if (r.empty() || !same(r.back(), q))
+            r.push_back(std::move(q));
+    while (r.size() > 1 && same(r.front(), r.back()))
+        r.pop_back();
+    return r;
+}
+
+Rational twice_area(const std::vector<QPoint>& P) {
+    Rational s(0);
+    for (std::size_t k = 0; k < P.size(); ++k) {
+        const QPoint &u = P[k], &v = P[(k + 1) % P.size()];
+        s = s + (u.x * v.y - v.x * u.y);
+    }
+    return s;
+}
+
+// q strictly inside the segment (u, v).
+bool strictly_between(const QPoint& u, const QPoint& v, const QPoint& q) {
+    const Rational dx = v.x - u.x, dy = v.y - u.y, qx = q.x - u.x, qy = q.y - u.y;
+    if (!(dx * qy - dy * qx == Rational(0)))
+        return false;
+    const Rational t = dx * qx + dy * qy;
+    return t.sign() > 0 && t < dx * dx + dy * dy;
+}
+
+struct ExactBox {
+    Rational x0, x1, y0, y1;
+    explicit ExactBox(const Box& b)
+        : x0(Rational::from_double(b.lo[0])), x1(Rational::from_double(b.hi[0])),
+          y0(Rational::from_double(b.lo[1])), y1(Rational::from_double(b.hi[1])) {}
+    // The side lines a point lies on (bit s: Side s).
+    int sides(const QPoint& p) const {
+        return (p.y == y0 ? 1 << bottom : 0) | (p.x == x1 ? 1 << right : 0) |
+               (p.y == y1 ? 1 << top : 0) | (p.x == x0 ? 1 << left : 0);
+    }
+    bool contains(const QPoint& p) const {
+        return x0 <= p.x && p.x <= x1 && y0 <= p.y && p.y <= y1;
+    }
+};
+
+} // namespace
+
+LinearForms linear_forms(const FieldSet& fs) {
+    LinearForms lf;
+    const std::size_t n = fs.fields.size();
+    lf.family.assign(n, -1);
+    lf.l.resize(n);
+    std::map<std::string, int> ids;
+    for (std::size_t s = 0; s < n; ++s) {
+        const Grid<Rational> q = fs.fields[s]->exact().dense({1, 1, 0});
+        std::string key;
+        for (int j = 0; j <= q.deg[1]; ++j)
+            for (int i = 0; i <= q.deg[0]; ++i)
+                if (i + j >= 2 && q.at(i, j).sign() != 0)
+                    key +=
+                        std::to_string(i) + "," + std::to_string(j) + ":" + q.at(i, j).str() + ";";
+        const auto it = ids.emplace(key, int(ids.size())).first;
+        lf.family[s] = it->second;
+        lf.l[s] = {q.at(0, 0), q.at(1, 0), q.at(0, 1)};
+    }
+    return lf;
+}
+
+bool one_family(const LinearForms& lf, const int* sites, std::size_t count) {
+    for (std::size_t k = 1; k < count; ++k)
+        if (lf.family[std::size_t(sites[k])] != lf.family[std::size_t(sites[0])])
+            return false;
+    return count > 0;
+}
+
+bool bisector_on_boundary(const LinearForms& lf, const Box& box, const std::vector<int>& f) {
+    const ExactBox B(box);
+    const Rational zero(0);
+    for (std::size_t i = 0; i < f.size(); ++i)
+        for (std::size_t j = i + 1; j < f.size(); ++j) {
+            const Line h = bisector(lf, f[i], f[j]);
+            // a x + c = 0 on x = x0 or x = x1 (b = 0), likewise for y.
+            if (h.b == zero && h.a.sign() != 0 &&
+                (h.a * B.x0 + h.c == zero || h.a * B.x1 + h.c == zero))
+                return true;
+            if (h.a == zero && h.b.sign() != 0 &&
+                (h.b * B.y0 + h.c == zero || h.b * B.y1 + h.c == zero))
+                return true;
+            // Through a corner (a line of rational slope meets dyadic corners at every scale).
+            for (const Rational* x : {&B.x0, &B.x1})
+                for (const Rational* y : {&B.y0, &B.y1})
+                    if (eval(h, {*x, *y}).sign() == 0)
+                        return true;
+            for (std::size_t k = j + 1; k < f.size(); ++k) {
+                const Line g = bisector(lf, f[i], f[k]);
+                const Rational det = h.a * g.b - h.b * g.a;
+                if (det.sign() == 0)
+                    continue;
+                const QPoint p{(h.b * g.c - g.b * h.c) / det, (g.a * h.c - h.a * g.c) / det};
+                if (B.contains(p) && B.sides(p) != 0)
+                    return true;
+            }
+        }
+    return false;
+}
+
+bool mesh_linear_leaf(const std::vector<LeafMesh>& leaves, int li, const SegmentMap& sm,
+                      const LinearForms& lf, LeafOutput& out, std::vector<int>& want_exact) {
+    out = LeafOutput{};
+    const LeafMesh& leaf = leaves[std::size_t(li)];
+    const ExactBox B(leaf.box);
+    const std::vector<int>& F = leaf.fields;
+    const std::size_t nf = F.size();
+
+    // The cells: the box cut by the half-planes l_i <= l_j (possibly degenerate: a field that
+    // is minimal only along a side or at a point keeps a segment or a point).
+    const std::vector<QPoint> box_poly = {{B.x0, B.y0}, {B.x1, B.y0}, {B.x1, B.y1}, {B.x0, B.y1}};
+    std::vector<std::vector<QPoint>> C(nf);
+    std::vector<bool> full(nf, false);
+    for (std::size_t i = 0; i < nf; ++i) {
+        C[i] = box_poly;
+        for (std::size_t j = 0; j < nf && !C[i].empty(); ++j)
+            if (j != i)
+                C[i] = clip(C[i], bisector(lf, F[i], F[j]));
+        full[i] = C[i].size() >= 3 && twice_area(C[i]).sign() > 0;
+    }
+
+    // All exact points: corners, ends of the elementary segments, every vertex of every cell
+    // (the degenerate ones mark where the set of minimal fields changes along a side).
+    std::vector<QPoint> G;
+    auto index_of = [&](const QPoint& q) {
+        for (std::size_t k = 0; k < G.size(); ++k)
+            if (same(G[k], q))
+                return int(k);
+        G.push_back(q);
+        return int(G.size() - 1);
+    };
+    for (const QPoint& q : box_poly)
+        index_of(q);
+    for (int side = 0; side < 4; ++side)
+        for (int si : sm.sides[std::size_t(li)][std::size_t(side)]) {
+            const Segment& s = sm.segments[std::size_t(si)];
+            const Rational c = Rational::from_double(s.c);
+            for (double u : {s.lo, s.hi}) {
+                const Rational r = Rational::from_double(u);
+                index_of(s.fixed_axis == 0 ? QPoint{c, r} : QPoint{r, c});
+            }
+        }
+    for (std::size_t i = 0; i < nf; ++i)
+        for (const QPoint& q : C[i])
+            if (full[i] || B.sides(q) != 0)
+                index_of(q);
+
+    // Each cell's polygon with every exact point on its edges.
+    std::vector<std::vector<int>> poly(nf);
+    for (std::size_t i = 0; i < nf; ++i) {
+        if (!full[i])
+            continue;
+        const std::size_t n = C[i].size();
+        for (std::size_t k = 0; k < n; ++k) {
+            const QPoint &u = C[i][k], &v = C[i][(k + 1) % n];
+            poly[i].push_back(index_of(u));
+            std::vector<std::pair<Rational, int>> on;
+            for (std::size_t g = 0; g < G.size(); ++g)
+                if (strictly_between(u, v, G[g]))
+                    on.push_back(
+                        {(G[g].x - u.x) * (v.x - u.x) + (G[g].y - u.y) * (v.y - u.y), int(g)});
+            std::sort(on.begin(), on.end(),
+                      [](const auto& a, const auto& b) { return a.first < b.first; });
+            for (const auto& e : on)
+                poly[i].push_back(e.second);
+        }
+    }
+    // Directed polygon edges -> cell.
+    std::map<std::pair<int, int>, int> edge_cell;
+    for (std::size_t i = 0; i < nf; ++i)
+        for (std::size_t k = 0; k < poly[i].size(); ++k)
+            edge_cell[{poly[i][k], poly[i][(k + 1) % poly[i].size()]}] = int(i);
+
+    // Doubles: round down, except strictly inside a segment shared with an ordinary leaf,
+    // where the segment's certified transitions are used (after checking the labels).
+    std::vector<Point2> dbl(G.size());
+    for (std::size_t g = 0; g < G.size(); ++g)
+        dbl[g] = {G[g].x.to_double_down(), G[g].y.to_double_down()};
+    bool consistent = true;
+    for (int side = 0; side < 4; ++side)
+        for (int si : sm.sides[std::size_t(li)][std::size_t(side)]) {
+            const Segment& s = sm.segments[std::size_t(si)];
+            const int other = s.leaf_lo == li ? s.leaf_hi : s.leaf_lo;
+            if (other < 0 || leaves[std::size_t(other)].exact)
+                continue;
+            // Exact points strictly inside the segment, increasing.
+            const Rational c = Rational::from_double(s.c), lo = Rational::from_double(s.lo),
+                           hi = Rational::from_double(s.hi);
+            std::vector<std::pair<Rational, int>> in;
+            for (std::size_t g = 0; g < G.size(); ++g) {
+                const Rational& fixed = s.fixed_axis == 0 ? G[g].x : G[g].y;
+                const Rational& free = s.fixed_axis == 0 ? G[g].y : G[g].x;
+                if (fixed == c && lo < free && free < hi)
+                    in.push_back({free, int(g)});
+            }
+            std::sort(in.begin(), in.end(),
+                      [](const auto& a, const auto& b) { return a.first < b.first; });
+            std::vector<int> chain;
+            chain.push_back(index_of(s.fixed_axis == 0 ? QPoint{c, lo} : QPoint{lo, c}));
+            for (const auto& e : in)
+                chain.push_back(e.second);
+            chain.push_back(index_of(s.fixed_axis == 0 ? QPoint{c, hi} : QPoint{hi, c}));
+            std::vector<int> labels;
+            for (std::size_t k = 0; k + 1 < chain.size(); ++k) {
+                auto it = edge_cell.find({chain[k], chain[k + 1]});
+                if (it == edge_cell.end())
+                    it = edge_cell.find({chain[k + 1], chain[k]});
+                labels.push_back(it == edge_cell.end() ? -1 : F[std::size_t(it->second)]);
+            }
+            bool ok = s.certified && labels == s.labels && s.cuts.size() + 2 == chain.size();
+            if (ok)
+                for (std::size_t k = 0; k < s.cuts.size(); ++k)
+                    dbl[std::size_t(chain[k + 1])] =
+                        s.fixed_axis == 0 ? Point2{s.c, s.cuts[k]} : Point2{s.cuts[k], s.c};
+            if (!ok) {
+                consistent = false;
+                want_exact.push_back(other);
+            }
+        }
+    if (!consistent)
+        return false;
+
+    // Polygons.
+    for (std::size_t i = 0; i < nf; ++i) {
+        if (!full[i])
+            continue;
+        LabelledPolygon lp;
+        lp.site = F[i];
+        for (int g : poly[i])
+            lp.pts.push_back(dbl[std::size_t(g)]);
+        out.polygons.push_back(std::move(lp));
+    }
+    // Arcs: edges shared by two cells, once; and edges along a side where the cell beyond the
+    // side is another field tied with this one on the whole piece (a bisector on a split
+    // line), from the leaf below / left of the line, or from this leaf if the leaf beyond is
+    // an ordinary one (it draws no such arc).
+    auto on_one_side = [&](int a, int b) {
+        return (B.sides(G[std::size_t(a)]) & B.sides(G[std::size_t(b)])) != 0;
+    };
+    for (std::size_t i = 0; i < nf; ++i)
+        for (std::size_t k = 0; k < poly[i].size(); ++k) {
+            const int a = poly[i][k], b = poly[i][(k + 1) % poly[i].size()];
+            if (!on_one_side(a, b)) {
+                const auto it = edge_cell.find({b, a});
+                if (it == edge_cell.end())
+                    return false; // cannot happen for exact cells that tile the box
+                const int j = it->second;
+                if (F[i] < F[std::size_t(j)])
+                    out.arcs.push_back(
+                        {{F[i], F[std::size_t(j)]}, {dbl[std::size_t(a)], dbl[std::size_t(b)]}});
+                continue;
+            }
+            const int sides = B.sides(G[std::size_t(a)]) & B.sides(G[std::size_t(b)]);
+            const int side = sides & (1 << bottom)  ? bottom
+                             : sides & (1 << right) ? right
+                             : sides & (1 << top)   ? top
+                                                    : left;
+            // The segment of this side holding the piece, and the leaf beyond it.
+            int beyond = -1;
+            const QPoint mid{(G[std::size_t(a)].x + G[std::size_t(b)].x) / Rational(2),
+                             (G[std::size_t(a)].y + G[std::size_t(b)].y) / Rational(2)};
+            for (int si : sm.sides[std::size_t(li)][std::size_t(side)]) {
+                const Segment& s = sm.segments[std::size_t(si)];
+                const Rational& free = s.fixed_axis == 0 ? mid.y : mid.x;
+                if (Rational::from_double(s.lo) < free && free < Rational::from_double(s.hi))
+                    beyond = s.leaf_lo == li ? s.leaf_hi : s.leaf_lo;
+            }
+            if (beyond < 0)
+                continue; // the domain's boundary
+            const bool draw = side == right || side == top || !leaves[std::size_t(beyond)].exact;
+            if (!draw)
+                continue;
+            for (std::size_t j = 0; j < nf; ++j) {
+                if (j == i || full[j])
+                    continue;
+                const Line h = bisector(lf, F[i], F[j]);
+                if (eval(h, G[std::size_t(a)]).sign() == 0 &&
+                    eval(h, G[std::size_t(b)]).sign() == 0) {
+                    out.arcs.push_back({{std::min(F[i], F[j]), std::max(F[i], F[j])},
+                                        {dbl[std::size_t(a)], dbl[std::size_t(b)]}});
+                    break;
+                }
+            }
+        }
+    // Incidences: every point on the boundary, and interior points of three or more cells.
+    std::vector<std::vector<int>> at(G.size());
+    for (std::size_t i = 0; i < nf; ++i)
+        for (int g : poly[i])
+            at[std::size_t(g)].push_back(F[i]);
+    for (std::size_t g = 0; g < G.size(); ++g) {
+        auto& s = at[g];
+        std::sort(s.begin(), s.end());
+        s.erase(std::unique(s.begin(), s.end()), s.end());
+        if (s.empty() || (B.sides(G[g]) == 0 && s.size() < 3))
+            continue;
+        out.incidences.push_back({G[g].x, G[g].y, dbl[g], s});
+    }
+    return true;
+}
+
+} // namespace algvor

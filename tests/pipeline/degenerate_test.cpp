@@ -1,0 +1,269 @@
+// Degenerate and near-degenerate diagrams against exact answers (the certification ladder's
+// exact rung for linear bisectors, src/mesh/degenerate.hpp).
+//
+// - Grids of `point` sites (every unit square's four corners cocircular; bisectors and
+//   vertices on the split lines of the midpoint subdivision) against CGAL's exact Delaunay
+//   triangulation, with the Voronoi vertices that coincide exactly (equal EPECK
+//   circumcentres) merged into one vertex with the union of their sites: the same vertex
+//   site sets, the same edges (dual segments of positive clipped length), every vertex within
+//   eps, every cell's area exact, the cells tiling the domain, sampled against the exact
+//   argmin of the fields.
+// - The same grid perturbed by multiples of 2^-30 and 2^-40 (exact doubles): only three-site
+//   vertices, CGAL's topology, nothing unresolved.
+// - Twelve integer points on the circle of radius 25: one vertex with all twelve sites.
+// - Exact rational sites ("10/3") that are degenerate only exactly (a point and a power
+//   configuration whose common vertex has non-dyadic coordinates).
+// - On random scenes most decisions stay at the double level.
+#include "pipeline_support.hpp"
+
+#include <CGAL/Delaunay_triangulation_2.h>
+#include <CGAL/Exact_predicates_exact_constructions_kernel.h>
+#include <CGAL/Triangulation_vertex_base_with_info_2.h>
+
+#include <catch2/catch.hpp>
+
+#include <map>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+using namespace pipeline;
+
+namespace {
+
+using K = CGAL::Exact_predicates_exact_constructions_kernel;
+using Vb = CGAL::Triangulation_vertex_base_with_info_2<int, K>;
+using Tds = CGAL::Triangulation_data_structure_2<Vb>;
+using Delaunay = CGAL::Delaunay_triangulation_2<K, Tds>;
+
+struct MergedOracle {
+    std::map<std::vector<int>, Point2> vertices; ///< site set of each distinct vertex inside
+    std::set<std::array<int, 2>> edges;          ///< pairs whose clipped dual has length > 0
+};
+
+MergedOracle oracle(const std::vector<Point2>& pts, const std::array<double, 4>& dom) {
+    std::vector<std::pair<K::Point_2, int>> in;
+    for (std::size_t i = 0; i < pts.size(); ++i)
+        in.emplace_back(K::Point_2(pts[i][0], pts[i][1]), int(i));
+    const Delaunay dt(in.begin(), in.end());
+    REQUIRE(dt.number_of_vertices() == pts.size());
+    MergedOracle o;
+    std::map<K::Point_2, std::set<int>> at;
+    for (auto f = dt.finite_faces_begin(); f != dt.finite_faces_end(); ++f) {
+        const K::Point_2 c = dt.dual(f);
+        if (!(c.x() > dom[0] && c.x() < dom[1] && c.y() > dom[2] && c.y() < dom[3]))
+            continue;
+        for (int k = 0; k < 3; ++k)
+            at[c].insert(f->vertex(k)->info());
+    }
+    for (const auto& [c, s] : at)
+        o.vertices[std::vector<int>(s.begin(), s.end())] = {CGAL::to_double(c.x()),
+                                                            CGAL::to_double(c.y())};
+    const K::Iso_rectangle_2 box(K::Point_2(dom[0], dom[2]), K::Point_2(dom[1], dom[3]));
+    for (auto e = dt.finite_edges_begin(); e != dt.finite_edges_end(); ++e) {
+        const int a = e->first->vertex(Delaunay::cw(e->second))->info();
+        const int b = e->first->vertex(Delaunay::ccw(e->second))->info();
+        const CGAL::Object dual = dt.dual(*e);
+        K::Segment_2 seg;
+        K::Ray_2 ray;
+        K::Line_2 line;
+        bool positive = false;
+        auto take = [&](const auto& r) {
+            if (!r)
+                return;
+            if (const K::Segment_2* s = boost::get<K::Segment_2>(&*r))
+                positive = s->source() != s->target();
+        };
+        if (CGAL::assign(seg, dual)) {
+            // The dual of a diagonal of four cocircular points is a point: no edge (and
+            // CGAL's segment-box intersection divides by its zero length).
+            if (seg.source() != seg.target())
+                take(CGAL::intersection(seg, box));
+        } else if (CGAL::assign(ray, dual))
+            take(CGAL::intersection(ray, box));
+        else if (CGAL::assign(line, dual))
+            take(CGAL::intersection(line, box));
+        if (positive)
+            o.edges.insert({std::min(a, b), std::max(a, b)});
+    }
+    return o;
+}
+
+std::string point_scene(const std::vector<Point2>& pts, const std::array<double, 4>& dom,
+                        double eps, double max_box) {
+    std::ostringstream j;
+    j.precision(17);
+    j << "{\"domain\": [" << dom[0] << ", " << dom[1] << ", " << dom[2] << ", " << dom[3]
+      << "], \"eps\": " << eps << ", \"max_box\": " << max_box << ", \"sites\": [";
+    for (std::size_t i = 0; i < pts.size(); ++i)
+        j << (i ? ", " : "") << "{\"type\": \"point\", \"p\": [" << pts[i][0] << ", " << pts[i][1]
+          << "]}";
+    j << "]}";
+    return j.str();
+}
+
+// The whole comparison; returns the diagram for further checks.
+Diagram check_against_cgal(const std::vector<Point2>& pts, const std::array<double, 4>& dom,
+                           double eps, double max_box) {
+    const Scene s = algvor::parse_scene(point_scene(pts, dom, eps, max_box));
+    const Diagram d = algvor::compute_diagram(s, {});
+    const MergedOracle o = oracle(pts, dom);
+    INFO("leaves " << d.stats.leaves << ", exact leaves " << d.stats.exact_leaves << ", unresolved "
+                   << d.stats.unresolved);
+    CHECK(d.stats.unresolved == 0);
+    std::ostringstream bad;
+    bad.precision(17);
+    std::set<std::vector<int>> seen;
+    for (const algvor::Vertex& v : d.vertices) {
+        if (!seen.insert(v.sites).second)
+            bad << " a second vertex of the same sites at (" << v.p[0] << ", " << v.p[1] << ");";
+        const auto it = o.vertices.find(v.sites);
+        if (it == o.vertices.end()) {
+            bad << " vertex (" << v.p[0] << ", " << v.p[1] << ") of " << v.sites.size()
+                << " sites is no CGAL vertex;";
+            continue;
+        }
+        if (std::hypot(v.p[0] - it->second[0], v.p[1] - it->second[1]) > eps)
+            bad << " vertex off CGAL's by more than eps;";
+    }
+    for (const auto& [sites, p] : o.vertices)
+        if (!seen.count(sites))
+            bad << " CGAL vertex (" << p[0] << ", " << p[1] << ") of " << sites.size()
+                << " sites missing;";
+    std::set<std::array<int, 2>> ours;
+    for (const algvor::Edge& e : d.edges)
+        ours.insert(e.sites);
+    for (const auto& e : o.edges)
+        if (!ours.count(e))
+            bad << " CGAL edge " << e[0] << "-" << e[1] << " missing;";
+    for (const auto& e : ours)
+        if (!o.edges.count(e))
+            bad << " edge " << e[0] << "-" << e[1] << " is no CGAL edge;";
+    INFO("CGAL: " << o.vertices.size() << " vertices, " << o.edges.size() << " edges; ours "
+                  << d.vertices.size() << ", " << ours.size() << "\n"
+                  << bad.str());
+    CHECK(bad.str().empty());
+    CHECK(d.vertices.size() == o.vertices.size());
+    check_diagram_against_fields(s, d, 4000, test_seed(77));
+    return d;
+}
+
+std::vector<Point2> grid(int n, double perturbation) {
+    std::vector<Point2> pts;
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) // small integer multiples of the perturbation, mixed signs
+            pts.push_back({i + perturbation * ((i * 7 + j * 3) % 5 - 2),
+                           j + perturbation * ((i * 3 + j * 5) % 7 - 3)});
+    return pts;
+}
+
+} // namespace
+
+TEST_CASE("a 10 x 10 grid: 81 exact vertices of four sites", "[pipeline][cgal][degenerate]") {
+    const Diagram d = check_against_cgal(grid(10, 0), {-0.5, 9.5, -0.5, 9.5}, 0.001, 0.5);
+    CHECK(d.vertices.size() == 81);
+    for (const algvor::Vertex& v : d.vertices) {
+        CHECK(v.sites.size() == 4);
+        CHECK(v.certificate == algvor::Certificate::exact);
+        // Half-integers are doubles: the exact vertex is exactly there.
+        CHECK(v.p[0] - std::floor(v.p[0]) == 0.5);
+        CHECK(v.p[1] - std::floor(v.p[1]) == 0.5);
+    }
+    for (const Cell& c : d.cells) // every cell is a unit square of the domain
+        CHECK(std::fabs(c.area - 1) <= 1e-12);
+}
+
+TEST_CASE("a grid in a domain whose split lines miss its vertices",
+          "[pipeline][cgal][degenerate]") {
+    const Diagram d = check_against_cgal(grid(6, 0), {-0.7, 5.3, -0.3, 5.6}, 0.001, 0.25);
+    for (const algvor::Vertex& v : d.vertices) {
+        CHECK(v.sites.size() == 4);
+        CHECK(v.certificate == algvor::Certificate::exact);
+    }
+}
+
+TEST_CASE("the grid perturbed by 2^-30 and 2^-40: three-site vertices",
+          "[pipeline][cgal][degenerate]") {
+    for (const double delta : {0x1p-30, 0x1p-40}) {
+        INFO("perturbation " << delta);
+        const Diagram d = check_against_cgal(grid(10, delta), {-0.5, 9.5, -0.5, 9.5}, 0.001, 0.5);
+        for (const algvor::Vertex& v : d.vertices) {
+            CHECK(v.sites.size() == 3);
+            CHECK(v.certificate != algvor::Certificate::unresolved);
+        }
+    }
+}
+
+TEST_CASE("twelve integer points on one circle: one vertex of twelve",
+          "[pipeline][cgal][degenerate]") {
+    const std::vector<Point2> pts = {{7, 24},    {-7, 24},  {24, 7}, {24, -7}, {15, 20}, {-20, 15},
+                                     {-15, -20}, {20, -15}, {0, 25}, {0, -25}, {-25, 0}, {-7, -24}};
+    // The centre on both split lines of a symmetric domain, and inside a box of another.
+    for (const std::array<double, 4> dom : {std::array<double, 4>{-30, 30, -30, 30},
+                                            std::array<double, 4>{-31.3, 29.1, -28.7, 30.9}}) {
+        const Diagram d = check_against_cgal(pts, dom, 0.01, 2);
+        REQUIRE(d.vertices.size() == 1);
+        CHECK(d.vertices[0].sites.size() == 12);
+        CHECK(d.vertices[0].certificate == algvor::Certificate::exact);
+        CHECK(d.vertices[0].p == Point2{0, 0});
+    }
+}
+
+TEST_CASE("exact rational sites degenerate only exactly", "[pipeline][degenerate]") {
+    // Around c = (1/3, 1/7): four points at distance 5 (cocircular), and four power sites
+    // whose power at c is 0 (w = distance to c), with rational coordinates that no double
+    // holds. Rounded to doubles they would not be degenerate.
+    const std::string points =
+        R"({"domain": [-7, 7, -6, 8], "eps": 0.001, "max_box": 0.5, "sites": [
+        {"type": "point", "p": ["10/3", "29/7"]}, {"type": "point", "p": ["13/3", "-20/7"]},
+        {"type": "point", "p": ["-8/3", "-27/7"]}, {"type": "point", "p": ["-14/3", "1/7"]}]})";
+    const std::string power =
+        R"({"domain": [-7, 7, -6, 14], "eps": 0.001, "max_box": 0.5, "sites": [
+        {"type": "power", "p": ["10/3", "29/7"], "w": 5},
+        {"type": "power", "p": ["16/3", "85/7"], "w": 13},
+        {"type": "power", "p": ["-11/3", "22/7"], "w": 5},
+        {"type": "power", "p": ["1/3", "-13/7"], "w": 2}]})";
+    for (const std::string& json : {points, power}) {
+        const Scene s = algvor::parse_scene(json);
+        const Diagram d = algvor::compute_diagram(s, {});
+        REQUIRE(d.vertices.size() == 1);
+        const algvor::Vertex& v = d.vertices[0];
+        CHECK(v.sites == std::vector<int>{0, 1, 2, 3});
+        CHECK(v.certificate == algvor::Certificate::exact);
+        CHECK(std::fabs(v.p[0] - 1.0 / 3) <= 1e-15);
+        CHECK(std::fabs(v.p[1] - 1.0 / 7) <= 1e-15);
+        CHECK(d.stats.unresolved == 0);
+        check_diagram_against_fields(s, d, 4000, test_seed(78));
+    }
+}
+
+TEST_CASE("without the exact rung the grid stays unresolved", "[pipeline][degenerate]") {
+    const Scene s = algvor::parse_scene(point_scene(grid(4, 0), {-0.5, 3.5, -0.5, 3.5}, 0.01, 0.5));
+    algvor::DiagramOptions off;
+    off.escalate = false;
+    const Diagram d0 = algvor::compute_diagram(s, off), d1 = algvor::compute_diagram(s, {});
+    CHECK(d0.stats.exact_leaves == 0);
+    CHECK(d0.stats.escalations_ball + d0.stats.escalations_exact == 0);
+    CHECK(d0.stats.unresolved > 0);
+    CHECK(d1.stats.unresolved == 0);
+    CHECK(d1.vertices.size() == 9);
+    check_diagram_against_fields(s, d0, 2000, test_seed(79)); // no cell lost either way
+}
+
+TEST_CASE("on random scenes most decisions stay at the double level", "[pipeline][degenerate]") {
+    for (const char* type : {"point", "power"}) {
+        INFO(type);
+        const Scene s = algvor::parse_scene(
+            algvor::random_scene_json(type, 400, test_seed(400), {-2, 2, -2, 2}));
+        const Diagram d = algvor::compute_diagram(s, {});
+        long interval = 0;
+        for (const algvor::Vertex& v : d.vertices)
+            interval += v.certificate == algvor::Certificate::interval;
+        INFO("leaves " << d.stats.leaves << ", exact leaves " << d.stats.exact_leaves
+                       << "; vertices " << d.vertices.size() << ", interval " << interval);
+        CHECK(d.stats.exact_leaves * 100 <= d.stats.leaves);
+        CHECK(interval * 100 >= long(d.vertices.size()) * 95);
+        CHECK(d.stats.unresolved == 0);
+    }
+}
