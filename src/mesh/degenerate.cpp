@@ -98,7 +98,13 @@ LinearForms linear_forms(const FieldSet& fs) {
     lf.l.resize(n);
     std::map<std::string, int> ids;
     for (std::size_t s = 0; s < n; ++s) {
-        const Grid<Rational> q = fs.fields[s]->exact().dense({1, 1, 0});
+        const Polynomial& f = fs.fields[s]->exact();
+        if (f.nvars() != 2) { // an implicit field's g(x, y, z): a family of its own
+            lf.family[s] = -1 - int(s);
+            lf.l[s] = {Rational(0), Rational(0), Rational(0)};
+            continue;
+        }
+        const Grid<Rational> q = f.dense({1, 1, 0});
         std::string key;
         for (int j = 0; j <= q.deg[1]; ++j)
             for (int i = 0; i <= q.deg[0]; ++i)

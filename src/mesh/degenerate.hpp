@@ -6,8 +6,8 @@
 // - `linear_forms` splits the fields into families: two fields are in one family when their
 //   difference is affine (a x + b y + c, exactly, from Field::exact()). Within a family every
 //   bisector is a line and every cell restricted to a box is convex: box n {l_i <= l_j for all
-//   j}, with l_i the affine part of f_i. A field of degree above 2 in total, or whose exact
-//   polynomial is not at hand, gets its own family.
+//   j}, with l_i the affine part of f_i. A field whose exact polynomial is not one in x, y
+//   (an implicit field's g(x, y, z)) gets a family of its own.
 // - `bisector_on_boundary` is the exact test that the double analysis cannot make: a bisector
 //   of two of the fields lies on the line of one of the box's sides or passes through a
 //   corner, or three of them meet in a point of the box's closed boundary (all happen on

@@ -97,9 +97,13 @@ Krawczyk krawczyk(const Patch& p, const Patch& q, const Box& box, const Interval
 bool analyze_leaf(const Box& box, const std::vector<int>& fields,
                   const std::vector<const Patch*>& patches, LeafMesh& out,
                   const LeafLadder* ladder) {
-    auto exact_bisector = [&](std::size_t i, std::size_t j) {
-        return ladder->fields->fields[std::size_t(fields[i])]->exact() -
-               ladder->fields->fields[std::size_t(fields[j])]->exact();
+    auto exact_of = [&](std::size_t i) -> const Polynomial& {
+        return ladder->fields->fields[std::size_t(fields[i])]->exact();
+    };
+    auto exact_bisector = [&](std::size_t i, std::size_t j) { return exact_of(i) - exact_of(j); };
+    // The ladder recomputes from polynomials in x, y (not an implicit field's g(x, y, z)).
+    auto on_ladder = [&](std::size_t i, std::size_t j) {
+        return ladder && exact_of(i).nvars() == 2 && exact_of(j).nvars() == 2;
     };
     out = LeafMesh{};
     out.box = box;
@@ -112,7 +116,7 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields,
         for (std::size_t j = i + 1; j < k0; ++j) {
             diff[i][j] = sub(*patches[i], *patches[j]);
             sgn[i][j] = sign(diff[i][j]);
-            if (sgn[i][j] == Sign::unknown && ladder && precision_may_decide(diff[i][j]))
+            if (sgn[i][j] == Sign::unknown && on_ladder(i, j) && precision_may_decide(diff[i][j]))
                 sgn[i][j] =
                     ladder_sign(exact_bisector(i, j), box, -1, ladder->options, *ladder->counts);
         }
@@ -151,7 +155,7 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields,
             Interval gx = bounds(dx), gy = bounds(dy);
             // Neither partial derivative of certain sign in doubles: the ladder, for the
             // ones whose failure is only their radius.
-            if (ladder && !(gy.lo > 0 || gy.hi < 0) && !(gx.lo > 0 || gx.hi < 0)) {
+            if (on_ladder(i, j) && !(gy.lo > 0 || gy.hi < 0) && !(gx.lo > 0 || gx.hi < 0)) {
                 for (int axis : {1, 0}) {
                     Interval& g = axis == 1 ? gy : gx;
                     if (precision_may_decide(axis == 1 ? dy : dx) &&

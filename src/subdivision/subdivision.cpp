@@ -36,11 +36,13 @@ SubdivisionResult subdivide(const FieldSet& fs, const Box& domain, const Subdivi
         const Sign s = sign_of_difference(pool[a], pool[b]);
         if (s != Sign::unknown || !opt.ladder)
             return s == Sign::positive;
-        if (!precision_may_decide_difference(pool[a], pool[b]))
-            return false;
-        return ladder_sign(fs.fields[std::size_t(ids[a])]->exact() -
-                               fs.fields[std::size_t(ids[b])]->exact(),
-                           box, -1, opt.ladder->options, *opt.ladder->counts) == Sign::positive;
+        const Polynomial &fa = fs.fields[std::size_t(ids[a])]->exact(),
+                         &fb = fs.fields[std::size_t(ids[b])]->exact();
+        if (fa.nvars() != 2 || fb.nvars() != 2 ||
+            !precision_may_decide_difference(pool[a], pool[b]))
+            return false; // implicit fields have no polynomial in x, y to recompute from
+        return ladder_sign(fa - fb, box, -1, opt.ladder->options, *opt.ladder->counts) ==
+               Sign::positive;
     };
     std::vector<const Patch*> leaf_patches;
     std::vector<int> leaf_fields;

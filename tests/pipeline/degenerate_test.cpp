@@ -11,8 +11,9 @@
 // - The same grid perturbed by multiples of 2^-30 and 2^-40 (exact doubles): only three-site
 //   vertices, CGAL's topology, nothing unresolved.
 // - Twelve integer points on the circle of radius 25: one vertex with all twelve sites.
-// - Exact rational sites ("10/3") that are degenerate only exactly (a point and a power
-//   configuration whose common vertex has non-dyadic coordinates).
+// - Exact rational sites ("10/3") that are degenerate only exactly (point, power,
+//   anisotropic sites of one M, Moebius sites of one v: four fields meeting at the
+//   non-dyadic point (1/3, 1/7)).
 // - On random scenes most decisions stay at the double level.
 #include "pipeline_support.hpp"
 
@@ -210,7 +211,8 @@ TEST_CASE("twelve integer points on one circle: one vertex of twelve",
     }
 }
 
-TEST_CASE("exact rational sites degenerate only exactly", "[pipeline][degenerate]") {
+TEST_CASE("exact rational sites degenerate only exactly: point, power, anisotropic, Moebius",
+          "[pipeline][degenerate]") {
     // Around c = (1/3, 1/7): four points at distance 5 (cocircular), and four power sites
     // whose power at c is 0 (w = distance to c), with rational coordinates that no double
     // holds. Rounded to doubles they would not be degenerate.
@@ -224,7 +226,22 @@ TEST_CASE("exact rational sites degenerate only exactly", "[pipeline][degenerate
         {"type": "power", "p": ["16/3", "85/7"], "w": 13},
         {"type": "power", "p": ["-11/3", "22/7"], "w": 5},
         {"type": "power", "p": ["1/3", "-13/7"], "w": 2}]})";
-    for (const std::string& json : {points, power}) {
+    // Anisotropic sites of one M (their bisectors are lines too) at M-distance 2 from c, and
+    // Moebius sites of one v (v |q - p|^2 - w, w = v |c - p|^2: all 0 at c).
+    const std::string anisotropic =
+        R"({"domain": [-7, 7, -6, 14], "eps": 0.001, "max_box": 0.5, "sites": [
+        {"type": "anisotropic", "p": ["4/3", "1/7"], "M": [[2, 1], [1, 2]]},
+        {"type": "anisotropic", "p": ["-2/3", "1/7"], "M": [[2, 1], [1, 2]]},
+        {"type": "anisotropic", "p": ["1/3", "8/7"], "M": [[2, 1], [1, 2]]},
+        {"type": "anisotropic", "p": ["1/3", "-6/7"], "M": [[2, 1], [1, 2]]}]})";
+    const std::string moebius =
+        R"({"domain": [-7, 7, -6, 14], "eps": 0.001, "max_box": 0.5, "sites": [
+        {"type": "moebius", "p": ["10/3", "29/7"], "v": 2, "w": 50},
+        {"type": "moebius", "p": ["16/3", "85/7"], "v": 2, "w": 338},
+        {"type": "moebius", "p": ["-11/3", "22/7"], "v": 2, "w": 50},
+        {"type": "moebius", "p": ["1/3", "-13/7"], "v": 2, "w": 8}]})";
+    for (const std::string& json : {points, power, anisotropic, moebius}) {
+        INFO(json);
         const Scene s = algvor::parse_scene(json);
         const Diagram d = algvor::compute_diagram(s, {});
         REQUIRE(d.vertices.size() == 1);
