@@ -30,11 +30,12 @@ SubdivisionResult subdivide(const FieldSet& fs, const Box& domain, const Subdivi
     std::vector<Item> stack;
     stack.push_back({domain, 0, 0, n, false});
     res.boxes = 1;
-    // f_a - f_b > 0 on the box: in doubles, then, where only the radius stops them, on the
-    // ladder.
+    // f_a - f_b > 0 on the box: in doubles, then, at eps and below (above, splitting is the
+    // cheaper cure: measured, the ladder on every box doubled the time of l_8 scenes) and where
+    // only the radius stops them, on the ladder.
     auto dominated = [&](const Box& box, std::size_t a, std::size_t b) {
         const Sign s = sign_of_difference(pool[a], pool[b]);
-        if (s != Sign::unknown || !opt.ladder)
+        if (s != Sign::unknown || !opt.ladder || std::max(box.width(0), box.width(1)) > opt.eps)
             return s == Sign::positive;
         const Polynomial &fa = fs.fields[std::size_t(ids[a])]->exact(),
                          &fb = fs.fields[std::size_t(ids[b])]->exact();
@@ -134,8 +135,8 @@ SubdivisionResult subdivide(const FieldSet& fs, const Box& domain, const Subdivi
                 leaf_patches.clear();
                 for (std::size_t k = 0; k < count; ++k)
                     leaf_patches.push_back(&pool[it.first + k]);
-                if (!exact_forced &&
-                    analyze_leaf(it.box, leaf_fields, leaf_patches, mesh, opt.ladder)) {
+                if (!exact_forced && analyze_leaf(it.box, leaf_fields, leaf_patches, mesh,
+                                                  size <= opt.eps ? opt.ladder : nullptr)) {
                     is_leaf = true;
                 } else if (linear && (at_eps || exact_forced ||
                                       bisector_on_boundary(*opt.linear, it.box, leaf_fields))) {

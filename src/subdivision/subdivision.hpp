@@ -17,9 +17,10 @@
 //   why doubles cannot decide (a bisector on a side line, three bisectors meeting on the
 //   boundary); boxes of such a family with four or more fields stop at eps (not min_box):
 //   whatever meets there is decided exactly. Boxes in `force_exact` become exact leaves.
-// - With `ladder`, a pairwise difference (dominance) or a bisector's derivative that doubles
-//   cannot sign because of the radius alone is redone on balls and in rationals
-//   (certify/ladder/ladder.hpp); its counts say how often each level decided.
+// - With `ladder`, in boxes of side <= eps (above, splitting is the cure), a pairwise
+//   difference (dominance) or a bisector's derivative that doubles cannot sign because of the
+//   radius alone is redone on balls and in rationals (certify/ladder/ladder.hpp); its counts
+//   say how often each level decided.
 // - Leaves come out in a deterministic order that depends only on the input.
 #pragma once
 
