@@ -60,7 +60,8 @@ Diagram compute_diagram(const Scene& scene, const DiagramOptions& opt) {
         lf = linear_forms(fs);
         so.linear = &lf;
         so.force_exact = &force_exact;
-        so.ladder = &ladder;
+        if (opt.ladder_signs)
+            so.ladder = &ladder;
     }
 
     SubdivisionResult sub;

@@ -31,6 +31,11 @@ struct DiagramOptions {
     /// The certification ladder above doubles (the exact rung for linear bisectors); off:
     /// what doubles cannot decide becomes `unresolved` (for measuring what the ladder costs).
     bool escalate = true;
+    /// The ball and exact rungs for signs (certify/ladder: dominance, graph tests in boxes of
+    /// side <= eps). Off by default: on l_8 scenes its (proved) decisions change the
+    /// subdivision enough to expose the known ring defect (random lp8 n = 50, seed 1: 1.9e-6
+    /// of the area lost with it, none without), for 1% fewer leaves and no vertex gained.
+    bool ladder_signs = false;
 };
 
 Diagram compute_diagram(const Scene& scene, const DiagramOptions& options);
