@@ -232,6 +232,15 @@ int run_diagram(Args& a) {
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
+    // Not silenced by --quiet: part of the diagram is missing.
+    if (d.stats.unmeshed_leaves > 0) {
+        char buf[160];
+        std::snprintf(buf, sizeof buf,
+                      "algvor: warning: %ld leaves could not be meshed (a known defect): area %.3g "
+                      "is missing from the cells\n",
+                      d.stats.unmeshed_leaves, d.stats.unmeshed_area);
+        std::cerr << buf;
+    }
     if (!quiet) {
         for (const algvor::Vertex& v : d.vertices) {
             if (v.certificate != algvor::Certificate::unresolved)

@@ -67,6 +67,7 @@ Diagram compute_diagram(const Scene& scene, const DiagramOptions& opt) {
     SubdivisionResult sub;
     SegmentMap sm;
     std::vector<LeafOutput> out;
+    std::vector<bool> unmeshed; // per leaf: the fallback star failed too
     double t_sub = 0;
     for (int round = 0;; ++round) {
         const auto ts = std::chrono::steady_clock::now();
@@ -110,6 +111,7 @@ Diagram compute_diagram(const Scene& scene, const DiagramOptions& opt) {
             }
         }
         out.assign(sub.leaves.size(), LeafOutput{});
+        unmeshed.assign(sub.leaves.size(), false);
         std::vector<int> want_exact;
         for (std::size_t i = 0; i < sub.leaves.size(); ++i) {
             LeafMesh& leaf = sub.leaves[i];
@@ -137,7 +139,10 @@ Diagram compute_diagram(const Scene& scene, const DiagramOptions& opt) {
                 leaf.fallback = true;
                 leaf.exact = false;
                 ++sub.fallback_leaves;
-                mesh_leaf(leaf, int(i), sm, fs, 0.5 * d.eps, out[i]);
+                if (!mesh_leaf(leaf, int(i), sm, fs, 0.5 * d.eps, out[i])) {
+                    out[i] = LeafOutput{}; // nothing half-traced goes into the cells
+                    unmeshed[i] = true;
+                }
             }
         }
         if (force.size() + force_exact.size() == before || round >= 8)
@@ -193,6 +198,12 @@ Diagram compute_diagram(const Scene& scene, const DiagramOptions& opt) {
     d.stats.ladder_undecided = counts.undecided;
     for (const Vertex& v : d.vertices)
         d.stats.unresolved += v.certificate == Certificate::unresolved;
+    for (std::size_t i = 0; i < unmeshed.size(); ++i)
+        if (unmeshed[i]) {
+            const Box& b = sub.leaves[i].box;
+            ++d.stats.unmeshed_leaves;
+            d.stats.unmeshed_area += b.width(0) * b.width(1);
+        }
     if (opt.keep_leaves)
         for (const LeafMesh& l : sub.leaves)
             d.leaves.push_back(

@@ -60,6 +60,11 @@ struct Stats {
     long exact_leaves = 0;      ///< leaves meshed exactly (linear bisectors, mesh/degenerate)
     long ladder_undecided = 0;  ///< signs that no rung decided (the box was split)
     long unresolved = 0;        ///< number of vertices with certificate unresolved
+    /// Leaves that not even the fallback star could mesh (its trace found the boundary data
+    /// inconsistent): their area is missing from the cells. A known defect, reported rather
+    /// than hidden; cells' areas + unmeshed_area = the domain's area.
+    long unmeshed_leaves = 0;
+    double unmeshed_area = 0;
     double time_subdivision = 0, time_reconstruction = 0, time_total = 0; ///< seconds
 };
 

@@ -14,7 +14,6 @@
 
 namespace algvor {
 
-
 namespace {
 
 // ---------------------------------------------------------------------------------------------
@@ -203,6 +202,12 @@ void write_geojson(const Diagram& d, const GeoJsonSink& sink) {
     w.integer(s.escalations_exact);
     w.raw("}, \"unresolved\": ");
     w.integer(s.unresolved);
+    if (s.unmeshed_leaves > 0) { // an extension of FORMATS.md's stats, only when it happens
+        w.raw(", \"unmeshed_leaves\": ");
+        w.integer(s.unmeshed_leaves);
+        w.raw(", \"unmeshed_area\": ");
+        w.num(s.unmeshed_area, "stats.unmeshed_area");
+    }
     // The timings stay last: they are the only bytes that differ between two runs.
     w.raw(", \"time_s\": {\"subdivision\": ");
     w.num(s.time_subdivision, "stats.time_s.subdivision");
@@ -894,6 +899,10 @@ class Parser {
         s.escalations_ball = integer(member(esc, "ball", ep), ep + ".ball");
         s.escalations_exact = integer(member(esc, "exact", ep), ep + ".exact");
         s.unresolved = integer(member(st, "unresolved", sp), sp + ".unresolved");
+        if (const Value* u = st.find("unmeshed_leaves")) // optional, as written
+            s.unmeshed_leaves = integer(*u, sp + ".unmeshed_leaves");
+        if (const Value* u = st.find("unmeshed_area"))
+            s.unmeshed_area = number_of(*u, sp + ".unmeshed_area");
         const std::string tp = sp + ".time_s";
         const Value& t = member(st, "time_s", sp);
         s.time_subdivision = number_of(member(t, "subdivision", tp), tp + ".subdivision");

@@ -156,3 +156,18 @@ TEST_CASE("scenes of polynomial sites given as text", "[pipeline][tiling][polyno
         }
     }
 }
+
+// A leaf that not even the fallback star can mesh leaves a hole in the tiling (the l_8 defect
+// above). That must be reported, never silent: the cells plus the reported unmeshed area make
+// up the domain. random_scene_json("mixed", 200, 7, square) had two such leaves at cd5e3ab
+// (2^-19 of area, fields of one l_p and one other site); whether or not it still has them,
+// the accounting must hold, and a reported leaf must have the area of a leaf.
+TEST_CASE("leaves the fallback cannot mesh are counted with their area",
+          "[pipeline][tiling][unmeshed]") {
+    const Scene s = algvor::parse_scene(algvor::random_scene_json("mixed", 200, 7, square));
+    const Diagram d = algvor::compute_diagram(s, {});
+    INFO("unmeshed leaves " << d.stats.unmeshed_leaves << ", area " << d.stats.unmeshed_area);
+    CHECK(total_area(d) + d.stats.unmeshed_area == Approx(domain_area(square)).epsilon(1e-12));
+    CHECK((d.stats.unmeshed_leaves == 0) == (d.stats.unmeshed_area == 0));
+    CHECK(d.stats.unmeshed_area <= double(d.stats.unmeshed_leaves) * d.eps * d.eps * 4);
+}
