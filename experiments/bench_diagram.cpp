@@ -271,17 +271,6 @@ int child_main(const std::string& type, long n, bool cgal, double memory_gb) {
     return 0;
 }
 
-std::string command_output(const std::string& cmd) {
-    std::string out;
-    std::unique_ptr<FILE, int (*)(FILE*)> p(popen(cmd.c_str(), "r"), pclose);
-    if (!p)
-        return out;
-    char buf[4096];
-    while (std::fgets(buf, sizeof buf, p.get()))
-        out += buf;
-    return out;
-}
-
 struct Measure {
     std::string part, type, status = "ok", cgal_what;
     long n = 0;

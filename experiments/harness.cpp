@@ -22,19 +22,6 @@ namespace algvor::experiments {
 
 namespace {
 
-std::string command_output(const std::string& cmd) {
-    std::string out;
-    std::unique_ptr<FILE, int (*)(FILE*)> p(popen(cmd.c_str(), "r"), pclose);
-    if (!p)
-        return out;
-    char buf[4096];
-    while (std::fgets(buf, sizeof buf, p.get()))
-        out += buf;
-    while (!out.empty() && (out.back() == '\n' || out.back() == '\r'))
-        out.pop_back();
-    return out;
-}
-
 std::string proc_field(const char* file, const std::string& key) {
     std::ifstream in(file);
     std::string line;
@@ -49,6 +36,19 @@ std::string proc_field(const char* file, const std::string& key) {
 }
 
 } // namespace
+
+std::string command_output(const std::string& cmd) {
+    std::string out;
+    std::unique_ptr<FILE, int (*)(FILE*)> p(popen(cmd.c_str(), "r"), pclose);
+    if (!p)
+        return out;
+    char buf[4096];
+    while (std::fgets(buf, sizeof buf, p.get()))
+        out += buf;
+    while (!out.empty() && (out.back() == '\n' || out.back() == '\r'))
+        out.pop_back();
+    return out;
+}
 
 Machine machine() {
     Machine m;

@@ -99,6 +99,8 @@ double loglog_slope(const std::vector<double>& x, const std::vector<double>& y);
 std::string format(const char* fmt, ...) __attribute__((format(printf, 1, 2)));
 /// A CSV field: quoted when it holds a comma, quote or newline.
 std::string csv_field(const std::string& s);
+/// Standard output of a shell command, trailing newlines removed ("" if it cannot start).
+std::string command_output(const std::string& cmd);
 /// The resident set of this process (VmRSS), and MemAvailable of the machine, in KB.
 long rss_kb();
 long mem_available_kb();
