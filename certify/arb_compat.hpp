@@ -14,12 +14,16 @@
 #endif
 
 #if ALGVOR_ARB_IN_FLINT
+#include <flint/acb.h>
 #include <flint/arb.h>
+#include <flint/arb_fmpz_poly.h>
 #include <flint/arb_poly.h>
 #include <flint/arf.h>
 #include <flint/mag.h>
 #else
+#include <acb.h>
 #include <arb.h>
+#include <arb_fmpz_poly.h>
 #include <arb_poly.h>
 #include <arf.h>
 #include <mag.h>

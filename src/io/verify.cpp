@@ -2,9 +2,14 @@
 
 #include "certify/arb/ball.hpp"
 
+#include <flint/fmpq_mpoly.h>
+#include <flint/fmpq_poly.h>
+#include <flint/fmpz_poly.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <functional>
 #include <limits>
 #include <memory>
 
@@ -193,19 +198,657 @@ Ball evaluate(const BallField& f, const Ball& x, const Ball& y, slong prec) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// Implicit sites: their distances from the numbers that define them (scene.hpp's
+// ImplicitSite), never from src/fields/implicit.*: circle |q - c| - r in closed form;
+// ellipse and support the maximum over the directions t of phi(t) = n(t).(q - c) - h(t);
+// implicit the smallest root z >= 0 of g(q, z).
+
+enum class Kind { explicit_field, circle, convex, root };
+
+/// |q - c| for a centre known as doubles lo/hi around it: an enclosure with room for the
+/// roundings (the distance is 1-Lipschitz in c, and sqrt(dx^2 + dy^2) loses at most 3 ulps).
+Range distance_to(double x, double y, double cx, double cy, double ecx, double ecy) {
+    const double dx = x - cx, dy = y - cy;
+    const double d = std::sqrt(dx * dx + dy * dy);
+    const double err = 8 * unit_roundoff * (d + std::fabs(dx) + std::fabs(dy)) + 2 * (ecx + ecy) +
+                       std::numeric_limits<double>::denorm_min() * 16;
+    return {std::max(0.0, d - err), d + err};
+}
+
+/// min and max of |q - c| over the box [x0, x1] x [y0, y1], enclosed the same way.
+Range box_distance(double x0, double x1, double y0, double y1, double cx, double cy, double ecx,
+                   double ecy) {
+    const double nx = std::max({0.0, x0 - cx, cx - x1}), ny = std::max({0.0, y0 - cy, cy - y1});
+    const double fx = std::max(std::fabs(cx - x0), std::fabs(cx - x1));
+    const double fy = std::max(std::fabs(cy - y0), std::fabs(cy - y1));
+    const double dn = std::sqrt(nx * nx + ny * ny), df = std::sqrt(fx * fx + fy * fy);
+    const double err = 8 * unit_roundoff *
+                           (df + std::fabs(cx) + std::fabs(cy) + std::fabs(x0) + std::fabs(x1) +
+                            std::fabs(y0) + std::fabs(y1)) +
+                       2 * (ecx + ecy) + std::numeric_limits<double>::denorm_min() * 16;
+    return {std::max(0.0, dn - err), df + err};
+}
+
+/// A convex curve (ellipse or support curve) given by its support function h about c.
+struct ConvexCurve {
+    bool ellipse = true;
+    Ball cx, cy, a2, b2, rc, rs; ///< exact numbers rounded to 512 bits into the radius
+    Ball F_range;                ///< ellipse: [b^2, a^2], the range of h^2
+    std::vector<Ball> f;         ///< support: the Fourier coefficients
+    double dcx = 0, dcy = 0, ecx = 0, ecy = 0; ///< centre as doubles and their errors
+    double da2 = 0, db2 = 0, drc = 1, drs = 0;
+    std::vector<double> df;
+    double hmin = 0, hmax = 0; ///< rigorous bounds of h over every direction
+    Ball h2min;                ///< a lower bound of h'' (so phi'' <= |q - c| - h2min)
+    int K = 1;                 ///< highest harmonic (1 for the ellipse)
+};
+
+double lower_double(const Ball& b) {
+    return b.to_interval().lo;
+}
+double upper_double(const Ball& b) {
+    return b.to_interval().hi;
+}
+
+ConvexCurve make_curve(const Site& s) {
+    const ImplicitSite& im = *s.implicit;
+    ConvexCurve c;
+    c.ellipse = s.type == SiteType::ellipse;
+    c.cx = Ball::from_rational(im.cx, 512);
+    c.cy = Ball::from_rational(im.cy, 512);
+    c.dcx = im.cx.to_double_down();
+    c.ecx = im.cx.to_double_up() - c.dcx;
+    c.dcy = im.cy.to_double_down();
+    c.ecy = im.cy.to_double_up() - c.dcy;
+    if (c.ellipse) {
+        Ball a = Ball::from_rational(im.a, 512), b = Ball::from_rational(im.b, 512);
+        arb_mul(c.a2.get(), a.get(), a.get(), 512);
+        arb_mul(c.b2.get(), b.get(), b.get(), 512);
+        arb_union(c.F_range.get(), c.a2.get(), c.b2.get(), 512);
+        c.rc = Ball::from_rational(im.rc, 512);
+        c.rs = Ball::from_rational(im.rs, 512);
+        c.da2 = c.a2.to_interval().mid();
+        c.db2 = c.b2.to_interval().mid();
+        c.drc = im.rc.to_double_down();
+        c.drs = im.rs.to_double_down();
+        c.hmin = lower_double(b); // the disk of radius b lies inside, that of radius a outside
+        c.hmax = upper_double(a);
+        // h + h'' is the radius of curvature, at least b^2 / a, and h <= a
+        arb_div(c.h2min.get(), c.b2.get(), a.get(), 512);
+        arb_sub(c.h2min.get(), c.h2min.get(), a.get(), 512);
+    } else {
+        Ball spread;
+        for (const Rational& q : im.fourier) {
+            c.f.push_back(Ball::from_rational(q, 512));
+            c.df.push_back(c.f.back().to_interval().mid());
+            if (c.f.size() > 1) {
+                Ball m;
+                arb_abs(m.get(), c.f.back().get());
+                arb_add(spread.get(), spread.get(), m.get(), 512);
+            }
+        }
+        c.K = int(im.fourier.size() / 2);
+        Ball lo, hi;
+        arb_sub(lo.get(), c.f[0].get(), spread.get(), 512);
+        arb_add(hi.get(), c.f[0].get(), spread.get(), 512);
+        c.hmin = lower_double(lo);
+        c.hmax = upper_double(hi);
+        for (int k = 1; k <= c.K; ++k) // |h''| <= sum k^2 |f|
+            for (int j : {2 * k - 1, 2 * k}) {
+                Ball m;
+                arb_abs(m.get(), c.f[std::size_t(j)].get());
+                arb_submul_si(c.h2min.get(), m.get(), long(k) * k, 512);
+            }
+    }
+    return c;
+}
+
+/// phi and its first two derivatives in t, in doubles (only to find where the maxima are).
+struct DJet {
+    double v, d1, d2;
+};
+
+DJet phi_double(const ConvexCurve& c, double wx, double wy, double t) {
+    const double co = std::cos(t), si = std::sin(t);
+    const double nw = co * wx + si * wy, nw1 = -si * wx + co * wy;
+    double h, h1, h2;
+    if (c.ellipse) {
+        const double A = co * c.drc + si * c.drs, B = -co * c.drs + si * c.drc; // A' = -B, B' = A
+        const double F = c.da2 * A * A + c.db2 * B * B;
+        const double F1 = -2 * (c.da2 - c.db2) * A * B, F2 = 2 * (c.da2 - c.db2) * (B * B - A * A);
+        h = std::sqrt(F);
+        h1 = F1 / (2 * h);
+        h2 = (F2 / 2 - h1 * h1) / h;
+    } else {
+        h = c.df[0], h1 = 0, h2 = 0;
+        for (int k = 1; k <= c.K; ++k) {
+            const double ck = std::cos(k * t), sk = std::sin(k * t);
+            const double p = c.df[std::size_t(2 * k - 1)], q = c.df[std::size_t(2 * k)];
+            h += p * ck + q * sk;
+            h1 += k * (-p * sk + q * ck);
+            h2 -= k * k * (p * ck + q * sk);
+        }
+    }
+    return {nw - h, nw1 - h1, -nw - h2};
+}
+
+/// phi, phi', phi'' over the ball t (every value of t in it), in Arb at prec bits.
+struct Jet {
+    Ball v, d1, d2;
+};
+
+void phi_jet(const ConvexCurve& c, const Ball& wx, const Ball& wy, const Ball& t, slong prec,
+             Jet& out) {
+    Ball co, si, nw, nw1, h, h1, h2, tmp;
+    arb_sin_cos(si.get(), co.get(), t.get(), prec);
+    arb_mul(nw.get(), co.get(), wx.get(), prec);
+    arb_addmul(nw.get(), si.get(), wy.get(), prec);
+    arb_mul(nw1.get(), co.get(), wy.get(), prec);
+    arb_submul(nw1.get(), si.get(), wx.get(), prec);
+    if (c.ellipse) {
+        Ball A, B, F, F1, F2, d;
+        arb_mul(A.get(), co.get(), c.rc.get(), prec);
+        arb_addmul(A.get(), si.get(), c.rs.get(), prec);
+        arb_mul(B.get(), si.get(), c.rc.get(), prec);
+        arb_submul(B.get(), co.get(), c.rs.get(), prec);
+        arb_mul(tmp.get(), A.get(), A.get(), prec);
+        arb_mul(F.get(), c.a2.get(), tmp.get(), prec);
+        arb_mul(tmp.get(), B.get(), B.get(), prec);
+        arb_addmul(F.get(), c.b2.get(), tmp.get(), prec);
+        arb_sub(d.get(), c.a2.get(), c.b2.get(), prec);
+        arb_mul_2exp_si(d.get(), d.get(), 1);
+        arb_mul(F1.get(), A.get(), B.get(), prec); // A' = -B, B' = A: F' = -2 (a^2 - b^2) A B
+        arb_mul(F1.get(), F1.get(), d.get(), prec);
+        arb_neg(F1.get(), F1.get());
+        arb_mul(F2.get(), B.get(), B.get(), prec);
+        arb_submul(F2.get(), A.get(), A.get(), prec);
+        arb_mul(F2.get(), F2.get(), d.get(), prec);
+        // F lies in [b^2, a^2] (A^2 + B^2 = 1): say so, or a wide t would take sqrt of a
+        // ball reaching below 0
+        arb_intersection(F.get(), F.get(), c.F_range.get(), prec);
+        arb_sqrt(h.get(), F.get(), prec);
+        arb_div(h1.get(), F1.get(), h.get(), prec);
+        arb_mul_2exp_si(h1.get(), h1.get(), -1);
+        arb_mul_2exp_si(h2.get(), F2.get(), -1);
+        arb_submul(h2.get(), h1.get(), h1.get(), prec);
+        arb_div(h2.get(), h2.get(), h.get(), prec);
+    } else {
+        arb_set(h.get(), c.f[0].get());
+        Ball kt, ck, sk, p;
+        for (int k = 1; k <= c.K; ++k) {
+            arb_mul_si(kt.get(), t.get(), k, prec);
+            arb_sin_cos(sk.get(), ck.get(), kt.get(), prec);
+            const Ball& fc = c.f[std::size_t(2 * k - 1)];
+            const Ball& fs = c.f[std::size_t(2 * k)];
+            arb_addmul(h.get(), fc.get(), ck.get(), prec);
+            arb_addmul(h.get(), fs.get(), sk.get(), prec);
+            arb_mul(p.get(), fs.get(), ck.get(), prec); // k (fs cos kt - fc sin kt)
+            arb_submul(p.get(), fc.get(), sk.get(), prec);
+            arb_addmul_si(h1.get(), p.get(), k, prec);
+            arb_mul(p.get(), fc.get(), ck.get(), prec); // -k^2 (fc cos kt + fs sin kt)
+            arb_addmul(p.get(), fs.get(), sk.get(), prec);
+            arb_submul_si(h2.get(), p.get(), long(k) * k, prec);
+        }
+    }
+    arb_sub(out.v.get(), nw.get(), h.get(), prec);
+    arb_sub(out.d1.get(), nw1.get(), h1.get(), prec);
+    arb_neg(tmp.get(), nw.get());
+    arb_sub(out.d2.get(), tmp.get(), h2.get(), prec);
+}
+
+/// An upper bound of phi(tm) + phi'(tm) s + phi''(T) s^2 / 2 over |s| <= r (Taylor with the
+/// Lagrange remainder: it bounds phi on T = [tm - r, tm + r]). With phi'' < 0 on T the
+/// quadratic's maximum d1^2 / (2 |M2|) is used (M2 = sup phi''(T)), which is tiny when tm is
+/// near a critical point whatever r is.
+void taylor_upper(arf_t ub, const Jet& at_mid, const Ball& d2_on_T, const arf_t r, slong prec) {
+    if (!arb_is_finite(d2_on_T.get()) || !arb_is_finite(at_mid.v.get()) ||
+        !arb_is_finite(at_mid.d1.get())) {
+        arf_pos_inf(ub); // no bound: the caller splits
+        return;
+    }
+    arf_t m2;
+    arf_init(m2);
+    arb_get_ubound_arf(m2, d2_on_T.get(), prec);
+    Ball a, b, rb;
+    arb_set_arf(rb.get(), r);
+    arb_abs(a.get(), at_mid.d1.get());
+    arb_mul(a.get(), a.get(), rb.get(), prec); // |d1| r
+    if (arf_sgn(m2) < 0) {
+        Ball q, m;
+        arb_set_arf(m.get(), m2);
+        arb_neg(m.get(), m.get());
+        arb_mul_2exp_si(m.get(), m.get(), 1);
+        arb_sqr(q.get(), at_mid.d1.get(), prec);
+        arb_div(q.get(), q.get(), m.get(), prec); // d1^2 / (2 |M2|)
+        arb_get_ubound_arf(ub, q.get(), prec);
+        arf_t ua;
+        arf_init(ua);
+        arb_get_ubound_arf(ua, a.get(), prec);
+        if (arf_cmp(ua, ub) < 0)
+            arf_set(ub, ua);
+        arf_clear(ua);
+        arb_set_arf(b.get(), ub);
+    } else {
+        arb_set_arf(b.get(), m2);
+        arb_mul(b.get(), b.get(), rb.get(), prec);
+        arb_mul(b.get(), b.get(), rb.get(), prec);
+        arb_mul_2exp_si(b.get(), b.get(), -1);
+        arb_add(b.get(), b.get(), a.get(), prec);
+    }
+    arb_add(b.get(), b.get(), at_mid.v.get(), prec);
+    arb_get_ubound_arf(ub, b.get(), prec);
+    arf_clear(m2);
+}
+
+/// An enclosure [L, U] of d(q) = max_t phi(t) for the convex curve, at prec bits.
+/// L: the largest lower bound of phi at the maxima found by sampling 64 K directions and
+/// Newton in doubles (refined by Newton steps in Arb above 128 bits), and at every midpoint
+/// evaluated below. U: the circle of directions [s0, s0 + 2 pi] (s0 the lowest sample) is
+/// covered by an interval about each maximum (where phi'' < 0 is proved when it can be) and
+/// by a branch and bound over the rest, each interval bounded by taylor_upper; an interval
+/// whose bound is at most L is dropped, and U is the largest bound kept. U - L is the honest
+/// error: it is small (about 2^(30 - prec) of the scale) unless a maximum was missed by the
+/// sampling, when the branch and bound stops at its depth limit and U stays wide.
+Ball convex_distance(const ConvexCurve& c, double x, double y, slong prec) {
+    // Where the maxima are, in doubles.
+    const int N = 64 * c.K;
+    const double two_pi = 6.283185307179586;
+    const double wxd = x - c.dcx, wyd = y - c.dcy;
+    std::vector<double> ph(std::size_t(N), 0.0);
+    for (int j = 0; j < N; ++j)
+        ph[std::size_t(j)] = phi_double(c, wxd, wyd, two_pi * j / N).v;
+    int lowest = 0;
+    std::vector<std::pair<double, double>> maxima; // (value, t)
+    for (int j = 0; j < N; ++j) {
+        const double p = ph[std::size_t(j)];
+        if (p < ph[std::size_t(lowest)])
+            lowest = j;
+        if (p >= ph[std::size_t((j + N - 1) % N)] && p > ph[std::size_t((j + 1) % N)])
+            maxima.push_back({p, two_pi * j / N});
+    }
+    if (maxima.empty()) // a constant phi (a circle at its centre): every direction is a maximum
+        maxima.push_back({ph[0], 0.0});
+    std::sort(maxima.begin(), maxima.end(), std::greater<>());
+    if (maxima.size() > 8)
+        maxima.resize(8);
+    const double spacing = two_pi / N;
+    for (auto& [v, t] : maxima) {
+        const double t0 = t;
+        for (int it = 0; it < 60; ++it) {
+            const DJet j = phi_double(c, wxd, wyd, t);
+            if (!(j.d2 < 0))
+                break;
+            const double step = std::clamp(-j.d1 / j.d2, -spacing, spacing);
+            const double next = std::clamp(t + step, t0 - spacing, t0 + spacing);
+            if (next == t)
+                break;
+            t = next;
+        }
+        v = phi_double(c, wxd, wyd, t).v;
+    }
+
+    Ball wx, wy, xb = Ball::from_double(x), yb = Ball::from_double(y);
+    arb_sub(wx.get(), xb.get(), c.cx.get(), prec);
+    arb_sub(wy.get(), yb.get(), c.cy.get(), prec);
+    const double s0 = two_pi * lowest / N;
+    arf_t L, U, ub, lo, hi, mid, r, target, tmp;
+    for (arf_ptr p : {L, U, ub, lo, hi, mid, r, target, tmp})
+        arf_init(p);
+    arf_neg_inf(L);
+    arf_neg_inf(U);
+    const double scale = 1 + std::fabs(wxd) + std::fabs(wyd) + c.hmax - std::min(0.0, c.hmin);
+    arf_set_d(target, scale);
+    arf_mul_2exp_si(target, target, 30 - prec);
+    Ball pi2, tb, T;
+    arb_const_pi(pi2.get(), prec);
+    arb_mul_2exp_si(pi2.get(), pi2.get(), 1);
+    Jet jm, jT;
+    long pieces = 0;
+    Ball K2; // phi'' = -n.w - h'' <= |w| - min h'', on every interval
+    arb_hypot(K2.get(), wx.get(), wy.get(), prec);
+    arb_sub(K2.get(), K2.get(), c.h2min.get(), prec);
+    auto raise_L = [&](const Jet& j) {
+        arb_get_lbound_arf(tmp, j.v.get(), prec);
+        if (arf_cmp(tmp, L) > 0)
+            arf_set(L, tmp);
+    };
+    // Intervals about the maxima, in [s0, s0 + 2 pi): [lo_k, hi_k] with exact ends.
+    struct Around {
+        Ball t; // exact
+        double r;
+    };
+    std::vector<Around> around;
+    for (const auto& [v, t] : maxima) {
+        Around a;
+        arb_set_d(a.t.get(), t);
+        // another name of the same direction, in [s0, s0 + 2 pi)
+        if (t < s0)
+            arb_add(a.t.get(), a.t.get(), pi2.get(), prec);
+        else if (t >= s0 + two_pi)
+            arb_sub(a.t.get(), a.t.get(), pi2.get(), prec);
+        arb_get_mid_arb(a.t.get(), a.t.get());
+        for (int it = 0; prec > 128 && it < 8; ++it) { // Newton in Arb, on midpoints
+            phi_jet(c, wx, wy, a.t, prec, jm);
+            if (!arb_is_negative(jm.d2.get()))
+                break;
+            Ball step;
+            arb_div(step.get(), jm.d1.get(), jm.d2.get(), prec);
+            arb_sub(a.t.get(), a.t.get(), step.get(), prec);
+            arb_get_mid_arb(a.t.get(), a.t.get());
+        }
+        around.push_back(std::move(a));
+    }
+    std::sort(around.begin(), around.end(), [](const Around& p, const Around& q) {
+        return arf_cmp(arb_midref(p.t.get()), arb_midref(q.t.get())) < 0;
+    });
+    // as wide as the neighbours allow (up to 1 radian): the rest then lies where phi is low
+    for (std::size_t k = 0; k < around.size(); ++k) {
+        const double t = arf_get_d(arb_midref(around[k].t.get()), ARF_RND_NEAR);
+        double gap = std::min(t - s0, s0 + two_pi - t);
+        if (around.size() > 1) {
+            const std::size_t prev = (k + around.size() - 1) % around.size();
+            const std::size_t next = (k + 1) % around.size();
+            const double tp = arf_get_d(arb_midref(around[prev].t.get()), ARF_RND_NEAR);
+            const double tn = arf_get_d(arb_midref(around[next].t.get()), ARF_RND_NEAR);
+            gap = std::min({gap, 0.5 * std::fabs(t - tp), 0.5 * std::fabs(tn - t)});
+        }
+        around[k].r = std::clamp(gap, 0x1.0p-30, 1.0);
+    }
+    std::vector<std::pair<Ball, Ball>> rest; // complement pieces, exact ends
+    Ball prev_end = Ball::from_double(s0);
+    for (Around& a : around) {
+        for (int halvings = 0;; ++halvings) {
+            Ball rb = Ball::from_double(a.r);
+            Ball l, h;
+            arb_sub(l.get(), a.t.get(), rb.get(), prec);
+            arb_add(h.get(), a.t.get(), rb.get(), prec);
+            arb_get_lbound_arf(lo, l.get(), prec);
+            arb_get_ubound_arf(hi, h.get(), prec);
+            arb_set_interval_arf(T.get(), lo, hi, prec);
+            phi_jet(c, wx, wy, T, prec, jT);
+            ++pieces;
+            if (arb_is_negative(jT.d2.get()) || halvings >= 24)
+                break;
+            a.r *= 0.5;
+        }
+        phi_jet(c, wx, wy, a.t, prec, jm);
+        ++pieces;
+        raise_L(jm);
+        // r covers both halves: the ends were rounded outward
+        Ball rl, rh, tt;
+        arb_set_arf(tt.get(), lo);
+        arb_sub(rl.get(), a.t.get(), tt.get(), prec);
+        arb_set_arf(tt.get(), hi);
+        arb_sub(rh.get(), tt.get(), a.t.get(), prec);
+        arb_get_ubound_arf(r, rl.get(), prec);
+        arb_get_ubound_arf(tmp, rh.get(), prec);
+        if (arf_cmp(tmp, r) > 0)
+            arf_set(r, tmp);
+        taylor_upper(ub, jm, jT.d2, r, prec);
+        if (arf_cmp(ub, U) > 0)
+            arf_set(U, ub);
+        Ball l;
+        arb_set_arf(l.get(), lo);
+        if (arf_cmp(arb_midref(prev_end.get()), lo) < 0)
+            rest.push_back({prev_end, l});
+        arb_set_arf(prev_end.get(), hi);
+    }
+    {
+        Ball end = Ball::from_double(s0);
+        arb_add(end.get(), end.get(), pi2.get(), prec);
+        arb_get_ubound_arf(tmp, end.get(), prec);
+        arb_set_arf(end.get(), tmp);
+        if (arf_cmp(arb_midref(prev_end.get()), tmp) < 0)
+            rest.push_back({prev_end, end});
+    }
+    // Branch and bound over the rest.
+    struct Piece {
+        Ball lo, hi;
+        int depth;
+    };
+    std::vector<Piece> stack;
+    for (auto& [l, h] : rest)
+        stack.push_back({std::move(l), std::move(h), 0});
+    while (!stack.empty()) {
+        Piece p = std::move(stack.back());
+        stack.pop_back();
+        Ball m;
+        arb_add(m.get(), p.lo.get(), p.hi.get(), prec);
+        arb_mul_2exp_si(m.get(), m.get(), -1);
+        arb_get_mid_arb(m.get(), m.get());
+        phi_jet(c, wx, wy, m, prec, jm);
+        ++pieces;
+        raise_L(jm);
+        Ball rl, rh;
+        arb_sub(rl.get(), m.get(), p.lo.get(), prec);
+        arb_sub(rh.get(), p.hi.get(), m.get(), prec);
+        arb_get_ubound_arf(r, rl.get(), prec);
+        arb_get_ubound_arf(tmp, rh.get(), prec);
+        if (arf_cmp(tmp, r) > 0)
+            arf_set(r, tmp);
+        // first with the global bound of phi'' (no evaluation over the interval), then with
+        // phi'' enclosed over it
+        taylor_upper(ub, jm, K2, r, prec);
+        if (arf_is_finite(ub) && arf_cmp(ub, L) <= 0)
+            continue;
+        arb_set_interval_arf(T.get(), arb_midref(p.lo.get()), arb_midref(p.hi.get()), prec);
+        phi_jet(c, wx, wy, T, prec, jT);
+        ++pieces;
+        arf_set(tmp, ub);
+        taylor_upper(ub, jm, jT.d2, r, prec);
+        if (arf_cmp(tmp, ub) < 0)
+            arf_set(ub, tmp);
+        if (arf_is_finite(ub) && arf_cmp(ub, L) <= 0)
+            continue;
+        arf_sub(tmp, ub, L, prec, ARF_RND_UP);
+        if ((arf_is_finite(ub) && arf_cmp(tmp, target) <= 0) || p.depth >= 60 || pieces > 4000) {
+            if (arf_cmp(ub, U) > 0)
+                arf_set(U, ub);
+            continue;
+        }
+        stack.push_back({p.lo, m, p.depth + 1});
+        stack.push_back({std::move(m), std::move(p.hi), p.depth + 1});
+    }
+    if (arf_cmp(L, U) > 0) // U bounds phi everywhere, L is a value of phi: only by rounding
+        arf_set(U, L);
+    Ball out;
+    arb_set_interval_arf(out.get(), L, U, prec);
+    for (arf_ptr p : {L, U, ub, lo, hi, mid, r, target, tmp})
+        arf_clear(p);
+    return out;
+}
+
+/// An `implicit` site: the terms of g(x, y, z), for substituting a point exactly.
+struct RootSite {
+    struct Term {
+        int i, j, k;
+        Rational c;
+    };
+    std::vector<Term> terms;
+    int dz = 0;
+};
+
+RootSite make_root_site(const Site& s) {
+    const Polynomial& g = s.implicit->g;
+    RootSite r;
+    ulong exp[3];
+    Rational c;
+    for (slong t = 0; t < fmpq_mpoly_length(g.get(), g.ctx()); ++t) {
+        fmpq_mpoly_get_term_exp_ui(exp, g.get(), t, g.ctx());
+        fmpq_mpoly_get_term_coeff_fmpq(c.get(), g.get(), t, g.ctx());
+        r.terms.push_back({int(exp[0]), int(exp[1]), int(exp[2]), c});
+        r.dz = std::max(r.dz, int(exp[2]));
+    }
+    return r;
+}
+
+/// The smallest root z >= 0 of g(x, y, z) (x, y exact doubles), +infinity when there is none:
+/// g(x, y, .) in Q[z] exactly, its squarefree part, every root isolated and refined by Arb's
+/// arb_fmpz_poly_complex_roots (real roots proved real, in ascending order), at prec bits
+/// and more until the root nearest 0 has a sign.
+Ball smallest_root(const RootSite& g, double x, double y, slong prec) {
+    const Rational X = Rational::from_double(x), Y = Rational::from_double(y);
+    fmpq_poly_t p;
+    fmpq_poly_init(p);
+    Rational term, pw;
+    for (const RootSite::Term& t : g.terms) {
+        fmpq_pow_si(pw.get(), X.get(), t.i);
+        fmpq_mul(term.get(), t.c.get(), pw.get());
+        fmpq_pow_si(pw.get(), Y.get(), t.j);
+        fmpq_mul(term.get(), term.get(), pw.get());
+        fmpq_poly_get_coeff_fmpq(pw.get(), p, t.k);
+        fmpq_add(pw.get(), pw.get(), term.get());
+        fmpq_poly_set_coeff_fmpq(p, t.k, pw.get());
+    }
+    fmpz_poly_t num, d, gcd;
+    fmpz_poly_init(num);
+    fmpz_poly_init(d);
+    fmpz_poly_init(gcd);
+    fmpq_poly_get_numerator(num, p);
+    fmpq_poly_clear(p);
+    Ball out;
+    if (fmpz_poly_length(num) > 0 && fmpz_is_zero(num->coeffs)) {
+        fmpz_poly_clear(num);
+        fmpz_poly_clear(d);
+        fmpz_poly_clear(gcd);
+        return out; // z = 0 is a root: exactly 0
+    }
+    fmpz_poly_derivative(d, num);
+    fmpz_poly_gcd(gcd, num, d);
+    fmpz_poly_div(num, num, gcd); // exact: the squarefree part
+    const slong deg = fmpz_poly_degree(num);
+    arb_pos_inf(out.get());
+    if (deg >= 1) {
+        acb_ptr roots = _acb_vec_init(deg);
+        for (slong bits = prec;; bits *= 2) {
+            arb_fmpz_poly_complex_roots(roots, num, 0, bits);
+            bool undecided = false;
+            for (slong k = 0; k < deg; ++k) {
+                if (!arb_is_zero(acb_imagref(roots + k)))
+                    break; // the real roots come first
+                const arb_srcptr z = acb_realref(roots + k);
+                if (arb_is_negative(z))
+                    continue;
+                if (arb_is_positive(z))
+                    arb_set(out.get(), z);
+                else
+                    undecided = true;
+                break;
+            }
+            if (!undecided)
+                break;
+            if (bits > 1 << 14) { // root separation makes this unreachable: stay honest anyway
+                arb_zero_pm_inf(out.get());
+                break;
+            }
+        }
+        _acb_vec_clear(roots, deg);
+    }
+    fmpz_poly_clear(num);
+    fmpz_poly_clear(d);
+    fmpz_poly_clear(gcd);
+    return out;
+}
+
+// ---------------------------------------------------------------------------------------------
 // The true argmin at a point.
+
+double down(double v) {
+    return std::nextafter(v, -std::numeric_limits<double>::infinity());
+}
+double up(double v) {
+    return std::nextafter(v, std::numeric_limits<double>::infinity());
+}
+
+struct CircleSite {
+    Ball cx, cy, r;
+    double dcx = 0, dcy = 0, ecx = 0, ecy = 0, rlo = 0, rhi = 0;
+};
+
+CircleSite make_circle(const ImplicitSite& im) {
+    CircleSite c;
+    c.cx = Ball::from_rational(im.cx, 512);
+    c.cy = Ball::from_rational(im.cy, 512);
+    c.r = Ball::from_rational(im.r, 512);
+    c.dcx = im.cx.to_double_down();
+    c.ecx = im.cx.to_double_up() - c.dcx;
+    c.dcy = im.cy.to_double_down();
+    c.ecy = im.cy.to_double_up() - c.dcy;
+    c.rlo = im.r.to_double_down();
+    c.rhi = im.r.to_double_up();
+    return c;
+}
+
+/// One site as the oracle sees it: explicit polynomial, circle, convex curve or root of g.
+struct SiteModel {
+    Kind kind = Kind::explicit_field;
+    DoubleField f;
+    std::unique_ptr<BallField> ball; ///< made on first use
+    std::unique_ptr<CircleSite> circle;
+    std::unique_ptr<ConvexCurve> curve;
+    std::unique_ptr<RootSite> root;
+};
+
+SiteModel make_model(const Site& s) {
+    SiteModel m;
+    if (!is_implicit(s.type)) {
+        m.f = to_double_field(s.field);
+        return m;
+    }
+    switch (s.type) {
+    case SiteType::circle:
+        m.kind = Kind::circle;
+        m.circle = std::make_unique<CircleSite>(make_circle(*s.implicit));
+        break;
+    case SiteType::ellipse:
+    case SiteType::support:
+        m.kind = Kind::convex;
+        m.curve = std::make_unique<ConvexCurve>(make_curve(s));
+        break;
+    default:
+        m.kind = Kind::root;
+        m.root = std::make_unique<RootSite>(make_root_site(s));
+        break;
+    }
+    return m;
+}
+
+/// The ball of site s's distance at (x, y) at prec bits.
+Ball site_ball(SiteModel& m, const Site& s, double x, double y, slong prec) {
+    switch (m.kind) {
+    case Kind::explicit_field: {
+        if (!m.ball)
+            m.ball = std::make_unique<BallField>(to_ball_field(s.field));
+        return evaluate(*m.ball, Ball::from_double(x), Ball::from_double(y), prec);
+    }
+    case Kind::circle: {
+        const CircleSite& c = *m.circle;
+        Ball dx = Ball::from_double(x), dy = Ball::from_double(y), out;
+        arb_sub(dx.get(), dx.get(), c.cx.get(), prec);
+        arb_sub(dy.get(), dy.get(), c.cy.get(), prec);
+        arb_hypot(out.get(), dx.get(), dy.get(), prec);
+        arb_sub(out.get(), out.get(), c.r.get(), prec);
+        return out;
+    }
+    case Kind::convex:
+        return convex_distance(*m.curve, x, y, prec);
+    case Kind::root:
+        break;
+    }
+    return smallest_root(*m.root, x, y, prec);
+}
 
 class Oracle {
   public:
-    Oracle(const Scene& scene) : scene_(scene), balls_(scene.sites.size()) {
+    Oracle(const Scene& scene) : scene_(scene) {
         const std::size_t n = scene.sites.size();
         std::vector<char> duplicate(n, 0);
         for (const auto& [dup, owner] : scene.duplicates)
             if (dup >= 0 && std::size_t(dup) < n)
                 duplicate[std::size_t(dup)] = 1;
-        fields_.reserve(n);
+        models_.reserve(n);
         for (const Site& s : scene.sites)
-            fields_.push_back(to_double_field(s.field));
+            models_.push_back(make_model(s));
         Node root;
         const auto& d = scene.domain;
         root.x0 = d[0], root.x1 = d[1], root.y0 = d[2], root.y1 = d[3];
@@ -224,38 +867,41 @@ class Oracle {
 
     Result argmin(double x, double y, long& arb_count) {
         const Node& leaf = nodes_[find_leaf(x, y)];
-        // Doubles with error bounds first: the fields whose value may be the least.
+        // Enclosures in doubles first: the fields whose value may be the least.
         double least_hi = std::numeric_limits<double>::infinity();
         vals_.clear();
-        for (int i : leaf.candidates) {
-            const ValueBound v = value(fields_[std::size_t(i)], x, y);
+        for (std::size_t k = 0; k < leaf.candidates.size(); ++k) {
+            const Range v = point_range(leaf, k, x, y);
             vals_.push_back(v);
-            least_hi = std::min(least_hi, v.v + v.err);
+            least_hi = std::min(least_hi, v.hi);
         }
         near_.clear();
         for (std::size_t k = 0; k < leaf.candidates.size(); ++k)
-            if (!(vals_[k].v - vals_[k].err > least_hi))
+            if (!(vals_[k].lo > least_hi))
                 near_.push_back(leaf.candidates[k]);
         if (near_.empty())
             return {Answer::tie, -1}; // only with non-finite values
-        if (near_.size() == 1)
+        if (near_.size() == 1 && least_hi < std::numeric_limits<double>::infinity())
             return {Answer::unique, near_[0]};
 
         // Arb at 128 bits, then 512: the ball of least midpoint must lie certainly below
-        // every other ball.
+        // every other ball (a site without a distance, +infinity, lies above every finite one).
         ++arb_count;
-        const Ball bx = Ball::from_double(x), by = Ball::from_double(y);
         std::vector<Ball> b(near_.size());
         for (slong prec : {slong(128), slong(512)}) {
             for (std::size_t k = 0; k < near_.size(); ++k)
-                b[k] = evaluate(ball_field(near_[k]), bx, by, prec);
+                b[k] = site_ball(models_[std::size_t(near_[k])],
+                                 scene_.sites[std::size_t(near_[k])], x, y, prec);
             std::size_t lowest = 0;
             for (std::size_t k = 1; k < b.size(); ++k)
                 if (arf_cmp(arb_midref(b[k].get()), arb_midref(b[lowest].get())) < 0)
                     lowest = k;
+            if (!arb_is_finite(b[lowest].get()))
+                continue;
             bool unique = true;
             for (std::size_t k = 0; k < b.size() && unique; ++k)
-                if (k != lowest && !arb_lt(b[lowest].get(), b[k].get()))
+                if (k != lowest && !arf_is_pos_inf(arb_midref(b[k].get())) &&
+                    !arb_lt(b[lowest].get(), b[k].get()))
                     unique = false;
             if (unique)
                 return {Answer::unique, near_[lowest]};
@@ -267,16 +913,66 @@ class Oracle {
     struct Node {
         double x0 = 0, x1 = 0, y0 = 0, y1 = 0;
         std::vector<int> candidates;
+        /// For convex-curve candidates, an enclosure of d at the box centre ({nan, nan} when
+        /// not computed): d is 1-Lipschitz, so it bounds d at every point of the box.
+        std::vector<Range> at_centre;
         int child = -1; ///< index of the first of four children, -1 for a leaf
         int depth = 0;
         bool leaf = false;
     };
 
-    const BallField& ball_field(int i) {
-        auto& slot = balls_[std::size_t(i)];
-        if (!slot)
-            slot = std::make_unique<BallField>(to_ball_field(scene_.sites[std::size_t(i)].field));
-        return *slot;
+    /// Enclosure of candidate k of the leaf at (x, y), in doubles.
+    Range point_range(const Node& leaf, std::size_t k, double x, double y) const {
+        const SiteModel& m = models_[std::size_t(leaf.candidates[k])];
+        switch (m.kind) {
+        case Kind::explicit_field: {
+            const ValueBound v = value(m.f, x, y);
+            return {v.v - v.err, v.v + v.err};
+        }
+        case Kind::circle: {
+            const CircleSite& c = *m.circle;
+            const Range d = distance_to(x, y, c.dcx, c.dcy, c.ecx, c.ecy);
+            return {down(d.lo - c.rhi), up(d.hi - c.rlo)};
+        }
+        case Kind::convex: {
+            const ConvexCurve& c = *m.curve;
+            const Range d = distance_to(x, y, c.dcx, c.dcy, c.ecx, c.ecy);
+            Range r{down(d.lo - c.hmax), up(d.hi - c.hmin)};
+            const Range& e = leaf.at_centre[k];
+            if (!std::isnan(e.lo)) {
+                const double mx = 0.5 * (leaf.x0 + leaf.x1), my = 0.5 * (leaf.y0 + leaf.y1);
+                const double s = distance_to(x, y, mx, my, 0, 0).hi;
+                r.lo = std::max(r.lo, down(e.lo - s));
+                r.hi = std::min(r.hi, up(e.hi + s));
+            }
+            return r;
+        }
+        case Kind::root:
+            break;
+        }
+        return {0, std::numeric_limits<double>::infinity()}; // a root z >= 0, if any
+    }
+
+    /// Enclosure of site i over the box of node n, in doubles.
+    Range box_range(const Node& n, int i, double cx, double cy, double rx, double ry) {
+        const SiteModel& m = models_[std::size_t(i)];
+        switch (m.kind) {
+        case Kind::explicit_field:
+            return enclose(m.f, cx, cy, rx, ry, work_);
+        case Kind::circle: {
+            const CircleSite& c = *m.circle;
+            const Range d = box_distance(n.x0, n.x1, n.y0, n.y1, c.dcx, c.dcy, c.ecx, c.ecy);
+            return {down(d.lo - c.rhi), up(d.hi - c.rlo)};
+        }
+        case Kind::convex: {
+            const ConvexCurve& c = *m.curve;
+            const Range d = box_distance(n.x0, n.x1, n.y0, n.y1, c.dcx, c.dcy, c.ecx, c.ecy);
+            return {down(d.lo - c.hmax), up(d.hi - c.hmin)};
+        }
+        case Kind::root:
+            break;
+        }
+        return {0, std::numeric_limits<double>::infinity()}; // no bound on a box: kept
     }
 
     /// Keeps the candidates of node k that may be minimal somewhere on its box, and marks it
@@ -290,18 +986,50 @@ class Oracle {
         ranges_.resize(n.candidates.size());
         double least_hi = std::numeric_limits<double>::infinity();
         for (std::size_t a = 0; a < n.candidates.size(); ++a) {
-            ranges_[a] = enclose(fields_[std::size_t(n.candidates[a])], cx, cy, rx, ry, work_);
+            ranges_[a] = box_range(n, n.candidates[a], cx, cy, rx, ry);
             least_hi = std::min(least_hi, ranges_[a].hi);
         }
+        const double nan = std::numeric_limits<double>::quiet_NaN();
+        const double half_diagonal = distance_to(rx, ry, 0, 0, 0, 0).hi;
         std::size_t kept = 0;
-        for (std::size_t a = 0; a < n.candidates.size(); ++a)
-            if (!(ranges_[a].lo > least_hi))
-                n.candidates[kept++] = n.candidates[a];
+        n.at_centre.clear();
+        for (std::size_t a = 0; a < n.candidates.size(); ++a) {
+            if (ranges_[a].lo > least_hi)
+                continue;
+            Range centre{nan, nan};
+            const SiteModel& m = models_[std::size_t(n.candidates[a])];
+            // The Lipschitz bound is worth an Arb evaluation only on boxes small beside the
+            // band [|q - c| - hmax, |q - c| - hmin] that box_range gives.
+            if (m.kind == Kind::convex && 2 * half_diagonal < m.curve->hmax - m.curve->hmin) {
+                const Interval e = convex_distance(*m.curve, cx, cy, 128).to_interval();
+                centre = {e.lo, e.hi};
+                ranges_[a].lo = std::max(ranges_[a].lo, down(e.lo - half_diagonal));
+                ranges_[a].hi = std::min(ranges_[a].hi, up(e.hi + half_diagonal));
+                least_hi = std::min(least_hi, ranges_[a].hi);
+            }
+            ranges_[kept] = ranges_[a];
+            n.candidates[kept] = n.candidates[a];
+            n.at_centre.push_back(centre);
+            ++kept;
+        }
         n.candidates.resize(kept);
+        std::size_t again = 0, bounded = 0; // once more with the Lipschitz bounds
+        for (std::size_t a = 0; a < kept; ++a)
+            if (!(ranges_[a].lo > least_hi)) {
+                n.candidates[again] = n.candidates[a];
+                n.at_centre[again] = n.at_centre[a];
+                ++again;
+                if (models_[std::size_t(n.candidates[a])].kind != Kind::root)
+                    ++bounded;
+            }
+        n.candidates.resize(again);
+        n.at_centre.resize(again);
         n.candidates.shrink_to_fit();
+        n.at_centre.shrink_to_fit();
         const double side = std::max(n.x1 - n.x0, n.y1 - n.y0);
         const double root_side = std::max(nodes_[0].x1 - nodes_[0].x0, nodes_[0].y1 - nodes_[0].y0);
-        n.leaf = n.candidates.size() <= 4 || n.depth >= 40 || side <= root_side * 0x1.0p-40;
+        // `implicit` sites stay in every box: they do not count against the leaf size
+        n.leaf = bounded <= 4 || n.depth >= 40 || side <= root_side * 0x1.0p-40;
     }
 
     std::size_t find_leaf(double x, double y) {
@@ -333,15 +1061,15 @@ class Oracle {
         }
         nodes_[k].child = int(first);
         std::vector<int>().swap(nodes_[k].candidates); // inner nodes need no list
+        std::vector<Range>().swap(nodes_[k].at_centre);
     }
 
     const Scene& scene_;
-    std::vector<DoubleField> fields_;
-    std::vector<std::unique_ptr<BallField>> balls_;
+    std::vector<SiteModel> models_;
     std::vector<Node> nodes_;
     std::vector<Range> ranges_;
     std::vector<double> work_;
-    std::vector<ValueBound> vals_;
+    std::vector<Range> vals_;
     std::vector<int> near_;
 };
 
@@ -573,6 +1301,13 @@ std::vector<int> true_argmin(const Scene& scene, const std::vector<Point2>& poin
         out.push_back(r.answer == Oracle::Answer::unique ? r.site : -1);
     }
     return out;
+}
+
+Interval site_distance(const Site& site, double x, double y, bool fine) {
+    if (!std::isfinite(x) || !std::isfinite(y))
+        throw std::invalid_argument("site_distance: a coordinate is not finite");
+    SiteModel m = make_model(site);
+    return site_ball(m, site, x, y, fine ? 512 : 128).to_interval();
 }
 
 std::string summary(const VerifyReport& r) {
