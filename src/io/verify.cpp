@@ -303,6 +303,17 @@ ConvexCurve make_curve(const Site& s) {
     return c;
 }
 
+/// The curve with its balls rounded to prec bits (still enclosing the exact numbers): products
+/// at 128 bits with 512-bit midpoints would cost full 512-bit multiplications.
+ConvexCurve rounded(const ConvexCurve& c, slong prec) {
+    ConvexCurve r = c;
+    for (Ball* b : {&r.cx, &r.cy, &r.a2, &r.b2, &r.rc, &r.rs, &r.F_range, &r.h2min})
+        arb_set_round(b->get(), b->get(), prec);
+    for (Ball& b : r.f)
+        arb_set_round(b.get(), b.get(), prec);
+    return r;
+}
+
 /// phi and its first two derivatives in t, in doubles (only to find where the maxima are).
 struct DJet {
     double v, d1, d2;
@@ -785,7 +796,7 @@ struct SiteModel {
     DoubleField f;
     std::unique_ptr<BallField> ball; ///< made on first use
     std::unique_ptr<CircleSite> circle;
-    std::unique_ptr<ConvexCurve> curve;
+    std::unique_ptr<ConvexCurve> curve, curve128; ///< the numbers at 512 bits, and at 128
     std::unique_ptr<RootSite> root;
 };
 
@@ -804,6 +815,7 @@ SiteModel make_model(const Site& s) {
     case SiteType::support:
         m.kind = Kind::convex;
         m.curve = std::make_unique<ConvexCurve>(make_curve(s));
+        m.curve128 = std::make_unique<ConvexCurve>(rounded(*m.curve, 128));
         break;
     default:
         m.kind = Kind::root;
@@ -831,7 +843,7 @@ Ball site_ball(SiteModel& m, const Site& s, double x, double y, slong prec) {
         return out;
     }
     case Kind::convex:
-        return convex_distance(*m.curve, x, y, prec);
+        return convex_distance(prec <= 128 ? *m.curve128 : *m.curve, x, y, prec);
     case Kind::root:
         break;
     }
@@ -1001,7 +1013,7 @@ class Oracle {
             // The Lipschitz bound is worth an Arb evaluation only on boxes small beside the
             // band [|q - c| - hmax, |q - c| - hmin] that box_range gives.
             if (m.kind == Kind::convex && 2 * half_diagonal < m.curve->hmax - m.curve->hmin) {
-                const Interval e = convex_distance(*m.curve, cx, cy, 128).to_interval();
+                const Interval e = convex_distance(*m.curve128, cx, cy, 128).to_interval();
                 centre = {e.lo, e.hi};
                 ranges_[a].lo = std::max(ranges_[a].lo, down(e.lo - half_diagonal));
                 ranges_[a].hi = std::min(ranges_[a].hi, up(e.hi + half_diagonal));
