@@ -7,7 +7,8 @@
 //   support curve);
 // - a support function [r, 0, 0] is the circle of radius r;
 // - `implicit` g: the smallest root z >= 0 of cones and of z^2 - |q|^2, in closed form, with
-//   an exact zero root and points without any root z >= 0;
+//   an exact zero root and points without any root z >= 0; and an ellipse's own offset
+//   equation g as an implicit site, which must agree with the parametric maximum outside it;
 // - true_argmin over random mixed scenes (ellipses, circles, points) against the argmin of the
 //   distances computed here, wherever the two least differ by more than 1e-9: this holds the
 //   quadtree's pruning to its claim (a site pruned wrongly would show as a wrong argmin).
@@ -351,4 +352,31 @@ TEST_CASE("oracle: true_argmin on mixed scenes of ellipses, circles and points",
         }
         CHECK(compared >= 380);
     }
+}
+
+TEST_CASE("oracle: an ellipse's own g, as an implicit site, agrees outside the ellipse",
+          "[verify]") {
+    // Outside a convex curve the distance is the least distance to a normal foot, and every
+    // such distance is a root of the offset equation g: so the smallest root z >= 0 of g is
+    // the distance there. Two unrelated computations (a root of the resultant; the maximum
+    // over the parametrization) must give the same number.
+    const Scene s = scene_of(R"({"type": "ellipse", "c": [0.1, 0.2], "a": 0.5, "b": 0.25,
+                                 "angle": 0.5})");
+    const Scene t =
+        scene_of(R"({"type": "implicit", "g": ")" + s.sites[0].implicit->g.str() + R"("})");
+    const Ellipse el{0.1L, 0.2L, 0.5L, 0.25L, 0.5L};
+    int outside = 0;
+    for (int i = 0; i < 12; ++i) {
+        const double x = -1.5 + 0.27 * i, y = 1.2 - 0.23 * i;
+        if (el.inside(x, y))
+            continue;
+        ++outside;
+        const Interval a = site_distance(s.sites[0], x, y), b = site_distance(t.sites[0], x, y);
+        INFO("at (" << x << ", " << y << "): parametric [" << a.lo << ", " << a.hi
+                    << "], root of g [" << b.lo << ", " << b.hi << "]");
+        CHECK(a.lo <= b.hi);
+        CHECK(b.lo <= a.hi);
+        CHECK(b.hi - b.lo <= 1e-14);
+    }
+    CHECK(outside >= 10);
 }
