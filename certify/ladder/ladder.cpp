@@ -34,6 +34,21 @@ bool precision_may_decide_difference(const Patch& a, const Patch& b) {
     return pos != neg;
 }
 
+namespace {
+
+// Some coefficient certainly positive and another certainly negative: the exact control grid
+// has both signs too, and no precision (nor the exact rung) can give the box one sign.
+bool certainly_mixed(const BallPatch& b) {
+    bool pos = false, neg = false;
+    for (const Ball& v : b.c) {
+        pos = pos || arb_is_positive(v.get()) != 0;
+        neg = neg || arb_is_negative(v.get()) != 0;
+    }
+    return pos && neg;
+}
+
+} // namespace
+
 Sign ladder_sign(const Polynomial& p, const Box& box, int axis, const LadderOptions& opt,
                  LadderCounts& counts, Interval* bounds) {
     auto decided = [](Sign s) { return s == Sign::positive || s == Sign::negative; };
@@ -49,6 +64,10 @@ Sign ladder_sign(const Polynomial& p, const Box& box, int axis, const LadderOpti
             ++counts.ball;
             ++counts.by_prec[level < 8 ? level : 7];
             return s;
+        }
+        if (certainly_mixed(b)) {
+            ++counts.undecided;
+            return Sign::unknown;
         }
     }
     if (opt.exact) {

@@ -10,7 +10,9 @@
 //   counts the decisions per level, and the calls that no level decided.
 // - A sign found here is proved: positive (negative) means p (or its derivative) > 0 (< 0) on
 //   the closed box. unknown means the control grid over this box has coefficients of both
-//   signs even exactly: no precision can decide it here; the caller splits the box.
+//   signs even exactly: no precision can decide it here; the caller splits the box. A level
+//   whose balls already show both signs (one coefficient certainly positive, another
+//   certainly negative) ends the climb there: what is certain at one precision stays so.
 // - `precision_may_decide` is the filter that keeps the ladder cheap: a double patch whose
 //   coefficient midpoints all have one strict sign failed only by its radius, so a tighter
 //   enclosure may decide; when midpoints of both signs occur, the exact control grid has

@@ -60,6 +60,7 @@ Diagram compute_diagram(const Scene& scene, const DiagramOptions& opt) {
         lf = linear_forms(fs);
         so.linear = &lf;
         so.force_exact = &force_exact;
+        so.separation = &ladder;
         if (opt.ladder_signs)
             so.ladder = &ladder;
     }

@@ -36,7 +36,9 @@
 //   empty cell).
 // - Identical sites (equal exact field polynomials): the lower index owns the cell; the
 //   other's index is listed in `duplicates` with its owner, for a warning on standard error.
-//   Found by hashing the canonical polynomials: O(n log n).
+//   Found by hashing the canonical polynomials: O(n log n). Sites whose fields differ at
+//   all, however little (0.1 beside "0.1"), are two sites with two cells: the subdivision
+//   separates them (src/subdivision/subdivision.hpp, nearly coincident sites).
 // - Cost: a few microseconds a point site (10^5 sites in well under a second).
 #pragma once
 

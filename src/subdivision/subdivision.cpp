@@ -1,6 +1,7 @@
 #include "src/subdivision/subdivision.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace algvor {
 
@@ -12,7 +13,63 @@ struct Item {
     std::size_t first = 0; ///< the item's patches are pool[first, first + count)
     std::size_t count = 0;
     bool below_paper_leaf = false; ///< paper mode: refinement inside a paper leaf
+    bool separated = false;        ///< the box's hidden differences went to the ladder already
 };
+
+// How far below the radius a difference must stay, on every control coefficient, to count as
+// hidden by it (a choice: only the cost depends on it, the ladder proves what it decides).
+// Differences of sites at distance d span about 2 d w on a box of side w, against a radius
+// of about 1e-16 of the fields' largest value (16 for points on [-2, 2]^2): at eps = 1e-3
+// only pairs closer than about 1e-10 meet it; l_8 fields (values to 4^8) meet it near their
+// flat bisectors, where splitting does not help either.
+constexpr double hidden_factor = 64;
+
+// Whether the difference a - b is hidden by the radius: every control coefficient within
+// hidden_factor radii of 0. The radius of a patch comes from the root box and grows with
+// every split; it never shrinks with the box. So when two fields differ by less than their
+// radius (nearly coincident sites: two points 1e-14 apart, a double beside the rational it
+// rounds) no box, however small, decides the sign in doubles, and splitting on would fill
+// the whole cell with eps-boxes; such a difference goes to the ladder at any size.
+bool hidden_by_radius(const Patch& a, const Patch& b) {
+    // First the corner coefficients (the values at the corners, whatever the degrees): most
+    // pairs fail here, before any elevation.
+    const double corner_bound = hidden_factor * (a.rad + b.rad);
+    for (int cx : {0, 1})
+        for (int cy : {0, 1})
+            if (!(std::fabs(a.at(cx * a.deg[0], cy * a.deg[1]) -
+                            b.at(cx * b.deg[0], cy * b.deg[1])) <= corner_bound))
+                return false;
+    if (a.nvars != b.nvars || a.deg != b.deg) {
+        const Patch d = sub(a, b);
+        for (double c : d.c)
+            if (!(std::fabs(c) <= hidden_factor * d.rad))
+                return false;
+        return d.rad > 0;
+    }
+    const double bound = hidden_factor * (a.rad + b.rad);
+    for (std::size_t k = 0; k < a.c.size(); ++k)
+        if (!(std::fabs(a.c[k] - b.c[k]) <= bound))
+            return false;
+    return bound > 0;
+}
+
+// Whether some pair of these fields of one linear family has a bisector whose gradient the
+// doubles cannot sign on either axis. Its gradient is a constant, and the radius of the
+// derivative patches grows as 1/width under splitting: no sub-box will do better, so the box
+// goes to the exact rung at once instead of being split along the whole bisector.
+bool linear_gradient_hidden(const Box& box, const std::vector<const Patch*>& p) {
+    for (std::size_t i = 0; i < p.size(); ++i)
+        for (std::size_t j = i + 1; j < p.size(); ++j) {
+            const Patch d = sub(*p[i], *p[j]);
+            if (sign(d) != Sign::unknown)
+                continue;
+            const Sign gx = sign(derivative(d, 0, box.width(0))),
+                       gy = sign(derivative(d, 1, box.width(1)));
+            if (gx == Sign::unknown && gy == Sign::unknown)
+                return true;
+        }
+    return false;
+}
 
 } // namespace
 
@@ -44,6 +101,39 @@ SubdivisionResult subdivide(const FieldSet& fs, const Box& domain, const Subdivi
             return false; // implicit fields have no polynomial in x, y to recompute from
         return ladder_sign(fa - fb, box, -1, opt.ladder->options, *opt.ladder->counts) ==
                Sign::positive;
+    };
+    // Nearly coincident sites: a box about to be split where some pair's difference is hidden
+    // by the radius (splitting cannot reveal it) has those pairs decided on the ladder, at any
+    // size; the fields found dominated are dropped in place. Returns the new count.
+    auto separate = [&](const Item& it, std::size_t count) {
+        std::vector<bool> dead(count, false);
+        for (std::size_t i = 0; i < count; ++i)
+            for (std::size_t j = i + 1; j < count; ++j) {
+                const std::size_t a = it.first + i, b = it.first + j;
+                if (dead[i] || dead[j] || !hidden_by_radius(pool[a], pool[b]))
+                    continue;
+                const Polynomial &fa = fs.fields[std::size_t(ids[a])]->exact(),
+                                 &fb = fs.fields[std::size_t(ids[b])]->exact();
+                if (fa.nvars() != 2 || fb.nvars() != 2)
+                    continue;
+                const Sign s = ladder_sign(fa - fb, it.box, -1, opt.separation->options,
+                                           *opt.separation->counts);
+                if (s == Sign::positive)
+                    dead[i] = true;
+                else if (s == Sign::negative)
+                    dead[j] = true;
+            }
+        std::size_t w = it.first;
+        for (std::size_t i = 0; i < count; ++i) {
+            if (dead[i])
+                continue;
+            if (w != it.first + i) {
+                std::swap(pool[w], pool[it.first + i]);
+                ids[w] = ids[it.first + i];
+            }
+            ++w;
+        }
+        return w - it.first;
     };
     std::vector<const Patch*> leaf_patches;
     std::vector<int> leaf_fields;
@@ -139,7 +229,8 @@ SubdivisionResult subdivide(const FieldSet& fs, const Box& domain, const Subdivi
                                                   size <= opt.eps ? opt.ladder : nullptr)) {
                     is_leaf = true;
                 } else if (linear && (at_eps || exact_forced ||
-                                      bisector_on_boundary(*opt.linear, it.box, leaf_fields))) {
+                                      bisector_on_boundary(*opt.linear, it.box, leaf_fields) ||
+                                      linear_gradient_hidden(it.box, leaf_patches))) {
                     // The exact rung: the fields left by the analysis (dominated ones dropped
                     // in doubles, which is certain), or all of them.
                     std::vector<int> f = mesh.fields.empty() ? leaf_fields : mesh.fields;
@@ -157,6 +248,18 @@ SubdivisionResult subdivide(const FieldSet& fs, const Box& domain, const Subdivi
                     ++res.fallback_leaves;
                     is_leaf = true;
                 }
+            }
+        }
+        // (In paper mode only below the paper's leaves, which its statistics count as they are.)
+        if (!is_leaf && opt.separation && count > 1 && count <= 4 && !it.separated &&
+            (!opt.paper || it.below_paper_leaf)) {
+            const std::size_t left = separate(it, count);
+            if (left < count) { // the same box again, with fewer fields
+                Item again = it;
+                again.count = left;
+                again.separated = true;
+                stack.push_back(again);
+                continue;
             }
         }
         // Statistics: the paper's leaves in paper mode (boxes below them are its meshing's
@@ -185,6 +288,7 @@ SubdivisionResult subdivide(const FieldSet& fs, const Box& domain, const Subdivi
         const int axis = it.box.width(0) >= it.box.width(1) ? 0 : 1;
         const double mid = 0.5 * (it.box.lo[std::size_t(axis)] + it.box.hi[std::size_t(axis)]);
         Item lo = it, hi = it;
+        lo.separated = hi.separated = false;
         lo.box.hi[std::size_t(axis)] = mid;
         hi.box.lo[std::size_t(axis)] = mid;
         lo.depth = hi.depth = it.depth + 1;

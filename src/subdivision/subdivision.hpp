@@ -21,6 +21,21 @@
 //   difference (dominance) or a bisector's derivative that doubles cannot sign because of the
 //   radius alone is redone on balls and in rationals (certify/ladder/ladder.hpp); its counts
 //   say how often each level decided.
+// - Nearly coincident sites (with `separation`): a pairwise difference hidden by the radius
+//   (every control coefficient within 64 radii of 0) is decided on the ladder at any box
+//   size. Patch radii come from the root box (about 1e-16 of the fields' largest value there)
+//   and never shrink under splitting, so two fields closer than that (two points 1e-14
+//   apart, a double beside the rational it rounds) are decided by no box in doubles, and
+//   splitting on filled their whole cell with eps-boxes until memory ran out. This acts only
+//   on boxes that would otherwise be split (in paper mode only below the paper's leaves, so
+//   its statistics stay the paper's); the ladder's counts say at which level it decided. A
+//   box of one linear family where some bisector's gradient is hidden in doubles becomes an
+//   exact leaf at once: the gradient is a constant and the radius of the derivative patches
+//   grows as the box shrinks. Both cells are kept however close the sites are (only equal
+//   fields are merged, scene.hpp): the bisector lies where it is, within eps, and a thin or
+//   half-plane cell is the right answer. Point, power and Moebius scenes without such pairs
+//   are unchanged; l_8 scenes meet the threshold near their flat bisectors (random lp8
+//   n = 50: about 770 decisions, 4% fewer leaves).
 // - Leaves come out in a deterministic order that depends only on the input.
 #pragma once
 
@@ -49,6 +64,9 @@ struct SubdivisionOptions {
     const std::set<std::array<double, 4>>* force_exact = nullptr;
     /// The ball and exact rungs for signs (dominance, graph tests); nullptr: doubles only.
     const LeafLadder* ladder = nullptr;
+    /// The ladder for differences hidden by the radius (nearly coincident sites), at any size;
+    /// nullptr: such boxes split down to eps like the others.
+    const LeafLadder* separation = nullptr;
 };
 
 struct SubdivisionResult {
