@@ -9,5 +9,6 @@ algvor_library(NAME algvor_certify EXPORT_NAME certify
         exact/resultant.cpp
         exact/implicitize.cpp
         ladder/ladder.cpp
+        ladder/line_roots.cpp
     DEPS algvor::algebra Arb::Arb MPFR::MPFR
     HEADERS certify)

@@ -56,6 +56,10 @@ Diagram compute_diagram(const Scene& scene, const DiagramOptions& opt) {
     LeafLadder ladder;
     ladder.fields = &fs;
     ladder.counts = &counts;
+    // Side envelopes that doubles cannot certify go to the ladder (explicit fields).
+    LadderCounts envelope_counts;
+    LeafLadder envelope_ladder = ladder;
+    envelope_ladder.counts = &envelope_counts;
     if (opt.escalate) {
         lf = linear_forms(fs);
         so.linear = &lf;
@@ -76,7 +80,7 @@ Diagram compute_diagram(const Scene& scene, const DiagramOptions& opt) {
         t_sub += seconds_since(ts);
         sm = build_segments(sub.leaves);
         for (Segment& s : sm.segments)
-            compute_envelope(s, sub.leaves, fs);
+            compute_envelope(s, sub.leaves, fs, opt.escalate ? &envelope_ladder : nullptr);
         // The same limits as the subdivision's: leaves around a vertex (three or more fields)
         // may be split down to min_box, leaves with two fields down to eps.
         const std::size_t before = force.size() + force_exact.size();
@@ -197,6 +201,12 @@ Diagram compute_diagram(const Scene& scene, const DiagramOptions& opt) {
         d.stats.exact_leaves += l.exact;
     d.stats.escalations_exact += d.stats.exact_leaves;
     d.stats.ladder_undecided = counts.undecided;
+    // Root isolations on balls for side envelopes (over all reruns), and the segments of the
+    // final subdivision that they certified.
+    d.stats.escalations_ball += envelope_counts.ball;
+    d.stats.ladder_undecided += envelope_counts.undecided;
+    for (const Segment& s : sm.segments)
+        d.stats.ladder_envelopes += s.on_ladder;
     for (const Vertex& v : d.vertices)
         d.stats.unresolved += v.certificate == Certificate::unresolved;
     for (std::size_t i = 0; i < unmeshed.size(); ++i)

@@ -32,9 +32,9 @@ struct DiagramOptions {
     /// what doubles cannot decide becomes `unresolved` (for measuring what the ladder costs).
     bool escalate = true;
     /// The ball and exact rungs for signs (certify/ladder: dominance, graph tests in boxes of
-    /// side <= eps). Off by default: on l_8 scenes its (proved) decisions change the
-    /// subdivision enough to expose the known ring defect (random lp8 n = 50, seed 1: 1.9e-6
-    /// of the area lost with it, none without), for 1% fewer leaves and no vertex gained.
+    /// side <= eps). Off by default: measured on lp8 n = 50 and 100, point n = 800 and mixed
+    /// n = 200, it gives the same leaves and vertices (and, since the side envelopes go to the
+    /// ladder, no unmeshed leaf either way) for up to 40% more time (README).
     bool ladder_signs = false;
 };
 

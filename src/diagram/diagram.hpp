@@ -59,6 +59,7 @@ struct Stats {
     long escalations_exact = 0; ///< signs decided in rationals, plus exact_leaves
     long exact_leaves = 0;      ///< leaves meshed exactly (linear bisectors, mesh/degenerate)
     long ladder_undecided = 0;  ///< signs that no rung decided (the box was split)
+    long ladder_envelopes = 0;  ///< side segments whose envelope only the ladder certified
     long unresolved = 0;        ///< number of vertices with certificate unresolved
     /// Leaves that not even the fallback star could mesh (its trace found the boundary data
     /// inconsistent): their area is missing from the cells. A known defect, reported rather

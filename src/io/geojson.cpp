@@ -202,6 +202,10 @@ void write_geojson(const Diagram& d, const GeoJsonSink& sink) {
     w.integer(s.escalations_exact);
     w.raw("}, \"unresolved\": ");
     w.integer(s.unresolved);
+    if (s.ladder_envelopes > 0) { // an extension of FORMATS.md's stats, only when it happens
+        w.raw(", \"ladder_envelopes\": ");
+        w.integer(s.ladder_envelopes);
+    }
     if (s.unmeshed_leaves > 0) { // an extension of FORMATS.md's stats, only when it happens
         w.raw(", \"unmeshed_leaves\": ");
         w.integer(s.unmeshed_leaves);
@@ -899,6 +903,8 @@ class Parser {
         s.escalations_ball = integer(member(esc, "ball", ep), ep + ".ball");
         s.escalations_exact = integer(member(esc, "exact", ep), ep + ".exact");
         s.unresolved = integer(member(st, "unresolved", sp), sp + ".unresolved");
+        if (const Value* e = st.find("ladder_envelopes")) // optional, as written
+            s.ladder_envelopes = integer(*e, sp + ".ladder_envelopes");
         if (const Value* u = st.find("unmeshed_leaves")) // optional, as written
             s.unmeshed_leaves = integer(*u, sp + ".unmeshed_leaves");
         if (const Value* u = st.find("unmeshed_area"))

@@ -1,6 +1,7 @@
 #include "src/mesh/segments.hpp"
 
 #include "algebra/roots/isolate.hpp"
+#include "certify/ladder/line_roots.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -146,9 +147,79 @@ struct Root {
     bool cluster;
 };
 
+// The envelope again where the doubles could not certify it, for explicit fields: each pair's
+// exact difference on the segment's line, its roots isolated on balls at rising precision
+// (certify/ladder/line_roots.hpp), the argmin between consecutive roots by exact values at a
+// rational point. On success fills `roots` and `gap_label` (as the double pass does) and
+// returns true; otherwise (an implicit field, a bisector along the line, a root of even
+// multiplicity, roots of two pairs that the enclosures do not separate, a tie, a change of
+// cell exactly at an end) leaves them.
+bool envelope_on_ladder(const Segment& s, const Sites& f, const FieldSet& fs,
+                        const LeafLadder& ladder, SmallVector<Root, 8>& roots,
+                        SmallVector<std::size_t, 8>& gap_label) {
+    const Rational c = Rational::from_double(s.c);
+    std::vector<Polynomial> line;
+    line.reserve(f.size());
+    for (int site : f) {
+        const Polynomial& p = fs.fields[std::size_t(site)]->exact();
+        if (p.nvars() != 2)
+            return false;
+        line.push_back(restrict_to_line(p, s.fixed_axis, c));
+    }
+    SmallVector<Root, 8> r;
+    for (std::size_t i = 0; i < f.size(); ++i)
+        for (std::size_t j = i + 1; j < f.size(); ++j) {
+            const Polynomial q = line[i] - line[j];
+            if (q.is_zero())
+                return false;
+            const LineRoots lr = ladder_roots(q, s.lo, s.hi, ladder.options, *ladder.counts);
+            if (!lr.decided)
+                return false;
+            for (const LineRoot& e : lr.roots)
+                r.push_back({e.lo, e.hi, int(i), int(j), false});
+        }
+    std::sort(r.begin(), r.end(), [](const Root& x, const Root& y) { return x.lo < y.lo; });
+    for (std::size_t k = 1; k < r.size(); ++k)
+        if (!(r[k - 1].hi < r[k].lo))
+            return false;
+    // The argmin at u, or -1 for a tie between minimal fields.
+    auto argmin_at = [&](const Rational& u) {
+        std::size_t best = 0;
+        bool tie = false;
+        Rational vbest = line[0].evaluate(&u);
+        for (std::size_t i = 1; i < f.size(); ++i) {
+            const Rational v = line[i].evaluate(&u);
+            if (v < vbest)
+                best = i, vbest = v, tie = false;
+            else if (v == vbest)
+                tie = true;
+        }
+        return tie ? -1 : long(best);
+    };
+    // Two minimal fields at an end: the cells change exactly at the segment's end (a corner
+    // of a leaf), which no cut can say: left to the caller, as the doubles leave it.
+    const Rational lo = Rational::from_double(s.lo), hi = Rational::from_double(s.hi),
+                   len = hi - lo;
+    if (argmin_at(lo) < 0 || argmin_at(hi) < 0)
+        return false;
+    SmallVector<std::size_t, 8> labels;
+    for (std::size_t g = 0; g <= r.size(); ++g) {
+        const double a = g == 0 ? 0.0 : r[g - 1].hi, b = g == r.size() ? 1.0 : r[g].lo;
+        const long best = argmin_at(lo + (Rational::from_double(a) + Rational::from_double(b)) /
+                                             Rational(2) * len);
+        if (best < 0)
+            return false;
+        labels.push_back(std::size_t(best));
+    }
+    roots = r;
+    gap_label = labels;
+    return true;
+}
+
 } // namespace
 
-void compute_envelope(Segment& s, const std::vector<LeafMesh>& leaves, const FieldSet& fs) {
+void compute_envelope(Segment& s, const std::vector<LeafMesh>& leaves, const FieldSet& fs,
+                      const LeafLadder* ladder) {
     const Sites f =
         s.leaf_lo >= 0 && s.leaf_hi >= 0
             ? intersect_sorted(leaves[std::size_t(s.leaf_lo)].fields,
@@ -158,6 +229,7 @@ void compute_envelope(Segment& s, const std::vector<LeafMesh>& leaves, const Fie
     s.pairs.clear();
     s.labels.clear();
     s.certified = true;
+    s.on_ladder = false;
     if (f.empty()) { // cannot happen for a sound filter; keep the tiling with the low leaf's field
         s.labels.push_back(
             leaves[std::size_t(s.leaf_lo >= 0 ? s.leaf_lo : s.leaf_hi)].fields.front());
@@ -223,6 +295,10 @@ void compute_envelope(Segment& s, const std::vector<LeafMesh>& leaves, const Fie
         gap_label.push_back(argmin_at(t, sure));
         if (!sure)
             s.certified = false;
+    }
+    if (!s.certified && ladder && envelope_on_ladder(s, f, fs, *ladder, roots, gap_label)) {
+        s.certified = true; // the label checks below still apply
+        s.on_ladder = true;
     }
     s.labels.push_back(f[gap_label[0]]);
     const double len = s.hi - s.lo;

@@ -10,7 +10,12 @@
 //   labels (site indices) and the transition points between them, with every root isolated
 //   and every piece's argmin certain in double interval arithmetic. Both leaves read the same
 //   doubles, so the cells' boundaries match exactly. When that cannot be certified the best
-//   estimate is stored and `certified` is false.
+//   estimate is stored and `certified` is false. With `ladder` (explicit fields only) such a
+//   segment is redone on the certification ladder first: each pair's exact difference on the
+//   segment's line has its roots isolated on Arb balls at rising precision (clusters, roots
+//   next to an end, roots hidden by the radius; certify/ladder/line_roots.hpp) and the argmin
+//   between them is decided by exact values; `on_ladder` says it succeeded (the ladder's
+//   counts say how often each precision decided a pair).
 // - The per-segment and per-side lists are small vectors (most segments have no transition
 //   and most sides one or two segments): a diagram has about 4.5 segments per leaf, and one
 //   heap block per list was a large part of the time and of the memory per site.
@@ -35,6 +40,7 @@ struct Segment {
     SmallVector<std::array<int, 2>, 1> pairs; ///< sites meeting at each cut, ascending
     SmallVector<int, 2> labels;               ///< site of each piece: cuts.size() + 1
     bool certified = true;
+    bool on_ladder = false; ///< certified by the ladder after the doubles failed
 };
 
 struct SegmentMap {
@@ -45,6 +51,7 @@ struct SegmentMap {
 
 SegmentMap build_segments(const std::vector<LeafMesh>& leaves);
 
-void compute_envelope(Segment& s, const std::vector<LeafMesh>& leaves, const FieldSet& fields);
+void compute_envelope(Segment& s, const std::vector<LeafMesh>& leaves, const FieldSet& fields,
+                      const LeafLadder* ladder = nullptr);
 
 } // namespace algvor

@@ -120,8 +120,7 @@ TEST_CASE("nearly coincident points: both cells, split by their bisector, in bou
 // Twins of other fields: two l_4 sites (their bisector is a curve through them) and two
 // anisotropic sites of one M (a line, but the fields around are of other families, so the
 // boxes where it meets other bisectors stay in doubles). The work is bounded, and every
-// sample that the diagram puts in one cell, away from its boundary, is in the right one;
-// what they still lack is in the next test case.
+// sample that the diagram puts in one cell, away from its boundary, is in the right one.
 namespace {
 const std::string lp4_a = "{\"type\": \"lp\", \"exponent\": 4, \"p\": [0.1, 0.2]}",
                   lp4_b = "{\"type\": \"lp\", \"exponent\": 4, \"p\": [\"0.1\", 0.2]}",
@@ -149,22 +148,25 @@ TEST_CASE("nearly coincident l_4 and anisotropic sites: bounded work, no wrong s
     }
 }
 
-// Known defects (state of this commit): along the bisector of the l_4 twins the doubles
-// certify neither the graph test (leaf.cpp) nor the side envelopes (segments.cpp), so the
-// fallback star has no data to trace: 1110 eps-leaves (1.0e-3 of the area) stay unmeshed,
-// counted. The anisotropic twins leave 4 leaves of side below eps unmeshed where their line
-// meets the bisectors of sites 1 and 17, and 1.6e-9 of area more is missing without being
-// counted. The cure is the one for the unmeshed leaves of README "Known defects": the
-// envelopes' roots on balls, and the graph test on the ladder.
+// Along the bisector of the l_4 twins the doubles certify neither the graph test (leaf.cpp)
+// nor the side envelopes; before the envelopes went to the ladder (segments.hpp) the fallback
+// star had no data to trace there: 1110 eps-leaves (1.0e-3 of the area) stayed unmeshed, and
+// the anisotropic twins left 4 leaves below eps unmeshed and 1.6e-9 of area uncounted. Now
+// every leaf is meshed and the cells tile the domain.
 TEST_CASE("nearly coincident l_4 and anisotropic sites: every leaf meshed, the cells tile",
-          "[pipeline][coincident][!mayfail]") {
+          "[pipeline][coincident]") {
     for (const auto& [type, a, b] :
          {std::tuple{"lp4", lp4_a, lp4_b}, std::tuple{"anisotropic", ani_a, ani_b}}) {
         DYNAMIC_SECTION(type) {
             const Scene s = algvor::parse_scene(with_sites(type, 20, 3, a + ", " + b));
             const Diagram d = algvor::compute_diagram(s, {});
+            INFO("unmeshed " << d.stats.unmeshed_leaves << ", envelopes on the ladder "
+                             << d.stats.ladder_envelopes);
             CHECK(d.stats.unmeshed_leaves == 0);
             check_diagram_against_fields(s, d, 20000, 99);
+            const algvor::VerifyReport v = algvor::verify_diagram(s, d, 20000, 98);
+            INFO("verify_diagram: " << algvor::summary(v));
+            CHECK(v.wrong == 0);
         }
     }
 }

@@ -160,14 +160,20 @@ TEST_CASE("scenes of polynomial sites given as text", "[pipeline][tiling][polyno
 // A leaf that not even the fallback star can mesh leaves a hole in the tiling (the l_8 defect
 // above). That must be reported, never silent: the cells plus the reported unmeshed area make
 // up the domain. random_scene_json("mixed", 200, 7, square) had two such leaves at cd5e3ab
-// (2^-19 of area, fields of one l_p and one other site); whether or not it still has them,
-// the accounting must hold, and a reported leaf must have the area of a leaf.
+// (2^-19 of area, between two l_6 sites whose side envelopes doubles could not certify; a
+// crossing 1e-5 from a segment's end was missing). Since the envelopes go to the ladder
+// (segments.hpp) it has none: every leaf is meshed, and the cells alone tile the domain.
 TEST_CASE("leaves the fallback cannot mesh are counted with their area",
           "[pipeline][tiling][unmeshed]") {
     const Scene s = algvor::parse_scene(algvor::random_scene_json("mixed", 200, 7, square));
     const Diagram d = algvor::compute_diagram(s, {});
-    INFO("unmeshed leaves " << d.stats.unmeshed_leaves << ", area " << d.stats.unmeshed_area);
-    CHECK(total_area(d) + d.stats.unmeshed_area == Approx(domain_area(square)).epsilon(1e-12));
-    CHECK((d.stats.unmeshed_leaves == 0) == (d.stats.unmeshed_area == 0));
-    CHECK(d.stats.unmeshed_area <= double(d.stats.unmeshed_leaves) * d.eps * d.eps * 4);
+    INFO("unmeshed leaves " << d.stats.unmeshed_leaves << ", area " << d.stats.unmeshed_area
+                            << ", envelopes on the ladder " << d.stats.ladder_envelopes);
+    CHECK(d.stats.unmeshed_leaves == 0);
+    CHECK(d.stats.unmeshed_area == 0);
+    CHECK(d.stats.ladder_envelopes > 0); // the cure was used, not a lucky subdivision
+    check_diagram_against_fields(s, d, 20000, 77);
+    const algvor::VerifyReport v = algvor::verify_diagram(s, d, 20000, 78);
+    INFO("verify_diagram: " << algvor::summary(v));
+    CHECK(v.wrong == 0);
 }
