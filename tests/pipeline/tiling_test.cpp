@@ -177,3 +177,16 @@ TEST_CASE("leaves the fallback cannot mesh are counted with their area",
     INFO("verify_diagram: " << algvor::summary(v));
     CHECK(v.wrong == 0);
 }
+
+// random_scene_json("lp8", 100, 1, square) took 95707 leaves and 15 s and lost 476 leaves
+// (1.1e-4 of the area) before the side envelopes went to the ladder; now 13890 leaves and
+// about 2.5 s. Every leaf meshed, the cells tile, every sample away from a boundary is in
+// its exact argmin's cell (the cells' extra polygons of the lp8 case above aside).
+TEST_CASE("lp8 n = 100: every leaf meshed", "[pipeline][tiling][lp8][unmeshed]") {
+    const Scene s = algvor::parse_scene(algvor::random_scene_json("lp8", 100, 1, square));
+    const Diagram d = algvor::compute_diagram(s, {});
+    INFO("leaves " << d.stats.leaves << ", unmeshed " << d.stats.unmeshed_leaves
+                   << ", envelopes on the ladder " << d.stats.ladder_envelopes);
+    CHECK(d.stats.unmeshed_leaves == 0);
+    check_diagram_against_fields(s, d, 20000, 101);
+}
