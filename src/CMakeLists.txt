@@ -7,6 +7,7 @@
 # configure dependencies, which makes the build tools re-run it by themselves).
 set(ALGVOR_CORE_SOURCES scene/scene.cpp scene/random.cpp)
 set(ALGVOR_CORE_OPTIONAL_SOURCES
+    fields/difference.cpp
     fields/field.cpp
     fields/implicit.cpp
     subdivision/subdivision.cpp

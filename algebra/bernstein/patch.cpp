@@ -191,6 +191,18 @@ void split(const Patch& p, int axis, double t, Patch& lo, Patch& hi) {
     lo.rad = hi.rad = up(p.rad + e);
 }
 
+Patch constant_patch(const Interval& r, int nvars) {
+    Patch p(nvars, {0, 0, 0});
+    if (!(std::isfinite(r.lo) && std::isfinite(r.hi))) {
+        p.c[0] = 0; // unbounded: a valid, useless enclosure
+        p.rad = INFINITY;
+        return p;
+    }
+    p.c[0] = r.mid();
+    p.rad = up(std::max(r.hi - p.c[0], p.c[0] - r.lo));
+    return p;
+}
+
 Patch restrict_to_side(const Patch& p, int axis, int side) {
     Grid<double> g = kernel::restrict_to_side<double>(p, axis, side);
     Patch r(g.nvars, g.deg);

@@ -54,6 +54,9 @@ void split(const Patch& p, int axis, Patch& lo, Patch& hi);
 /// Split at parameter t in (0, 1): lo over [0, t], hi over [t, 1] (t exact as given).
 void split(const Patch& p, int axis, double t, Patch& lo, Patch& hi);
 
+/// The degree-0 patch (in nvars variables) whose enclosure contains the interval r
+/// (unbounded r: rad = +infinity).
+Patch constant_patch(const Interval& r, int nvars);
 /// The patch on the side u_axis = 0 (side 0) or u_axis = 1 (side 1), in one variable fewer
 /// (a 1-variable patch restricted gives a 1-variable patch of degree 0: the end value).
 Patch restrict_to_side(const Patch& p, int axis, int side);

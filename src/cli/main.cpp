@@ -164,9 +164,7 @@ void warn_duplicates(const algvor::Scene& scene) {
 // ---------------------------------------------------------------------------------------------
 // Commands.
 
-/// The implicit fields parse and evaluate (src/fields/implicit.hpp), but the meshing builds
-/// bisectors from explicit polynomials only, and the verifier's oracle is explicit too: refuse
-/// rather than output something unproved.
+/// The verifier's oracle takes explicit fields only: refuse rather than claim a check.
 void refuse_implicit(const std::string& path, const algvor::Scene& scene, const char* what,
                      const char* why) {
     for (std::size_t i = 0; i < scene.sites.size(); ++i)
@@ -218,7 +216,6 @@ int run_diagram(Args& a) {
 
     const auto t0 = std::chrono::steady_clock::now();
     const algvor::Scene scene = algvor::load_scene(*scene_path);
-    refuse_implicit(*scene_path, scene, "the diagram", "their bisectors are not meshed");
     warn_duplicates(scene);
     const algvor::Diagram d = algvor::compute_diagram(scene, opt);
 

@@ -24,15 +24,6 @@ double seconds_since(std::chrono::steady_clock::time_point t) {
 } // namespace
 
 Diagram compute_diagram(const Scene& scene, const DiagramOptions& opt) {
-    // Implicit fields evaluate (src/fields/implicit.hpp) but the meshing below forms bisectors
-    // from explicit patches only: refuse rather than return something unproved.
-    for (std::size_t i = 0; i < scene.sites.size(); ++i)
-        if (is_implicit(scene.sites[i].type))
-            throw SceneError("sites[" + std::to_string(i) +
-                             "]: the diagram of scenes with "
-                             "implicit sites (here " +
-                             to_string(scene.sites[i].type) +
-                             ") is not supported yet: their bisectors are not meshed");
     const auto t0 = std::chrono::steady_clock::now();
     Diagram d;
     d.domain = scene.domain;

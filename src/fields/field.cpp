@@ -24,6 +24,29 @@ PolynomialField::PolynomialField(Polynomial f) : f_(std::move(f)) {
     if (f_.nvars() != 2)
         throw std::invalid_argument("PolynomialField: a polynomial in x, y is needed");
     power_ = enclose_coefficients(f_);
+    // The partial derivatives' coefficients, exactly ((i + 1) c_{i+1,j} is a product of a
+    // small integer and a rational), then enclosed.
+    const Grid<Rational> q = f_.dense();
+    for (int axis = 0; axis < 2; ++axis) {
+        std::array<int, max_vars> deg = q.deg;
+        deg[std::size_t(axis)] = std::max(0, deg[std::size_t(axis)] - 1);
+        Grid<Interval>& d = dpower_[axis];
+        d = Grid<Interval>(2, deg);
+        for (int j = 0; j <= deg[1]; ++j)
+            for (int i = 0; i <= deg[0]; ++i) {
+                const int si = axis == 0 ? i + 1 : i, sj = axis == 1 ? j + 1 : j;
+                if (si > q.deg[0] || sj > q.deg[1])
+                    continue;
+                const Rational c = q.at(si, sj) * Rational(axis == 0 ? si : sj);
+                d.at(i, j) = {c.to_double_down(), c.to_double_up()};
+            }
+    }
+}
+
+BoxEnclosure PolynomialField::enclose(const Box& box) const {
+    auto bounds = [](const Patch& p) { return Interval{min_bound(p), max_bound(p)}; };
+    return {bounds(on_box(box)),
+            {bounds(from_power(dpower_[0], box)), bounds(from_power(dpower_[1], box))}};
 }
 
 Patch PolynomialField::on_box(const Box& box) const {

@@ -8,8 +8,13 @@
 //     value enclosures at points, from which the meshing forms differences of two fields,
 //     their partial derivatives (gradient enclosures) and their roots.
 //   Everything downstream works on "the difference of two fields on a box", so any mix of
-//   field types works. Implicit fields (src/fields/implicit.hpp) implement it with constant
-//   enclosures (degree-0 patches); the meshing does not handle them yet (stage 2).
+//   field types works.
+// - `enclose` is the ingredient pair without patches: a range and a gradient enclosure over
+//   a box, which may be degenerate (a segment, a point). Fields whose patches are enclosures
+//   of one exact polynomial (`polynomial_patches`) are meshed from patch differences, which
+//   cancel what two fields share; the others (implicit fields, src/fields/implicit.hpp, whose
+//   patches are constant enclosures: their derivatives would mean nothing) are meshed from
+//   `enclose` alone (src/fields/difference.hpp).
 // - `PolynomialField` is every explicit field (point, lp, anisotropic, power, moebius,
 //   polynomial): its exact polynomial, and enclosures of its monomial coefficients from
 //   which all double-level patches are built (rigorously, in interval arithmetic).
@@ -21,10 +26,16 @@
 #include "algebra/poly/polynomial.hpp"
 #include "src/scene/scene.hpp"
 
+#include <array>
 #include <memory>
 #include <vector>
 
 namespace algvor {
+
+struct BoxEnclosure {
+    Interval range;
+    std::array<Interval, 2> gradient; ///< d/dx, d/dy
+};
 
 class Field {
   public:
@@ -39,6 +50,12 @@ class Field {
     virtual Interval value(double x, double y) const = 0;
     /// The exact polynomial (the escalation ladder recomputes from it).
     virtual const Polynomial& exact() const = 0;
+    /// Enclosures of the field and of its partial derivatives over a box (lo <= hi; a side
+    /// of width 0 is allowed).
+    virtual BoxEnclosure enclose(const Box& box) const = 0;
+    /// Whether on_box/on_segment patches enclose one polynomial (so that their differences,
+    /// derivatives and Bernstein roots are those of the field).
+    virtual bool polynomial_patches() const { return true; }
 };
 
 class PolynomialField final : public Field {
@@ -49,10 +66,12 @@ class PolynomialField final : public Field {
     Patch on_segment(int fixed_axis, double c, double lo, double hi) const override;
     Interval value(double x, double y) const override;
     const Polynomial& exact() const override { return f_; }
+    BoxEnclosure enclose(const Box& box) const override;
 
   private:
     Polynomial f_;
-    Grid<Interval> power_; ///< enclosures of the monomial coefficients of f_
+    Grid<Interval> power_;  ///< enclosures of the monomial coefficients of f_
+    Grid<Interval> dpower_[2]; ///< of its partial derivatives
 };
 
 struct FieldSet {

@@ -18,7 +18,7 @@ namespace {
 
 constexpr double inf = std::numeric_limits<double>::infinity();
 
-Interval enclose(const Rational& q) {
+Interval enclose_rational(const Rational& q) {
     return {q.to_double_down(), q.to_double_up()};
 }
 
@@ -26,7 +26,7 @@ Grid<Interval> enclose_coefficients(const Polynomial& g) {
     const Grid<Rational> q = g.dense();
     Grid<Interval> out(q.nvars, q.deg);
     for (std::size_t k = 0; k < q.c.size(); ++k)
-        out.c[k] = enclose(q.c[k]);
+        out.c[k] = enclose_rational(q.c[k]);
     return out;
 }
 
@@ -89,18 +89,6 @@ double root_bound(const std::vector<double>& mags, const Interval& ad) {
     return imul(Interval::point(2 * m), Interval::point(1 + 0x1p-30)).hi;
 }
 
-Patch constant_patch(const Interval& r, int nvars) {
-    Patch p(nvars, {0, 0, 0});
-    if (!(std::isfinite(r.lo) && std::isfinite(r.hi))) {
-        p.c[0] = 0; // unbounded: a valid, useless enclosure
-        p.rad = inf;
-        return p;
-    }
-    p.c[0] = r.mid();
-    p.rad = up(std::max(r.hi - p.c[0], p.c[0] - r.lo));
-    return p;
-}
-
 } // namespace
 
 ImplicitField::ImplicitField(const Site& site) : type_(site.type), im_(site.implicit) {
@@ -110,22 +98,22 @@ ImplicitField::ImplicitField(const Site& site) : type_(site.type), im_(site.impl
     gx_ = enclose_coefficients(partial(im_->g, 0));
     gy_ = enclose_coefficients(partial(im_->g, 1));
     gz_ = enclose_coefficients(partial(im_->g, 2));
-    cx_ = enclose(im_->cx);
-    cy_ = enclose(im_->cy);
-    r_ = enclose(im_->r);
+    cx_ = enclose_rational(im_->cx);
+    cy_ = enclose_rational(im_->cy);
+    r_ = enclose_rational(im_->r);
     UpwardRounding guard;
     if (type_ == SiteType::ellipse) {
-        const Interval a = enclose(im_->a), b = enclose(im_->b);
+        const Interval a = enclose_rational(im_->a), b = enclose_rational(im_->b);
         a2_ = imul(a, a);
         b2_ = imul(b, b);
-        rc_ = enclose(im_->rc);
-        rs_ = enclose(im_->rs);
+        rc_ = enclose_rational(im_->rc);
+        rs_ = enclose_rational(im_->rs);
         // h + h'' is the radius of curvature, between b^2/a and a^2/b, and b <= h <= a, so
         // |h''| <= a^2 / b.
         k2_ = idiv(a2_, b).hi;
     } else if (type_ == SiteType::support) {
         for (const Rational& f : im_->fourier)
-            fourier_.push_back(enclose(f));
+            fourier_.push_back(enclose_rational(f));
         K_ = int(fourier_.size() / 2);
         Interval s{0, 0};
         for (std::size_t i = 1; i < fourier_.size(); ++i) {
@@ -418,7 +406,37 @@ Interval ImplicitField::bounded_range(const Box& box) const {
 }
 
 std::array<Interval, 2> ImplicitField::gradient(const Box& box) const {
+    return gradient(box, range(box));
+}
+
+BoxEnclosure ImplicitField::enclose(const Box& box) const {
     const Interval J = range(box);
+    return {J, gradient(box, J)};
+}
+
+std::array<Interval, 2> ImplicitField::gradient(const Box& box, const Interval& J) const {
+    if (type_ == SiteType::circle) {
+        // (q - c) / |q - c| in closed form: tighter than -g_x / g_z, and defined wherever the
+        // box misses the centre.
+        UpwardRounding guard;
+        const Interval dx = isub(Interval{box.lo[0], box.hi[0]}, cx_),
+                       dy = isub(Interval{box.lo[1], box.hi[1]}, cy_);
+        auto square = [](const Interval& v) {
+            const double m = std::max(std::fabs(v.lo), std::fabs(v.hi));
+            const Interval sq = imul(Interval::point(m), Interval::point(m));
+            if (v.contains_zero())
+                return Interval{0, sq.hi};
+            const double l = std::min(std::fabs(v.lo), std::fabs(v.hi));
+            return Interval{imul(Interval::point(l), Interval::point(l)).lo, sq.hi};
+        };
+        const Interval n = isqrt(iadd(square(dx), square(dy)));
+        if (!(n.lo > 0))
+            return {Interval{-1, 1}, Interval{-1, 1}};
+        std::array<Interval, 2> out = {idiv(dx, n), idiv(dy, n)};
+        for (Interval& v : out)
+            v = {std::max(v.lo, -1.0), std::min(v.hi, 1.0)};
+        return out;
+    }
     const bool lipschitz = type_ != SiteType::implicit;
     const Interval all = lipschitz ? Interval{-1, 1} : Interval{-inf, inf};
     if (!(std::isfinite(J.lo) && std::isfinite(J.hi)))

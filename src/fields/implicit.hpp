@@ -31,7 +31,9 @@
 // - `gradient(box)`: enclosures of (d_x, d_y) over the box by implicit differentiation,
 //   -g_x / g_z and -g_y / g_z over box x J, J = range(box). Valid where g_z excludes 0 on
 //   box x J: then g(q, .) has at most one root in J, so d is that smooth branch. Otherwise
-//   [-inf, inf] (circle, ellipse, support intersect with [-1, 1]: d is 1-Lipschitz).
+//   [-inf, inf] (circle, ellipse, support intersect with [-1, 1]: d is 1-Lipschitz). The
+//   circle's is the closed form (q - c) / |q - c| over the box, tighter, and defined
+//   wherever the box misses the centre. `enclose(box)` gives both (one range computation).
 // - `exact()` is g (3 variables). degree(axis) is 0: the patches are constant enclosures.
 // - Never throws on valid input; an enclosure that cannot be decided is wide, not wrong
 //   (patches that overflow the double range give [-inf, inf] ranges, and values keep their
@@ -53,11 +55,15 @@ class ImplicitField final : public Field {
     Patch on_segment(int fixed_axis, double c, double lo, double hi) const override;
     Interval value(double x, double y) const override;
     const Polynomial& exact() const override { return im_->g; }
+    BoxEnclosure enclose(const Box& box) const override;
+    bool polynomial_patches() const override { return false; }
 
     /// Enclosure of d over the box (Section 3.1).
     Interval range(const Box& box) const;
     /// Enclosures of the partial derivatives of d over the box.
     std::array<Interval, 2> gradient(const Box& box) const;
+    /// The same, given J = range(box).
+    std::array<Interval, 2> gradient(const Box& box, const Interval& J) const;
     SiteType type() const { return type_; }
 
   private:

@@ -2,6 +2,7 @@
 
 #include "algebra/numeric/rounding.hpp"
 #include "algebra/roots/isolate.hpp"
+#include "src/fields/difference.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -55,9 +56,8 @@ bool bisector_point(const FieldSet& fs, int a, int b, int axis, double g, const 
                     Point2& p) {
     const int other = 1 - axis;
     const double lo = box.lo[std::size_t(other)], hi = box.hi[std::size_t(other)];
-    const Patch d = sub(fs.fields[std::size_t(a)]->on_segment(axis, g, lo, hi),
-                        fs.fields[std::size_t(b)]->on_segment(axis, g, lo, hi));
-    const auto roots = isolate_roots(d, IsolateOptions{0x1p-40, 0x1p-34});
+    const auto roots = difference_roots(*fs.fields[std::size_t(a)], *fs.fields[std::size_t(b)],
+                                        axis, g, lo, hi, IsolateOptions{0x1p-40, 0x1p-34});
     if (roots.size() != 1 || roots[0].kind != RootInterval::Kind::isolated)
         return false;
     const double u = lo + 0.5 * (roots[0].lo + roots[0].hi) * (hi - lo);
@@ -66,8 +66,10 @@ bool bisector_point(const FieldSet& fs, int a, int b, int axis, double g, const 
 }
 
 // Enclosure of the slope g' of the bisector graph (over lp.axis) on the sub-box spanned by
-// two of its points: the derivative patches evaluated over that parameter range.
-Interval local_slope(const LeafPair& lp, const Box& box, Point2 p0, Point2 p1) {
+// two of its points: the derivative patches evaluated over that parameter range, or for a
+// pair tracked by enclosures the gradient of the difference over that sub-box.
+Interval local_slope(const FieldSet& fs, int site_a, int site_b, const LeafPair& lp,
+                     const Box& box, Point2 p0, Point2 p1) {
     Interval t[2];
     for (int a = 0; a < 2; ++a) {
         const double w = box.width(a);
@@ -77,7 +79,23 @@ Interval local_slope(const LeafPair& lp, const Box& box, Point2 p0, Point2 p1) {
         t[a] = {std::max(0.0, (lo - box.lo[std::size_t(a)]) / w - 1e-9),
                 std::min(1.0, (hi - box.lo[std::size_t(a)]) / w + 1e-9)};
     }
-    const Interval gx = evaluate_range(lp.dx, t), gy = evaluate_range(lp.dy, t);
+    Interval gx, gy;
+    if (lp.enclosures) {
+        Box sub_box = box;
+        for (int k = 0; k < 2; ++k) {
+            const double lo = box.lo[std::size_t(k)], w = box.width(k);
+            sub_box.lo[std::size_t(k)] = std::max(lo, lo + t[k].lo * w - 1e-9 * w);
+            sub_box.hi[std::size_t(k)] = std::min(box.hi[std::size_t(k)], lo + t[k].hi * w + 1e-9 * w);
+        }
+        const BoxEnclosure e =
+            enclose_difference(*fs.fields[std::size_t(site_a)], *fs.fields[std::size_t(site_b)],
+                               sub_box);
+        gx = e.gradient[0];
+        gy = e.gradient[1];
+    } else {
+        gx = evaluate_range(lp.dx, t);
+        gy = evaluate_range(lp.dy, t);
+    }
     UpwardRounding g;
     return lp.axis == 0 ? ineg(idiv(gx, gy)) : ineg(idiv(gy, gx));
 }
@@ -93,7 +111,7 @@ void refine(const FieldSet& fs, int a, int b, const LeafPair& lp, const Box& box
     const double span = std::fabs(g1 - g0);
     bool ok = span * lp.slope_width * 0.5 <= tol;
     if (!ok) {
-        const Interval S = local_slope(lp, box, p0, p1);
+        const Interval S = local_slope(fs, a, b, lp, box, p0, p1);
         const double w = S.hi - S.lo;
         const bool monotone = S.lo > 0 || S.hi < 0;
         const double side = std::min(std::fabs(p1[0] - p0[0]), std::fabs(p1[1] - p0[1]));

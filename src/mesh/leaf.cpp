@@ -2,6 +2,7 @@
 
 #include "algebra/numeric/rounding.hpp"
 #include "algebra/roots/isolate.hpp"
+#include "src/fields/difference.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -36,7 +37,9 @@ struct Krawczyk {
 // Krawczyk test for F = (p, q) on the box, with the Jacobian enclosed by the derivative
 // patches' bounds over the whole box (valid for every sub-box, so the iteration X <- K(X) n X
 // may reuse it).
-Krawczyk krawczyk(const Patch& p, const Patch& q, const Box& box, const Interval J[2][2]) {
+// F(m, out) writes enclosures of the two components at the point m.
+template <class Eval>
+Krawczyk krawczyk(const Eval& F_at, const Box& box, const Interval J[2][2]) {
     // Y = inverse of the midpoint Jacobian (any matrix is valid; a good one contracts).
     const double a = J[0][0].mid(), b = J[0][1].mid(), c = J[1][0].mid(), d = J[1][1].mid();
     const double det = a * d - b * c;
@@ -48,7 +51,8 @@ Krawczyk krawczyk(const Patch& p, const Patch& q, const Box& box, const Interval
     // K(X) = m - Y F(m) + (I - Y J)(X - m), in interval arithmetic.
     auto K_of = [&](Interval K[2]) {
         const double m[2] = {X[0].mid(), X[1].mid()};
-        const Interval F[2] = {evaluate(p, box, m), evaluate(q, box, m)};
+        Interval F[2];
+        F_at(m, F);
         UpwardRounding g;
         Interval M[2][2];
         for (int i = 0; i < 2; ++i)
@@ -95,8 +99,14 @@ Krawczyk krawczyk(const Patch& p, const Patch& q, const Box& box, const Interval
 } // namespace
 
 bool analyze_leaf(const Box& box, const std::vector<int>& fields,
-                  const std::vector<const Patch*>& patches, LeafMesh& out,
+                  const std::vector<const Patch*>& patches, const FieldSet& fs, LeafMesh& out,
                   const LeafLadder* ladder) {
+    auto field = [&](std::size_t i) -> const Field& { return *fs.fields[std::size_t(fields[i])]; };
+    // Pairs with an implicit field are tracked through range and gradient enclosures
+    // (fields/difference.hpp): their patches are constants.
+    auto by_enclosures = [&](std::size_t i, std::size_t j) {
+        return needs_enclosures(field(i), field(j));
+    };
     auto exact_of = [&](std::size_t i) -> const Polynomial& {
         return ladder->fields->fields[std::size_t(fields[i])]->exact();
     };
@@ -111,9 +121,16 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields,
     // Drop dominated fields: f_i - f_j > 0 on the whole box means i is never minimal.
     std::vector<bool> alive(k0, true);
     std::vector<std::vector<Patch>> diff(k0, std::vector<Patch>(k0));
+    std::vector<std::vector<BoxEnclosure>> enc(k0, std::vector<BoxEnclosure>(k0));
     std::vector<std::vector<Sign>> sgn(k0, std::vector<Sign>(k0, Sign::unknown));
     for (std::size_t i = 0; i < k0; ++i)
         for (std::size_t j = i + 1; j < k0; ++j) {
+            if (by_enclosures(i, j)) {
+                enc[i][j] = enclose_difference(field(i), field(j), box);
+                const Interval& r = enc[i][j].range;
+                sgn[i][j] = r.lo > 0 ? Sign::positive : r.hi < 0 ? Sign::negative : Sign::unknown;
+                continue;
+            }
             diff[i][j] = sub(*patches[i], *patches[j]);
             sgn[i][j] = sign(diff[i][j]);
             if (sgn[i][j] == Sign::unknown && on_ladder(i, j) && precision_may_decide(diff[i][j]))
@@ -142,7 +159,7 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields,
         return false;
 
     const double w[2] = {box.width(0), box.width(1)};
-    std::vector<const Patch*> bis;              // per pair
+    std::vector<std::array<std::size_t, 2>> bis; // per pair: its two fields
     std::vector<Interval> grad[2];              // per pair: enclosures of b_x and b_y over the box
     const IsolateOptions iso{0x1p-24, 0x1p-34}; // ordering only; transitions come from segments
     for (std::size_t ia = 0; ia < k; ++ia)
@@ -151,11 +168,23 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields,
             const Patch& b = diff[i][j];
             if (sgn[i][j] != Sign::unknown)
                 continue; // no zero in the box (zero: identical fields, excluded upstream)
-            const Patch dx = derivative(b, 0, w[0]), dy = derivative(b, 1, w[1]);
-            Interval gx = bounds(dx), gy = bounds(dy);
+            const bool generic = by_enclosures(i, j);
+            Patch dx, dy;
+            Interval gx, gy;
+            if (generic) {
+                gx = enc[i][j].gradient[0];
+                gy = enc[i][j].gradient[1];
+                dx = constant_patch(gx, 2);
+                dy = constant_patch(gy, 2);
+            } else {
+                dx = derivative(b, 0, w[0]);
+                dy = derivative(b, 1, w[1]);
+                gx = bounds(dx);
+                gy = bounds(dy);
+            }
             // Neither partial derivative of certain sign in doubles: the ladder, for the
             // ones whose failure is only their radius.
-            if (on_ladder(i, j) && !(gy.lo > 0 || gy.hi < 0) && !(gx.lo > 0 || gx.hi < 0)) {
+            if (!generic && on_ladder(i, j) && !(gy.lo > 0 || gy.hi < 0) && !(gx.lo > 0 || gx.hi < 0)) {
                 for (int axis : {1, 0}) {
                     Interval& g = axis == 1 ? gy : gx;
                     if (precision_may_decide(axis == 1 ? dy : dx) &&
@@ -180,17 +209,24 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields,
             }
             lp.dx = dx;
             lp.dy = dy;
+            lp.enclosures = generic;
             const int pair = int(out.pairs.size());
             out.pairs.push_back(lp);
-            bis.push_back(&b);
+            bis.push_back({i, j});
             grad[0].push_back(gx);
             grad[1].push_back(gy);
             // Zeros on the four sides.
             std::vector<LeafZero> zs;
             for (int side = 0; side < 4; ++side) {
                 const int fa = fixed_axis(side), free = 1 - fa;
-                const Patch edge = restrict_to_side(b, fa, side_end(side));
-                for (const RootInterval& r : isolate_roots(edge, iso)) {
+                const std::vector<RootInterval> rs =
+                    generic ? difference_roots(field(i), field(j), fa,
+                                               side_end(side) ? box.hi[std::size_t(fa)]
+                                                              : box.lo[std::size_t(fa)],
+                                               box.lo[std::size_t(free)],
+                                               box.hi[std::size_t(free)], iso)
+                            : isolate_roots(restrict_to_side(b, fa, side_end(side)), iso);
+                for (const RootInterval& r : rs) {
                     if (r.kind != RootInterval::Kind::isolated || r.lo == 0 || r.hi == 1 ||
                         r.lo == r.hi)
                         return false; // a cluster, or a zero at a corner: not certified here
@@ -231,7 +267,15 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields,
     // Three fields with three vanishing bisectors: the common zero of b_01, b_02.
     if (k == 3 && out.pairs.size() == 3) {
         const Interval J[2][2] = {{grad[0][0], grad[1][0]}, {grad[0][1], grad[1][1]}};
-        const Krawczyk kr = krawczyk(*bis[0], *bis[1], box, J);
+        // F = (b_01, b_02) at a point: the patch differences, or the fields' values.
+        auto F_at = [&](const double* m, Interval F[2]) {
+            for (int c = 0; c < 2; ++c) {
+                const auto [i, j] = bis[std::size_t(c)];
+                F[c] = by_enclosures(i, j) ? difference_value(field(i), field(j), m[0], m[1])
+                                           : evaluate(diff[i][j], box, m);
+            }
+        };
+        const Krawczyk kr = krawczyk(F_at, box, J);
         if (kr.result == Krawczyk::undecided)
             return false;
         if (kr.result == Krawczyk::unique) {

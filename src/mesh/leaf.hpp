@@ -35,6 +35,10 @@ struct LeafPair {
     int axis = 0;           ///< the bisector is a graph over this axis (0: y = g(x))
     double slope_width = 0; ///< width of the enclosure of g' over the box
     Patch dx, dy;           ///< partial derivatives of the bisector over the box
+    /// Tracked through range and gradient enclosures (an implicit field takes part): dx and
+    /// dy are then constant patches of the box's gradient enclosure, and finer slopes come
+    /// from enclose_difference on sub-boxes (fields/difference.hpp).
+    bool enclosures = false;
 };
 
 struct LeafZero {
@@ -70,10 +74,10 @@ struct LeafLadder {
     LadderCounts* counts = nullptr;
 };
 
-/// `fields` are site indices, `patches[k]` the patch of fields[k] over `box`.
+/// `fields` are site indices into `fs`, `patches[k]` the patch of fields[k] over `box`.
 /// On success fills `out` (dominated fields removed) and returns true.
 bool analyze_leaf(const Box& box, const std::vector<int>& fields,
-                  const std::vector<const Patch*>& patches, LeafMesh& out,
+                  const std::vector<const Patch*>& patches, const FieldSet& fs, LeafMesh& out,
                   const LeafLadder* ladder = nullptr);
 
 } // namespace algvor

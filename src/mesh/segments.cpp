@@ -1,5 +1,7 @@
 #include "src/mesh/segments.hpp"
 
+#include "src/fields/difference.hpp"
+
 #include "algebra/roots/isolate.hpp"
 #include "certify/ladder/line_roots.hpp"
 
@@ -240,20 +242,33 @@ void compute_envelope(Segment& s, const std::vector<LeafMesh>& leaves, const Fie
         s.labels.push_back(f[0]);
         return;
     }
-    // The fields' patches on the segment: on the stack for the usual two to four fields.
+    // With an implicit field the differences are tracked through value and gradient
+    // enclosures (fields/difference.hpp); otherwise through the fields' patches on the
+    // segment, on the stack for the usual two to four fields.
+    bool patches = true;
+    for (int site : f)
+        patches = patches && fs.fields[std::size_t(site)]->polynomial_patches();
     Patch p_small[4];
-    std::vector<Patch> p_big(f.size() > 4 ? f.size() : 0);
+    std::vector<Patch> p_big(patches && f.size() > 4 ? f.size() : 0);
     Patch* p = f.size() > 4 ? p_big.data() : p_small;
-    for (std::size_t i = 0; i < f.size(); ++i)
-        p[i] = fs.fields[std::size_t(f[i])]->on_segment(s.fixed_axis, s.c, s.lo, s.hi);
+    if (patches)
+        for (std::size_t i = 0; i < f.size(); ++i)
+            p[i] = fs.fields[std::size_t(f[i])]->on_segment(s.fixed_axis, s.c, s.lo, s.hi);
     SmallVector<Root, 8> roots;
     const IsolateOptions iso{0x1p-42, 0x1p-34};
     for (std::size_t i = 0; i < f.size(); ++i)
         for (std::size_t j = i + 1; j < f.size(); ++j) {
-            const Patch d = sub(p[i], p[j]);
-            if (sign(d) == Sign::positive || sign(d) == Sign::negative)
-                continue;
-            for (const RootInterval& r : isolate_roots(d, iso))
+            std::vector<RootInterval> rs;
+            if (patches) {
+                const Patch d = sub(p[i], p[j]);
+                if (sign(d) == Sign::positive || sign(d) == Sign::negative)
+                    continue;
+                rs = isolate_roots(d, iso);
+            } else {
+                rs = difference_roots(*fs.fields[std::size_t(f[i])], *fs.fields[std::size_t(f[j])],
+                                      s.fixed_axis, s.c, s.lo, s.hi, iso);
+            }
+            for (const RootInterval& r : rs)
                 roots.push_back({r.lo, r.hi, int(i), int(j),
                                  r.kind == RootInterval::Kind::cluster || r.lo == 0 || r.hi == 1});
         }
@@ -269,7 +284,13 @@ void compute_envelope(Segment& s, const std::vector<LeafMesh>& leaves, const Fie
     auto argmin_at = [&](double t, bool& sure) {
         std::size_t best = 0;
         for (std::size_t i = 0; i < f.size(); ++i) {
-            v[i] = evaluate_unit(p[i], &t);
+            if (patches) {
+                v[i] = evaluate_unit(p[i], &t);
+            } else {
+                const double u = s.lo + t * (s.hi - s.lo);
+                v[i] = s.fixed_axis == 0 ? fs.fields[std::size_t(f[i])]->value(s.c, u)
+                                         : fs.fields[std::size_t(f[i])]->value(u, s.c);
+            }
             if (v[i].mid() < v[best].mid())
                 best = i;
         }

@@ -1,5 +1,7 @@
 #include "src/subdivision/subdivision.hpp"
 
+#include "src/fields/difference.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -91,16 +93,16 @@ SubdivisionResult subdivide(const FieldSet& fs, const Box& domain, const Subdivi
     // cheaper cure: measured, the ladder on every box doubled the time of l_8 scenes) and where
     // only the radius stops them, on the ladder.
     auto dominated = [&](const Box& box, std::size_t a, std::size_t b) {
+        const Field &fa = *fs.fields[std::size_t(ids[a])], &fb = *fs.fields[std::size_t(ids[b])];
+        if (needs_enclosures(fa, fb)) // constant patches: the mean-value form is much tighter
+            return enclose_difference(fa, fb, box).range.lo > 0;
         const Sign s = sign_of_difference(pool[a], pool[b]);
         if (s != Sign::unknown || !opt.ladder || std::max(box.width(0), box.width(1)) > opt.eps)
             return s == Sign::positive;
-        const Polynomial &fa = fs.fields[std::size_t(ids[a])]->exact(),
-                         &fb = fs.fields[std::size_t(ids[b])]->exact();
-        if (fa.nvars() != 2 || fb.nvars() != 2 ||
-            !precision_may_decide_difference(pool[a], pool[b]))
-            return false; // implicit fields have no polynomial in x, y to recompute from
-        return ladder_sign(fa - fb, box, -1, opt.ladder->options, *opt.ladder->counts) ==
-               Sign::positive;
+        if (!precision_may_decide_difference(pool[a], pool[b]))
+            return false;
+        return ladder_sign(fa.exact() - fb.exact(), box, -1, opt.ladder->options,
+                           *opt.ladder->counts) == Sign::positive;
     };
     // Nearly coincident sites: a box about to be split where some pair's difference is hidden
     // by the radius (splitting cannot reveal it) has those pairs decided on the ladder, at any
@@ -225,7 +227,7 @@ SubdivisionResult subdivide(const FieldSet& fs, const Box& domain, const Subdivi
                 leaf_patches.clear();
                 for (std::size_t k = 0; k < count; ++k)
                     leaf_patches.push_back(&pool[it.first + k]);
-                if (!exact_forced && analyze_leaf(it.box, leaf_fields, leaf_patches, mesh,
+                if (!exact_forced && analyze_leaf(it.box, leaf_fields, leaf_patches, fs, mesh,
                                                   size <= opt.eps ? opt.ladder : nullptr)) {
                     is_leaf = true;
                 } else if (linear && (at_eps || exact_forced ||
@@ -301,7 +303,13 @@ SubdivisionResult subdivide(const FieldSet& fs, const Box& domain, const Subdivi
             ids.resize(top + 2 * count);
         }
         for (std::size_t k = 0; k < count; ++k) {
-            split(pool[it.first + k], axis, pool[lo.first + k], pool[hi.first + k]);
+            const Field& f = *fs.fields[std::size_t(ids[it.first + k])];
+            if (f.polynomial_patches()) {
+                split(pool[it.first + k], axis, pool[lo.first + k], pool[hi.first + k]);
+            } else { // a constant enclosure does not narrow by splitting: recompute it
+                pool[lo.first + k] = f.on_box(lo.box);
+                pool[hi.first + k] = f.on_box(hi.box);
+            }
             ids[lo.first + k] = ids[hi.first + k] = ids[it.first + k];
         }
         if (!(opt.paper && lo.below_paper_leaf))

@@ -1,0 +1,149 @@
+#include "src/fields/difference.hpp"
+
+#include "algebra/numeric/rounding.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace algvor {
+
+namespace {
+
+int sign_of(const Interval& v) {
+    return v.lo > 0 ? 1 : v.hi < 0 ? -1 : 0;
+}
+
+} // namespace
+
+Interval difference_value(const Field& a, const Field& b, double x, double y) {
+    const Interval va = a.value(x, y), vb = b.value(x, y);
+    UpwardRounding guard;
+    return isub(va, vb);
+}
+
+BoxEnclosure enclose_difference(const Field& a, const Field& b, const Box& box) {
+    const BoxEnclosure ea = a.enclose(box), eb = b.enclose(box);
+    const double m[2] = {0.5 * (box.lo[0] + box.hi[0]), 0.5 * (box.lo[1] + box.hi[1])};
+    const Interval dm = difference_value(a, b, m[0], m[1]);
+    UpwardRounding guard;
+    BoxEnclosure out;
+    out.gradient = {isub(ea.gradient[0], eb.gradient[0]), isub(ea.gradient[1], eb.gradient[1])};
+    // Mean-value form: box - m taken from the (rounded) centre to the box's ends, exactly
+    // enclosed by interval subtraction.
+    Interval mv = dm;
+    for (int k = 0; k < 2; ++k) {
+        const Interval off = isub(Interval{box.lo[std::size_t(k)], box.hi[std::size_t(k)]},
+                                  Interval::point(m[k]));
+        if (off.lo != 0 || off.hi != 0)
+            mv = iadd(mv, imul(out.gradient[std::size_t(k)], off));
+    }
+    const Interval hull = isub(ea.range, eb.range);
+    out.range = {std::max(mv.lo, hull.lo), std::min(mv.hi, hull.hi)};
+    if (!(out.range.lo <= out.range.hi)) // NaN from infinite enclosures: keep the hull
+        out.range = hull;
+    return out;
+}
+
+std::vector<RootInterval> difference_roots(const Field& a, const Field& b, int fixed_axis, double c,
+                                           double lo, double hi, const IsolateOptions& opt) {
+    if (!needs_enclosures(a, b))
+        return isolate_roots(
+            sub(a.on_segment(fixed_axis, c, lo, hi), b.on_segment(fixed_axis, c, lo, hi)), opt);
+    const std::size_t fa = std::size_t(fixed_axis), fr = 1 - fa;
+    auto value_at = [&](double u) {
+        return fixed_axis == 0 ? difference_value(a, b, c, u) : difference_value(a, b, u, c);
+    };
+    auto piece = [&](double u0, double u1) {
+        Box bx{2, {0, 0, 0}, {0, 0, 0}};
+        bx.lo[fa] = bx.hi[fa] = c;
+        bx.lo[fr] = u0;
+        bx.hi[fr] = u1;
+        return enclose_difference(a, b, bx);
+    };
+    // Unit parameters, rounded outward (two ulps cover the subtraction and the division).
+    const double len = hi - lo;
+    auto unit_down = [&](double u) {
+        if (u <= lo)
+            return 0.0;
+        const double t = (u - lo) / len;
+        return std::max(0.0, std::nextafter(std::nextafter(t, -INFINITY), -INFINITY));
+    };
+    auto unit_up = [&](double u) {
+        if (u >= hi)
+            return 1.0;
+        const double t = (u - lo) / len;
+        return std::min(1.0, std::nextafter(std::nextafter(t, INFINITY), INFINITY));
+    };
+
+    struct Piece {
+        double u0, u1;
+        Interval f0, f1;
+    };
+    std::vector<RootInterval> out;
+    std::vector<Piece> stack{{lo, hi, value_at(lo), value_at(hi)}};
+    long pieces = 0;
+    while (!stack.empty()) {
+        const Piece p = stack.back();
+        stack.pop_back();
+        const BoxEnclosure e = piece(p.u0, p.u1);
+        if (e.range.lo > 0 || e.range.hi < 0)
+            continue;
+        const int s0 = sign_of(p.f0), s1 = sign_of(p.f1);
+        const Interval& g = e.gradient[fr];
+        const bool monotone = g.lo > 0 || g.hi < 0;
+        if (monotone && s0 != 0 && s1 != 0) {
+            if (s0 == s1)
+                continue; // monotone and of one sign at both ends: no zero
+            // One simple zero: refine by bisection on certain signs.
+            double l = p.u0, h = p.u1;
+            bool refined = false;
+            for (int it = 0; it < 200; ++it) {
+                if ((h - l) <= opt.width * len) {
+                    refined = true;
+                    break;
+                }
+                const double m = 0.5 * (l + h);
+                if (!(m > l && m < h))
+                    break;
+                const int sm = sign_of(value_at(m));
+                if (sm == 0)
+                    break; // undecidable at this precision: still isolated
+                (sm == s0 ? l : h) = m;
+            }
+            RootInterval r;
+            r.lo = unit_down(l);
+            r.hi = unit_up(h);
+            r.refined = refined;
+            out.push_back(r);
+            continue;
+        }
+        const double mid = 0.5 * (p.u0 + p.u1);
+        if (p.u1 - p.u0 <= opt.cluster_width * len || ++pieces > opt.max_pieces ||
+            !(mid > p.u0 && mid < p.u1)) {
+            RootInterval r;
+            r.lo = unit_down(p.u0);
+            r.hi = unit_up(p.u1);
+            r.kind = RootInterval::Kind::cluster;
+            r.max_roots = -1;
+            out.push_back(r);
+            continue;
+        }
+        const Interval fm = value_at(mid);
+        // The upper half is pushed first so that the lower one comes out first (sorted output).
+        stack.push_back({mid, p.u1, fm, p.f1});
+        stack.push_back({p.u0, mid, p.f0, fm});
+    }
+    // Adjacent clusters (pieces that met at a shared end) are one cluster.
+    std::vector<RootInterval> merged;
+    for (const RootInterval& r : out) {
+        if (!merged.empty() && merged.back().kind == RootInterval::Kind::cluster &&
+            r.kind == RootInterval::Kind::cluster && r.lo <= merged.back().hi) {
+            merged.back().hi = std::max(merged.back().hi, r.hi);
+            continue;
+        }
+        merged.push_back(r);
+    }
+    return merged;
+}
+
+} // namespace algvor

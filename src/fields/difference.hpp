@@ -1,0 +1,36 @@
+// The difference D = f_a - f_b of two fields, from their range and gradient enclosures
+// alone (Field::enclose): how bisectors with an implicit field are tracked.
+//
+// Contract
+// - `enclose_difference(a, b, box)`: enclosures of D and of its gradient over the box. The
+//   range is the mean-value form D(m) + grad D(box) . (box - m) at the box's centre m,
+//   intersected with range_a - range_b: where the gradients are tight (small boxes away from
+//   the centres of circles) it narrows with the box's size, as a patch difference does.
+// - `difference_roots(a, b, fixed_axis, c, lo, hi, options)`: the zeros of D on the segment
+//   {x_fixed = c} x [lo, hi], as isolate_roots reports them (algebra/roots/isolate.hpp):
+//   unit-parameter intervals, sorted, disjoint, each `isolated` (one simple zero: D has
+//   certain and opposite signs at its ends and a derivative of certain sign along it) or a
+//   `cluster` (not separated down to options.cluster_width, or a zero that may be at an end
+//   of the segment: reported as a cluster touching that end). Every zero lies in one of them.
+//   Where both fields have polynomial patches it is isolate_roots on the patch difference.
+// - `difference_value(a, b, x, y)`: an enclosure of D at a point.
+#pragma once
+
+#include "algebra/roots/isolate.hpp"
+#include "src/fields/field.hpp"
+
+namespace algvor {
+
+BoxEnclosure enclose_difference(const Field& a, const Field& b, const Box& box);
+
+std::vector<RootInterval> difference_roots(const Field& a, const Field& b, int fixed_axis, double c,
+                                           double lo, double hi, const IsolateOptions& options);
+
+Interval difference_value(const Field& a, const Field& b, double x, double y);
+
+/// Whether the pair must be tracked through enclose_difference (not patch differences).
+inline bool needs_enclosures(const Field& a, const Field& b) {
+    return !a.polynomial_patches() || !b.polynomial_patches();
+}
+
+} // namespace algvor
