@@ -21,13 +21,16 @@ Interval difference_value(const Field& a, const Field& b, double x, double y) {
     return isub(va, vb);
 }
 
-BoxEnclosure enclose_difference(const Field& a, const Field& b, const Box& box) {
-    const BoxEnclosure ea = a.enclose(box), eb = b.enclose(box);
-    const double m[2] = {0.5 * (box.lo[0] + box.hi[0]), 0.5 * (box.lo[1] + box.hi[1])};
-    const Interval dm = difference_value(a, b, m[0], m[1]);
+namespace {
+
+// The mean-value form at the centre, from the fields' enclosures.
+BoxEnclosure combine(const BoxEnclosure& ea, const BoxEnclosure& eb, const Box& box) {
+    const std::array<double, 2> m = box_centre(box);
     UpwardRounding guard;
+    const Interval dm = isub(ea.centre_value, eb.centre_value);
     BoxEnclosure out;
     out.gradient = {isub(ea.gradient[0], eb.gradient[0]), isub(ea.gradient[1], eb.gradient[1])};
+    out.centre_value = dm;
     // Mean-value form: box - m taken from the (rounded) centre to the box's ends, exactly
     // enclosed by interval subtraction.
     Interval mv = dm;
@@ -42,6 +45,25 @@ BoxEnclosure enclose_difference(const Field& a, const Field& b, const Box& box) 
     if (!(out.range.lo <= out.range.hi)) // NaN from infinite enclosures: keep the hull
         out.range = hull;
     return out;
+}
+
+} // namespace
+
+BoxEnclosure enclose_difference(const Field& a, const Field& b, const Box& box) {
+    return combine(a.enclose(box), b.enclose(box), box);
+}
+
+const BoxEnclosure& DifferencesOnBox::entry(int site) {
+    for (const Entry& e : entries_)
+        if (e.site == site)
+            return e.e;
+    entries_.push_back({site, fs_.fields[std::size_t(site)]->enclose(box_)});
+    return entries_.back().e;
+}
+
+BoxEnclosure DifferencesOnBox::operator()(int site_a, int site_b) {
+    const BoxEnclosure ea = entry(site_a); // a copy: the second lookup may grow the vector
+    return combine(ea, entry(site_b), box_);
 }
 
 std::vector<RootInterval> difference_roots(const Field& a, const Field& b, int fixed_axis, double c,
@@ -94,21 +116,76 @@ std::vector<RootInterval> difference_roots(const Field& a, const Field& b, int f
         if (monotone && s0 != 0 && s1 != 0) {
             if (s0 == s1)
                 continue; // monotone and of one sign at both ends: no zero
-            // One simple zero: refine by bisection on certain signs.
-            double l = p.u0, h = p.u1;
+            // One simple zero: refine the bracket on certain signs. Regula falsi (Illinois
+            // variant) moves one end towards the zero superlinearly; once its steps are
+            // small, a probe by the target width beyond the new end closes the bracket from
+            // the other side. Values are costly (an ellipse's is a branch and bound), so a
+            // few steps of this beat the 40 of bisection. Bisection takes over when it stalls.
+            double l = p.u0, h = p.u1, fl = p.f0.mid(), fh = p.f1.mid();
+            const double delta = 0.5 * opt.width * len;
+            int last = 0; // which end moved last: -1 low, +1 high
+            bool force_bisect = false;
             bool refined = false;
+            double checkpoint = h - l, prev = INFINITY;
             for (int it = 0; it < 200; ++it) {
                 if ((h - l) <= opt.width * len) {
                     refined = true;
                     break;
                 }
-                const double m = 0.5 * (l + h);
+                double m = (l * fh - h * fl) / (fh - fl);
+                bool bisect = force_bisect || !(m > l && m < h);
+                force_bisect = false;
+                if (it % 4 == 3) { // four steps that did not halve the bracket: bisect
+                    bisect = bisect || (h - l) > 0.5 * checkpoint;
+                    checkpoint = h - l;
+                }
+                if (bisect)
+                    m = 0.5 * (l + h);
                 if (!(m > l && m < h))
                     break;
-                const int sm = sign_of(value_at(m));
-                if (sm == 0)
-                    break; // undecidable at this precision: still isolated
-                (sm == s0 ? l : h) = m;
+                const Interval vm = value_at(m);
+                const int sm = sign_of(vm);
+                if (sm == 0) {
+                    if (bisect)
+                        break; // undecidable at this precision: still isolated
+                    // On the zero within the values' precision: bracket it by probes at
+                    // growing distances (the target width, then 4, 16, ... times it); the
+                    // first pair of certain, opposite signs is as narrow as the values allow.
+                    bool closed = false;
+                    for (double d = delta; !closed && d < 0.5 * (h - l); d *= 4) {
+                        const double ua = m - d, ub = m + d;
+                        if (sign_of(value_at(ua)) == s0 && sign_of(value_at(ub)) == -s0) {
+                            l = ua;
+                            h = ub;
+                            closed = true;
+                        }
+                    }
+                    if (closed)
+                        break;
+                    force_bisect = true;
+                    continue;
+                }
+                const bool small = std::fabs(m - prev) < 64 * delta;
+                prev = m;
+                if (sm == s0) {
+                    l = m;
+                    fl = vm.mid();
+                    if (last == -1)
+                        fh *= 0.5; // Illinois: the stale end's value halved
+                    last = -1;
+                    const double t = m + delta;
+                    if (small && t < h && sign_of(value_at(t)) == -s0)
+                        h = t;
+                } else {
+                    h = m;
+                    fh = vm.mid();
+                    if (last == 1)
+                        fl *= 0.5;
+                    last = 1;
+                    const double t = m - delta;
+                    if (small && t > l && sign_of(value_at(t)) == s0)
+                        l = t;
+                }
             }
             RootInterval r;
             r.lo = unit_down(l);

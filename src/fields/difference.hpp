@@ -14,6 +14,7 @@
 //   of the segment: reported as a cluster touching that end). Every zero lies in one of them.
 //   Where both fields have polynomial patches it is isolate_roots on the patch difference.
 // - `difference_value(a, b, x, y)`: an enclosure of D at a point.
+// - `DifferencesOnBox`: the same enclosures as enclose_difference for the pairs of a box.
 #pragma once
 
 #include "algebra/roots/isolate.hpp"
@@ -27,6 +28,24 @@ std::vector<RootInterval> difference_roots(const Field& a, const Field& b, int f
                                            double lo, double hi, const IsolateOptions& options);
 
 Interval difference_value(const Field& a, const Field& b, double x, double y);
+
+/// enclose_difference over one box for several pairs, each field's enclosure and centre value
+/// computed once (an implicit field's enclosure costs a 3-variate patch).
+class DifferencesOnBox {
+  public:
+    DifferencesOnBox(const FieldSet& fs, const Box& box) : fs_(fs), box_(box) {}
+    BoxEnclosure operator()(int site_a, int site_b);
+
+  private:
+    struct Entry {
+        int site;
+        BoxEnclosure e;
+    };
+    const BoxEnclosure& entry(int site);
+    const FieldSet& fs_;
+    Box box_;
+    std::vector<Entry> entries_;
+};
 
 /// Whether the pair must be tracked through enclose_difference (not patch differences).
 inline bool needs_enclosures(const Field& a, const Field& b) {

@@ -45,8 +45,10 @@ PolynomialField::PolynomialField(Polynomial f) : f_(std::move(f)) {
 
 BoxEnclosure PolynomialField::enclose(const Box& box) const {
     auto bounds = [](const Patch& p) { return Interval{min_bound(p), max_bound(p)}; };
+    const std::array<double, 2> m = box_centre(box);
     return {bounds(on_box(box)),
-            {bounds(from_power(dpower_[0], box)), bounds(from_power(dpower_[1], box))}};
+            {bounds(from_power(dpower_[0], box)), bounds(from_power(dpower_[1], box))},
+            value(m[0], m[1])};
 }
 
 Patch PolynomialField::on_box(const Box& box) const {

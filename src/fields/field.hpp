@@ -35,7 +35,13 @@ namespace algvor {
 struct BoxEnclosure {
     Interval range;
     std::array<Interval, 2> gradient; ///< d/dx, d/dy
+    Interval centre_value;            ///< at box_centre(box)
 };
+
+/// The centre of a box, as enclosures and mean-value forms take it (rounded to nearest).
+inline std::array<double, 2> box_centre(const Box& box) {
+    return {0.5 * (box.lo[0] + box.hi[0]), 0.5 * (box.lo[1] + box.hi[1])};
+}
 
 class Field {
   public:
@@ -51,7 +57,7 @@ class Field {
     /// The exact polynomial (the escalation ladder recomputes from it).
     virtual const Polynomial& exact() const = 0;
     /// Enclosures of the field and of its partial derivatives over a box (lo <= hi; a side
-    /// of width 0 is allowed).
+    /// of width 0 is allowed), and of its value at the box's centre.
     virtual BoxEnclosure enclose(const Box& box) const = 0;
     /// Whether on_box/on_segment patches enclose one polynomial (so that their differences,
     /// derivatives and Bernstein roots are those of the field).

@@ -89,6 +89,14 @@ double root_bound(const std::vector<double>& mags, const Interval& ad) {
     return imul(Interval::point(2 * m), Interval::point(1 + 0x1p-30)).hi;
 }
 
+// v^2 (under the caller's guard): not v * v, which for v around 0 dips below 0.
+Interval square(const Interval& v) {
+    const double m = std::max(std::fabs(v.lo), std::fabs(v.hi));
+    const double l = v.contains_zero() ? 0.0 : std::min(std::fabs(v.lo), std::fabs(v.hi));
+    return Interval{imul(Interval::point(l), Interval::point(l)).lo,
+                    imul(Interval::point(m), Interval::point(m)).hi};
+}
+
 } // namespace
 
 ImplicitField::ImplicitField(const Site& site) : type_(site.type), im_(site.implicit) {
@@ -111,6 +119,7 @@ ImplicitField::ImplicitField(const Site& site) : type_(site.type), im_(site.impl
         // h + h'' is the radius of curvature, between b^2/a and a^2/b, and b <= h <= a, so
         // |h''| <= a^2 / b.
         k2_ = idiv(a2_, b).hi;
+        reach_ = a.hi;
     } else if (type_ == SiteType::support) {
         for (const Rational& f : im_->fourier)
             fourier_.push_back(enclose_rational(f));
@@ -121,6 +130,11 @@ ImplicitField::ImplicitField(const Site& site) : type_(site.type), im_(site.impl
             s = iadd(s, imul_si(Interval::point(magnitude(fourier_[i])), k * k));
         }
         k2_ = s.hi;
+        // |p(t) - c| = sqrt(h^2 + h'^2) <= |h| + |h'| <= |f0| + sum_i |f_i| (1 + k_i).
+        Interval r = Interval::point(magnitude(fourier_[0]));
+        for (std::size_t i = 1; i < fourier_.size(); ++i)
+            r = iadd(r, imul_si(Interval::point(magnitude(fourier_[i])), 1 + long((i + 1) / 2)));
+        reach_ = r.hi;
     }
 }
 
@@ -298,11 +312,16 @@ Interval ImplicitField::value(double x, double y) const {
 }
 
 Interval ImplicitField::window(const Box& box) const {
+    if (type_ != SiteType::implicit)
+        return window(box, value(box_centre(box)[0], box_centre(box)[1]));
+    return implicit_window(box);
+}
+
+Interval ImplicitField::window(const Box& box, const Interval& v) const {
     const double mx = 0.5 * (box.lo[0] + box.hi[0]), my = 0.5 * (box.lo[1] + box.hi[1]);
-    if (type_ != SiteType::implicit) {
-        // d is 1-Lipschitz: within the half-diagonal of its value at the centre (mx, my may be
-        // rounded: the half-diagonal is taken from the rounded centre to the far corners).
-        const Interval v = value(mx, my);
+    {
+        // d is 1-Lipschitz: within the half-diagonal of its value v at the centre (mx, my may
+        // be rounded: the half-diagonal is taken from the rounded centre to the far corners).
         UpwardRounding guard;
         const double hx = std::max(box.hi[0] - mx, mx - box.lo[0]);
         const double hy = std::max(box.hi[1] - my, my - box.lo[1]);
@@ -315,6 +334,9 @@ Interval ImplicitField::window(const Box& box) const {
             I.lo = std::max(I.lo, -r_.hi);
         return I;
     }
+}
+
+Interval ImplicitField::implicit_window(const Box& box) const {
     // implicit: [0, B], B a root bound over the box; +infinity on top unless a root in
     // [0, B] is proved for every q (g(q, 0) of certain sign, opposite to a_d's, or zero).
     Interval g0;
@@ -344,25 +366,64 @@ double ImplicitField::root_bound_on(const Box& box, Interval& g0) const {
     return root_bound(mags, g_.at(0, 0, d));
 }
 
+std::optional<BoxEnclosure> ImplicitField::far_enclosure(const Box& box) const {
+    if (type_ != SiteType::ellipse && type_ != SiteType::support)
+        return std::nullopt;
+    // Outside the disc |p - c| <= reach that holds the curve, grad d(q) = (q - p) / |q - p|
+    // for the curve's nearest point p: within the cone of directions from that disc's
+    // bounding square to the box.
+    const auto [mx, my] = box_centre(box);
+    std::array<Interval, 2> grad;
+    {
+        UpwardRounding guard;
+        const Interval R{-reach_, reach_};
+        const Interval dx = isub(isub(Interval{box.lo[0], box.hi[0]}, cx_), R),
+                       dy = isub(isub(Interval{box.lo[1], box.hi[1]}, cy_), R);
+        const Interval n = isqrt(iadd(square(dx), square(dy)));
+        if (!(n.lo > 0))
+            return std::nullopt;
+        grad = {idiv(dx, n), idiv(dy, n)};
+        for (Interval& v : grad) {
+            v = {std::max(v.lo, -1.0), std::min(v.hi, 1.0)};
+            if (v.hi - v.lo > 0.5)
+                return std::nullopt; // too near: Section 3.1's patches do better
+        }
+    }
+    // The range: the mean-value form at the centre, within the Lipschitz window there.
+    const Interval v = value(mx, my);
+    const Interval w = window(box, v);
+    UpwardRounding guard;
+    Interval mv = v;
+    mv = iadd(mv, imul(grad[0], isub(Interval{box.lo[0], box.hi[0]}, Interval::point(mx))));
+    mv = iadd(mv, imul(grad[1], isub(Interval{box.lo[1], box.hi[1]}, Interval::point(my))));
+    return BoxEnclosure{{std::max(mv.lo, w.lo), std::min(mv.hi, w.hi)}, grad, v};
+}
+
 Interval ImplicitField::range(const Box& box) const {
+    if (const auto far = far_enclosure(box))
+        return far->range;
     try {
-        return bounded_range(box);
+        Patch p;
+        Interval search;
+        return bounded_range(box, p, search);
     } catch (const std::overflow_error&) {
         // Patches beyond the double range (huge coordinates or coefficients): no bound.
         return {-inf, inf};
     }
 }
 
-Interval ImplicitField::bounded_range(const Box& box) const {
-    const Interval I = window(box);
+Interval ImplicitField::bounded_range(const Box& box, Patch& p, Interval& search,
+                                      const Interval* centre_value) const {
+    const Interval I =
+        centre_value && type_ != SiteType::implicit ? window(box, *centre_value) : window(box);
     const bool bounded = std::isfinite(I.hi);
-    Interval search = I;
+    search = I;
     if (!bounded) { // the lower end is still searched for in [0, B]
         Interval g0;
         search.hi = root_bound_on(box, g0);
     }
-    const Patch p = from_power(
-        g_, Box{3, {box.lo[0], box.lo[1], search.lo}, {box.hi[0], box.hi[1], search.hi}});
+    p = from_power(g_,
+                   Box{3, {box.lo[0], box.lo[1], search.lo}, {box.hi[0], box.hi[1], search.hi}});
     // The envelopes m_g and M_g: per power of the z Bernstein basis, the least and greatest
     // coefficient over the (x, y) grid.
     const int dz = p.deg[2];
@@ -406,59 +467,71 @@ Interval ImplicitField::bounded_range(const Box& box) const {
 }
 
 std::array<Interval, 2> ImplicitField::gradient(const Box& box) const {
-    return gradient(box, range(box));
+    return enclose(box).gradient;
 }
 
 BoxEnclosure ImplicitField::enclose(const Box& box) const {
-    const Interval J = range(box);
-    return {J, gradient(box, J)};
-}
-
-std::array<Interval, 2> ImplicitField::gradient(const Box& box, const Interval& J) const {
-    if (type_ == SiteType::circle) {
-        // (q - c) / |q - c| in closed form: tighter than -g_x / g_z, and defined wherever the
-        // box misses the centre.
-        UpwardRounding guard;
-        const Interval dx = isub(Interval{box.lo[0], box.hi[0]}, cx_),
-                       dy = isub(Interval{box.lo[1], box.hi[1]}, cy_);
-        auto square = [](const Interval& v) {
-            const double m = std::max(std::fabs(v.lo), std::fabs(v.hi));
-            const Interval sq = imul(Interval::point(m), Interval::point(m));
-            if (v.contains_zero())
-                return Interval{0, sq.hi};
-            const double l = std::min(std::fabs(v.lo), std::fabs(v.hi));
-            return Interval{imul(Interval::point(l), Interval::point(l)).lo, sq.hi};
-        };
-        const Interval n = isqrt(iadd(square(dx), square(dy)));
-        if (!(n.lo > 0))
-            return {Interval{-1, 1}, Interval{-1, 1}};
-        std::array<Interval, 2> out = {idiv(dx, n), idiv(dy, n)};
-        for (Interval& v : out)
-            v = {std::max(v.lo, -1.0), std::min(v.hi, 1.0)};
-        return out;
-    }
     const bool lipschitz = type_ != SiteType::implicit;
     const Interval all = lipschitz ? Interval{-1, 1} : Interval{-inf, inf};
-    if (!(std::isfinite(J.lo) && std::isfinite(J.hi)))
-        return {all, all};
-    const Box b3{3, {box.lo[0], box.lo[1], J.lo}, {box.hi[0], box.hi[1], J.hi}};
-    auto bounds = [&](const Grid<Interval>& g) {
-        try {
-            const Patch p = from_power(g, b3);
-            return Interval{min_bound(p), max_bound(p)};
-        } catch (const std::overflow_error&) {
-            return Interval{-inf, inf};
+    // The cone's width does not shrink with the box (about 2 reach / distance), the
+    // patches' does: below a quarter of the reach they give the gradient.
+    const auto far = far_enclosure(box);
+    if (far && std::max(box.width(0), box.width(1)) >= 0.25 * reach_)
+        return *far;
+    const std::array<double, 2> m = box_centre(box);
+    BoxEnclosure out{{-inf, inf}, {all, all}, far ? far->centre_value : value(m[0], m[1])};
+    try {
+        Patch p;
+        Interval search;
+        out.range = bounded_range(box, p, search, &out.centre_value);
+        if (type_ == SiteType::circle) {
+            out.gradient = circle_gradient(box);
+            return out;
         }
-    };
-    const Interval gz = bounds(gz_);
-    if (gz.contains_zero())
-        return {all, all};
-    const Interval gx = bounds(gx_), gy = bounds(gy_);
+        if (!(std::isfinite(out.range.lo) && std::isfinite(out.range.hi)))
+            return out;
+        // -g_x / g_z and -g_y / g_z over box x search (search contains the range): the
+        // derivatives of the patch that gave the range, where the box has width in that
+        // variable; from g's derivative polynomials where it has none (a side, a point).
+        const Box b3{3, {box.lo[0], box.lo[1], search.lo}, {box.hi[0], box.hi[1], search.hi}};
+        auto partial_bounds = [&](int axis, const Grid<Interval>& dg) {
+            const double w = b3.width(axis);
+            const Patch d = w > 0 ? derivative(p, axis, w) : from_power(dg, b3);
+            return Interval{min_bound(d), max_bound(d)};
+        };
+        const Interval gz = partial_bounds(2, gz_);
+        if (gz.contains_zero())
+            return out;
+        const Interval gx = partial_bounds(0, gx_), gy = partial_bounds(1, gy_);
+        UpwardRounding guard;
+        out.gradient = {ineg(idiv(gx, gz)), ineg(idiv(gy, gz))};
+        if (lipschitz)
+            for (Interval& v : out.gradient)
+                v = {std::max(v.lo, -1.0), std::min(v.hi, 1.0)};
+    } catch (const std::overflow_error&) {
+        // Patches beyond the double range: the valid, useless enclosures set above.
+    }
+    if (far) // both hold d: keep the tighter of each
+        for (int k = 0; k < 3; ++k) {
+            Interval& v = k == 2 ? out.range : out.gradient[std::size_t(k)];
+            const Interval& w = k == 2 ? far->range : far->gradient[std::size_t(k)];
+            v = {std::max(v.lo, w.lo), std::min(v.hi, w.hi)};
+        }
+    return out;
+}
+
+std::array<Interval, 2> ImplicitField::circle_gradient(const Box& box) const {
+    // (q - c) / |q - c| in closed form: tighter than -g_x / g_z, and defined wherever the box
+    // misses the centre.
     UpwardRounding guard;
-    std::array<Interval, 2> out = {ineg(idiv(gx, gz)), ineg(idiv(gy, gz))};
-    if (lipschitz)
-        for (Interval& v : out)
-            v = {std::max(v.lo, -1.0), std::min(v.hi, 1.0)};
+    const Interval dx = isub(Interval{box.lo[0], box.hi[0]}, cx_),
+                   dy = isub(Interval{box.lo[1], box.hi[1]}, cy_);
+    const Interval n = isqrt(iadd(square(dx), square(dy)));
+    if (!(n.lo > 0))
+        return {Interval{-1, 1}, Interval{-1, 1}};
+    std::array<Interval, 2> out = {idiv(dx, n), idiv(dy, n)};
+    for (Interval& v : out)
+        v = {std::max(v.lo, -1.0), std::min(v.hi, 1.0)};
     return out;
 }
 

@@ -29,11 +29,18 @@
 //   is +infinity unless a root is proved for every q of the box (g(q, 0) of certain sign,
 //   opposite to that of the leading coefficient).
 // - `gradient(box)`: enclosures of (d_x, d_y) over the box by implicit differentiation,
-//   -g_x / g_z and -g_y / g_z over box x J, J = range(box). Valid where g_z excludes 0 on
-//   box x J: then g(q, .) has at most one root in J, so d is that smooth branch. Otherwise
+//   -g_x / g_z and -g_y / g_z over box x I, I the z-window that `range` searched (it holds
+//   the range; the derivatives come from the same patch of g). Valid where g_z excludes 0 on
+//   box x I: then g(q, .) has at most one root in I, so d is that smooth branch. Otherwise
 //   [-inf, inf] (circle, ellipse, support intersect with [-1, 1]: d is 1-Lipschitz). The
 //   circle's is the closed form (q - c) / |q - c| over the box, tighter, and defined
 //   wherever the box misses the centre. `enclose(box)` gives both (one range computation).
+// - Far from an ellipse or support curve (the box outside the disc |p - c| <= reach that
+//   holds the curve, and the cone of directions from that disc's bounding square to the box
+//   narrower than 1/2 in each component), range and gradient come from that cone and the
+//   value at the box's centre (mean-value form within the Lipschitz window): a value costs
+//   about 40 us, Section 3.1's degree-(8, 8, 8) patch of an ellipse's g about 270 us, and
+//   far boxes are most of a diagram's.
 // - `exact()` is g (3 variables). degree(axis) is 0: the patches are constant enclosures.
 // - Never throws on valid input; an enclosure that cannot be decided is wide, not wrong
 //   (patches that overflow the double range give [-inf, inf] ranges, and values keep their
@@ -44,6 +51,7 @@
 #include "src/fields/field.hpp"
 
 #include <array>
+#include <optional>
 
 namespace algvor {
 
@@ -62,13 +70,19 @@ class ImplicitField final : public Field {
     Interval range(const Box& box) const;
     /// Enclosures of the partial derivatives of d over the box.
     std::array<Interval, 2> gradient(const Box& box) const;
-    /// The same, given J = range(box).
-    std::array<Interval, 2> gradient(const Box& box, const Interval& J) const;
+
     SiteType type() const { return type_; }
 
   private:
-    Interval bounded_range(const Box& box) const;
+    /// The range; p gets g's patch over box x search, search the z-window it searched
+    /// (centre_value: d at box_centre(box), if known).
+    Interval bounded_range(const Box& box, Patch& p, Interval& search,
+                           const Interval* centre_value = nullptr) const;
+    std::array<Interval, 2> circle_gradient(const Box& box) const;
     Interval window(const Box& box) const;
+    Interval window(const Box& box, const Interval& centre_value) const; ///< not `implicit`
+    Interval implicit_window(const Box& box) const;
+    std::optional<BoxEnclosure> far_enclosure(const Box& box) const;
     /// A bound of the roots in z over the box; g0 gets the range of g(., ., 0) there.
     double root_bound_on(const Box& box, Interval& g0) const;
     Interval support_window(double x, double y) const;
@@ -81,7 +95,8 @@ class ImplicitField final : public Field {
     Grid<Interval> gx_, gy_, gz_; ///< of its partial derivatives
     Interval cx_, cy_, r_, a2_, b2_, rc_, rs_;
     std::vector<Interval> fourier_;
-    double k2_ = 0; ///< sup |h''| (rounded up)
+    double k2_ = 0;    ///< sup |h''| (rounded up)
+    double reach_ = 0; ///< ellipse, support: the curve lies in |p - c| <= reach_
     int K_ = 1;     ///< harmonics of the support function
 };
 

@@ -123,10 +123,11 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields,
     std::vector<std::vector<Patch>> diff(k0, std::vector<Patch>(k0));
     std::vector<std::vector<BoxEnclosure>> enc(k0, std::vector<BoxEnclosure>(k0));
     std::vector<std::vector<Sign>> sgn(k0, std::vector<Sign>(k0, Sign::unknown));
+    DifferencesOnBox dob(fs, box);
     for (std::size_t i = 0; i < k0; ++i)
         for (std::size_t j = i + 1; j < k0; ++j) {
             if (by_enclosures(i, j)) {
-                enc[i][j] = enclose_difference(field(i), field(j), box);
+                enc[i][j] = dob(fields[i], fields[j]);
                 const Interval& r = enc[i][j].range;
                 sgn[i][j] = r.lo > 0 ? Sign::positive : r.hi < 0 ? Sign::negative : Sign::unknown;
                 continue;

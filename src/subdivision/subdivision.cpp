@@ -92,10 +92,10 @@ SubdivisionResult subdivide(const FieldSet& fs, const Box& domain, const Subdivi
     // f_a - f_b > 0 on the box: in doubles, then, at eps and below (above, splitting is the
     // cheaper cure: measured, the ladder on every box doubled the time of l_8 scenes) and where
     // only the radius stops them, on the ladder.
-    auto dominated = [&](const Box& box, std::size_t a, std::size_t b) {
+    auto dominated = [&](const Box& box, std::size_t a, std::size_t b, DifferencesOnBox& dob) {
         const Field &fa = *fs.fields[std::size_t(ids[a])], &fb = *fs.fields[std::size_t(ids[b])];
         if (needs_enclosures(fa, fb)) // constant patches: the mean-value form is much tighter
-            return enclose_difference(fa, fb, box).range.lo > 0;
+            return dob(ids[a], ids[b]).range.lo > 0;
         const Sign s = sign_of_difference(pool[a], pool[b]);
         if (s != Sign::unknown || !opt.ladder || std::max(box.width(0), box.width(1)) > opt.eps)
             return s == Sign::positive;
@@ -171,9 +171,10 @@ SubdivisionResult subdivide(const FieldSet& fs, const Box& domain, const Subdivi
         // Default mode: drop dominated fields when few remain.
         if (!opt.paper && count > 1 && count <= 4) {
             std::vector<bool> dead(count, false);
+            DifferencesOnBox dob(fs, it.box);
             for (std::size_t i = 0; i < count; ++i)
                 for (std::size_t j = 0; j < count && !dead[i]; ++j)
-                    if (i != j && !dead[j] && dominated(it.box, it.first + i, it.first + j))
+                    if (i != j && !dead[j] && dominated(it.box, it.first + i, it.first + j, dob))
                         dead[i] = true;
             std::size_t w = it.first;
             for (std::size_t i = 0; i < count; ++i) {

@@ -156,10 +156,6 @@ TEST_CASE("cli: bad scenes exit 2 with one line naming the file, and write nothi
          scene_with_site(R"({"type": "support", "c": [0, 0], "fourier": [1, 0, 0, 0.4, 0]})"),
          "sites[1].fourier does not define a convex curve"},
         {"unparsable g", scene_with_site(R"({"type": "implicit", "g": "x^2 + (z"})"), "sites[1].g"},
-        // Valid implicit sites: the diagram (and verification) are refused until the meshing
-        // handles them, in one line naming the first one.
-        {"implicit sites in a diagram",
-         scene_with_site(R"({"type": "ellipse", "c": [0, 0], "a": 0.2, "b": 0.1})"), "sites[1]: "},
         {"empty domain", R"({"domain": [1, 1, -2, 2], "sites": [{"type": "point", "p": [0, 0]}]})",
          "domain"},
         {"no sites", R"({"domain": [-2, 2, -2, 2], "sites": []})", "sites"},
