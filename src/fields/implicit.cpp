@@ -162,7 +162,8 @@ Interval ImplicitField::phi(double x, double y, const Interval& c, const Interva
     return isub(lin, h);
 }
 
-Interval ImplicitField::support_window(double x, double y) const {
+Interval ImplicitField::support_window(double x, double y, double slack,
+                                       std::array<Interval, 2>* normals) const {
     // Branch and bound for max_t phi(t) over the directions n(s) = ((1 - s^2), 2 s) / (1 + s^2)
     // and -n(s), s in [-1, 1]: the two halves of the circle. Between samples s0 < s1 the angle
     // changes by 2 (atan s1 - atan s0) <= 2 (s1 - s0), and phi exceeds the larger end value by
@@ -199,26 +200,34 @@ Interval ImplicitField::support_window(double x, double y) const {
             prev = cur;
         }
     }
+    // With `normals`, the directions kept are those where phi may reach L - slack, and the
+    // search goes on until they are resolved to a fraction of their spread (~ sqrt(slack)).
+    const double resolved = std::max(0x1p-30, 0.05 * std::sqrt(slack));
     double L = -inf, U = inf;
     for (int level = 0; level < 60; ++level) {
         L = -inf;
         for (const Gap& g : gaps)
             L = std::max({L, g.p0.lo, g.p1.lo});
+        const double keep = isub(Interval::point(L), Interval::point(slack)).lo;
         next.clear();
         U = -inf;
+        double widest = 0;
         for (const Gap& g : gaps) {
             const Interval gap = imul_si(isub(Interval::point(g.s1), Interval::point(g.s0)), 2);
             const double ub = iadd(Interval::point(std::max(g.p0.hi, g.p1.hi)),
                                    idiv_si(imul(Interval::point(k2), imul(gap, gap)), 8))
                                   .hi;
-            if (ub >= L) {
+            if (ub >= keep) {
                 next.push_back(g);
                 U = std::max(U, ub);
+                widest = std::max(widest, g.s1 - g.s0);
             }
         }
         // 2^-24 of the scale: enough to separate the distance from the other critical values
         // in all but near-ties, which the caller refines further.
-        if (U - L <= 0x1p-24 * (1 + std::fabs(L)) || next.size() > 2048)
+        const bool done = normals ? widest <= resolved
+                                  : U - L <= 0x1p-24 * (1 + std::fabs(L));
+        if (done || next.size() > 2048)
             break;
         gaps.clear();
         for (const Gap& g : next) {
@@ -228,7 +237,55 @@ Interval ImplicitField::support_window(double x, double y) const {
             gaps.push_back({m, g.s1, g.half, pm, g.p1});
         }
     }
+    if (normals) {
+        // The hull of n(s) over the kept gaps, s in [s0, s1]: every maximiser is in one.
+        Interval nx{inf, -inf}, ny{inf, -inf};
+        for (const Gap& g : next) {
+            const Interval S{g.s0, g.s1};
+            const Interval S2 = square(S);
+            const Interval den = iadd(Interval::point(1), S2);
+            Interval c = idiv(isub(Interval::point(1), S2), den), sn = idiv(imul_si(S, 2), den);
+            if (g.half < 0) {
+                c = ineg(c);
+                sn = ineg(sn);
+            }
+            nx = {std::min(nx.lo, c.lo), std::max(nx.hi, c.hi)};
+            ny = {std::min(ny.lo, sn.lo), std::max(ny.hi, sn.hi)};
+        }
+        *normals = {Interval{std::max(nx.lo, -1.0), std::min(nx.hi, 1.0)},
+                    Interval{std::max(ny.lo, -1.0), std::min(ny.hi, 1.0)}};
+    }
     return {L, U};
+}
+
+BoxEnclosure ImplicitField::curve_enclosure(const Box& box) const {
+    // d = max_t phi_q(t) is a maximum of functions affine in q: convex, with subgradients
+    // n(t) for the maximisers t. For q in the box (|q - m| <= r) a maximiser t has
+    // phi_m(t) >= phi_q(t) - r = d(q) - r >= d(m) - 2 r, so the gradients over the box lie in
+    // the hull of n over {t : phi_m(t) >= d(m) - 2 r}, which the branch and bound finds.
+    const auto [mx, my] = box_centre(box);
+    double r;
+    {
+        UpwardRounding guard;
+        const double hx = std::max(box.hi[0] - mx, mx - box.lo[0]);
+        const double hy = std::max(box.hi[1] - my, my - box.lo[1]);
+        r = isqrt(iadd(imul(Interval::point(hx), Interval::point(hx)),
+                       imul(Interval::point(hy), Interval::point(hy))))
+                .hi;
+    }
+    std::array<Interval, 2> grad;
+    {
+        UpwardRounding guard;
+        const double slack = imul(Interval::point(2), Interval::point(r)).hi;
+        (void)support_window(mx, my, slack, &grad);
+    }
+    const Interval v = value(mx, my);
+    const Interval w = window(box, v);
+    UpwardRounding guard;
+    Interval mv = v;
+    mv = iadd(mv, imul(grad[0], isub(Interval{box.lo[0], box.hi[0]}, Interval::point(mx))));
+    mv = iadd(mv, imul(grad[1], isub(Interval{box.lo[1], box.hi[1]}, Interval::point(my))));
+    return {{std::max(mv.lo, w.lo), std::min(mv.hi, w.hi)}, grad, v};
 }
 
 Interval ImplicitField::refine_in(double x, double y, Interval w, bool first_only) const {
@@ -403,27 +460,23 @@ Interval ImplicitField::range(const Box& box) const {
     if (const auto far = far_enclosure(box))
         return far->range;
     try {
-        Patch p;
-        Interval search;
-        return bounded_range(box, p, search);
+        return bounded_range(box);
     } catch (const std::overflow_error&) {
         // Patches beyond the double range (huge coordinates or coefficients): no bound.
         return {-inf, inf};
     }
 }
 
-Interval ImplicitField::bounded_range(const Box& box, Patch& p, Interval& search,
-                                      const Interval* centre_value) const {
-    const Interval I =
-        centre_value && type_ != SiteType::implicit ? window(box, *centre_value) : window(box);
+Interval ImplicitField::bounded_range(const Box& box) const {
+    const Interval I = window(box);
     const bool bounded = std::isfinite(I.hi);
-    search = I;
+    Interval search = I;
     if (!bounded) { // the lower end is still searched for in [0, B]
         Interval g0;
         search.hi = root_bound_on(box, g0);
     }
-    p = from_power(g_,
-                   Box{3, {box.lo[0], box.lo[1], search.lo}, {box.hi[0], box.hi[1], search.hi}});
+    const Patch p = from_power(
+        g_, Box{3, {box.lo[0], box.lo[1], search.lo}, {box.hi[0], box.hi[1], search.hi}});
     // The envelopes m_g and M_g: per power of the z Bernstein basis, the least and greatest
     // coefficient over the (x, y) grid.
     const int dz = p.deg[2];
@@ -471,52 +524,35 @@ std::array<Interval, 2> ImplicitField::gradient(const Box& box) const {
 }
 
 BoxEnclosure ImplicitField::enclose(const Box& box) const {
-    const bool lipschitz = type_ != SiteType::implicit;
-    const Interval all = lipschitz ? Interval{-1, 1} : Interval{-inf, inf};
-    // The cone's width does not shrink with the box (about 2 reach / distance), the
-    // patches' does: below a quarter of the reach they give the gradient.
-    const auto far = far_enclosure(box);
-    if (far && std::max(box.width(0), box.width(1)) >= 0.25 * reach_)
-        return *far;
+    if (type_ == SiteType::ellipse || type_ == SiteType::support)
+        return curve_enclosure(box);
     const std::array<double, 2> m = box_centre(box);
-    BoxEnclosure out{{-inf, inf}, {all, all}, far ? far->centre_value : value(m[0], m[1])};
+    const Interval all = type_ == SiteType::circle ? Interval{-1, 1} : Interval{-inf, inf};
+    BoxEnclosure out{{-inf, inf}, {all, all}, value(m[0], m[1])};
+    if (type_ == SiteType::circle) {
+        out.range = range(box);
+        out.gradient = circle_gradient(box);
+        return out;
+    }
+    // implicit: -g_x / g_z and -g_y / g_z over box x range, where g_z excludes 0 there.
+    out.range = range(box);
+    if (!(std::isfinite(out.range.lo) && std::isfinite(out.range.hi)))
+        return out;
+    const Box b3{3, {box.lo[0], box.lo[1], out.range.lo}, {box.hi[0], box.hi[1], out.range.hi}};
     try {
-        Patch p;
-        Interval search;
-        out.range = bounded_range(box, p, search, &out.centre_value);
-        if (type_ == SiteType::circle) {
-            out.gradient = circle_gradient(box);
-            return out;
-        }
-        if (!(std::isfinite(out.range.lo) && std::isfinite(out.range.hi)))
-            return out;
-        // -g_x / g_z and -g_y / g_z over box x search (search contains the range): the
-        // derivatives of the patch that gave the range, where the box has width in that
-        // variable; from g's derivative polynomials where it has none (a side, a point).
-        const Box b3{3, {box.lo[0], box.lo[1], search.lo}, {box.hi[0], box.hi[1], search.hi}};
-        auto partial_bounds = [&](int axis, const Grid<Interval>& dg) {
-            const double w = b3.width(axis);
-            const Patch d = w > 0 ? derivative(p, axis, w) : from_power(dg, b3);
+        auto bounds = [&](const Grid<Interval>& dg) {
+            const Patch d = from_power(dg, b3);
             return Interval{min_bound(d), max_bound(d)};
         };
-        const Interval gz = partial_bounds(2, gz_);
+        const Interval gz = bounds(gz_);
         if (gz.contains_zero())
             return out;
-        const Interval gx = partial_bounds(0, gx_), gy = partial_bounds(1, gy_);
+        const Interval gx = bounds(gx_), gy = bounds(gy_);
         UpwardRounding guard;
         out.gradient = {ineg(idiv(gx, gz)), ineg(idiv(gy, gz))};
-        if (lipschitz)
-            for (Interval& v : out.gradient)
-                v = {std::max(v.lo, -1.0), std::min(v.hi, 1.0)};
     } catch (const std::overflow_error&) {
         // Patches beyond the double range: the valid, useless enclosures set above.
     }
-    if (far) // both hold d: keep the tighter of each
-        for (int k = 0; k < 3; ++k) {
-            Interval& v = k == 2 ? out.range : out.gradient[std::size_t(k)];
-            const Interval& w = k == 2 ? far->range : far->gradient[std::size_t(k)];
-            v = {std::max(v.lo, w.lo), std::min(v.hi, w.hi)};
-        }
     return out;
 }
 

@@ -28,19 +28,26 @@
 //   (mid +- rad), which is what the filter of Algorithm 2 reads. For `implicit` the upper end
 //   is +infinity unless a root is proved for every q of the box (g(q, 0) of certain sign,
 //   opposite to that of the leading coefficient).
-// - `gradient(box)`: enclosures of (d_x, d_y) over the box by implicit differentiation,
-//   -g_x / g_z and -g_y / g_z over box x I, I the z-window that `range` searched (it holds
-//   the range; the derivatives come from the same patch of g). Valid where g_z excludes 0 on
-//   box x I: then g(q, .) has at most one root in I, so d is that smooth branch. Otherwise
-//   [-inf, inf] (circle, ellipse, support intersect with [-1, 1]: d is 1-Lipschitz). The
-//   circle's is the closed form (q - c) / |q - c| over the box, tighter, and defined
-//   wherever the box misses the centre. `enclose(box)` gives both (one range computation).
 // - Far from an ellipse or support curve (the box outside the disc |p - c| <= reach that
 //   holds the curve, and the cone of directions from that disc's bounding square to the box
-//   narrower than 1/2 in each component), range and gradient come from that cone and the
-//   value at the box's centre (mean-value form within the Lipschitz window): a value costs
-//   about 40 us, Section 3.1's degree-(8, 8, 8) patch of an ellipse's g about 270 us, and
-//   far boxes are most of a diagram's.
+//   narrower than 1/2 in each component), `range` is instead the mean-value form at the
+//   centre with that cone as gradient, within the Lipschitz window: a value costs about
+//   40 us, Section 3.1's degree-(8, 8, 8) patch of an ellipse's g about 270 us, and far
+//   boxes are most of the filter's.
+// - `enclose(box)` (range, gradient, centre value; `gradient(box)` is its gradient):
+//   * circle: the range above and (q - c) / |q - c| over the box in closed form, defined
+//     wherever the box misses the centre (else [-1, 1]: d is 1-Lipschitz).
+//   * ellipse, support: d = max_t phi_q(t) is a maximum of functions affine in q, hence
+//     convex with subgradients n(t) at its maximisers; those of every q in the box (|q - m|
+//     <= r, m the centre) have phi_m(t) >= d(m) - 2 r, so the branch and bound at m, kept
+//     to that slack, gives the gradient as a hull of normals: it shrinks with the box (as
+//     sqrt(r)) and needs no patch of g, whose double enclosures lose too much at the
+//     degrees of an ellipse's offset equation to give gradients on small boxes (measured:
+//     g_z's enclosure contained 0 on boxes of side 1e-7 at distance 0.27 from an ellipse of
+//     semi-axis 0.07). The range is the mean-value form with it.
+//   * implicit: -g_x / g_z and -g_y / g_z over box x range(box) by implicit
+//     differentiation; valid where g_z excludes 0 there (then g(q, .) has at most one root
+//     in the range: d is that smooth branch), else [-inf, inf].
 // - `exact()` is g (3 variables). degree(axis) is 0: the patches are constant enclosures.
 // - Never throws on valid input; an enclosure that cannot be decided is wide, not wrong
 //   (patches that overflow the double range give [-inf, inf] ranges, and values keep their
@@ -74,10 +81,7 @@ class ImplicitField final : public Field {
     SiteType type() const { return type_; }
 
   private:
-    /// The range; p gets g's patch over box x search, search the z-window it searched
-    /// (centre_value: d at box_centre(box), if known).
-    Interval bounded_range(const Box& box, Patch& p, Interval& search,
-                           const Interval* centre_value = nullptr) const;
+    Interval bounded_range(const Box& box) const;
     std::array<Interval, 2> circle_gradient(const Box& box) const;
     Interval window(const Box& box) const;
     Interval window(const Box& box, const Interval& centre_value) const; ///< not `implicit`
@@ -85,7 +89,11 @@ class ImplicitField final : public Field {
     std::optional<BoxEnclosure> far_enclosure(const Box& box) const;
     /// A bound of the roots in z over the box; g0 gets the range of g(., ., 0) there.
     double root_bound_on(const Box& box, Interval& g0) const;
-    Interval support_window(double x, double y) const;
+    /// [L, U] with L <= max_t phi(t) <= U at (x, y); with `normals`, also the hull of n(t)
+    /// over the directions where phi may exceed max phi - slack.
+    Interval support_window(double x, double y, double slack = 0,
+                            std::array<Interval, 2>* normals = nullptr) const;
+    BoxEnclosure curve_enclosure(const Box& box) const;
     Interval refine_in(double x, double y, Interval w, bool first_only) const;
     Interval phi(double x, double y, const Interval& c, const Interval& s) const;
 
