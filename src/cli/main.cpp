@@ -164,17 +164,6 @@ void warn_duplicates(const algvor::Scene& scene) {
 // ---------------------------------------------------------------------------------------------
 // Commands.
 
-/// The verifier's oracle takes explicit fields only: refuse rather than claim a check.
-void refuse_implicit(const std::string& path, const algvor::Scene& scene, const char* what,
-                     const char* why) {
-    for (std::size_t i = 0; i < scene.sites.size(); ++i)
-        if (algvor::is_implicit(scene.sites[i].type))
-            throw algvor::SceneError(path + ": sites[" + std::to_string(i) + "]: " + what +
-                                     " of scenes with implicit sites (here " +
-                                     algvor::to_string(scene.sites[i].type) +
-                                     ") is not supported yet: " + why);
-}
-
 int run_diagram(Args& a) {
     std::optional<std::string> scene_path, out, svg;
     bool svg_boxes = false, quiet = false;
@@ -315,7 +304,6 @@ int run_verify(Args& a) {
     if (files.size() != 2)
         throw UsageError("verify: give SCENE.json and DIAGRAM.geojson");
     const algvor::Scene scene = algvor::load_scene(files[0]);
-    refuse_implicit(files[0], scene, "verification", "the oracle takes explicit fields");
     algvor::Diagram d;
     try {
         d = algvor::from_geojson(algvor::read_file(files[1]));

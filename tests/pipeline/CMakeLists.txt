@@ -41,3 +41,20 @@ if(CGAL_FOUND AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/degenerate_test.cpp)
         TIMEOUT 900)
     target_compile_options(pipeline.degenerate_test PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
 endif()
+
+# Circle (Apollonius) scenes against CGAL's Apollonius_graph_2.
+if(CGAL_FOUND AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/apollonius_test.cpp)
+    algvor_add_test(NAME pipeline.apollonius_test
+        SOURCES apollonius_test.cpp
+        LABELS pipeline cgal
+        DEPS algvor::core CGAL::CGAL GMP::GMP MPFR::MPFR
+        TIMEOUT 900)
+    target_compile_options(pipeline.apollonius_test PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
+endif()
+
+# Ellipse and support-curve diagrams against the verifier's parametrization oracle.
+algvor_add_test(NAME pipeline.implicit_verify_test
+    SOURCES implicit_verify_test.cpp
+    LABELS pipeline
+    DEPS algvor::core
+    TIMEOUT 900)

@@ -314,6 +314,47 @@ TEST_CASE("cli: diagram, then verify", "[cli][pipeline]") {
     CHECK_THAT(w.err, Catch::Contains("algvor: wrong sample at ("));
 }
 
+TEST_CASE("cli: verify checks diagrams of implicit scenes", "[cli][pipeline]") {
+    // circles, an ellipse and a support curve: the verifier's oracle computes their distances
+    // from the scene's numbers (src/io/verify.hpp)
+    TempDir dir;
+    const std::string scene = dir.file("scene.json", R"({"domain": [-2, 2, -2, 2], "sites": [
+      {"type": "circle", "c": [-1, -1], "r": 0.3},
+      {"type": "circle", "c": [1, -1], "r": 0.1},
+      {"type": "ellipse", "c": [-1, 1], "a": 0.4, "b": 0.2, "angle": 0.5},
+      {"type": "support", "c": [1, 1], "fourier": [0.3, 0, 0, 0.03, 0.02]}]})");
+    const std::string out = dir.at("d.geojson");
+    const Run r = algvor(dir, {"diagram", scene, "-o", out, "--quiet"});
+    INFO("stderr: " << r.err);
+    REQUIRE(r.status == 0);
+    const Run v = algvor(dir, {"verify", scene, out, "--samples", "3000"});
+    INFO("verify stderr: " << v.err);
+    CHECK(v.status == 0);
+    CHECK_THAT(v.out, Catch::StartsWith("wrong 0, counted "));
+
+    // the ellipse's and the support curve's cells swapped: wrong samples, exit 1
+    auto wrong = nlohmann::json::parse(slurp(out));
+    std::swap(wrong["features"][2]["properties"]["site"],
+              wrong["features"][3]["properties"]["site"]);
+    const Run w =
+        algvor(dir, {"verify", scene, dir.file("bad.geojson", wrong.dump()), "--samples", "3000"});
+    CHECK(w.status == 1);
+    CHECK_THAT(w.err, Catch::Contains("algvor: wrong sample at ("));
+
+    // the diagram of another scene (three sites): exit 2, one line naming the diagram
+    const std::string other = dir.file("other.json", R"({"domain": [-2, 2, -2, 2], "sites": [
+      {"type": "circle", "c": [-1, -1], "r": 0.3},
+      {"type": "circle", "c": [1, -1], "r": 0.1},
+      {"type": "implicit", "g": "z^2 - x^2 - y^2"}]})");
+    const std::string od = dir.at("o.geojson");
+    REQUIRE(algvor(dir, {"diagram", other, "-o", od, "--quiet"}).status == 0);
+    const Run m = algvor(dir, {"verify", scene, od});
+    CHECK(m.status == 2);
+    REQUIRE(m.err_lines().size() == 1);
+    CHECK_THAT(m.err_lines()[0], Catch::StartsWith("algvor: error: " + od + ": "));
+    CHECK(m.out.empty());
+}
+
 TEST_CASE("cli: duplicate sites are warned about", "[cli][pipeline]") {
     TempDir dir;
     const std::string scene = dir.file("scene.json", R"({"domain": [-2, 2, -2, 2], "sites": [
