@@ -1,6 +1,7 @@
 #include "src/io/svg.hpp"
 
 #include <algorithm>
+#include <array>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
@@ -79,6 +80,97 @@ void ring_path(Out& o, const View& v, const Ring& r) {
         o.px(v.Y(p[i][1]));
     }
     o.raw("Z");
+}
+
+/// The closed polyline of points pt(t), t in [0, 2 pi), with about 2 pixels between points
+/// (`pixels`: the curve's length in pixels, estimated by the caller).
+template <class Point>
+void closed_curve(Out& o, const View& v, double pixels, Point pt) {
+    const int n = int(std::clamp(std::ceil(pixels / 2), 48.0, 4096.0));
+    constexpr double two_pi = 6.283185307179586;
+    for (int i = 0; i < n; ++i) {
+        const std::array<double, 2> p = pt(two_pi * i / n);
+        o.raw(i == 0 ? "M" : "L");
+        o.px(v.X(p[0]));
+        o.raw(" ");
+        o.px(v.Y(p[1]));
+    }
+    o.raw("Z");
+}
+
+double to_double(const Rational& q) { return 0.5 * (q.to_double_down() + q.to_double_up()); }
+
+/// Circles (r > 0) as circles, ellipses as their rotated outlines, support curves as the
+/// envelope c + h(t) n(t) + h'(t) n'(t) of their support lines (n(t) = (cos t, sin t); a point
+/// of the curve since h + h'' > 0), clipped to the domain (`width` x `height` pixels inside the
+/// margin); `implicit` sites have no curve of their own to draw.
+void site_shapes(Out& o, const View& v, const Scene& scene, double width, double height) {
+    std::string circles;
+    Out curves;
+    for (const Site& s : scene.sites) {
+        if (!s.implicit)
+            continue;
+        const ImplicitSite& im = *s.implicit;
+        const double cx = to_double(im.cx), cy = to_double(im.cy);
+        if (s.type == SiteType::circle) {
+            const double r = to_double(im.r);
+            if (!(r > 0))
+                continue;
+            Out c;
+            c.raw("<circle cx=\"");
+            c.px(v.X(cx));
+            c.raw("\" cy=\"");
+            c.px(v.Y(cy));
+            c.raw("\" r=\"");
+            c.px(r * v.scale);
+            c.raw("\"/>\n");
+            circles += c.take();
+        } else if (s.type == SiteType::ellipse) {
+            const double a = to_double(im.a), b = to_double(im.b);
+            const double rc = to_double(im.rc), rs = to_double(im.rs);
+            closed_curve(curves, v, 6.3 * a * v.scale, [&](double t) {
+                const double ex = a * std::cos(t), ey = b * std::sin(t);
+                return std::array<double, 2>{cx + rc * ex - rs * ey, cy + rs * ex + rc * ey};
+            });
+        } else if (s.type == SiteType::support) {
+            std::vector<double> f;
+            for (const Rational& q : im.fourier)
+                f.push_back(to_double(q));
+            // h(t) and h'(t) from f0 + sum_k (f(2k-1) cos kt + f(2k) sin kt).
+            auto point = [&](double t) {
+                double h = f[0], dh = 0;
+                for (std::size_t k = 1; 2 * k < f.size(); ++k) {
+                    const double c = std::cos(double(k) * t), sn = std::sin(double(k) * t);
+                    h += f[2 * k - 1] * c + f[2 * k] * sn;
+                    dh += double(k) * (f[2 * k] * c - f[2 * k - 1] * sn);
+                }
+                const double nx = std::cos(t), ny = std::sin(t);
+                return std::array<double, 2>{cx + h * nx - dh * ny, cy + h * ny + dh * nx};
+            };
+            // The curve's length is the integral of h + h'' over a turn: 2 pi f0.
+            closed_curve(curves, v, 6.3 * f[0] * v.scale, point);
+        }
+    }
+    std::string path = curves.take();
+    if (circles.empty() && path.empty())
+        return;
+    o.raw("<clipPath id=\"domain\"><rect x=\"");
+    o.px(v.margin);
+    o.raw("\" y=\"");
+    o.px(v.margin);
+    o.raw("\" width=\"");
+    o.px(width);
+    o.raw("\" height=\"");
+    o.px(height);
+    o.raw("\"/></clipPath>\n<g id=\"shapes\" clip-path=\"url(#domain)\" fill=\"none\" "
+          "stroke=\"#333\" stroke-width=\"0.7\">\n");
+    o.raw(circles);
+    if (!path.empty()) {
+        o.raw("<path d=\"");
+        o.raw(path);
+        o.raw("\"/>\n");
+    }
+    o.raw("</g>\n");
 }
 
 } // namespace
@@ -251,6 +343,9 @@ std::string to_svg(const Diagram& d, const Scene& scene, const SvgOptions& optio
         }
         o.raw("</g>\n");
     }
+
+    // Implicit sites' own curves, under the edges: what the distances are measured from.
+    site_shapes(o, v, scene, dx * scale, dy * scale);
 
     // Edges: one path of polylines.
     if (!d.edges.empty()) {

@@ -7,6 +7,10 @@
 //   (greedy colouring in smallest-last order: at most 6 colours on a planar adjacency);
 //   edges as thin dark polylines; vertices as small dots, red and larger when unresolved;
 //   sites as small crosses at Site::location when they have one.
+// - Implicit sites are drawn as their curves too, thin dark outlines without fill, under the
+//   edges and clipped to the domain: a circle with r > 0 as a circle, an ellipse as its
+//   rotated outline, a support curve as the closed polyline c + h(t) n(t) + h'(t) n'(t),
+//   n(t) = (cos t, sin t), sampled about every 2 pixels; `implicit` sites have no curve drawn.
 // - `boxes`: the subdivision's leaves (Diagram::leaves, kept with DiagramOptions::keep_leaves)
 //   are overlaid as thin outlines coloured by their number of active fields: 1 grey, 2 blue,
 //   3 green, 4 or more red (the paper's Figure 1).

@@ -8,6 +8,8 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <array>
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -595,6 +597,82 @@ TEST_CASE("SVG: y axis points up", "[io][svg]") {
     const std::string svg = to_svg(d, s, {false, 1000});
     // margin 25 px; y = 0.1 is 900 px below the top of the domain: 925
     CHECK(svg.find(" 925h") != std::string::npos);
+}
+
+TEST_CASE("SVG: circles, ellipses and support curves drawn as their curves", "[io][svg]") {
+    const Scene s = parse_scene(R"({"domain": [-2, 2, -2, 2], "sites": [
+        {"type": "circle", "c": [0.5, 0.5], "r": 0.25},
+        {"type": "circle", "c": [1.5, 1.5], "r": 0},
+        {"type": "ellipse", "c": [-1, 0.5], "a": 0.5, "b": 0.2, "angle": 0.7},
+        {"type": "support", "c": [0.5, -1], "fourier": [0.4, 0.05, 0, 0.02, 0.03]},
+        {"type": "implicit", "g": "x^2 + y^2 - (z + 0.1)^2"}]})");
+    Diagram d;
+    d.domain = s.domain;
+    d.cells.push_back({0, {{rect(-2, 2, -2, 2), {}}}, 16});
+    d.edges.push_back({{0, 2}, {{0, -2}, {0, 2}}});
+    const std::string svg = to_svg(d, s, {false, 1000}); // 250 px a unit, margin 25
+    const std::size_t g0 = svg.find("<g id=\"shapes\""), g1 = svg.find("</g>", g0);
+    REQUIRE(g0 != std::string::npos);
+    CHECK(g0 < svg.find("id=\"edges\"")); // under the edges
+    const std::string group = svg.substr(g0, g1 - g0);
+    CHECK(group.find("fill=\"none\"") != std::string::npos);
+    // Only the circle with r > 0: centre (650, 400) px, radius 62.5 px.
+    CHECK(group.find("<circle cx=\"650\" cy=\"400\" r=\"62.5\"/>") != std::string::npos);
+    CHECK(std::count(group.begin(), group.end(), '<') == 3); // <g, one <circle, one <path
+
+    // The polylines, back in the scene's coordinates, one per curve.
+    const std::size_t d0 = group.find(" d=\"") + 4;
+    std::vector<std::vector<std::array<double, 2>>> curves;
+    std::istringstream in(group.substr(d0, group.find('"', d0) - d0));
+    for (char c; in >> c;) {
+        if (c == 'Z')
+            continue;
+        if (c == 'M')
+            curves.emplace_back();
+        else
+            REQUIRE(c == 'L');
+        double X = 0, Y = 0;
+        REQUIRE(in >> X >> Y);
+        curves.back().push_back({(X - 25) / 250 - 2, 2 - (Y - 25) / 250});
+    }
+    REQUIRE(curves.size() == 2); // the ellipse and the support curve; none for `implicit`
+    const double tol = 1e-4;     // pixels are written to 1/100, i.e. 4e-5 here
+    // The ellipse: every point on it, in the frame rotated by 0.7.
+    for (const auto& p : curves[0]) {
+        const double ux = p[0] + 1, uy = p[1] - 0.5;
+        const double ex = std::cos(0.7) * ux + std::sin(0.7) * uy;
+        const double ey = -std::sin(0.7) * ux + std::cos(0.7) * uy;
+        CHECK(std::abs(std::hypot(ex / 0.5, ey / 0.2) - 1) < 5 * tol);
+    }
+    // The support curve: every point on the boundary of the convex set {q : n(t).(q - c) <=
+    // h(t) for all t}, i.e. max_t n(t).(q - c) - h(t) = 0 (dense sampling of t); and the
+    // polygon's area that of the set, (1/2) int (h^2 - h'^2) dt = pi (f0^2 + sum_k (1 - k^2)
+    // (f(2k-1)^2 + f(2k)^2) / 2).
+    const double f1 = 0.05, f3 = 0.02, f4 = 0.03;
+    for (const auto& p : curves[1]) {
+        double best = -1;
+        for (int i = 0; i < 20000; ++i) {
+            const double t = 6.283185307179586 * i / 20000;
+            const double h = 0.4 + f1 * std::cos(t) + f3 * std::cos(2 * t) + f4 * std::sin(2 * t);
+            best = std::max(best, std::cos(t) * (p[0] - 0.5) + std::sin(t) * (p[1] + 1) - h);
+        }
+        CHECK(std::abs(best) < tol);
+    }
+    double area = 0;
+    const auto& c = curves[1];
+    CHECK(c.size() > 300); // about every 2 pixels along 2 pi 0.4 units = 628 px
+    for (std::size_t i = 0; i < c.size(); ++i) {
+        const auto& p = c[i];
+        const auto& q = c[(i + 1) % c.size()];
+        area += 0.5 * (p[0] * q[1] - q[0] * p[1]);
+    }
+    const double pi = 3.141592653589793;
+    const double exact = pi * 0.4 * 0.4 - pi * 3 * (f3 * f3 + f4 * f4) / 2; // k = 1 adds 0
+    CHECK(std::abs(area - exact) < 1e-3 * exact);
+
+    // Without implicit sites, no group.
+    GridCase g = grid_case(2);
+    CHECK(to_svg(g.diagram, g.scene, {}).find("id=\"shapes\"") == std::string::npos);
 }
 
 // ---------------------------------------------------------------------------------------------
