@@ -457,6 +457,8 @@ std::optional<BoxEnclosure> ImplicitField::far_enclosure(const Box& box) const {
 }
 
 Interval ImplicitField::range(const Box& box) const {
+    if (type_ == SiteType::circle)
+        return circle_range(box);
     if (const auto far = far_enclosure(box))
         return far->range;
     try {
@@ -554,6 +556,14 @@ BoxEnclosure ImplicitField::enclose(const Box& box) const {
         // Patches beyond the double range: the valid, useless enclosures set above.
     }
     return out;
+}
+
+Interval ImplicitField::circle_range(const Box& box) const {
+    // |q - c| - r over the box: from the box's nearest point to c to its farthest corner.
+    UpwardRounding guard;
+    const Interval dx = isub(Interval{box.lo[0], box.hi[0]}, cx_),
+                   dy = isub(Interval{box.lo[1], box.hi[1]}, cy_);
+    return isub(isqrt(iadd(square(dx), square(dy))), r_);
 }
 
 std::array<Interval, 2> ImplicitField::circle_gradient(const Box& box) const {

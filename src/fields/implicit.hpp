@@ -28,6 +28,10 @@
 //   (mid +- rad), which is what the filter of Algorithm 2 reads. For `implicit` the upper end
 //   is +infinity unless a root is proved for every q of the box (g(q, 0) of certain sign,
 //   opposite to that of the leading coefficient).
+// - A circle's range is instead the closed form: |q - c| over the box (interval norm of
+//   box - c, exact up to rounding) minus r, tighter than any patch bound and about 30 times
+//   cheaper (measured: the Section 3.1 patches were 91% of a 100-circle diagram's
+//   instructions).
 // - Far from an ellipse or support curve (the box outside the disc |p - c| <= reach that
 //   holds the curve, and the cone of directions from that disc's bounding square to the box
 //   narrower than 1/2 in each component), `range` is instead the mean-value form at the
@@ -82,6 +86,7 @@ class ImplicitField final : public Field {
 
   private:
     Interval bounded_range(const Box& box) const;
+    Interval circle_range(const Box& box) const;
     std::array<Interval, 2> circle_gradient(const Box& box) const;
     Interval window(const Box& box) const;
     Interval window(const Box& box, const Interval& centre_value) const; ///< not `implicit`
