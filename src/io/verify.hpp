@@ -38,9 +38,12 @@
 //       Arb (arb_fmpz_poly_complex_roots); exactly 0 when g(q, 0) = 0; +infinity when there
 //       is no root z >= 0 (never the minimum; all candidates infinite is a tie). No bound on
 //       a box (only d >= 0): these sites stay in every box and do not count towards its size.
-//     Cost (measured on this 2-core machine, tests/src/verify_implicit_test.cpp): an ellipse or
-//     support enclosure at 128 bits takes tens of microseconds, a root isolation of the degree-8
-//     ellipse-like g hundreds; most samples need neither (the double bounds decide).
+//     Cost (measured on the 2-core development machine, under load): one ellipse enclosure
+//     about 70 us at 128 bits and 300 us at 512; an `implicit` site about 40 us for a cone and
+//     3 ms for an ellipse's degree-8 offset equation, at every sample (no box bound); a circle
+//     1.5 us. Most samples need no ball (the double bounds decide): true_argmin over 20000
+//     points costs 29 us a point among 20 random ellipses, 76 us among 100, 0.2-0.7 us among
+//     100-500 circles.
 //   - else `counted`, and `wrong` when the cell's site is not the argmin. Every sample is
 //     either counted or skipped; the wrong ones are among the counted.
 // - The first 10 wrong samples are kept with their point, the sites of the cells that
