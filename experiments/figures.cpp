@@ -1,11 +1,13 @@
-// figures: the paper's Figures 1 and 5, an Apollonius diagram and a diagram of ellipses,
-// regenerated as SVG (scripts/reproduce.sh converts them to PNG).
+// figures: the paper's Figures 1 and 5, an Apollonius diagram and a diagram of ellipses and
+// support curves, regenerated as SVG (scripts/reproduce.sh converts them to PNG).
 //
-//   figures [--out DIR] [--paper-dir DIR]
+//   figures [--quick] [--out DIR] [--paper-dir DIR]
 //
-// The scenes are random_scene_json(type, n, seed, domain) as papers/emm2013/settings.json
-// ("figures") names them, with the paper's domain, eps and max box; each scene is written
-// beside its picture (so `algvor diagram` can redraw it).
+// The scenes are named by papers/emm2013/settings.json ("figures"), with the paper's domain,
+// eps and max box; each scene is written beside its picture (so `algvor diagram` can redraw
+// it). A figure's scene is either random_scene_json(type, n, seed, domain), with the circles'
+// radii multiplied by `radius_scale` when given (a power of two keeps them exact), or the
+// `sites` listed in the settings.
 // - fig1-anisotropic-boxes-{paper,default}.svg: the anisotropic diagram with the leaves of
 //   the subdivision overlaid, coloured by their number of fields (the SVG writer's --svg-boxes
 //   overlay), for the paper's Algorithms 1-2 and for the default mode.
@@ -15,10 +17,14 @@
 //   they are level sets of the lower envelope, spaced by h in the site's own distance. They are
 //   traced by marching squares on a grid of the fields' value enclosures (midpoints) with a
 //   2-pixel step; a piece of curve is kept when the lower envelope at its midpoint is f_i.
-// - apollonius.svg, ellipses.svg: when the library cannot draw these scenes, or the `algvor`
-//   command line refuses to compute their diagrams (the implicit fields' meshing is not there
-//   yet), no picture is made and the refusal is reported, word for word, as pending. Every
-//   figure's scene passes that same check (cli_refusal) before it is drawn.
+// - apollonius.svg: circles drawn with their cells; figures.md counts the circles that lie
+//   inside another one (such a circle's distance is never the smallest: its cell must be
+//   empty) beside the empty cells the diagram has.
+// - ellipses.svg: ellipses and support curves drawn with their cells (one ellipse lies inside
+//   a support curve: its cell must be empty). `--quick` keeps the first `quick_sites` sites
+//   (the implicit meshing takes seconds a site).
+// Every diagram is checked by verify_diagram (20000 samples, seed 1) and the result reported.
+// A scene the library refuses is reported as pending with the refusal, word for word.
 // Output: the SVGs, the scenes, and figures.md (one section per figure: what it shows, the
 // scene, the statistics, or why it is pending). Exit status: 0 done (pending figures
 // included), 2 bad usage or settings, 1 failure.
@@ -27,6 +33,7 @@
 #include "src/fields/field.hpp"
 #include "src/io/files.hpp"
 #include "src/io/svg.hpp"
+#include "src/io/verify.hpp"
 #include "src/scene/random.hpp"
 
 #include <algorithm>
@@ -173,18 +180,89 @@ struct Figure {
     std::string key, file, what, status;
 };
 
+/// The scene text of figure `f` (see the file's comment); `described` says where it came from.
+std::string figure_scene(const std::string& key, const json& f, const Settings& st, bool quick,
+                         std::string& described) {
+    if (f.contains("sites")) {
+        json sites = f.at("sites");
+        const long keep = quick ? f.value("quick_sites", long(sites.size())) : long(sites.size());
+        described = "the sites of `settings.json`, `figures." + key + ".sites`";
+        if (keep < long(sites.size())) {
+            sites.erase(sites.begin() + keep, sites.end());
+            described += format(", its first %ld in quick mode", keep);
+        }
+        json scene = {{"domain", st.domain}, {"sites", sites}};
+        return scene.dump(1) + "\n";
+    }
+    const std::string type = f.at("type").get<std::string>();
+    const long n = f.at("n").get<long>();
+    const auto seed = f.at("seed").get<std::uint64_t>();
+    std::string text = random_scene_json(type, n, seed, st.domain);
+    described = format("`algvor random --type %s --n %ld --seed %llu`", type.c_str(), n,
+                       static_cast<unsigned long long>(seed));
+    if (f.contains("radius_scale")) {
+        const double k = f.at("radius_scale").get<double>();
+        json scene = json::parse(text);
+        for (json& site : scene.at("sites"))
+            if (site.contains("r"))
+                site["r"] = site["r"].get<double>() * k;
+        text = scene.dump(1) + "\n";
+        described += format(", every radius multiplied by %g", k);
+    }
+    return text;
+}
+
+/// For circle scenes: how many circles lie inside another (closed disks, in doubles: an exact
+/// tie would make the count uncertain, and is said), how many of those have empty cells, and
+/// how many cells are empty.
+std::string hidden_circles(const Scene& scene, const Diagram& d) {
+    std::vector<std::array<double, 3>> c;
+    for (const Site& s : scene.sites) {
+        if (s.type != SiteType::circle)
+            return "";
+        const ImplicitSite& im = *s.implicit;
+        c.push_back({im.cx.to_double_down(), im.cy.to_double_down(), im.r.to_double_down()});
+    }
+    long nested = 0, nested_empty = 0, empty = 0, close = 0;
+    for (std::size_t i = 0; i < c.size(); ++i) {
+        bool inside = false;
+        for (std::size_t j = 0; j < c.size(); ++j) {
+            if (i == j)
+                continue;
+            const double gap = c[j][2] - c[i][2] - std::hypot(c[i][0] - c[j][0], c[i][1] - c[j][1]);
+            inside = inside || gap >= 0;
+            close += std::abs(gap) < 1e-9 ? 1 : 0;
+        }
+        const bool e = d.cells[i].polygons.empty();
+        empty += e ? 1 : 0;
+        nested += inside ? 1 : 0;
+        nested_empty += inside && e ? 1 : 0;
+    }
+    return format("%ld circles lie inside another circle, %ld of them with an empty cell; %ld "
+                  "cells are empty in all%s.",
+                  nested, nested_empty, empty,
+                  close ? format(" (%ld pairs of circles nearly tangent inside: the count may "
+                                 "be off by them)",
+                                 close)
+                                .c_str()
+                        : "");
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
     std::string out = "out/figures", pdir = paper_dir();
+    bool quick = false;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         if (a == "--out" && i + 1 < argc)
             out = argv[++i];
         else if (a == "--paper-dir" && i + 1 < argc)
             pdir = argv[++i];
+        else if (a == "--quick")
+            quick = true;
         else {
-            std::fprintf(stderr, "usage: figures [--out DIR] [--paper-dir DIR]\n");
+            std::fprintf(stderr, "usage: figures [--quick] [--out DIR] [--paper-dir DIR]\n");
             return 2;
         }
     }
@@ -209,45 +287,31 @@ int main(int argc, char** argv) {
         std::filesystem::create_directories(out);
         const Machine m = machine();
         std::string md;
-        md += format("Made %s by `figures` at algvor `%s`; eps %g, max box %g, domain [%g, %g] x "
-                     "[%g, %g].\n\n",
-                     m.date.c_str(), m.revision.c_str(), st.eps, st.max_box, st.domain[0],
-                     st.domain[1], st.domain[2], st.domain[3]);
+        md += format("Made %s by `figures%s` at algvor `%s`; eps %g, max box %g, domain [%g, %g] "
+                     "x [%g, %g].\n\n",
+                     m.date.c_str(), quick ? " --quick" : "", m.revision.c_str(), st.eps,
+                     st.max_box, st.domain[0], st.domain[1], st.domain[2], st.domain[3]);
         for (const char* key : {"fig1", "fig5", "apollonius", "ellipses"}) {
             const json& f = figs.at(key);
-            const std::string type = f.at("type").get<std::string>();
-            const long n = f.at("n").get<long>();
-            const auto seed = f.at("seed").get<std::uint64_t>();
             const std::string what = f.at("what").get<std::string>();
             md += "### " + what + "\n\n";
-            std::fprintf(stderr, "figures: %s (%s, n = %ld, seed %llu) ...\n", key, type.c_str(), n,
-                         static_cast<unsigned long long>(seed));
-            std::string text;
+            std::fprintf(stderr, "figures: %s ...\n", key);
+            std::string text, described;
             Scene scene;
             try {
-                text = random_scene_json(type, n, seed, st.domain);
+                text = figure_scene(key, f, st, quick, described);
                 scene = parse_scene(text);
             } catch (const std::exception& e) {
-                md += format("**Pending**: `random_scene_json(\"%s\", %ld, %llu, domain)` is "
-                             "refused by this build of the library: \"%s\". No picture is "
-                             "made until the library accepts the scene.\n\n",
-                             type.c_str(), n, static_cast<unsigned long long>(seed), e.what());
+                md += format("**Pending**: the scene (%s) is refused by this build of the "
+                             "library: \"%s\". No picture is made until the library accepts "
+                             "it.\n\n",
+                             described.c_str(), e.what());
                 std::fprintf(stderr, "figures: %s pending: %s\n", key, e.what());
-                continue;
-            }
-            if (const std::optional<std::string> no = cli_refusal(text)) {
-                md += format("**Pending**: the scene is drawn (`algvor random --type %s --n %ld "
-                             "--seed %llu`), but `algvor diagram` refuses it: \"%s\". No picture "
-                             "is made until the command line accepts the scene.\n\n",
-                             type.c_str(), n, static_cast<unsigned long long>(seed), no->c_str());
-                std::fprintf(stderr, "figures: %s pending: %s\n", key, no->c_str());
                 continue;
             }
             const std::string scene_file = std::string(key) + "-scene.json";
             write_file_atomically(out + "/" + scene_file, text);
-            md +=
-                format("Scene: `%s` (`algvor random --type %s --n %ld --seed %llu`).\n\n",
-                       scene_file.c_str(), type.c_str(), n, static_cast<unsigned long long>(seed));
+            md += format("Scene: `%s` (%s).\n\n", scene_file.c_str(), described.c_str());
             const std::vector<bool> modes = std::string(key) == "fig1"
                                                 ? std::vector<bool>{true, false}
                                                 : std::vector<bool>{false};
@@ -279,9 +343,14 @@ int main(int argc, char** argv) {
                     file = key;
                 }
                 write_file_atomically(out + "/" + file + ".svg", svg);
-                md += format("![%s](%s.png)\n\n`%s.svg` (%s mode): %s.\n\n", file.c_str(),
-                             file.c_str(), file.c_str(), paper_mode ? "`--paper`" : "default",
-                             stats_line(d).c_str());
+                const VerifyReport check = verify_diagram(scene, d, 20000, 1);
+                md += format("![%s](%s.png)\n\n`%s.svg` (%s mode): %s. `verify` (20000 samples): "
+                             "%s.",
+                             file.c_str(), file.c_str(), file.c_str(),
+                             paper_mode ? "`--paper`" : "default", stats_line(d).c_str(),
+                             summary(check).c_str());
+                const std::string hidden = hidden_circles(scene, d);
+                md += (hidden.empty() ? "" : " " + hidden) + "\n\n";
                 std::fprintf(stderr, "figures: wrote %s/%s.svg (%.1f s elapsed)\n", out.c_str(),
                              file.c_str(), elapsed());
             }

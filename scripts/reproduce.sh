@@ -62,7 +62,7 @@ if has rerun; then
 fi
 if has figures; then
     echo "reproduce: figures" >&2
-    "$bin/figures" --out "$out/figures"
+    "$bin/figures" "${qflag[@]}" --out "$out/figures"
     if command -v rsvg-convert >/dev/null; then
         for svg in "$out"/figures/*.svg; do
             rsvg-convert -w 1000 "$svg" -o "${svg%.svg}.png"

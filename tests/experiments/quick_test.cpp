@@ -1,5 +1,5 @@
 // The reproduction harness in quick mode, through the real binaries: `table1 --quick` and
-// `figures`. Checks what a reader of papers/emm2013/REPRODUCTION.md relies on:
+// `figures --quick`. Checks what a reader of papers/emm2013/REPRODUCTION.md relies on:
 // - table1.csv has the documented columns, one row per scene and mode that the quick plan of
 //   papers/emm2013/settings.json asks for (computed here from the settings, not taken from
 //   the harness), every field of every row filled, every run finished;
@@ -9,7 +9,8 @@
 // - the Markdown table has one row per (diagram, n) with every cell filled;
 // - a second run of one scene gives the same statistics (deterministic but for the times);
 // - figures makes Figure 1 with its boxes overlay and Figure 5 with offset curves, and
-//   reports the Apollonius and ellipse figures as pictures or as pending, never neither.
+//   reports the Apollonius and ellipse figures as pictures or as pending, never neither; a
+//   picture made draws its sites' curves, and every diagram drawn passed `verify` (wrong 0).
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
@@ -292,8 +293,8 @@ TEST_CASE("table1 --quick: the CSV, the JSON and the Markdown table", "[experime
 TEST_CASE("figures: Figure 1 with boxes, Figure 5 with offset curves, the rest made or pending",
           "[experiments]") {
     TempDir dir("figures");
-    REQUIRE(run(std::string("'") + ALGVOR_FIGURES_EXE + "' --out '" + dir.path.string() + "'") ==
-            0);
+    REQUIRE(run(std::string("'") + ALGVOR_FIGURES_EXE + "' --quick --out '" + dir.path.string() +
+                "'") == 0);
     for (const char* mode : {"paper", "default"}) {
         const std::string svg =
             slurp(dir.path / (std::string("fig1-anisotropic-boxes-") + mode + ".svg"));
@@ -317,5 +318,16 @@ TEST_CASE("figures: Figure 1 with boxes, Figure 5 with offset curves, the rest m
         const std::size_t next = md.find("### ", at);
         const std::string section = md.substr(at, next == std::string::npos ? next : next - at);
         CHECK(made != (section.find("**Pending**") != std::string::npos));
+        if (made)
+            CHECK(slurp(dir.path / (std::string(key) + ".svg")).find("<g id=\"shapes\"") !=
+                  std::string::npos);
     }
+    // Each diagram's verify line says wrong 0.
+    long checked = 0;
+    for (std::size_t k = md.find("`verify` (20000 samples): "); k != std::string::npos;
+         k = md.find("`verify` (20000 samples): ", k + 1)) {
+        ++checked;
+        CHECK(md.compare(k + 26, 8, "wrong 0,") == 0);
+    }
+    CHECK(checked >= 3); // Figure 1 twice and Figure 5 at least
 }
