@@ -190,7 +190,7 @@ Interval ImplicitField::support_window(double x, double y, double slack,
         Interval p0, p1;
     };
     std::vector<Gap> gaps, next;
-    constexpr int start = 32;
+    constexpr int start = 16;
     for (int half : {1, -1}) {
         Interval prev = direction(-1.0, half);
         for (int j = 1; j <= 2 * start; ++j) {

@@ -52,12 +52,15 @@ void boundary(const LeafMesh& leaf, int li, const SegmentMap& sm, std::vector<No
 }
 
 // A point of the bisector of sites a, b at graph coordinate g (axis), inside the leaf box.
+// `width`: the relative width to which the point is refined (the polyline needs points
+// within tol of the curve, far coarser; 2^-40 keeps explicit scenes' output as it was, and
+// pairs tracked by enclosures take 2^-30: each of their values is a branch and bound).
 bool bisector_point(const FieldSet& fs, int a, int b, int axis, double g, const Box& box,
-                    Point2& p) {
+                    double width, Point2& p) {
     const int other = 1 - axis;
     const double lo = box.lo[std::size_t(other)], hi = box.hi[std::size_t(other)];
     const auto roots = difference_roots(*fs.fields[std::size_t(a)], *fs.fields[std::size_t(b)],
-                                        axis, g, lo, hi, IsolateOptions{0x1p-40, 0x1p-34});
+                                        axis, g, lo, hi, IsolateOptions{width, 0x1p-34});
     if (roots.size() != 1 || roots[0].kind != RootInterval::Kind::isolated)
         return false;
     const double u = lo + 0.5 * (roots[0].lo + roots[0].hi) * (hi - lo);
@@ -118,7 +121,8 @@ void refine(const FieldSet& fs, int a, int b, const LeafPair& lp, const Box& box
         ok = span * w * 0.5 <= tol || (monotone && side <= tol);
     }
     Point2 pm;
-    if (!ok && depth < 16 && bisector_point(fs, a, b, axis, 0.5 * (g0 + g1), box, pm)) {
+    if (!ok && depth < 16 && bisector_point(fs, a, b, axis, 0.5 * (g0 + g1), box,
+                                                lp.enclosures ? 0x1p-30 : 0x1p-40, pm)) {
         refine(fs, a, b, lp, box, tol, p0, pm, depth + 1, out);
         refine(fs, a, b, lp, box, tol, pm, p1, depth + 1, out);
         return;
