@@ -5,15 +5,20 @@
 // whole plane, and each Voronoi edge is an arc of the bisector branch of its two sites between
 // the centres of two Apollonius circles (CGAL's duals of the incident faces; an infinite face
 // leaves one end open). Clipping such arcs to the box exactly is not offered by CGAL, so this
-// test decides it by sampling, and says so: a pair counts when some of 400 points of its arc
-// (the parametrization q(theta) = c_i + rho(theta) u(theta) of the branch, see bisector_point)
+// test decides it by sampling, and says so: a pair counts when some point of its arc (the
+// parametrization q(theta) = c_i + rho(theta) u(theta) of the branch, see bisector_point)
 // lies in the open domain with the two sites the two least distances, the third least larger
-// by more than 1e-12 (distances of all sites, in long double). A Voronoi edge inside the domain
-// shorter than the sampling step (about 1/400 of its arc) can be missed: the failure message
-// then names the pair and its arc, so that such a case is told apart from a real defect.
+// by more than 1e-12 (distances of all sites, in long double). The points tried: 2001 values of
+// theta over the arc, where rho keeps them within reach of the domain, and the directions of
+// the midpoints of our own edge's polyline for that pair, put back on the true bisector (a
+// hint: each point is judged by the true distances only, so a spurious edge of ours finds no
+// witness). A Voronoi edge of CGAL's that our diagram misses and that is shorter than the
+// sampling step can still be missed here: the failure message names the pair and its arc.
 //
-// Property: the set of site pairs of our diagram's edges equals that set; hidden sites (a circle
-// inside another: CGAL does not keep it) have empty cells in ours.
+// Property: the set of site pairs of our diagram's edges equals that set, except (as in
+// cgal_test.cpp) CGAL edges all of whose witness points lie within 2 eps of an `unresolved`
+// vertex of ours holding both sites (warned about); hidden sites (a circle inside another:
+// CGAL does not keep it) have empty cells in ours.
 #include "pipeline_support.hpp"
 
 #include <CGAL/Apollonius_graph_2.h>
@@ -22,6 +27,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <map>
 #include <set>
 #include <sstream>
@@ -82,9 +88,12 @@ struct Apollonius {
     std::set<Pair> outside;           ///< CGAL's adjacent pairs whose sampled arc missed it
     std::vector<bool> hidden;         ///< sites CGAL does not keep
     std::map<Pair, std::string> arcs; ///< for messages: the sampled arc of each pair
+    /// For the pairs that our diagram does not have: every witness point found (all samples
+    /// tried), to tell a tiny edge inside one of our unresolved clusters from a missed edge.
+    std::map<Pair, std::vector<Point2>> witnesses;
 };
 
-Apollonius apollonius_of(const Scene& s) {
+Apollonius apollonius_of(const Scene& s, const std::map<Pair, std::vector<Point2>>& hints) {
     const std::vector<Circle> c = circles_of(s);
     const std::size_t n = c.size();
     AG ag;
@@ -131,12 +140,30 @@ Apollonius apollonius_of(const Scene& s) {
         arc << "theta in [" << double(lo) << ", " << double(hi) << "] of " << ends.size()
             << " finite ends";
         o.arcs[p] = arc.str();
+        // Points farther from c_i than every corner of the domain are outside it: theta is
+        // sampled only where rho(theta) (increasing in |theta|) stays below that.
+        LD rho_max = 0;
+        for (double cx : {dom[0], dom[1]})
+            for (double cy : {dom[2], dom[3]})
+                rho_max = std::max(rho_max, std::hypot(cx - a.x, cy - a.y));
+        const LD cos_lim =
+            (a.r - b.r) / D + (D * D - (a.r - b.r) * (a.r - b.r)) / (2 * D * rho_max);
+        const LD tlim = cos_lim >= 1 ? LD(0) : std::acos(std::max(cos_lim, LD(-1)));
+        std::vector<LD> thetas;
+        const LD l = std::max(lo, -tlim), h = std::min(hi, tlim);
+        const int samples = 2000;
+        for (int m = 0; m <= samples && l <= h; ++m)
+            thetas.push_back(l + (h - l) * m / samples);
+        // and the directions of our own edge's points for this pair, put back on the true
+        // bisector: a hint only, every point is judged by the true distances below
+        if (const auto it = hints.find(p); it != hints.end())
+            for (const Point2& q : it->second)
+                thetas.push_back(angle_of(a, b, q[0], q[1]));
+        const bool ours_has = hints.count(p) > 0;
         bool meets = false;
-        const int samples = 400;
-        for (int m = 0; m <= samples && !meets; ++m) {
-            LD theta = lo + (hi - lo) * m / samples;
+        for (std::size_t m = 0; m < thetas.size() && !(meets && ours_has); ++m) {
             // keep off the branch's asymptotic ends (points at infinity)
-            theta = std::clamp(theta, -tmax * (1 - 1e-9L), tmax * (1 - 1e-9L));
+            const LD theta = std::clamp(thetas[m], -tmax * (1 - 1e-9L), tmax * (1 - 1e-9L));
             LD x, y;
             if (!bisector_point(a, b, theta, x, y))
                 continue;
@@ -147,7 +174,11 @@ Apollonius apollonius_of(const Scene& s) {
             for (std::size_t q = 0; q < n; ++q)
                 if (int(q) != p[0] && int(q) != p[1] && !o.hidden[q])
                     third = std::min(third, std::hypot(x - c[q].x, y - c[q].y) - c[q].r);
-            meets = third > dij + 1e-12L;
+            if (third > dij + 1e-12L) {
+                meets = true;
+                if (!ours_has)
+                    o.witnesses[p].push_back({double(x), double(y)});
+            }
         }
         (meets ? o.pairs : o.outside).insert(p);
     }
@@ -158,23 +189,58 @@ void run_circles(const Scene& s, const std::string& what) {
     INFO("scene: " << what);
     const Diagram d = algvor::compute_diagram(s, {});
     INFO("unresolved vertices " << d.stats.unresolved);
-    const Apollonius o = apollonius_of(s);
     std::set<Pair> ours;
-    for (const algvor::Edge& e : d.edges)
+    std::map<Pair, std::vector<Point2>> hints;
+    for (const algvor::Edge& e : d.edges) {
         ours.insert(e.sites);
-    std::ostringstream diff;
+        auto& h = hints[e.sites];
+        for (std::size_t k = 0; k + 1 < e.pts.size(); ++k) // midpoints of the polyline
+            h.push_back(
+                {0.5 * (e.pts[k][0] + e.pts[k + 1][0]), 0.5 * (e.pts[k][1] + e.pts[k + 1][1])});
+    }
+    const Apollonius o = apollonius_of(s, hints);
+    // As in cgal_test.cpp: an `unresolved` vertex of ours (four or more sites) may stand for
+    // true vertices closer together than eps and the tiny edges between them. A pair of CGAL's
+    // that we lack is allowed when every witness point of its edge lies within 2 eps of such a
+    // vertex of ours holding both sites (counted, and warned about).
+    auto absorbed = [&](const Pair& p) {
+        const auto it = o.witnesses.find(p);
+        if (it == o.witnesses.end())
+            return false;
+        for (const algvor::Vertex& v : d.vertices) {
+            if (v.sites.size() < 4 || std::count(v.sites.begin(), v.sites.end(), p[0]) == 0 ||
+                std::count(v.sites.begin(), v.sites.end(), p[1]) == 0)
+                continue;
+            bool near = true;
+            for (const Point2& w : it->second)
+                near = near && std::hypot(w[0] - v.p[0], w[1] - v.p[1]) <= 2 * d.eps;
+            if (near)
+                return true;
+        }
+        return false;
+    };
+    std::ostringstream diff, allowed;
+    std::set<Pair> expected = o.pairs;
+    for (const Pair& p : o.pairs)
+        if (!ours.count(p) && absorbed(p)) {
+            expected.erase(p);
+            allowed << " (" << p[0] << ", " << p[1] << ")";
+        }
     for (const Pair& p : ours)
         if (!o.pairs.count(p))
             diff << " ours only (" << p[0] << ", " << p[1] << ")"
                  << (o.outside.count(p)
                          ? " [CGAL: adjacent, arc sampled outside: " + o.arcs.at(p) + "]"
                          : " [not adjacent in CGAL]");
-    for (const Pair& p : o.pairs)
+    for (const Pair& p : expected)
         if (!ours.count(p))
             diff << " CGAL only (" << p[0] << ", " << p[1] << ")";
     INFO("pairs: ours " << ours.size() << ", CGAL's in the domain " << o.pairs.size()
                         << "; differences:" << diff.str());
-    CHECK(ours == o.pairs);
+    CHECK(ours == expected);
+    if (expected.size() != o.pairs.size())
+        WARN(o.pairs.size() - expected.size()
+             << " CGAL edge(s) within 2 eps of an unresolved vertex of ours:" << allowed.str());
     for (std::size_t i = 0; i < s.sites.size(); ++i)
         if (o.hidden[i]) {
             INFO("site " << i << " is hidden in CGAL's graph");
