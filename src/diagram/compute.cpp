@@ -124,7 +124,7 @@ Diagram compute_diagram(const Scene& scene, const DiagramOptions& opt) {
                 if (asked)
                     continue; // rerun with the neighbour exact
                 leaf.exact = false;
-            } else if (mesh_leaf(leaf, int(i), sm, fs, 0.5 * d.eps, out[i])) {
+            } else if (mesh_leaf(leaf, int(i), sm, fs, 0.5 * d.eps, opt.escalate, out[i])) {
                 continue;
             }
             if (big(leaf) && round < 8 && !linear(leaf)) {
@@ -135,7 +135,7 @@ Diagram compute_diagram(const Scene& scene, const DiagramOptions& opt) {
                 leaf.fallback = true;
                 leaf.exact = false;
                 ++sub.fallback_leaves;
-                if (!mesh_leaf(leaf, int(i), sm, fs, 0.5 * d.eps, out[i])) {
+                if (!mesh_leaf(leaf, int(i), sm, fs, 0.5 * d.eps, opt.escalate, out[i])) {
                     out[i] = LeafOutput{}; // nothing half-traced goes into the cells
                     unmeshed[i] = true;
                 }

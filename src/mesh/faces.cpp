@@ -4,6 +4,8 @@
 #include "algebra/roots/isolate.hpp"
 #include "src/fields/difference.hpp"
 
+#include <flint/fmpq.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -130,6 +132,41 @@ void refine(const FieldSet& fs, int a, int b, const LeafPair& lp, const Box& box
     out.push_back(p1);
 }
 
+// A fallback leaf's candidate degenerate vertex: the simplest rational point of the closed
+// box (in each coordinate the fraction of least denominator in [lo, hi]), which is where a
+// symmetric configuration, or one built from rational inputs, has its vertex. It is proved
+// when, evaluated exactly, three or more of the leaf's fields take there the least value of
+// all of them (fields outside the leaf's are dominated on the box, hence larger there).
+// Explicit fields only: an implicit field's value is a root, not a polynomial value.
+std::optional<ExactIncidence> exact_common_point(const LeafMesh& leaf, const FieldSet& fs) {
+    if (leaf.fields.size() < 3)
+        return std::nullopt;
+    for (int site : leaf.fields)
+        if (fs.fields[std::size_t(site)]->exact().nvars() != 2)
+            return std::nullopt;
+    Rational q[2];
+    for (int k = 0; k < 2; ++k) {
+        const Rational lo = Rational::from_double(leaf.box.lo[std::size_t(k)]),
+                       hi = Rational::from_double(leaf.box.hi[std::size_t(k)]);
+        fmpq_simplest_between(q[k].get(), lo.get(), hi.get());
+    }
+    std::vector<Rational> v;
+    for (int site : leaf.fields)
+        v.push_back(fs.fields[std::size_t(site)]->exact().evaluate(q));
+    const Rational least = *std::min_element(v.begin(), v.end());
+    ExactIncidence e{q[0], q[1], {0, 0}, {}};
+    for (std::size_t i = 0; i < v.size(); ++i)
+        if (v[i] == least)
+            e.sites.push_back(leaf.fields[i]);
+    if (e.sites.size() < 3)
+        return std::nullopt;
+    std::sort(e.sites.begin(), e.sites.end());
+    // The double the star and the output use: exact for dyadic points (symmetric scenes about
+    // dyadic centres), else the one just below (within an ulp).
+    e.p = {q[0].to_double_down(), q[1].to_double_down()};
+    return e;
+}
+
 double angle(Point2 from, Point2 to) {
     return std::atan2(to[1] - from[1], to[0] - from[0]);
 }
@@ -213,7 +250,7 @@ bool trace(const std::vector<Node>& nodes, const std::vector<int>& lab,
 } // namespace
 
 bool mesh_leaf(const LeafMesh& leaf, int li, const SegmentMap& sm, const FieldSet& fs, double tol,
-               LeafOutput& out) {
+               bool exact_vertices, LeafOutput& out) {
     out = LeafOutput{};
     std::vector<Node> nodes;
     std::vector<int> lab;
@@ -223,8 +260,14 @@ bool mesh_leaf(const LeafMesh& leaf, int li, const SegmentMap& sm, const FieldSe
     std::optional<Point2> v;
 
     if (leaf.fallback) {
-        // Star from the centre: tiles the leaf whatever its boundary says.
+        // Star from the centre, or from the exact vertex where one is proved inside the leaf:
+        // tiles the leaf whatever its boundary says.
+        const std::optional<ExactIncidence> ex =
+            exact_vertices ? exact_common_point(leaf, fs) : std::nullopt;
         v = Point2{0.5 * (box.lo[0] + box.hi[0]), 0.5 * (box.lo[1] + box.hi[1])};
+        if (ex && ex->p[0] > box.lo[0] && ex->p[0] < box.hi[0] && ex->p[1] > box.lo[1] &&
+            ex->p[1] < box.hi[1])
+            v = ex->p;
         std::vector<int> sites;
         for (std::size_t k = 0; k < nodes.size(); ++k) {
             sites.push_back(lab[k]);
@@ -241,7 +284,9 @@ bool mesh_leaf(const LeafMesh& leaf, int li, const SegmentMap& sm, const FieldSe
             return false;
         for (const Arc& a : arcs)
             out.arcs.push_back({a.sites, a.pts});
-        if (sites.size() >= 3 && v)
+        if (ex) // merged with the other leaves' by its exact coordinates: one exact vertex
+            out.incidences.push_back(*ex);
+        else if (sites.size() >= 3 && v)
             out.vertex = Vertex{*v, sites, Certificate::unresolved};
         return true;
     }

@@ -17,7 +17,13 @@
 //   boundary (graph bisectors have no loops), so this finds them all.
 // - A fallback leaf (not proved simple at the size limit) is meshed as a star from its centre,
 //   which keeps the tiling; its centre becomes an `unresolved` vertex when three or more
-//   sites meet there.
+//   sites meet there. Unless its fields are explicit and three or more of them take, exactly
+//   in Q, their least value at the simplest rational point of the closed leaf (the fraction
+//   of least denominator in each coordinate range: where symmetric configurations and
+//   rational inputs have their degenerate vertices): that point is then an exact vertex of
+//   those sites, output as an incidence (merged over leaves by its exact coordinates, like
+//   the exact leaves'), and the star is drawn from it when it lies inside the leaf. The
+//   cells around it are that star: within the leaf's size of the curves, not traced.
 // - Exact leaves (LeafMesh::exact) are meshed by mesh_linear_leaf (degenerate.hpp), not here.
 // - Returns false if the leaf's data are inconsistent (the caller splits it, or at the limit
 //   meshes it as a fallback).
@@ -55,7 +61,9 @@ struct LeafOutput {
     std::vector<ExactIncidence> incidences; ///< exact leaves only; merged over all leaves
 };
 
+/// `exact_vertices`: whether fallback leaves try their exact rational vertex (the ladder's
+/// exact rung; off with DiagramOptions::escalate).
 bool mesh_leaf(const LeafMesh& leaf, int leaf_index, const SegmentMap& segments,
-               const FieldSet& fields, double tol, LeafOutput& out);
+               const FieldSet& fields, double tol, bool exact_vertices, LeafOutput& out);
 
 } // namespace algvor

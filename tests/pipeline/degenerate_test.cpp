@@ -14,6 +14,9 @@
 // - Exact rational sites ("10/3") that are degenerate only exactly (point, power,
 //   anisotropic sites of one M, Moebius sites of one v: four fields meeting at the
 //   non-dyadic point (1/3, 1/7)).
+// - Four l_4 sites symmetric about a rational point (curved bisectors): one exact vertex of
+//   four, proved at the point of least denominators of a fallback leaf (mesh/faces.hpp);
+//   moved by 2^-30, none.
 // - On random scenes most decisions stay at the double level.
 #include "pipeline_support.hpp"
 
@@ -253,6 +256,51 @@ TEST_CASE("exact rational sites degenerate only exactly: point, power, anisotrop
         CHECK(d.stats.unresolved == 0);
         check_diagram_against_fields(s, d, 4000, test_seed(78));
     }
+}
+
+TEST_CASE("curved bisectors: four l_4 sites symmetric about a rational point",
+          "[pipeline][degenerate]") {
+    // l_4 sites at c + (+-1, +-1): all four fields equal 2 at c, a vertex of four curved
+    // bisectors. c = 0 inside one leaf, c = 0 on the domain's split lines, and c = (1/3, 1/7)
+    // from rational strings that no double holds.
+    auto scene = [](const char* domain, const char* xs[2], const char* ys[2]) {
+        std::string j = std::string(R"({"domain": )") + domain +
+                        R"(, "eps": 0.001, "max_box": 0.05, "sites": [)";
+        const int order[4][2] = {{1, 1}, {0, 1}, {0, 0}, {1, 0}};
+        for (int k = 0; k < 4; ++k)
+            j += std::string(k ? ", " : "") + R"({"type": "lp", "exponent": 4, "p": [)" +
+                 xs[order[k][0]] + ", " + ys[order[k][1]] + "]}";
+        return j + "]}";
+    };
+    const char* x0[2] = {"-1", "1"};
+    const char* xr[2] = {R"("-2/3")", R"("4/3")"};
+    const char* yr[2] = {R"("-6/7")", R"("8/7")"};
+    struct Case {
+        std::string json;
+        double cx, cy;
+    };
+    const Case cases[] = {{scene("[-2.1, 1.9, -1.7, 2.3]", x0, x0), 0, 0},
+                          {scene("[-2, 2, -2, 2]", x0, x0), 0, 0},
+                          {scene("[-2, 2.5, -2, 2.3]", xr, yr), 1.0 / 3, 1.0 / 7}};
+    for (const Case& c : cases) {
+        INFO(c.json);
+        const Scene s = algvor::parse_scene(c.json);
+        const Diagram d = algvor::compute_diagram(s, {});
+        REQUIRE(d.vertices.size() == 1);
+        const algvor::Vertex& v = d.vertices[0];
+        CHECK(v.sites == std::vector<int>{0, 1, 2, 3});
+        CHECK(v.certificate == algvor::Certificate::exact);
+        CHECK(std::fabs(v.p[0] - c.cx) <= 1e-15);
+        CHECK(std::fabs(v.p[1] - c.cy) <= 1e-15);
+        CHECK(d.stats.unresolved == 0);
+        check_diagram_against_fields(s, d, 4000, test_seed(79));
+    }
+    // Moved by 2^-30, the configuration is no longer degenerate: no exact vertex claimed.
+    const char* xp[2] = {"-1", "1.000000000931322574615478515625"};
+    const Scene s = algvor::parse_scene(scene("[-2.1, 1.9, -1.7, 2.3]", xp, x0));
+    const Diagram d = algvor::compute_diagram(s, {});
+    for (const algvor::Vertex& v : d.vertices)
+        CHECK(v.certificate != algvor::Certificate::exact);
 }
 
 TEST_CASE("without the exact rung the grid stays unresolved", "[pipeline][degenerate]") {
