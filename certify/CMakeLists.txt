@@ -10,5 +10,6 @@ algvor_library(NAME algvor_certify EXPORT_NAME certify
         exact/implicitize.cpp
         ladder/ladder.cpp
         ladder/line_roots.cpp
+        ladder/ball_vertex.cpp
     DEPS algvor::algebra Arb::Arb MPFR::MPFR
     HEADERS certify)

@@ -5,6 +5,7 @@
 #include "src/diagram/compute.hpp"
 
 #include "src/diagram/cells.hpp"
+#include "certify/ladder/ball_vertex.hpp"
 #include "src/mesh/degenerate.hpp"
 #include "src/mesh/faces.hpp"
 #include "src/subdivision/subdivision.hpp"
@@ -20,6 +21,30 @@ namespace algvor {
 namespace {
 double seconds_since(std::chrono::steady_clock::time_point t) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
+// An exact incidence of four or more sites is a degenerate vertex: `exact`. One of three
+// sites (exact leaves find those too, where doubles could not separate nearby vertices) is
+// an ordinary vertex, whose certificate FORMATS.md takes from interval or ball arithmetic:
+// its two bisectors with the first site are lines (one linear family), and their unique
+// intersection is proved on Arb balls (certify/ladder/ball_vertex.hpp).
+Certificate incidence_certificate(const FieldSet& fs, const std::vector<int>& sites) {
+    if (sites.size() >= 4)
+        return Certificate::exact;
+    std::array<Rational, 3> line[2];
+    for (int k = 0; k < 2; ++k) {
+        const Polynomial b = fs.fields[std::size_t(sites[0])]->exact() -
+                             fs.fields[std::size_t(sites[std::size_t(k) + 1])]->exact();
+        if (b.nvars() != 2)
+            return Certificate::exact;
+        const Grid<Rational> q = b.dense({1, 1, 0});
+        for (int j = 0; j <= q.deg[1]; ++j)
+            for (int i = 0; i <= q.deg[0]; ++i)
+                if (i + j >= 2 && q.at(i, j).sign() != 0)
+                    return Certificate::exact; // not a line: no ball proof here
+        line[k] = {q.at(1, 0), q.at(0, 1), q.at(0, 0)};
+    }
+    return ball_line_intersection(line[0], line[1]) ? Certificate::ball : Certificate::exact;
 }
 } // namespace
 
@@ -150,6 +175,7 @@ Diagram compute_diagram(const Scene& scene, const DiagramOptions& opt) {
             d.vertices.push_back(*lo.vertex);
     // Exact incidences of all exact leaves, merged by exact point: three or more sites meet
     // there (inside the domain) make one vertex.
+    long ball_vertices = 0; // three-site ones proved on balls (counted in escalations.ball)
     {
         struct Merged {
             Point2 p;
@@ -171,8 +197,11 @@ Diagram compute_diagram(const Scene& scene, const DiagramOptions& opt) {
         for (auto& [k, m] : at) {
             std::sort(m.sites.begin(), m.sites.end());
             m.sites.erase(std::unique(m.sites.begin(), m.sites.end()), m.sites.end());
-            if (m.inside && m.sites.size() >= 3)
-                d.vertices.push_back({m.p, m.sites, Certificate::exact});
+            if (m.inside && m.sites.size() >= 3) {
+                const Certificate c = incidence_certificate(fs, m.sites);
+                ball_vertices += c == Certificate::ball;
+                d.vertices.push_back({m.p, m.sites, c});
+            }
         }
     }
     std::sort(d.vertices.begin(), d.vertices.end(),
@@ -194,7 +223,7 @@ Diagram compute_diagram(const Scene& scene, const DiagramOptions& opt) {
     d.stats.ladder_undecided = counts.undecided;
     // Root isolations on balls for side envelopes (over all reruns), and the segments of the
     // final subdivision that they certified.
-    d.stats.escalations_ball += envelope_counts.ball;
+    d.stats.escalations_ball += envelope_counts.ball + ball_vertices;
     d.stats.ladder_undecided += envelope_counts.undecided;
     for (const Segment& s : sm.segments)
         d.stats.ladder_envelopes += s.on_ladder;

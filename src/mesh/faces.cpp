@@ -135,11 +135,11 @@ void refine(const FieldSet& fs, int a, int b, const LeafPair& lp, const Box& box
 // A fallback leaf's candidate degenerate vertex: the simplest rational point of the closed
 // box (in each coordinate the fraction of least denominator in [lo, hi]), which is where a
 // symmetric configuration, or one built from rational inputs, has its vertex. It is proved
-// when, evaluated exactly, three or more of the leaf's fields take there the least value of
+// when, evaluated exactly, four or more of the leaf's fields take there the least value of
 // all of them (fields outside the leaf's are dominated on the box, hence larger there).
 // Explicit fields only: an implicit field's value is a root, not a polynomial value.
 std::optional<ExactIncidence> exact_common_point(const LeafMesh& leaf, const FieldSet& fs) {
-    if (leaf.fields.size() < 3)
+    if (leaf.fields.size() < 4)
         return std::nullopt;
     for (int site : leaf.fields)
         if (fs.fields[std::size_t(site)]->exact().nvars() != 2)
@@ -158,7 +158,7 @@ std::optional<ExactIncidence> exact_common_point(const LeafMesh& leaf, const Fie
     for (std::size_t i = 0; i < v.size(); ++i)
         if (v[i] == least)
             e.sites.push_back(leaf.fields[i]);
-    if (e.sites.size() < 3)
+    if (e.sites.size() < 4) // three sites: an ordinary vertex, not proved simple here
         return std::nullopt;
     std::sort(e.sites.begin(), e.sites.end());
     // The double the star and the output use: exact for dyadic points (symmetric scenes about

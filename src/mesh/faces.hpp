@@ -17,7 +17,7 @@
 //   boundary (graph bisectors have no loops), so this finds them all.
 // - A fallback leaf (not proved simple at the size limit) is meshed as a star from its centre,
 //   which keeps the tiling; its centre becomes an `unresolved` vertex when three or more
-//   sites meet there. Unless its fields are explicit and three or more of them take, exactly
+//   sites meet there. Unless its fields are explicit and four or more of them take, exactly
 //   in Q, their least value at the simplest rational point of the closed leaf (the fraction
 //   of least denominator in each coordinate range: where symmetric configurations and
 //   rational inputs have their degenerate vertices): that point is then an exact vertex of

@@ -9,7 +9,7 @@
 //   eps, every cell's area exact, the cells tiling the domain, sampled against the exact
 //   argmin of the fields.
 // - The same grid perturbed by multiples of 2^-30 and 2^-40 (exact doubles): only three-site
-//   vertices, CGAL's topology, nothing unresolved.
+//   vertices, certificates interval or ball, CGAL's topology.
 // - Twelve integer points on the circle of radius 25: one vertex with all twelve sites.
 // - Exact rational sites ("10/3") that are degenerate only exactly (point, power,
 //   anisotropic sites of one M, Moebius sites of one v: four fields meeting at the
@@ -194,7 +194,10 @@ TEST_CASE("the grid perturbed by 2^-30 and 2^-40: three-site vertices",
         const Diagram d = check_against_cgal(grid(10, delta), {-0.5, 9.5, -0.5, 9.5}, 0.001, 0.5);
         for (const algvor::Vertex& v : d.vertices) {
             CHECK(v.sites.size() == 3);
-            CHECK(v.certificate != algvor::Certificate::unresolved);
+            // Ordinary vertices: proved in doubles or on balls (FORMATS reserves `exact` for
+            // four or more sites), also those that exact leaves had to separate.
+            CHECK((v.certificate == algvor::Certificate::interval ||
+                   v.certificate == algvor::Certificate::ball));
         }
     }
 }
