@@ -1324,7 +1324,8 @@ Interval site_distance(const Site& site, double x, double y, bool fine) {
 
 std::string summary(const VerifyReport& r) {
     return "wrong " + std::to_string(r.wrong) + ", counted " + std::to_string(r.counted) +
-           ", skipped-as-ties " + std::to_string(r.skipped);
+           ", skipped-as-ties " + std::to_string(r.skipped_tie) + ", skipped-near-boundaries " +
+           std::to_string(r.skipped_boundary);
 }
 
 } // namespace algvor

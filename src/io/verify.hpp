@@ -97,7 +97,8 @@ std::vector<int> true_argmin(const Scene& scene, const std::vector<Point2>& poin
 /// z >= 0 it is [+inf, +inf]. Throws std::invalid_argument for non-finite coordinates.
 Interval site_distance(const Site& site, double x, double y, bool fine = false);
 
-/// One line: "wrong W, counted C, skipped-as-ties S".
+/// One line: "wrong W, counted C, skipped-as-ties T, skipped-near-boundaries B" (T + B is
+/// `skipped`; the samples within 2 eps of their cell's boundary are not ties).
 std::string summary(const VerifyReport& r);
 
 } // namespace algvor

@@ -691,7 +691,9 @@ TEST_CASE("verify: an exact 2 x 2 diagram has no wrong sample", "[io][verify]") 
     const VerifyReport again = verify_diagram(g.scene, g.diagram, 4000, Catch::rngSeed());
     CHECK(again.skipped == r.skipped);
     CHECK(summary(r) == "wrong 0, counted " + std::to_string(r.counted) + ", skipped-as-ties " +
-                            std::to_string(r.skipped));
+                            std::to_string(r.skipped_tie) + ", skipped-near-boundaries " +
+                            std::to_string(r.skipped_boundary));
+    CHECK(r.skipped_tie + r.skipped_boundary == r.skipped);
 }
 
 TEST_CASE("verify: swapped cells, gaps and overlaps are wrong", "[io][verify]") {
