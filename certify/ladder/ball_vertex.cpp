@@ -58,21 +58,18 @@ std::optional<BallPoint> ball_line_intersection(const std::array<Rational, 3>& l
         arb_sub(det, det, t, prec);
         if (arb_contains_zero(det))
             continue;
+        // (v_p v_q - v_r v_s) / det into coordinate k of the answer.
         BallPoint p;
-        // x = (b1 c2 - b2 c1) / det
-        arb_mul(t, b.v[1], b.v[5], prec);
-        arb_mul(u, b.v[4], b.v[2], prec);
-        arb_sub(t, t, u, prec);
-        arb_div(t, t, det, prec);
-        p.mid[0] = mid_double(t);
-        p.rad[0] = rad_up(t);
-        // y = (a2 c1 - a1 c2) / det
-        arb_mul(t, b.v[3], b.v[2], prec);
-        arb_mul(u, b.v[0], b.v[5], prec);
-        arb_sub(t, t, u, prec);
-        arb_div(t, t, det, prec);
-        p.mid[1] = mid_double(t);
-        p.rad[1] = rad_up(t);
+        auto coordinate = [&](int k, int i, int j, int m, int n) {
+            arb_mul(t, b.v[i], b.v[j], prec);
+            arb_mul(u, b.v[m], b.v[n], prec);
+            arb_sub(t, t, u, prec);
+            arb_div(t, t, det, prec);
+            p.mid[std::size_t(k)] = mid_double(t);
+            p.rad[std::size_t(k)] = rad_up(t);
+        };
+        coordinate(0, 1, 5, 4, 2); // x = (b1 c2 - b2 c1) / det
+        coordinate(1, 3, 2, 0, 5); // y = (a2 c1 - a1 c2) / det
         return p;
     }
     return std::nullopt;

@@ -258,6 +258,18 @@ Interval ImplicitField::support_window(double x, double y, double slack,
     return {L, U};
 }
 
+BoxEnclosure ImplicitField::with_gradient(const Box& box, const std::array<Interval, 2>& grad) const {
+    // The range: the mean-value form at the centre, within the Lipschitz window there.
+    const auto [mx, my] = box_centre(box);
+    const Interval v = value(mx, my);
+    const Interval w = window(box, v);
+    UpwardRounding guard;
+    Interval mv = v;
+    mv = iadd(mv, imul(grad[0], isub(Interval{box.lo[0], box.hi[0]}, Interval::point(mx))));
+    mv = iadd(mv, imul(grad[1], isub(Interval{box.lo[1], box.hi[1]}, Interval::point(my))));
+    return {{std::max(mv.lo, w.lo), std::min(mv.hi, w.hi)}, grad, v};
+}
+
 BoxEnclosure ImplicitField::curve_enclosure(const Box& box) const {
     // d = max_t phi_q(t) is a maximum of functions affine in q: convex, with subgradients
     // n(t) for the maximisers t. For q in the box (|q - m| <= r) a maximiser t has
@@ -279,13 +291,7 @@ BoxEnclosure ImplicitField::curve_enclosure(const Box& box) const {
         const double slack = imul(Interval::point(2), Interval::point(r)).hi;
         (void)support_window(mx, my, slack, &grad);
     }
-    const Interval v = value(mx, my);
-    const Interval w = window(box, v);
-    UpwardRounding guard;
-    Interval mv = v;
-    mv = iadd(mv, imul(grad[0], isub(Interval{box.lo[0], box.hi[0]}, Interval::point(mx))));
-    mv = iadd(mv, imul(grad[1], isub(Interval{box.lo[1], box.hi[1]}, Interval::point(my))));
-    return {{std::max(mv.lo, w.lo), std::min(mv.hi, w.hi)}, grad, v};
+    return with_gradient(box, grad);
 }
 
 Interval ImplicitField::refine_in(double x, double y, Interval w, bool first_only) const {
@@ -429,7 +435,6 @@ std::optional<BoxEnclosure> ImplicitField::far_enclosure(const Box& box) const {
     // Outside the disc |p - c| <= reach that holds the curve, grad d(q) = (q - p) / |q - p|
     // for the curve's nearest point p: within the cone of directions from that disc's
     // bounding square to the box.
-    const auto [mx, my] = box_centre(box);
     std::array<Interval, 2> grad;
     {
         UpwardRounding guard;
@@ -446,14 +451,7 @@ std::optional<BoxEnclosure> ImplicitField::far_enclosure(const Box& box) const {
                 return std::nullopt; // too near: Section 3.1's patches do better
         }
     }
-    // The range: the mean-value form at the centre, within the Lipschitz window there.
-    const Interval v = value(mx, my);
-    const Interval w = window(box, v);
-    UpwardRounding guard;
-    Interval mv = v;
-    mv = iadd(mv, imul(grad[0], isub(Interval{box.lo[0], box.hi[0]}, Interval::point(mx))));
-    mv = iadd(mv, imul(grad[1], isub(Interval{box.lo[1], box.hi[1]}, Interval::point(my))));
-    return BoxEnclosure{{std::max(mv.lo, w.lo), std::min(mv.hi, w.hi)}, grad, v};
+    return with_gradient(box, grad);
 }
 
 Interval ImplicitField::range(const Box& box) const {

@@ -99,6 +99,8 @@ class ImplicitField final : public Field {
     Interval support_window(double x, double y, double slack = 0,
                             std::array<Interval, 2>* normals = nullptr) const;
     BoxEnclosure curve_enclosure(const Box& box) const;
+    /// Range (mean-value form) and centre value over the box, given a gradient enclosure.
+    BoxEnclosure with_gradient(const Box& box, const std::array<Interval, 2>& grad) const;
     Interval refine_in(double x, double y, Interval w, bool first_only) const;
     Interval phi(double x, double y, const Interval& c, const Interval& s) const;
 

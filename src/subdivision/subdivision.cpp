@@ -104,6 +104,21 @@ SubdivisionResult subdivide(const FieldSet& fs, const Box& domain, const Subdivi
         return ladder_sign(fa.exact() - fb.exact(), box, -1, opt.ladder->options,
                            *opt.ladder->counts) == Sign::positive;
     };
+    // Drops the fields marked dead from pool[first, first + count), keeping the order of the
+    // others; returns how many are left.
+    auto compact = [&](std::size_t first, std::size_t count, const std::vector<bool>& dead) {
+        std::size_t w = first;
+        for (std::size_t i = 0; i < count; ++i) {
+            if (dead[i])
+                continue;
+            if (w != first + i) {
+                std::swap(pool[w], pool[first + i]);
+                ids[w] = ids[first + i];
+            }
+            ++w;
+        }
+        return w - first;
+    };
     // Nearly coincident sites: a box about to be split where some pair's difference is hidden
     // by the radius (splitting cannot reveal it) has those pairs decided on the ladder, at any
     // size; the fields found dominated are dropped in place. Returns the new count.
@@ -125,17 +140,7 @@ SubdivisionResult subdivide(const FieldSet& fs, const Box& domain, const Subdivi
                 else if (s == Sign::negative)
                     dead[j] = true;
             }
-        std::size_t w = it.first;
-        for (std::size_t i = 0; i < count; ++i) {
-            if (dead[i])
-                continue;
-            if (w != it.first + i) {
-                std::swap(pool[w], pool[it.first + i]);
-                ids[w] = ids[it.first + i];
-            }
-            ++w;
-        }
-        return w - it.first;
+        return compact(it.first, count, dead);
     };
     std::vector<const Patch*> leaf_patches;
     std::vector<int> leaf_fields;
@@ -176,17 +181,7 @@ SubdivisionResult subdivide(const FieldSet& fs, const Box& domain, const Subdivi
                 for (std::size_t j = 0; j < count && !dead[i]; ++j)
                     if (i != j && !dead[j] && dominated(it.box, it.first + i, it.first + j, dob))
                         dead[i] = true;
-            std::size_t w = it.first;
-            for (std::size_t i = 0; i < count; ++i) {
-                if (dead[i])
-                    continue;
-                if (w != it.first + i) {
-                    std::swap(pool[w], pool[it.first + i]);
-                    ids[w] = ids[it.first + i];
-                }
-                ++w;
-            }
-            count = w - it.first;
+            count = compact(it.first, count, dead);
         }
 
         const double size = std::max(it.box.width(0), it.box.width(1));
