@@ -8,6 +8,7 @@ algvor_library(NAME algvor_certify EXPORT_NAME certify
         exact/rational_patch.cpp
         exact/resultant.cpp
         exact/implicitize.cpp
+        exact/algebraic_point.cpp
         ladder/ladder.cpp
         ladder/line_roots.cpp
         ladder/ball_vertex.cpp

@@ -182,16 +182,20 @@ Diagram compute_diagram(const Scene& scene, const DiagramOptions& opt) {
             std::vector<int> sites;
             bool inside;
         };
-        std::map<std::pair<std::string, std::string>, Merged> at;
-        const Rational x0 = Rational::from_double(scene.domain[0]),
-                       x1 = Rational::from_double(scene.domain[1]),
-                       y0 = Rational::from_double(scene.domain[2]),
-                       y1 = Rational::from_double(scene.domain[3]);
+        // Keyed by the exact point (rational, or algebraic: faces.hpp). Junctions of fallback
+        // stars near a point that another leaf proves (not `proved`) are dropped when it has
+        // all their sites, else they stay unresolved vertices.
+        std::map<std::string, Merged> at;
+        std::vector<const ExactIncidence*> near;
         for (const LeafOutput& lo : out)
             for (const ExactIncidence& e : lo.incidences) {
-                auto [it, fresh] = at.try_emplace({e.x.str(), e.y.str()});
+                if (!e.proved) {
+                    near.push_back(&e);
+                    continue;
+                }
+                auto [it, fresh] = at.try_emplace(incidence_key(e));
                 if (fresh)
-                    it->second = {e.p, {}, x0 < e.x && e.x < x1 && y0 < e.y && e.y < y1};
+                    it->second = {e.p, {}, incidence_inside(e, scene.domain)};
                 it->second.sites.insert(it->second.sites.end(), e.sites.begin(), e.sites.end());
             }
         for (auto& [k, m] : at) {
@@ -202,6 +206,14 @@ Diagram compute_diagram(const Scene& scene, const DiagramOptions& opt) {
                 ball_vertices += c == Certificate::ball;
                 d.vertices.push_back({m.p, m.sites, c});
             }
+        }
+        for (const ExactIncidence* e : near) {
+            const auto it = at.find(incidence_key(*e));
+            if (it != at.end() && it->second.inside && it->second.sites.size() >= 4 &&
+                std::includes(it->second.sites.begin(), it->second.sites.end(), e->sites.begin(),
+                              e->sites.end()))
+                continue;
+            d.vertices.push_back({e->junction, e->sites, Certificate::unresolved});
         }
     }
     std::sort(d.vertices.begin(), d.vertices.end(),
@@ -220,6 +232,8 @@ Diagram compute_diagram(const Scene& scene, const DiagramOptions& opt) {
     for (const LeafMesh& l : sub.leaves)
         d.stats.exact_leaves += l.exact;
     d.stats.escalations_exact += d.stats.exact_leaves;
+    for (const LeafOutput& lo : out) // fallback leaves' exact vertex searches
+        d.stats.escalations_exact += lo.exact_searches;
     d.stats.ladder_undecided = counts.undecided;
     // Root isolations on balls for side envelopes (over all reruns), and the segments of the
     // final subdivision that they certified.

@@ -2,6 +2,7 @@
 
 #include "algebra/numeric/rounding.hpp"
 #include "algebra/roots/isolate.hpp"
+#include "certify/exact/resultant.hpp"
 #include "src/fields/difference.hpp"
 
 #include <flint/fmpq.h>
@@ -167,6 +168,83 @@ std::optional<ExactIncidence> exact_common_point(const LeafMesh& leaf, const Fie
     return e;
 }
 
+// The exact rung past the simplest rational point (see the header): the degenerate vertex
+// of four or more of the leaf's explicit fields at an algebraic point, proved when it lies in
+// the closed leaf; else the first such point found near the leaf, unproved. False if none.
+bool algebraic_common_point(const LeafMesh& leaf, const FieldSet& fs, ExactIncidence& out) {
+    const std::size_t k = leaf.fields.size();
+    if (k < 4 || k > 8) // C(8, 3) = 56 triples at most
+        return false;
+    std::vector<Polynomial> F;
+    for (int site : leaf.fields) {
+        F.push_back(fs.fields[std::size_t(site)]->exact());
+        if (F.back().nvars() != 2)
+            return false;
+    }
+    std::array<Rational, 4> closed, grown;
+    for (int a = 0; a < 2; ++a) {
+        const Rational lo = Rational::from_double(leaf.box.lo[std::size_t(a)]),
+                       hi = Rational::from_double(leaf.box.hi[std::size_t(a)]);
+        closed[std::size_t(2 * a)] = lo;
+        closed[std::size_t(2 * a + 1)] = hi;
+        grown[std::size_t(2 * a)] = lo - (hi - lo);
+        grown[std::size_t(2 * a + 1)] = hi + (hi - lo);
+    }
+    bool found_near = false;
+    for (std::size_t a = 0; a < k; ++a)
+        for (std::size_t b = a + 1; b < k; ++b)
+            for (std::size_t c = b + 1; c < k; ++c) {
+                const Polynomial d1 = F[a] - F[b], d2 = F[a] - F[c];
+                if (d1.is_zero() || d2.is_zero())
+                    continue; // identical fields: no isolated point from this triple
+                bool complete = false;
+                std::vector<AlgebraicPoint> pts;
+                try {
+                    pts = common_zeros(d1, d2, grown, complete);
+                } catch (const EliminationError&) {
+                    continue;
+                }
+                for (AlgebraicPoint& p : pts) {
+                    std::vector<int> equal;
+                    bool least = true;
+                    for (std::size_t j = 0; j < k; ++j) {
+                        const int s = j == a ? 0 : p.sign(F[j] - F[a]);
+                        if (s == 0)
+                            equal.push_back(leaf.fields[j]);
+                        else if (s != 1)
+                            least = false;
+                    }
+                    if (equal.size() < 4)
+                        continue;
+                    bool inside = true;
+                    for (int ax = 0; ax < 2; ++ax) {
+                        const int lo = p.compare(ax, closed[std::size_t(2 * ax)]),
+                                  hi = p.compare(ax, closed[std::size_t(2 * ax + 1)]);
+                        inside = inside && (lo == 0 || lo == 1) && (hi == 0 || hi == -1);
+                    }
+                    if ((inside && !least) || (!inside && found_near))
+                        continue;
+                    std::sort(equal.begin(), equal.end());
+                    ExactIncidence e;
+                    e.sites = std::move(equal);
+                    const std::array<double, 2> q = p.approx();
+                    e.p = {q[0], q[1]};
+                    if (p.c[0].m.degree() == 1 && p.c[1].m.degree() == 1) {
+                        e.x = p.c[0].lo; // a rational point: keyed as the exact leaves'
+                        e.y = p.c[1].lo;
+                    } else {
+                        e.algebraic = std::make_shared<const AlgebraicPoint>(std::move(p));
+                    }
+                    e.proved = inside;
+                    out = std::move(e);
+                    if (inside)
+                        return true;
+                    found_near = true;
+                }
+            }
+    return found_near;
+}
+
 double angle(Point2 from, Point2 to) {
     return std::atan2(to[1] - from[1], to[0] - from[0]);
 }
@@ -249,6 +327,26 @@ bool trace(const std::vector<Node>& nodes, const std::vector<int>& lab,
 
 } // namespace
 
+std::string incidence_key(const ExactIncidence& e) {
+    return e.algebraic ? "a:" + e.algebraic->key() : e.x.str() + "," + e.y.str();
+}
+
+bool incidence_inside(const ExactIncidence& e, const std::array<double, 4>& domain) {
+    for (int a = 0; a < 2; ++a) {
+        const Rational lo = Rational::from_double(domain[std::size_t(2 * a)]),
+                       hi = Rational::from_double(domain[std::size_t(2 * a + 1)]);
+        if (e.algebraic) {
+            if (e.algebraic->compare(a, lo) != 1 || e.algebraic->compare(a, hi) != -1)
+                return false;
+        } else {
+            const Rational& q = a == 0 ? e.x : e.y;
+            if (!(lo < q && q < hi))
+                return false;
+        }
+    }
+    return true;
+}
+
 bool mesh_leaf(const LeafMesh& leaf, int li, const SegmentMap& sm, const FieldSet& fs, double tol,
                bool exact_vertices, LeafOutput& out) {
     out = LeafOutput{};
@@ -262,11 +360,18 @@ bool mesh_leaf(const LeafMesh& leaf, int li, const SegmentMap& sm, const FieldSe
     if (leaf.fallback) {
         // Star from the centre, or from the exact vertex where one is proved inside the leaf:
         // tiles the leaf whatever its boundary says.
-        const std::optional<ExactIncidence> ex =
+        std::optional<ExactIncidence> ex =
             exact_vertices ? exact_common_point(leaf, fs) : std::nullopt;
+        if (exact_vertices && leaf.fields.size() >= 4)
+            ++out.exact_searches;
+        if (!ex && exact_vertices && leaf.fields.size() >= 4) {
+            ExactIncidence a;
+            if (algebraic_common_point(leaf, fs, a))
+                ex = std::move(a);
+        }
         v = Point2{0.5 * (box.lo[0] + box.hi[0]), 0.5 * (box.lo[1] + box.hi[1])};
-        if (ex && ex->p[0] > box.lo[0] && ex->p[0] < box.hi[0] && ex->p[1] > box.lo[1] &&
-            ex->p[1] < box.hi[1])
+        if (ex && ex->proved && ex->p[0] > box.lo[0] && ex->p[0] < box.hi[0] &&
+            ex->p[1] > box.lo[1] && ex->p[1] < box.hi[1])
             v = ex->p;
         std::vector<int> sites;
         for (std::size_t k = 0; k < nodes.size(); ++k) {
@@ -284,9 +389,13 @@ bool mesh_leaf(const LeafMesh& leaf, int li, const SegmentMap& sm, const FieldSe
             return false;
         for (const Arc& a : arcs)
             out.arcs.push_back({a.sites, a.pts});
-        if (ex) // merged with the other leaves' by its exact coordinates: one exact vertex
+        if (ex && ex->proved) { // merged with the other leaves' by its exact point: one vertex
             out.incidences.push_back(*ex);
-        else if (sites.size() >= 3 && v)
+        } else if (ex && sites.size() >= 3 && v) { // a junction near a point proved elsewhere
+            ex->sites = sites;
+            ex->junction = *v;
+            out.incidences.push_back(*ex);
+        } else if (sites.size() >= 3 && v)
             out.vertex = Vertex{*v, sites, Certificate::unresolved};
         return true;
     }

@@ -24,15 +24,28 @@
 //   those sites, output as an incidence (merged over leaves by its exact coordinates, like
 //   the exact leaves'), and the star is drawn from it when it lies inside the leaf. The
 //   cells around it are that star: within the leaf's size of the curves, not traced.
+//   Otherwise (four or more explicit fields) the exact rung searches the common zeros of
+//   f_a - f_b and f_a - f_c, for each triple of the leaf's fields, in the leaf grown by its
+//   width on every side, as algebraic points (certify/exact/algebraic_point.hpp): a point
+//   where, decided exactly, four or more of the leaf's fields are equal is a degenerate
+//   vertex when it lies in the closed leaf and every other field of the leaf is larger there
+//   (proved; the fields outside the leaf are dominated on it). Found only outside the leaf,
+//   it is the leaf's star junction, within the leaf's size of it (`proved` false): the
+//   merge drops that junction when a neighbour proves the point with all its sites.
 // - Exact leaves (LeafMesh::exact) are meshed by mesh_linear_leaf (degenerate.hpp), not here.
 // - Returns false if the leaf's data are inconsistent (the caller splits it, or at the limit
 //   meshes it as a fallback).
 #pragma once
 
 #include "algebra/exact/rational.hpp"
+#include "certify/exact/algebraic_point.hpp"
 #include "src/mesh/segments.hpp"
 
+#include <memory>
 #include <optional>
+#include <string>
+#include <utility>
+#include <vector>
 
 namespace algvor {
 
@@ -47,18 +60,36 @@ struct ArcPolyline {
 };
 
 /// An exact point of an exact leaf (degenerate.hpp) with the sites of the leaf's cells that
-/// contain it; `p` is the double the leaf used for it.
+/// contain it; `p` is the double the leaf used for it. A fallback leaf's degenerate vertex at
+/// an irrational point carries it as `algebraic` (x, y unused), merged over leaves by its
+/// canonical key. `proved` false: a fallback leaf near such a point (within its own size)
+/// that does not contain it; `sites` are then its star's, drawn at `junction`, which
+/// becomes an `unresolved` vertex unless a leaf that contains the point proves it with all
+/// these sites (incidence_key equal).
 struct ExactIncidence {
+    ExactIncidence() = default;
+    ExactIncidence(Rational x_, Rational y_, Point2 p_, std::vector<int> sites_)
+        : x(std::move(x_)), y(std::move(y_)), p(p_), sites(std::move(sites_)) {}
+
     Rational x, y;
     Point2 p{0, 0};
     std::vector<int> sites; ///< ascending
+    std::shared_ptr<const AlgebraicPoint> algebraic;
+    bool proved = true;
+    Point2 junction{0, 0};
 };
+
+/// Equal for incidences of the same exact point (rational coordinates, or the algebraic key).
+std::string incidence_key(const ExactIncidence& e);
+/// Whether the incidence's point lies inside the open domain (xmin, xmax, ymin, ymax), exactly.
+bool incidence_inside(const ExactIncidence& e, const std::array<double, 4>& domain);
 
 struct LeafOutput {
     std::vector<LabelledPolygon> polygons;
     std::vector<ArcPolyline> arcs;
     std::optional<Vertex> vertex;
     std::vector<ExactIncidence> incidences; ///< exact leaves only; merged over all leaves
+    int exact_searches = 0; ///< fallback leaves: exact vertex searches run (escalations.exact)
 };
 
 /// `exact_vertices`: whether fallback leaves try their exact rational vertex (the ladder's
