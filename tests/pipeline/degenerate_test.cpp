@@ -17,6 +17,10 @@
 // - Four l_4 sites symmetric about a rational point (curved bisectors): one exact vertex of
 //   four, proved at the point of least denominators of a fallback leaf (mesh/faces.hpp);
 //   moved by 2^-30, none.
+// - Curved bisectors meeting at an irrational point (mirror-symmetric pairs of l_4,
+//   anisotropic sites of different M, polynomial fields; and one symmetric about x = 0, whose
+//   point only the y-route settles): one exact vertex of four at the root of the univariate
+//   equation written out by hand below, no unresolved vertex; moved by 2^-30, no exact one.
 // - On random scenes most decisions stay at the double level.
 #include "pipeline_support.hpp"
 
@@ -304,6 +308,92 @@ TEST_CASE("curved bisectors: four l_4 sites symmetric about a rational point",
     const Diagram d = algvor::compute_diagram(s, {});
     for (const algvor::Vertex& v : d.vertices)
         CHECK(v.certificate != algvor::Certificate::exact);
+}
+
+TEST_CASE("curved bisectors meeting at an irrational point", "[pipeline][degenerate]") {
+    // Sites in pairs mirrored by x <-> y (or x <-> -x), so that two of the bisectors contain
+    // the mirror line; on it the four fields are equal where one univariate polynomial q
+    // vanishes (expanded by hand; irreducible: no rational root, and the quadratic's
+    // discriminant 552 is not a square). The domain puts no split line through the point, nor
+    // the mirror line along box diagonals.
+    const std::string head = R"({"domain": [-2.1, 1.9, -1.7, 2.3], "eps": 0.001, "max_box": 0.05, "sites": [)";
+    struct Case {
+        std::string sites;
+        std::vector<double> q; ///< q(t), highest degree first
+        double lo, hi;         ///< its only root in [lo, hi]
+        bool diagonal;         ///< the point is (t, t); else (0, t)
+        const char* domain;
+    };
+    const Case cases[] = {
+        // l_4, a = (1, 0), a' = (0, 1), b = (-1, -3), b' = (-3, -1): on the diagonal
+        // (t-1)^4 + t^4 = (t+1)^4 + (t+3)^4, i.e. 20 t^3 + 54 t^2 + 116 t + 81 = 0.
+        {R"({"type": "lp", "p": [1, 0], "exponent": 4}, {"type": "lp", "p": [0, 1], "exponent": 4},
+            {"type": "lp", "p": [-1, -3], "exponent": 4}, {"type": "lp", "p": [-3, -1], "exponent": 4})",
+         {20, 54, 116, 81}, -1, -0.9, true, nullptr},
+        // anisotropic: 2 (t-1)^2 + t^2 = (t+1)^2 + (t+1)(t+3) + 3 (t+3)^2: 2 t^2 + 28 t + 29.
+        {R"({"type": "anisotropic", "p": [1, 0], "M": [[2, 0], [0, 1]]},
+            {"type": "anisotropic", "p": [0, 1], "M": [[1, 0], [0, 2]]},
+            {"type": "anisotropic", "p": [-1, -3], "M": [[1, 0.5], [0.5, 3]]},
+            {"type": "anisotropic", "p": [-3, -1], "M": [[3, 0.5], [0.5, 1]]})",
+         {2, 28, 29}, -1.2, -1.1, true, nullptr},
+        // polynomial: (t-1)^2 + 2 t^4 = (t+1)^4 + (t+3)^2: t^4 - 4 t^3 - 6 t^2 - 12 t - 9.
+        {R"({"type": "polynomial", "f": "(x-1)^2 + 2*y^4"}, {"type": "polynomial", "f": "2*x^4 + (y-1)^2"},
+            {"type": "polynomial", "f": "(x+1)^4 + (y+3)^2"}, {"type": "polynomial", "f": "(x+3)^2 + (y+1)^4"})",
+         {1, -4, -6, -12, -9}, -1, -0.5, true, nullptr},
+        // l_4 mirrored by x <-> -x: at (0, t), 1 + t^4 = 16 + (t+2)^4: 8 t^3 + 24 t^2 + 32 t + 31.
+        {R"({"type": "lp", "p": [1, 0], "exponent": 4}, {"type": "lp", "p": [-1, 0], "exponent": 4},
+            {"type": "lp", "p": [2, -2], "exponent": 4}, {"type": "lp", "p": [-2, -2], "exponent": 4})",
+         {8, 24, 32, 31}, -2, -1.9, false, "[-2.3, 2.7, -3, 2]"},
+    };
+    for (const Case& c : cases) {
+        std::string json = head + c.sites + "]}";
+        if (c.domain)
+            json = std::string(R"({"domain": )") + c.domain +
+                   R"(, "eps": 0.001, "max_box": 0.05, "sites": [)" + c.sites + "]}";
+        INFO(json);
+        // The root by bisection on q in long double.
+        auto q = [&](long double t) {
+            long double v = 0;
+            for (double k : c.q)
+                v = v * t + k;
+            return v;
+        };
+        long double lo = c.lo, hi = c.hi;
+        REQUIRE(q(lo) * q(hi) < 0);
+        for (int i = 0; i < 100; ++i) {
+            const long double mid = 0.5L * (lo + hi);
+            (q(lo) < 0) == (q(mid) < 0) ? lo = mid : hi = mid;
+        }
+        const double t = double(lo);
+        const Point2 at = c.diagonal ? Point2{t, t} : Point2{0, t};
+        const Scene s = algvor::parse_scene(json);
+        const Diagram d = algvor::compute_diagram(s, {});
+        int exact = 0;
+        for (const algvor::Vertex& v : d.vertices) {
+            if (v.sites.size() < 4)
+                continue; // the polynomial fields also meet three by three elsewhere
+            ++exact;
+            CHECK(v.sites == std::vector<int>{0, 1, 2, 3});
+            CHECK(v.certificate == algvor::Certificate::exact);
+            CHECK(std::fabs(v.p[0] - at[0]) <= 1e-14);
+            CHECK(std::fabs(v.p[1] - at[1]) <= 1e-14);
+        }
+        CHECK(exact == 1);
+        CHECK(d.stats.unresolved == 0);
+        CHECK(d.stats.escalations_exact >= 1);
+        check_diagram_against_fields(s, d, 4000, test_seed(80));
+    }
+    // b moved by 2^-30: the four no longer meet; no exact vertex is claimed. (The two
+    // three-site vertices, about 1e-9 apart, share one fallback leaf of eps / 256: one
+    // unresolved vertex of the four sites.)
+    const Scene s = algvor::parse_scene(
+        head + R"({"type": "lp", "p": [1, 0], "exponent": 4}, {"type": "lp", "p": [0, 1], "exponent": 4},
+            {"type": "lp", "p": ["-1.000000000931322574615478515625", -3], "exponent": 4},
+            {"type": "lp", "p": [-3, -1], "exponent": 4}]})");
+    const Diagram d = algvor::compute_diagram(s, {});
+    for (const algvor::Vertex& v : d.vertices)
+        CHECK(v.certificate != algvor::Certificate::exact);
+    check_diagram_against_fields(s, d, 4000, test_seed(81));
 }
 
 TEST_CASE("without the exact rung the grid stays unresolved", "[pipeline][degenerate]") {
