@@ -253,6 +253,19 @@ bool real_roots(const QPoly& m, std::vector<RootInterval>& out) {
     return ok;
 }
 
+// False when m certainly has no root in [lo, hi] (Arb evaluation on the interval).
+bool may_vanish_on(const QPoly& m, const Rational& lo, const Rational& hi) {
+    const slong prec = 128;
+    ArbBall x, v;
+    ball_of(x.v, lo, hi, prec);
+    arb_poly_t p;
+    arb_poly_init(p);
+    arb_poly_set_fmpq_poly(p, m.get(), prec);
+    arb_poly_evaluate(v.v, p, x.v, prec);
+    arb_poly_clear(p);
+    return ball_sign(v.v) == 2;
+}
+
 Polynomial lift(const QPoly& p, int var) {
     Polynomial out(2);
     fmpq_mpoly_set_fmpq_poly(out.get(), p.get(), var, out.ctx());
@@ -331,10 +344,16 @@ bool other_coordinate(const AlgebraicCoordinate& base, const QPoly& rep,
 // The points found with `base` as the generating coordinate; `settled` false when some root
 // of the resultant in the box's base range had no linear gcd.
 void zeros_over(const Polynomial& f, const Polynomial& g, const std::array<Rational, 4>& box,
-                int base, std::vector<AlgebraicPoint>& out, std::set<std::string>& keys,
-                bool& settled) {
+                int base, long max_resultant_degree, std::vector<AlgebraicPoint>& out,
+                std::set<std::string>& keys, bool& settled) {
     settled = true;
     const int other = 1 - base;
+    // deg Res <= tdeg f * tdeg g: skip hopeless directions before the resultant itself.
+    if (fmpq_mpoly_total_degree_si(f.get(), f.ctx()) * fmpq_mpoly_total_degree_si(g.get(), g.ctx()) >
+        max_resultant_degree) {
+        settled = false;
+        return;
+    }
     const Polynomial R = resultant(f, g, other);
     QPoly r;
     if (!fmpq_mpoly_get_fmpq_poly(r.get(), R.get(), base, R.ctx()) || r.is_zero()) {
@@ -343,10 +362,16 @@ void zeros_over(const Polynomial& f, const Polynomial& g, const std::array<Ratio
     }
     if (r.degree() < 1)
         return; // a nonzero constant: no common zero at all
+    if (r.degree() > max_resultant_degree) {
+        settled = false;
+        return;
+    }
     const Rational &b0 = box[std::size_t(2 * base)], &b1 = box[std::size_t(2 * base + 1)];
     const Rational &e0 = box[std::size_t(2 * other)], &e1 = box[std::size_t(2 * other + 1)];
     std::vector<RootInterval> roots;
     for (const QPoly& m : factors(r)) {
+        if (!may_vanish_on(m, b0, b1))
+            continue; // no root in the box's range: not isolated at all
         if (!real_roots(m, roots)) {
             settled = false;
             continue;
@@ -422,14 +447,15 @@ std::array<double, 2> AlgebraicPoint::approx() const {
 }
 
 std::vector<AlgebraicPoint> common_zeros(const Polynomial& f, const Polynomial& g,
-                                         const std::array<Rational, 4>& box, bool& complete) {
+                                         const std::array<Rational, 4>& box, bool& complete,
+                                         long max_resultant_degree) {
     std::vector<AlgebraicPoint> out;
     std::set<std::string> keys;
     bool settled = false;
-    zeros_over(f, g, box, 0, out, keys, settled);
+    zeros_over(f, g, box, 0, max_resultant_degree, out, keys, settled);
     complete = settled;
     if (!settled) {
-        zeros_over(f, g, box, 1, out, keys, settled);
+        zeros_over(f, g, box, 1, max_resultant_degree, out, keys, settled);
         complete = settled;
     }
     return out;

@@ -24,7 +24,10 @@
 //   same is done with x and y exchanged. Each returned point is proved: m(x*) = 0 with a
 //   certified sign change, and f, g reduce to 0 in Q(x*). Points can be missing (f, g with a
 //   common factor, or both directions non-linear); `complete` is false then. Duplicates (the
-//   same key) are returned once.
+//   same key) are returned once. Cost grows fast with the degree of the resultant (factoring,
+//   root isolation, arithmetic in Q(x*)): a direction whose resultant has degree above
+//   `max_resultant_degree` (bounded first by the product of the total degrees) is not tried
+//   (incomplete). l_8 bisectors give degree 49, l_16 ones 225.
 // - FLINT's elimination failures throw EliminationError (certify/exact/resultant.hpp).
 #pragma once
 
@@ -94,6 +97,7 @@ class AlgebraicPoint {
 };
 
 std::vector<AlgebraicPoint> common_zeros(const Polynomial& f, const Polynomial& g,
-                                         const std::array<Rational, 4>& box, bool& complete);
+                                         const std::array<Rational, 4>& box, bool& complete,
+                                         long max_resultant_degree = 64);
 
 } // namespace algvor
