@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <set>
 
 namespace algvor {
 
@@ -191,9 +192,21 @@ bool algebraic_common_point(const LeafMesh& leaf, const FieldSet& fs, ExactIncid
         grown[std::size_t(2 * a + 1)] = hi + (hi - lo);
     }
     bool found_near = false;
+    // Four-sets of the leaf's fields (bit masks) that cannot meet in the grown box: a triple
+    // of theirs was searched completely and gave no point of four or more equal fields.
+    std::set<unsigned> excluded;
+    auto needed = [&](unsigned triple) {
+        for (std::size_t j = 0; j < k; ++j)
+            if (!(triple >> j & 1u) && !excluded.count(triple | 1u << j))
+                return true;
+        return false;
+    };
     for (std::size_t a = 0; a < k; ++a)
         for (std::size_t b = a + 1; b < k; ++b)
             for (std::size_t c = b + 1; c < k; ++c) {
+                const unsigned triple = 1u << a | 1u << b | 1u << c;
+                if (!needed(triple))
+                    continue;
                 const Polynomial d1 = F[a] - F[b], d2 = F[a] - F[c];
                 if (d1.is_zero() || d2.is_zero())
                     continue; // identical fields: no isolated point from this triple
@@ -204,6 +217,7 @@ bool algebraic_common_point(const LeafMesh& leaf, const FieldSet& fs, ExactIncid
                 } catch (const EliminationError&) {
                     continue;
                 }
+                bool four = false;
                 for (AlgebraicPoint& p : pts) {
                     std::vector<int> equal;
                     bool least = true;
@@ -216,6 +230,7 @@ bool algebraic_common_point(const LeafMesh& leaf, const FieldSet& fs, ExactIncid
                     }
                     if (equal.size() < 4)
                         continue;
+                    four = true;
                     bool inside = true;
                     for (int ax = 0; ax < 2; ++ax) {
                         const int lo = p.compare(ax, closed[std::size_t(2 * ax)]),
@@ -241,6 +256,10 @@ bool algebraic_common_point(const LeafMesh& leaf, const FieldSet& fs, ExactIncid
                         return true;
                     found_near = true;
                 }
+                if (complete && !four)
+                    for (std::size_t j = 0; j < k; ++j)
+                        if (!(triple >> j & 1u))
+                            excluded.insert(triple | 1u << j);
             }
     return found_near;
 }
