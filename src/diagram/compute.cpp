@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <map>
 #include <set>
 #include <string>
@@ -170,9 +171,6 @@ Diagram compute_diagram(const Scene& scene, const DiagramOptions& opt) {
             break;
     }
     const auto tr = std::chrono::steady_clock::now();
-    for (const LeafOutput& lo : out)
-        if (lo.vertex)
-            d.vertices.push_back(*lo.vertex);
     // Exact incidences of all exact leaves, merged by exact point: three or more sites meet
     // there (inside the domain) make one vertex.
     long ball_vertices = 0; // three-site ones proved on balls (counted in escalations.ball)
@@ -181,23 +179,19 @@ Diagram compute_diagram(const Scene& scene, const DiagramOptions& opt) {
             Point2 p;
             std::vector<int> sites;
             bool inside;
+            const ExactIncidence* first; // one of the incidences merged here
         };
-        // Keyed by the exact point (rational, or algebraic: faces.hpp). Junctions of fallback
-        // stars near a point that another leaf proves (not `proved`) are dropped when it has
-        // all their sites, else they stay unresolved vertices.
+        // Keyed by the exact point: rational coordinates, or an algebraic point's canonical
+        // description (faces.hpp).
         std::map<std::string, Merged> at;
-        std::vector<const ExactIncidence*> near;
         for (const LeafOutput& lo : out)
             for (const ExactIncidence& e : lo.incidences) {
-                if (!e.proved) {
-                    near.push_back(&e);
-                    continue;
-                }
                 auto [it, fresh] = at.try_emplace(incidence_key(e));
                 if (fresh)
-                    it->second = {e.p, {}, incidence_inside(e, scene.domain)};
+                    it->second = {e.p, {}, incidence_inside(e, scene.domain), &e};
                 it->second.sites.insert(it->second.sites.end(), e.sites.begin(), e.sites.end());
             }
+        std::vector<const Merged*> degenerate; // exact vertices of four or more sites
         for (auto& [k, m] : at) {
             std::sort(m.sites.begin(), m.sites.end());
             m.sites.erase(std::unique(m.sites.begin(), m.sites.end()), m.sites.end());
@@ -205,15 +199,29 @@ Diagram compute_diagram(const Scene& scene, const DiagramOptions& opt) {
                 const Certificate c = incidence_certificate(fs, m.sites);
                 ball_vertices += c == Certificate::ball;
                 d.vertices.push_back({m.p, m.sites, c});
+                if (m.sites.size() >= 4)
+                    degenerate.push_back(&m);
             }
         }
-        for (const ExactIncidence* e : near) {
-            const auto it = at.find(incidence_key(*e));
-            if (it != at.end() && it->second.inside && it->second.sites.size() >= 4 &&
-                std::includes(it->second.sites.begin(), it->second.sites.end(), e->sites.begin(),
-                              e->sites.end()))
+        // A fallback star's junction near a degenerate vertex, of sites among the vertex's,
+        // is that vertex drawn within the leaf's size (faces.hpp): not a vertex of its own.
+        for (std::size_t i = 0; i < out.size(); ++i) {
+            const std::optional<Vertex>& v = out[i].vertex;
+            if (!v)
                 continue;
-            d.vertices.push_back({e->junction, e->sites, Certificate::unresolved});
+            const Box& b = sub.leaves[i].box;
+            const double reach = 2 * std::max(b.width(0), b.width(1));
+            const bool absorbed =
+                v->certificate == Certificate::unresolved &&
+                std::any_of(degenerate.begin(), degenerate.end(), [&](const Merged* m) {
+                    return std::fabs(m->p[0] - v->p[0]) <= reach &&
+                           std::fabs(m->p[1] - v->p[1]) <= reach &&
+                           std::includes(m->sites.begin(), m->sites.end(), v->sites.begin(),
+                                         v->sites.end()) &&
+                           incidence_near(*m->first, b);
+                });
+            if (!absorbed)
+                d.vertices.push_back(*v);
         }
     }
     std::sort(d.vertices.begin(), d.vertices.end(),

@@ -170,8 +170,7 @@ std::optional<ExactIncidence> exact_common_point(const LeafMesh& leaf, const Fie
 }
 
 // The exact rung past the simplest rational point (see the header): the degenerate vertex
-// of four or more of the leaf's explicit fields at an algebraic point, proved when it lies in
-// the closed leaf; else the first such point found near the leaf, unproved. False if none.
+// of four or more of the leaf's explicit fields at an algebraic point of the closed leaf.
 bool algebraic_common_point(const LeafMesh& leaf, const FieldSet& fs, ExactIncidence& out) {
     const std::size_t k = leaf.fields.size();
     if (k < 4 || k > 8) // C(8, 3) = 56 triples at most
@@ -182,17 +181,12 @@ bool algebraic_common_point(const LeafMesh& leaf, const FieldSet& fs, ExactIncid
         if (F.back().nvars() != 2)
             return false;
     }
-    std::array<Rational, 4> closed, grown;
+    std::array<Rational, 4> closed;
     for (int a = 0; a < 2; ++a) {
-        const Rational lo = Rational::from_double(leaf.box.lo[std::size_t(a)]),
-                       hi = Rational::from_double(leaf.box.hi[std::size_t(a)]);
-        closed[std::size_t(2 * a)] = lo;
-        closed[std::size_t(2 * a + 1)] = hi;
-        grown[std::size_t(2 * a)] = lo - (hi - lo);
-        grown[std::size_t(2 * a + 1)] = hi + (hi - lo);
+        closed[std::size_t(2 * a)] = Rational::from_double(leaf.box.lo[std::size_t(a)]);
+        closed[std::size_t(2 * a + 1)] = Rational::from_double(leaf.box.hi[std::size_t(a)]);
     }
-    bool found_near = false;
-    // Four-sets of the leaf's fields (bit masks) that cannot meet in the grown box: a triple
+    // Four-sets of the leaf's fields (bit masks) that cannot meet in the leaf: a triple
     // of theirs was searched completely and gave no point of four or more equal fields.
     std::set<unsigned> excluded;
     auto needed = [&](unsigned triple) {
@@ -213,7 +207,7 @@ bool algebraic_common_point(const LeafMesh& leaf, const FieldSet& fs, ExactIncid
                 bool complete = false;
                 std::vector<AlgebraicPoint> pts;
                 try {
-                    pts = common_zeros(d1, d2, grown, complete);
+                    pts = common_zeros(d1, d2, closed, complete);
                 } catch (const EliminationError&) {
                     continue;
                 }
@@ -231,13 +225,7 @@ bool algebraic_common_point(const LeafMesh& leaf, const FieldSet& fs, ExactIncid
                     if (equal.size() < 4)
                         continue;
                     four = true;
-                    bool inside = true;
-                    for (int ax = 0; ax < 2; ++ax) {
-                        const int lo = p.compare(ax, closed[std::size_t(2 * ax)]),
-                                  hi = p.compare(ax, closed[std::size_t(2 * ax + 1)]);
-                        inside = inside && (lo == 0 || lo == 1) && (hi == 0 || hi == -1);
-                    }
-                    if ((inside && !least) || (!inside && found_near))
+                    if (!least)
                         continue;
                     std::sort(equal.begin(), equal.end());
                     ExactIncidence e;
@@ -250,18 +238,15 @@ bool algebraic_common_point(const LeafMesh& leaf, const FieldSet& fs, ExactIncid
                     } else {
                         e.algebraic = std::make_shared<const AlgebraicPoint>(std::move(p));
                     }
-                    e.proved = inside;
                     out = std::move(e);
-                    if (inside)
-                        return true;
-                    found_near = true;
+                    return true;
                 }
                 if (complete && !four)
                     for (std::size_t j = 0; j < k; ++j)
                         if (!(triple >> j & 1u))
                             excluded.insert(triple | 1u << j);
             }
-    return found_near;
+    return false;
 }
 
 double angle(Point2 from, Point2 to) {
@@ -350,20 +335,45 @@ std::string incidence_key(const ExactIncidence& e) {
     return e.algebraic ? "a:" + e.algebraic->key() : e.x.str() + "," + e.y.str();
 }
 
-bool incidence_inside(const ExactIncidence& e, const std::array<double, 4>& domain) {
+namespace {
+// Whether the incidence's point lies in [lo, hi] (closed) or (lo, hi) (open) in each axis.
+bool incidence_in(const ExactIncidence& e, const std::array<Rational, 4>& b, bool closed) {
     for (int a = 0; a < 2; ++a) {
-        const Rational lo = Rational::from_double(domain[std::size_t(2 * a)]),
-                       hi = Rational::from_double(domain[std::size_t(2 * a + 1)]);
+        const Rational &lo = b[std::size_t(2 * a)], &hi = b[std::size_t(2 * a + 1)];
+        int s_lo, s_hi; // sign(coordinate - lo), sign(coordinate - hi)
         if (e.algebraic) {
-            if (e.algebraic->compare(a, lo) != 1 || e.algebraic->compare(a, hi) != -1)
+            s_lo = e.algebraic->compare(a, lo);
+            s_hi = e.algebraic->compare(a, hi);
+            if (s_lo == 2 || s_hi == 2)
                 return false;
         } else {
             const Rational& q = a == 0 ? e.x : e.y;
-            if (!(lo < q && q < hi))
-                return false;
+            s_lo = (q - lo).sign();
+            s_hi = (q - hi).sign();
         }
+        if (closed ? (s_lo < 0 || s_hi > 0) : (s_lo <= 0 || s_hi >= 0))
+            return false;
     }
     return true;
+}
+} // namespace
+
+bool incidence_inside(const ExactIncidence& e, const std::array<double, 4>& domain) {
+    std::array<Rational, 4> b;
+    for (std::size_t k = 0; k < 4; ++k)
+        b[k] = Rational::from_double(domain[k]);
+    return incidence_in(e, b, false);
+}
+
+bool incidence_near(const ExactIncidence& e, const Box& box) {
+    std::array<Rational, 4> b;
+    for (int a = 0; a < 2; ++a) {
+        const Rational lo = Rational::from_double(box.lo[std::size_t(a)]),
+                       hi = Rational::from_double(box.hi[std::size_t(a)]);
+        b[std::size_t(2 * a)] = lo - (hi - lo);
+        b[std::size_t(2 * a + 1)] = hi + (hi - lo);
+    }
+    return incidence_in(e, b, true);
 }
 
 bool mesh_leaf(const LeafMesh& leaf, int li, const SegmentMap& sm, const FieldSet& fs, double tol,
@@ -389,9 +399,19 @@ bool mesh_leaf(const LeafMesh& leaf, int li, const SegmentMap& sm, const FieldSe
                 ex = std::move(a);
         }
         v = Point2{0.5 * (box.lo[0] + box.hi[0]), 0.5 * (box.lo[1] + box.hi[1])};
-        if (ex && ex->proved && ex->p[0] > box.lo[0] && ex->p[0] < box.hi[0] &&
+        if (ex && ex->p[0] > box.lo[0] && ex->p[0] < box.hi[0] &&
             ex->p[1] > box.lo[1] && ex->p[1] < box.hi[1])
             v = ex->p;
+        // Where the labels change at a node that is no transition (the envelopes of two
+        // sides disagree at their common corner: a bisector through the corner, a tie there),
+        // the cell boundary passes through that node: the star takes it as a transition.
+        for (std::size_t k = 0; k < nodes.size(); ++k) {
+            const int before = lab[(k + nodes.size() - 1) % nodes.size()];
+            if (!nodes[k].transition && before != lab[k]) {
+                nodes[k].transition = true;
+                nodes[k].pair = {std::min(before, lab[k]), std::max(before, lab[k])};
+            }
+        }
         std::vector<int> sites;
         for (std::size_t k = 0; k < nodes.size(); ++k) {
             sites.push_back(lab[k]);
@@ -408,13 +428,9 @@ bool mesh_leaf(const LeafMesh& leaf, int li, const SegmentMap& sm, const FieldSe
             return false;
         for (const Arc& a : arcs)
             out.arcs.push_back({a.sites, a.pts});
-        if (ex && ex->proved) { // merged with the other leaves' by its exact point: one vertex
+        if (ex) // merged with the other leaves' by its exact point: one exact vertex
             out.incidences.push_back(*ex);
-        } else if (ex && sites.size() >= 3 && v) { // a junction near a point proved elsewhere
-            ex->sites = sites;
-            ex->junction = *v;
-            out.incidences.push_back(*ex);
-        } else if (sites.size() >= 3 && v)
+        else if (sites.size() >= 3 && v)
             out.vertex = Vertex{*v, sites, Certificate::unresolved};
         return true;
     }

@@ -17,7 +17,9 @@
 //   boundary (graph bisectors have no loops), so this finds them all.
 // - A fallback leaf (not proved simple at the size limit) is meshed as a star from its centre,
 //   which keeps the tiling; its centre becomes an `unresolved` vertex when three or more
-//   sites meet there. Unless its fields are explicit and four or more of them take, exactly
+//   sites meet there. Where its boundary's label changes at a node that is no transition
+//   (the envelopes of two sides disagree at their common corner: a bisector through the
+//   corner), the star takes that node as a transition of the two sites. Unless its fields are explicit and four or more of them take, exactly
 //   in Q, their least value at the simplest rational point of the closed leaf (the fraction
 //   of least denominator in each coordinate range: where symmetric configurations and
 //   rational inputs have their degenerate vertices): that point is then an exact vertex of
@@ -25,13 +27,14 @@
 //   the exact leaves'), and the star is drawn from it when it lies inside the leaf. The
 //   cells around it are that star: within the leaf's size of the curves, not traced.
 //   Otherwise (four or more explicit fields) the exact rung searches the common zeros of
-//   f_a - f_b and f_a - f_c, for each triple of the leaf's fields, in the leaf grown by its
-//   width on every side, as algebraic points (certify/exact/algebraic_point.hpp): a point
-//   where, decided exactly, four or more of the leaf's fields are equal is a degenerate
-//   vertex when it lies in the closed leaf and every other field of the leaf is larger there
-//   (proved; the fields outside the leaf are dominated on it). Found only outside the leaf,
-//   it is the leaf's star junction, within the leaf's size of it (`proved` false): the
-//   merge drops that junction when a neighbour proves the point with all its sites.
+//   f_a - f_b and f_a - f_c in the closed leaf, for each triple of the leaf's fields, as
+//   algebraic points (certify/exact/algebraic_point.hpp): a point where, decided exactly,
+//   four or more of the leaf's fields are equal and every other field of the leaf is larger
+//   is a degenerate vertex (the fields outside the leaf are dominated on it), output as an
+//   incidence keyed by the point's canonical description. A fallback star near such a vertex
+//   (the vertex in the leaf grown by its width on every side: incidence_near) whose sites
+//   are among the vertex's is that vertex, drawn within the leaf's size: the merge drops its
+//   unresolved junction.
 // - Exact leaves (LeafMesh::exact) are meshed by mesh_linear_leaf (degenerate.hpp), not here.
 // - Returns false if the leaf's data are inconsistent (the caller splits it, or at the limit
 //   meshes it as a fallback).
@@ -61,11 +64,7 @@ struct ArcPolyline {
 
 /// An exact point of an exact leaf (degenerate.hpp) with the sites of the leaf's cells that
 /// contain it; `p` is the double the leaf used for it. A fallback leaf's degenerate vertex at
-/// an irrational point carries it as `algebraic` (x, y unused), merged over leaves by its
-/// canonical key. `proved` false: a fallback leaf near such a point (within its own size)
-/// that does not contain it; `sites` are then its star's, drawn at `junction`, which
-/// becomes an `unresolved` vertex unless a leaf that contains the point proves it with all
-/// these sites (incidence_key equal).
+/// an irrational point carries it as `algebraic` (x, y unused).
 struct ExactIncidence {
     ExactIncidence() = default;
     ExactIncidence(Rational x_, Rational y_, Point2 p_, std::vector<int> sites_)
@@ -75,14 +74,14 @@ struct ExactIncidence {
     Point2 p{0, 0};
     std::vector<int> sites; ///< ascending
     std::shared_ptr<const AlgebraicPoint> algebraic;
-    bool proved = true;
-    Point2 junction{0, 0};
 };
 
 /// Equal for incidences of the same exact point (rational coordinates, or the algebraic key).
 std::string incidence_key(const ExactIncidence& e);
 /// Whether the incidence's point lies inside the open domain (xmin, xmax, ymin, ymax), exactly.
 bool incidence_inside(const ExactIncidence& e, const std::array<double, 4>& domain);
+/// Whether it lies in `box` grown by the box's width on every side (closed), exactly.
+bool incidence_near(const ExactIncidence& e, const Box& box);
 
 struct LeafOutput {
     std::vector<LabelledPolygon> polygons;

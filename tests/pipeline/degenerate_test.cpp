@@ -345,7 +345,12 @@ TEST_CASE("curved bisectors meeting at an irrational point", "[pipeline][degener
             {"type": "lp", "p": [2, -2], "exponent": 4}, {"type": "lp", "p": [-2, -2], "exponent": 4})",
          {8, 24, 32, 31}, -2, -1.9, false, "[-2.3, 2.7, -3, 2]"},
     };
-    for (const Case& c : cases) {
+    // The first again in a domain that puts the mirror line through the corners of the boxes
+    // (and along their diagonals): the fallback stars meet the envelopes' ties at corners.
+    std::vector<Case> all(std::begin(cases), std::end(cases));
+    all.push_back(all[0]);
+    all.back().domain = "[-2, 2, -2, 2]";
+    for (const Case& c : all) {
         std::string json = head + c.sites + "]}";
         if (c.domain)
             json = std::string(R"({"domain": )") + c.domain +
@@ -380,6 +385,7 @@ TEST_CASE("curved bisectors meeting at an irrational point", "[pipeline][degener
         }
         CHECK(exact == 1);
         CHECK(d.stats.unresolved == 0);
+        CHECK(d.stats.unmeshed_leaves == 0);
         CHECK(d.stats.escalations_exact >= 1);
         check_diagram_against_fields(s, d, 4000, test_seed(80));
     }
