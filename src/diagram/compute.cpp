@@ -171,6 +171,21 @@ Diagram compute_diagram(const Scene& scene, const DiagramOptions& opt) {
             break;
     }
     const auto tr = std::chrono::steady_clock::now();
+    // What only the meshing needed goes before the assembly, which is where the peak of memory
+    // was: the side segments and the leaves' bisector data (their boxes and fields stay, for
+    // the statistics).
+    {
+        long certified_by_ladder = 0;
+        for (const Segment& s : sm.segments)
+            certified_by_ladder += s.on_ladder;
+        d.stats.ladder_envelopes = certified_by_ladder;
+        sm = SegmentMap{};
+        for (LeafMesh& l : sub.leaves) {
+            l.pairs = {};
+            l.zeros = {};
+            l.arcs = {};
+        }
+    }
     // Exact incidences of all exact leaves, merged by exact point: three or more sites meet
     // there (inside the domain) make one vertex.
     long ball_vertices = 0; // three-site ones proved on balls (counted in escalations.ball)
@@ -227,6 +242,8 @@ Diagram compute_diagram(const Scene& scene, const DiagramOptions& opt) {
     std::sort(d.vertices.begin(), d.vertices.end(),
               [](const Vertex& a, const Vertex& b) { return a.p < b.p; });
     d.cells = assemble_cells(out, scene.sites.size());
+    for (LeafOutput& lo : out)
+        lo.polygons = {}; // in the cells now
     d.edges = assemble_edges(out, d.vertices);
     d.stats.boxes = sub.boxes;
     d.stats.leaves = sub.leaf_count;
@@ -247,8 +264,6 @@ Diagram compute_diagram(const Scene& scene, const DiagramOptions& opt) {
     // final subdivision that they certified.
     d.stats.escalations_ball += envelope_counts.ball + ball_vertices;
     d.stats.ladder_undecided += envelope_counts.undecided;
-    for (const Segment& s : sm.segments)
-        d.stats.ladder_envelopes += s.on_ladder;
     for (const Vertex& v : d.vertices)
         d.stats.unresolved += v.certificate == Certificate::unresolved;
     for (std::size_t i = 0; i < unmeshed.size(); ++i)

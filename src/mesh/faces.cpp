@@ -8,7 +8,9 @@
 #include <flint/fmpq.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <optional>
 #include <set>
 
 namespace algvor {
@@ -72,11 +74,35 @@ bool bisector_point(const FieldSet& fs, int a, int b, int axis, double g, const 
     return true;
 }
 
+// The partial derivatives of the bisector f_a - f_b over the leaf's box, made on first use:
+// only arcs whose slope enclosure over the whole box is too wide for the tolerance need them
+// (never a linear bisector). The fields' patches are made afresh on the box: any enclosure
+// of the same polynomials serves.
+class BisectorDerivatives {
+  public:
+    BisectorDerivatives(const FieldSet& fs, int site_a, int site_b, const Box& box)
+        : fs_(fs), a_(site_a), b_(site_b), box_(box) {}
+    const std::array<Patch, 2>& get() {
+        if (!d_) {
+            const Patch diff = sub(fs_.fields[std::size_t(a_)]->on_box(box_),
+                                   fs_.fields[std::size_t(b_)]->on_box(box_));
+            d_ = {derivative(diff, 0, box_.width(0)), derivative(diff, 1, box_.width(1))};
+        }
+        return *d_;
+    }
+
+  private:
+    const FieldSet& fs_;
+    int a_, b_;
+    const Box& box_;
+    std::optional<std::array<Patch, 2>> d_;
+};
+
 // Enclosure of the slope g' of the bisector graph (over lp.axis) on the sub-box spanned by
 // two of its points: the derivative patches evaluated over that parameter range, or for a
 // pair tracked by enclosures the gradient of the difference over that sub-box.
 Interval local_slope(const FieldSet& fs, int site_a, int site_b, const LeafPair& lp,
-                     const Box& box, Point2 p0, Point2 p1) {
+                     BisectorDerivatives& derivatives, const Box& box, Point2 p0, Point2 p1) {
     Interval t[2];
     for (int a = 0; a < 2; ++a) {
         const double w = box.width(a);
@@ -100,8 +126,9 @@ Interval local_slope(const FieldSet& fs, int site_a, int site_b, const LeafPair&
         gx = e.gradient[0];
         gy = e.gradient[1];
     } else {
-        gx = evaluate_range(lp.dx, t);
-        gy = evaluate_range(lp.dy, t);
+        const std::array<Patch, 2>& d = derivatives.get();
+        gx = evaluate_range(d[0], t);
+        gy = evaluate_range(d[1], t);
     }
     UpwardRounding g;
     return lp.axis == 0 ? ineg(idiv(gx, gy)) : ineg(idiv(gy, gx));
@@ -111,14 +138,14 @@ Interval local_slope(const FieldSet& fs, int site_a, int site_b, const LeafPair&
 // either its slope enclosure S bounds the deviation from the chord by |S| (g1 - g0) / 2, or
 // the piece is monotone (S of one sign), so it lies in the bounding box of its ends, whose
 // smaller side bounds the deviation.
-void refine(const FieldSet& fs, int a, int b, const LeafPair& lp, const Box& box, double tol,
-            Point2 p0, Point2 p1, int depth, std::vector<Point2>& out) {
+void refine(const FieldSet& fs, int a, int b, const LeafPair& lp, BisectorDerivatives& derivatives,
+            const Box& box, double tol, Point2 p0, Point2 p1, int depth, std::vector<Point2>& out) {
     const int axis = lp.axis;
     const double g0 = p0[std::size_t(axis)], g1 = p1[std::size_t(axis)];
     const double span = std::fabs(g1 - g0);
     bool ok = span * lp.slope_width * 0.5 <= tol;
     if (!ok) {
-        const Interval S = local_slope(fs, a, b, lp, box, p0, p1);
+        const Interval S = local_slope(fs, a, b, lp, derivatives, box, p0, p1);
         const double w = S.hi - S.lo;
         const bool monotone = S.lo > 0 || S.hi < 0;
         const double side = std::min(std::fabs(p1[0] - p0[0]), std::fabs(p1[1] - p0[1]));
@@ -127,8 +154,8 @@ void refine(const FieldSet& fs, int a, int b, const LeafPair& lp, const Box& box
     Point2 pm;
     if (!ok && depth < 16 && bisector_point(fs, a, b, axis, 0.5 * (g0 + g1), box,
                                                 lp.enclosures ? 0x1p-30 : 0x1p-40, pm)) {
-        refine(fs, a, b, lp, box, tol, p0, pm, depth + 1, out);
-        refine(fs, a, b, lp, box, tol, pm, p1, depth + 1, out);
+        refine(fs, a, b, lp, derivatives, box, tol, p0, pm, depth + 1, out);
+        refine(fs, a, b, lp, derivatives, box, tol, pm, p1, depth + 1, out);
         return;
     }
     out.push_back(p1);
@@ -473,6 +500,7 @@ bool mesh_leaf(const LeafMesh& leaf, int li, const SegmentMap& sm, const FieldSe
         const int n1 = la.z1 >= 0 ? zero_node[std::size_t(la.z1)] : -1;
         const LeafPair& lp = leaf.pairs[std::size_t(la.pair)];
         const int sa = leaf.fields[std::size_t(lp.a)], sb = leaf.fields[std::size_t(lp.b)];
+        BisectorDerivatives derivatives(fs, sa, sb, box);
         Arc arc;
         arc.sites = {std::min(sa, sb), std::max(sa, sb)};
         if (la.z1 >= 0) {
@@ -483,7 +511,7 @@ bool mesh_leaf(const LeafMesh& leaf, int li, const SegmentMap& sm, const FieldSe
             arc.from = n0;
             arc.to = n1;
             arc.pts.push_back(nodes[std::size_t(n0)].p);
-            refine(fs, sa, sb, lp, box, tol, nodes[std::size_t(n0)].p, nodes[std::size_t(n1)].p, 0,
+            refine(fs, sa, sb, lp, derivatives, box, tol, nodes[std::size_t(n0)].p, nodes[std::size_t(n1)].p, 0,
                    arc.pts);
             arc.pts.back() = nodes[std::size_t(n1)].p;
         } else {
@@ -492,7 +520,7 @@ bool mesh_leaf(const LeafMesh& leaf, int li, const SegmentMap& sm, const FieldSe
             arc.from = n0;
             arc.to = -1;
             arc.pts.push_back(nodes[std::size_t(n0)].p);
-            refine(fs, sa, sb, lp, box, tol, nodes[std::size_t(n0)].p, *v, 0, arc.pts);
+            refine(fs, sa, sb, lp, derivatives, box, tol, nodes[std::size_t(n0)].p, *v, 0, arc.pts);
             arc.pts.back() = *v;
             ++vertex_arcs;
         }

@@ -175,8 +175,6 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields,
             if (generic) {
                 gx = enc[i][j].gradient[0];
                 gy = enc[i][j].gradient[1];
-                dx = constant_patch(gx, 2);
-                dy = constant_patch(gy, 2);
             } else {
                 dx = derivative(b, 0, w[0]);
                 dy = derivative(b, 1, w[1]);
@@ -208,8 +206,6 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields,
             } else {
                 return false; // not a graph over either axis: split
             }
-            lp.dx = dx;
-            lp.dy = dy;
             lp.enclosures = generic;
             const int pair = int(out.pairs.size());
             out.pairs.push_back(lp);

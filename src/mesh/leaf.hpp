@@ -34,10 +34,11 @@ struct LeafPair {
     int a = 0, b = 0;       ///< indices into LeafMesh::fields, a < b
     int axis = 0;           ///< the bisector is a graph over this axis (0: y = g(x))
     double slope_width = 0; ///< width of the enclosure of g' over the box
-    Patch dx, dy;           ///< partial derivatives of the bisector over the box
-    /// Tracked through range and gradient enclosures (an implicit field takes part): dx and
-    /// dy are then constant patches of the box's gradient enclosure, and finer slopes come
-    /// from enclose_difference on sub-boxes (fields/difference.hpp).
+    /// Tracked through range and gradient enclosures (an implicit field takes part): finer
+    /// slopes come from enclose_difference on sub-boxes (fields/difference.hpp); otherwise
+    /// from the derivative patches of the bisector, which the meshing remakes for the arcs
+    /// that need them (not kept here: two patches per pair were a fifth of the peak memory,
+    /// and linear bisectors, the most common, never need them).
     bool enclosures = false;
 };
 
