@@ -2,8 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
-#include <map>
+#include <tuple>
 #include <unordered_map>
 
 namespace algvor {
@@ -235,17 +236,20 @@ std::vector<Edge> assemble_edges(const std::vector<LeafOutput>& leaves,
     std::unordered_map<PointKey, bool, Hash> is_vertex;
     for (const Vertex& v : vertices)
         is_vertex[key(v.p)] = true;
-    // End points per (pair, point).
-    std::map<std::tuple<int, int, std::uint64_t, std::uint64_t>, std::vector<std::size_t>> ends;
-    auto end_key = [&](std::size_t i, bool last) {
-        const Point2 p = last ? arcs[i].pts->back() : arcs[i].pts->front();
+    // End points per (pair, point): a sorted array, searched by binary search (a tree map of
+    // vectors cost a third of the assembly's time and two heap blocks per end).
+    using EndKey = std::tuple<int, int, std::uint64_t, std::uint64_t>;
+    auto end_key = [&](std::size_t i, Point2 p) {
         const PointKey k = key(p);
-        return std::make_tuple(arcs[i].sites[0], arcs[i].sites[1], k.x, k.y);
+        return EndKey{arcs[i].sites[0], arcs[i].sites[1], k.x, k.y};
     };
+    std::vector<std::pair<EndKey, std::size_t>> ends;
+    ends.reserve(2 * arcs.size());
     for (std::size_t i = 0; i < arcs.size(); ++i) {
-        ends[end_key(i, false)].push_back(i);
-        ends[end_key(i, true)].push_back(i);
+        ends.push_back({end_key(i, arcs[i].pts->front()), i});
+        ends.push_back({end_key(i, arcs[i].pts->back()), i});
     }
+    std::sort(ends.begin(), ends.end());
     std::vector<bool> used(arcs.size(), false);
     std::vector<Edge> out;
     // The unused arc of the same pair that continues at p, if exactly one does and p is not a
@@ -253,14 +257,18 @@ std::vector<Edge> assemble_edges(const std::vector<LeafOutput>& leaves,
     auto other_at = [&](std::size_t i, Point2 p) -> long {
         if (is_vertex.count(key(p)))
             return -1;
-        const PointKey k = key(p);
-        const auto& v = ends[std::make_tuple(arcs[i].sites[0], arcs[i].sites[1], k.x, k.y)];
-        if (v.size() != 2)
+        const EndKey k = end_key(i, p);
+        const auto lo = std::lower_bound(
+            ends.begin(), ends.end(), k,
+            [](const std::pair<EndKey, std::size_t>& e, const EndKey& x) { return e.first < x; });
+        if (ends.end() - lo < 2 || lo[0].first != k || lo[1].first != k ||
+            (ends.end() - lo > 2 && lo[2].first == k))
             return -1;
-        if (!used[v[0]] && used[v[1]])
-            return long(v[0]);
-        if (!used[v[1]] && used[v[0]])
-            return long(v[1]);
+        const std::size_t v0 = lo[0].second, v1 = lo[1].second;
+        if (!used[v0] && used[v1])
+            return long(v0);
+        if (!used[v1] && used[v0])
+            return long(v1);
         return -1;
     };
     for (std::size_t i0 = 0; i0 < arcs.size(); ++i0) {
@@ -268,26 +276,36 @@ std::vector<Edge> assemble_edges(const std::vector<LeafOutput>& leaves,
             continue;
         used[i0] = true;
         std::vector<Point2> pts(*arcs[i0].pts);
-        // Extend forward from the last point, then backward from the first.
-        for (int dir = 0; dir < 2; ++dir) {
-            while (true) {
-                const Point2 p = dir == 0 ? pts.back() : pts.front();
-                const long j = other_at(i0, p);
-                if (j < 0)
-                    break;
-                used[std::size_t(j)] = true;
-                std::vector<Point2> q(*arcs[std::size_t(j)].pts);
-                if (dir == 0) {
-                    if (q.front() != p)
-                        std::reverse(q.begin(), q.end());
-                    pts.insert(pts.end(), q.begin() + 1, q.end());
-                } else {
-                    if (q.back() != p)
-                        std::reverse(q.begin(), q.end());
-                    pts.insert(pts.begin(), q.begin(), q.end() - 1);
-                }
-            }
+        // Extend forward from the last point, then backward from the first; the backward
+        // pieces are gathered in reverse and put in front once.
+        while (true) {
+            const Point2 p = pts.back();
+            const long j = other_at(i0, p);
+            if (j < 0)
+                break;
+            used[std::size_t(j)] = true;
+            const std::vector<Point2>& q = *arcs[std::size_t(j)].pts;
+            if (q.front() == p)
+                pts.insert(pts.end(), q.begin() + 1, q.end());
+            else
+                pts.insert(pts.end(), q.rbegin() + 1, q.rend());
         }
+        std::vector<Point2> before; // the points before pts.front(), nearest first
+        Point2 first = pts.front();
+        while (true) {
+            const long j = other_at(i0, first);
+            if (j < 0)
+                break;
+            used[std::size_t(j)] = true;
+            const std::vector<Point2>& q = *arcs[std::size_t(j)].pts;
+            if (q.back() == first)
+                before.insert(before.end(), q.rbegin() + 1, q.rend());
+            else
+                before.insert(before.end(), q.begin() + 1, q.end());
+            first = before.back();
+        }
+        if (!before.empty())
+            pts.insert(pts.begin(), before.rbegin(), before.rend());
         out.push_back({arcs[i0].sites, std::move(pts)});
     }
     std::sort(out.begin(), out.end(), [](const Edge& a, const Edge& b) {
