@@ -280,9 +280,13 @@ double angle(Point2 from, Point2 to) {
     return std::atan2(to[1] - from[1], to[0] - from[0]);
 }
 
-// Traces the faces with the cell on the left; false on inconsistency.
+// Traces the faces with the cell on the left; false on inconsistency. `star`: every arc is a
+// segment from its boundary node to the vertex, and the arcs are ordered around the vertex
+// as their nodes are along the boundary (counter-clockwise: the same cyclic order as by
+// angle, also where an envelope's cuts along a side came out of order by rounding).
 bool trace(const std::vector<Node>& nodes, const std::vector<int>& lab,
-           const std::vector<Arc>& arcs, const std::optional<Point2>& v, LeafOutput& out) {
+           const std::vector<Arc>& arcs, const std::optional<Point2>& v, bool star,
+           LeafOutput& out) {
     const std::size_t N = nodes.size();
     std::vector<int> at_vertex; // arcs ending at the vertex, sorted by angle at the vertex
     for (std::size_t k = 0; k < arcs.size(); ++k)
@@ -294,8 +298,13 @@ bool trace(const std::vector<Node>& nodes, const std::vector<int>& lab,
             const auto& pts = arcs[std::size_t(k)].pts;
             ang[std::size_t(k)] = angle(*v, pts[pts.size() - 2]);
         }
-    std::sort(at_vertex.begin(), at_vertex.end(),
-              [&](int x, int y) { return ang[std::size_t(x)] < ang[std::size_t(y)]; });
+    if (star)
+        std::sort(at_vertex.begin(), at_vertex.end(), [&](int x, int y) {
+            return arcs[std::size_t(x)].from < arcs[std::size_t(y)].from;
+        });
+    else
+        std::sort(at_vertex.begin(), at_vertex.end(),
+                  [&](int x, int y) { return ang[std::size_t(x)] < ang[std::size_t(y)]; });
     std::vector<bool> seen(N, false);
     for (std::size_t start = 0; start < N; ++start) {
         if (seen[start])
@@ -451,7 +460,7 @@ bool mesh_leaf(const LeafMesh& leaf, int li, const SegmentMap& sm, const FieldSe
         sites.erase(std::unique(sites.begin(), sites.end()), sites.end());
         if (arcs.empty())
             v.reset();
-        if (!trace(nodes, lab, arcs, v, out))
+        if (!trace(nodes, lab, arcs, v, true, out))
             return false;
         for (const Arc& a : arcs)
             out.arcs.push_back({a.sites, a.pts});
@@ -535,7 +544,7 @@ bool mesh_leaf(const LeafMesh& leaf, int li, const SegmentMap& sm, const FieldSe
             return false;
     if (leaf.has_vertex && vertex_arcs != 3)
         return false;
-    if (!trace(nodes, lab, arcs, v, out))
+    if (!trace(nodes, lab, arcs, v, false, out))
         return false;
     for (const Arc& a : arcs)
         out.arcs.push_back({a.sites, a.pts});

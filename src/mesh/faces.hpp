@@ -19,7 +19,9 @@
 //   which keeps the tiling; its centre becomes an `unresolved` vertex when three or more
 //   sites meet there. Where its boundary's label changes at a node that is no transition
 //   (the envelopes of two sides disagree at their common corner: a bisector through the
-//   corner), the star takes that node as a transition of the two sites. Unless its fields are explicit and four or more of them take, exactly
+//   corner), the star takes that node as a transition of the two sites; its arcs are ordered
+//   around the centre as their nodes are along the boundary (an envelope's cuts next to a
+//   four-fold tie on a side can come out of order by rounding). Unless its fields are explicit and four or more of them take, exactly
 //   in Q, their least value at the simplest rational point of the closed leaf (the fraction
 //   of least denominator in each coordinate range: where symmetric configurations and
 //   rational inputs have their degenerate vertices): that point is then an exact vertex of

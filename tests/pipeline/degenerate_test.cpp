@@ -21,6 +21,7 @@
 //   anisotropic sites of different M, polynomial fields; and one symmetric about x = 0, whose
 //   point only the y-route settles): one exact vertex of four at the root of the univariate
 //   equation written out by hand below, no unresolved vertex; moved by 2^-30, no exact one.
+//   Polynomial fields meeting at (+-sqrt 2, 0) on a split line: each vertex once.
 // - On random scenes most decisions stay at the double level.
 #include "pipeline_support.hpp"
 
@@ -388,6 +389,29 @@ TEST_CASE("curved bisectors meeting at an irrational point", "[pipeline][degener
         CHECK(d.stats.unmeshed_leaves == 0);
         CHECK(d.stats.escalations_exact >= 1);
         check_diagram_against_fields(s, d, 4000, test_seed(80));
+    }
+    {
+        // f_i = (x - 1.4)^2 + y^2 + k_i (x^2 - 2) + l_i y: all four equal at (+-sqrt 2, 0), on
+        // the split line y = 0 of the domain, between two leaves, whose envelopes along it
+        // meet the four-fold tie. Each vertex comes out once, from both leaves' proofs.
+        const Scene s = algvor::parse_scene(
+            R"({"domain": [-2.1, 1.9, -2, 2], "eps": 0.001, "max_box": 0.05, "sites": [
+            {"type": "polynomial", "f": "(x-1.4)^2 + y^2 + 0.1*(x^2-2) + 0.3*y"},
+            {"type": "polynomial", "f": "(x-1.4)^2 + y^2 - 0.1*(x^2-2) + 0.2*y"},
+            {"type": "polynomial", "f": "(x-1.4)^2 + y^2 + 0.2*(x^2-2) - 0.3*y"},
+            {"type": "polynomial", "f": "(x-1.4)^2 + y^2 - 0.2*(x^2-2) - 0.2*y"}]})");
+        const Diagram d = algvor::compute_diagram(s, {});
+        REQUIRE(d.vertices.size() == 2);
+        for (int k = 0; k < 2; ++k) {
+            const algvor::Vertex& v = d.vertices[std::size_t(k)];
+            CHECK(v.sites == std::vector<int>{0, 1, 2, 3});
+            CHECK(v.certificate == algvor::Certificate::exact);
+            CHECK(std::fabs(v.p[0] - (k ? 1 : -1) * std::sqrt(2.0)) <= 1e-15);
+            CHECK(v.p[1] == 0);
+        }
+        CHECK(d.stats.unresolved == 0);
+        CHECK(d.stats.unmeshed_leaves == 0);
+        check_diagram_against_fields(s, d, 4000, test_seed(82));
     }
     // b moved by 2^-30: the four no longer meet; no exact vertex is claimed. (The two
     // three-site vertices, about 1e-9 apart, share one fallback leaf of eps / 256: one
