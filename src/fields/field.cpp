@@ -5,6 +5,8 @@
 #include "algebra/numeric/rounding.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <stdexcept>
 
 namespace algvor {
 
@@ -18,12 +20,69 @@ Grid<Interval> enclose_coefficients(const Polynomial& f) {
     return g;
 }
 
+// The Bernstein coefficients over [lo, hi] of (t - a)^p, a in `a`: (t - a) is the linear
+// (lo - a)(1 - u) + (hi - a) u of the unit parameter u, so the i-th coefficient of its p-th
+// power is (lo - a)^(p - i) (hi - a)^i. In interval arithmetic (the caller holds an
+// UpwardRounding guard): each coefficient is within about p ulps of its size on this
+// interval, whatever the size of the field elsewhere.
+void power_coefficients(int p, const Interval& a, double lo, double hi, Interval* out) {
+    const Interval t0 = isub(Interval::point(lo), a), t1 = isub(Interval::point(hi), a);
+    std::array<Interval, max_degree + 1> p0, p1;
+    p0[0] = p1[0] = Interval::point(1);
+    for (int j = 1; j <= p; ++j) {
+        p0[std::size_t(j)] = imul(p0[std::size_t(j - 1)], t0);
+        p1[std::size_t(j)] = imul(p1[std::size_t(j - 1)], t1);
+    }
+    for (int i = 0; i <= p; ++i)
+        out[i] = imul(p0[std::size_t(p - i)], p1[std::size_t(i)]);
+}
+
+// (x - a)^p as an interval, a in `a` (under the caller's UpwardRounding guard).
+Interval power_of_difference(int p, double x, const Interval& a) {
+    const Interval t = isub(Interval::point(x), a);
+    Interval r = Interval::point(1);
+    for (int j = 0; j < p; ++j)
+        r = imul(r, t);
+    return r;
+}
+
+// The patch whose enclosures are these intervals: midpoints, and the largest distance to an
+// end as the radius (under the caller's UpwardRounding guard, so rounded up).
+void set_from_intervals(Patch& out, const Interval* v) {
+    double rad = 0;
+    for (std::size_t k = 0; k < out.c.size(); ++k) {
+        if (!std::isfinite(v[k].lo) || !std::isfinite(v[k].hi))
+            throw std::overflow_error("l_p patch overflowed the double range");
+        const double m = 0.5 * v[k].lo + 0.5 * v[k].hi;
+        out.c[k] = m;
+        rad = std::max(rad, std::max(v[k].hi - m, m - v[k].lo));
+    }
+    out.rad = rad;
+}
+
 } // namespace
 
 PolynomialField::PolynomialField(Polynomial f) : f_(std::move(f)) {
     if (f_.nvars() != 2)
         throw std::invalid_argument("PolynomialField: a polynomial in x, y is needed");
     power_ = enclose_coefficients(f_);
+    // An l_p field (x - a)^p + (y - b)^p, p > 2: a and b from the coefficients of x^(p-1) and
+    // y^(p-1), the form confirmed exactly. (p = 2, points, keeps the interval route.)
+    {
+        const Grid<Rational> q = f_.dense();
+        const int p = q.deg[0];
+        if (p > 2 && q.deg[1] == p && q.at(p, 0) == Rational(1) && q.at(0, p) == Rational(1)) {
+            const Rational a = Rational(0) - q.at(p - 1, 0) / Rational(p),
+                           b = Rational(0) - q.at(0, p - 1) / Rational(p);
+            const Polynomial x = Polynomial::variable(2, 0), y = Polynomial::variable(2, 1);
+            if ((x - Polynomial(2, a)).pow(unsigned(p)) + (y - Polynomial(2, b)).pow(unsigned(p)) ==
+                f_) {
+                lp_ = p;
+                lp_a_ = {a.to_double_down(), a.to_double_up()};
+                lp_b_ = {b.to_double_down(), b.to_double_up()};
+            }
+        }
+    }
     // The partial derivatives' coefficients, exactly ((i + 1) c_{i+1,j} is a product of a
     // small integer and a rational), then enclosed.
     const Grid<Rational> q = f_.dense();
@@ -46,12 +105,31 @@ PolynomialField::PolynomialField(Polynomial f) : f_(std::move(f)) {
 BoxEnclosure PolynomialField::enclose(const Box& box) const {
     auto bounds = [](const Patch& p) { return Interval{min_bound(p), max_bound(p)}; };
     const std::array<double, 2> m = box_centre(box);
+    if (lp_ > 2) { // d/dx = p (x - a)^(p - 1): the hull of its Bernstein coefficients
+        std::array<Interval, 2> g;
+        UpwardRounding guard;
+        for (int axis = 0; axis < 2; ++axis) {
+            std::array<Interval, max_degree + 1> c;
+            power_coefficients(lp_ - 1, axis == 0 ? lp_a_ : lp_b_, box.lo[std::size_t(axis)],
+                               box.hi[std::size_t(axis)], c.data());
+            Interval h = c[0];
+            for (int i = 1; i < lp_; ++i)
+                h = ihull(h, c[std::size_t(i)]);
+            g[std::size_t(axis)] = imul_si(h, lp_);
+        }
+        return {bounds(on_box(box)), g, value(m[0], m[1])};
+    }
     return {bounds(on_box(box)),
             {bounds(from_power(dpower_[0], box)), bounds(from_power(dpower_[1], box))},
             value(m[0], m[1])};
 }
 
 Patch PolynomialField::on_box(const Box& box) const {
+    if (lp_ > 2) {
+        Patch out;
+        on_box_into(box, out);
+        return out;
+    }
     // Interval arithmetic through the Taylor shift loses digits that grow with the degree and
     // the box (an l_8 field on [-2, 2]^2: rad 1.6e-9 against values of 1e-7 near its site,
     // enough to stop every certificate there). Above degree 2 the conversion is exact, then
@@ -61,13 +139,50 @@ Patch PolynomialField::on_box(const Box& box) const {
     return from_power(power_, box);
 }
 
+void PolynomialField::on_box_into(const Box& box, Patch& out) const {
+    if (lp_ <= 2) {
+        out = on_box(box);
+        return;
+    }
+    // Closed form: coefficient (i, j) is X_i + Y_j, X and Y those of (x - a)^p, (y - b)^p.
+    std::array<Interval, max_degree + 1> X, Y;
+    UpwardRounding guard;
+    power_coefficients(lp_, lp_a_, box.lo[0], box.hi[0], X.data());
+    power_coefficients(lp_, lp_b_, box.lo[1], box.hi[1], Y.data());
+    out.reshape(2, {lp_, lp_, 0}); // keeps the storage when the shape is the same
+    double rad = 0;
+    for (int j = 0; j <= lp_; ++j)
+        for (int i = 0; i <= lp_; ++i) {
+            const Interval v = iadd(X[std::size_t(i)], Y[std::size_t(j)]);
+            if (!std::isfinite(v.lo) || !std::isfinite(v.hi))
+                throw std::overflow_error("l_p patch overflowed the double range");
+            const double m = 0.5 * v.lo + 0.5 * v.hi;
+            out.at(i, j) = m;
+            rad = std::max(rad, std::max(v.hi - m, m - v.lo));
+        }
+    out.rad = rad;
+}
+
 Patch PolynomialField::on_segment(int fixed_axis, double c, double lo, double hi) const {
+    if (lp_ > 2) { // (c - a)^p + (t - b)^p for x = c (fixed_axis 0), in closed form
+        std::array<Interval, max_degree + 1> T;
+        UpwardRounding guard;
+        const Interval C = power_of_difference(lp_, c, fixed_axis == 0 ? lp_a_ : lp_b_);
+        power_coefficients(lp_, fixed_axis == 0 ? lp_b_ : lp_a_, lo, hi, T.data());
+        for (int i = 0; i <= lp_; ++i)
+            T[std::size_t(i)] = iadd(C, T[std::size_t(i)]);
+        Patch out(1, {lp_, 0, 0});
+        set_from_intervals(out, T.data());
+        return out;
+    }
     // g(t) = f(c, t) or f(t, c): Horner in the fixed variable, in interval arithmetic.
     return from_power_on_line(power_, fixed_axis, c, lo, hi);
 }
 
 Interval PolynomialField::value(double x, double y) const {
     UpwardRounding guard;
+    if (lp_ > 2)
+        return iadd(power_of_difference(lp_, x, lp_a_), power_of_difference(lp_, y, lp_b_));
     const Interval X = Interval::point(x), Y = Interval::point(y);
     Interval acc{0, 0};
     for (int j = power_.deg[1]; j >= 0; --j) {

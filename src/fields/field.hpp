@@ -18,6 +18,13 @@
 // - `PolynomialField` is every explicit field (point, lp, anisotropic, power, moebius,
 //   polynomial): its exact polynomial, and enclosures of its monomial coefficients from
 //   which all double-level patches are built (rigorously, in interval arithmetic).
+// - An l_p field (x - a)^p + (y - b)^p with p > 2 (found in the exact polynomial, whatever the
+//   site type) takes its patches, segment patches and values in closed form: over [lo, hi]
+//   the Bernstein coefficients of (x - a)^p are (lo - a)^(p - i) (hi - a)^i, computed in
+//   interval arithmetic, so the radius is a few ulps of the field's size on that box, not of
+//   its size on the root box (4^8 on [-2, 2]^2 for l_8, against 1e-8 between sites 0.2
+//   apart). `fresh_patches` says so: the subdivision then takes each box's patches from
+//   on_box instead of splitting its parent's (cheaper than a de Casteljau split, too).
 // - `make_fields` may subtract a polynomial that all fields share (for point sites |q|^2,
 //   leaving linear fields): the minimisation diagram is unchanged, the patches get cheaper.
 #pragma once
@@ -50,6 +57,8 @@ class Field {
     virtual int degree(int axis) const = 0;
     /// Bernstein enclosure over a 2-variable box.
     virtual Patch on_box(const Box& box) const = 0;
+    /// The same into `out`, whose storage it may reuse.
+    virtual void on_box_into(const Box& box, Patch& out) const { out = on_box(box); }
     /// 1-variable enclosure on the segment {x_fixed = c} x [lo, hi] of the other variable.
     virtual Patch on_segment(int fixed_axis, double c, double lo, double hi) const = 0;
     /// Enclosure of the value at a point.
@@ -62,6 +71,9 @@ class Field {
     /// Whether on_box/on_segment patches enclose one polynomial (so that their differences,
     /// derivatives and Bernstein roots are those of the field).
     virtual bool polynomial_patches() const { return true; }
+    /// Whether on_box is cheap and its radius relative to the field's size on the box (so
+    /// that a box's patch is better taken from on_box than split from its parent's).
+    virtual bool fresh_patches() const { return false; }
 };
 
 class PolynomialField final : public Field {
@@ -69,13 +81,18 @@ class PolynomialField final : public Field {
     explicit PolynomialField(Polynomial f);
     int degree(int axis) const override { return power_.deg[std::size_t(axis)]; }
     Patch on_box(const Box& box) const override;
+    void on_box_into(const Box& box, Patch& out) const override;
     Patch on_segment(int fixed_axis, double c, double lo, double hi) const override;
     Interval value(double x, double y) const override;
     const Polynomial& exact() const override { return f_; }
     BoxEnclosure enclose(const Box& box) const override;
+    bool fresh_patches() const override { return lp_ > 2; }
 
   private:
     Polynomial f_;
+    /// f_ = (x - a)^lp_ + (y - b)^lp_ with a in lp_a_, b in lp_b_; 0 when it is not.
+    int lp_ = 0;
+    Interval lp_a_, lp_b_;
     Grid<Interval> power_;  ///< enclosures of the monomial coefficients of f_
     Grid<Interval> dpower_[2]; ///< of its partial derivatives
 };

@@ -300,11 +300,12 @@ SubdivisionResult subdivide(const FieldSet& fs, const Box& domain, const Subdivi
         }
         for (std::size_t k = 0; k < count; ++k) {
             const Field& f = *fs.fields[std::size_t(ids[it.first + k])];
-            if (f.polynomial_patches()) {
+            if (f.polynomial_patches() && !f.fresh_patches()) {
                 split(pool[it.first + k], axis, pool[lo.first + k], pool[hi.first + k]);
-            } else { // a constant enclosure does not narrow by splitting: recompute it
-                pool[lo.first + k] = f.on_box(lo.box);
-                pool[hi.first + k] = f.on_box(hi.box);
+            } else { // a constant enclosure does not narrow by splitting, and a fresh patch
+                     // (l_p: closed form) is as cheap and its radius the box's own: recompute
+                f.on_box_into(lo.box, pool[lo.first + k]);
+                f.on_box_into(hi.box, pool[hi.first + k]);
             }
             ids[lo.first + k] = ids[hi.first + k] = ids[it.first + k];
         }
