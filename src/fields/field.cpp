@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace algvor {
@@ -46,6 +47,14 @@ Interval power_of_difference(int p, double x, const Interval& a) {
     return r;
 }
 
+// The radius of a closed-form patch is never 0, even where every operation was exact (dyadic
+// sites and boxes): with rad 0 the filter drops a field whose least value on the box equals
+// the others' largest only at one corner (four l_4 sites symmetric about 0 meet at a corner
+// of the split lines through 0), and the fallback leaves around such a corner then miss the
+// fields that meet there, which the exact test of degenerate vertices (mesh/faces.hpp)
+// needs. Patches split from the root never had rad 0 either. Any positive bound is valid.
+constexpr double least_rad = std::numeric_limits<double>::denorm_min();
+
 // The patch whose enclosures are these intervals: midpoints, and the largest distance to an
 // end as the radius (under the caller's UpwardRounding guard, so rounded up).
 void set_from_intervals(Patch& out, const Interval* v) {
@@ -57,7 +66,7 @@ void set_from_intervals(Patch& out, const Interval* v) {
         out.c[k] = m;
         rad = std::max(rad, std::max(v[k].hi - m, m - v[k].lo));
     }
-    out.rad = rad;
+    out.rad = std::max(rad, least_rad);
 }
 
 } // namespace
@@ -160,7 +169,7 @@ void PolynomialField::on_box_into(const Box& box, Patch& out) const {
             out.at(i, j) = m;
             rad = std::max(rad, std::max(v.hi - m, m - v.lo));
         }
-    out.rad = rad;
+    out.rad = std::max(rad, least_rad);
 }
 
 Patch PolynomialField::on_segment(int fixed_axis, double c, double lo, double hi) const {

@@ -73,23 +73,19 @@ TEST_CASE("random scenes of every field type tile the domain and agree with the 
     }
 }
 
-// lp8 (bisectors of degree 7) fails these checks, found by this suite (state of commit
-// 154a663): leaves that end up in no cell, slivers, unresolved vertices, and long runs. The
-// fixed scenes reproduce it; the random one follows --rng-seed.
+// lp8 (bisectors of degree 7) failed these checks until the l_p patches were taken in
+// closed form on every box (fields/field.hpp; before, their radius came from the root box):
 //   - random_scene_json("lp8", 20, 15470894517084673636, {-2, 2, -2, 2}): the cells' areas
-//     sum to 16 - 9.59e-7: the leaf [-0.509765625, -0.5087890625] x [-1.16015625,
-//     -1.1591796875] (side 2^-10, fields of sites 10 and 19) is in no cell (area 2^-20).
-//   - random_scene_json("lp8", 50, 1, {-2, 2, -2, 2}): cells 11 and 26 have a second
+//     summed to 16 - 9.59e-7: the leaf [-0.509765625, -0.5087890625] x [-1.16015625,
+//     -1.1591796875] (side 2^-10, fields of sites 10 and 19) was in no cell (area 2^-20).
+//   - random_scene_json("lp8", 50, 1, {-2, 2, -2, 2}): cells 11 and 26 had a second
 //     polygon, of area 7.7e-13 and 3.2e-12 (L8 cells are star-shaped: one polygon each).
-// Not run here (40 s or more):
-//   - random_scene_json("lp8", 100, 1, {-2, 2, -2, 2}): 41 s, 258 MB, areas summing to
-//     15.99990, 173 polygons for 100 cells, 7 unresolved vertices (at 5479e60: 71 unresolved;
-//     at 71008dd: std::bad_alloc after 163 s under a 6 GB address-space limit).
-//   - random_scene_json("lp8", 30, 2060719738337298211, {0, 3, -1, 0.5}) at 5479e60: about
-//     300 s, 1.1e-3 of the area lost, samples 0.008 (> 2 eps) from their cell's boundary in
-//     the wrong cell (cell 12 instead of 28 at (2.3058, -0.6813)).
+// They pass now (and the random case for --rng-seed 1 to 6); n = 400 is in lp8_test.cpp.
+// random_scene_json("lp8", 30, 2060719738337298211, {0, 3, -1, 0.5}) (at 5479e60: 300 s,
+// 1.1e-3 of the area lost, wrong samples) now takes 1 s: 2476 leaves, 0 unresolved, verify
+// 0 wrong of 20000 (algvor random ... --domain 0 3 -1 0.5, then diagram and verify).
 TEST_CASE("lp8 scenes tile the domain and agree with the exact argmin",
-          "[pipeline][tiling][lp8][!mayfail]") {
+          "[pipeline][tiling][lp8]") {
     SECTION("fixed: n=20, seed 15470894517084673636") {
         run_case({"lp8", 20, square}, 15470894517084673636ULL);
     }
@@ -163,6 +159,9 @@ TEST_CASE("scenes of polynomial sites given as text", "[pipeline][tiling][polyno
 // (2^-19 of area, between two l_6 sites whose side envelopes doubles could not certify; a
 // crossing 1e-5 from a segment's end was missing). Since the envelopes go to the ladder
 // (segments.hpp) it has none: every leaf is meshed, and the cells alone tile the domain.
+// Since l_p patches are taken in closed form (fields/field.hpp) the doubles certify those
+// envelopes themselves (no envelope goes to the ladder here any more; the ladder's own
+// cases are in coincident_test.cpp).
 TEST_CASE("leaves the fallback cannot mesh are counted with their area",
           "[pipeline][tiling][unmeshed]") {
     const Scene s = algvor::parse_scene(algvor::random_scene_json("mixed", 200, 7, square));
@@ -171,7 +170,6 @@ TEST_CASE("leaves the fallback cannot mesh are counted with their area",
                             << ", envelopes on the ladder " << d.stats.ladder_envelopes);
     CHECK(d.stats.unmeshed_leaves == 0);
     CHECK(d.stats.unmeshed_area == 0);
-    CHECK(d.stats.ladder_envelopes > 0); // the cure was used, not a lucky subdivision
     check_diagram_against_fields(s, d, 20000, 77);
     const algvor::VerifyReport v = algvor::verify_diagram(s, d, 20000, 78);
     INFO("verify_diagram: " << algvor::summary(v));
