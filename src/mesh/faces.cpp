@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <memory>
 #include <optional>
 #include <set>
 
@@ -74,19 +75,21 @@ bool bisector_point(const FieldSet& fs, int a, int b, int axis, double g, const 
     return true;
 }
 
-// The partial derivatives of the bisector f_a - f_b over the leaf's box, made on first use:
-// only arcs whose slope enclosure over the whole box is too wide for the tolerance need them
-// (never a linear bisector). The fields' patches are made afresh on the box: any enclosure
-// of the same polynomials serves.
+// The partial derivatives of the bisector f_a - f_b over the leaf's box: the leaf's own (a
+// curved bisector keeps them), or made on first use (only arcs whose slope enclosure over the
+// whole box is too wide for the tolerance need them). The fields' patches are then made
+// afresh on the box: any enclosure of the same polynomials serves.
 class BisectorDerivatives {
   public:
-    BisectorDerivatives(const FieldSet& fs, int site_a, int site_b, const Box& box)
-        : fs_(fs), a_(site_a), b_(site_b), box_(box) {}
+    BisectorDerivatives(const FieldSet& fs, int site_a, int site_b, const LeafPair& lp,
+                        const Box& box)
+        : fs_(fs), a_(site_a), b_(site_b), box_(box), d_(lp.derivatives) {}
     const std::array<Patch, 2>& get() {
         if (!d_) {
             const Patch diff = sub(fs_.fields[std::size_t(a_)]->on_box(box_),
                                    fs_.fields[std::size_t(b_)]->on_box(box_));
-            d_ = {derivative(diff, 0, box_.width(0)), derivative(diff, 1, box_.width(1))};
+            d_ = std::make_shared<const std::array<Patch, 2>>(std::array<Patch, 2>{
+                derivative(diff, 0, box_.width(0)), derivative(diff, 1, box_.width(1))});
         }
         return *d_;
     }
@@ -95,7 +98,7 @@ class BisectorDerivatives {
     const FieldSet& fs_;
     int a_, b_;
     const Box& box_;
-    std::optional<std::array<Patch, 2>> d_;
+    std::shared_ptr<const std::array<Patch, 2>> d_;
 };
 
 // Enclosure of the slope g' of the bisector graph (over lp.axis) on the sub-box spanned by
@@ -509,7 +512,7 @@ bool mesh_leaf(const LeafMesh& leaf, int li, const SegmentMap& sm, const FieldSe
         const int n1 = la.z1 >= 0 ? zero_node[std::size_t(la.z1)] : -1;
         const LeafPair& lp = leaf.pairs[std::size_t(la.pair)];
         const int sa = leaf.fields[std::size_t(lp.a)], sb = leaf.fields[std::size_t(lp.b)];
-        BisectorDerivatives derivatives(fs, sa, sb, box);
+        BisectorDerivatives derivatives(fs, sa, sb, lp, box);
         Arc arc;
         arc.sites = {std::min(sa, sb), std::max(sa, sb)};
         if (la.z1 >= 0) {

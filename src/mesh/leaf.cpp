@@ -195,18 +195,25 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields,
             LeafPair lp;
             lp.a = int(ia);
             lp.b = int(ib);
+            Interval slope;
             if (gy.lo > 0 || gy.hi < 0) {
                 lp.axis = 0;
-                const Interval s = neg_quotient(gx, gy);
-                lp.slope_width = s.width_up();
+                slope = neg_quotient(gx, gy);
             } else if (gx.lo > 0 || gx.hi < 0) {
                 lp.axis = 1;
-                const Interval s = neg_quotient(gy, gx);
-                lp.slope_width = s.width_up();
+                slope = neg_quotient(gy, gx);
             } else {
                 return false; // not a graph over either axis: split
             }
+            lp.slope_width = slope.width_up();
             lp.enclosures = generic;
+            // A curved bisector keeps its derivative patches: its slope's enclosure is wider
+            // than a linear one's, whose width is rounding and radius only (about 1e-12 of
+            // the slope on eps-boxes). The threshold decides cost, not results (see
+            // LeafPair::derivatives).
+            if (!generic && lp.slope_width > 0x1p-20 * std::max(1.0, std::fabs(slope.mid())))
+                lp.derivatives = std::make_shared<const std::array<Patch, 2>>(
+                    std::array<Patch, 2>{std::move(dx), std::move(dy)});
             const int pair = int(out.pairs.size());
             out.pairs.push_back(lp);
             bis.push_back({i, j});

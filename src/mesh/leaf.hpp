@@ -23,6 +23,8 @@
 #include "src/diagram/diagram.hpp"
 #include "src/fields/field.hpp"
 
+#include <array>
+#include <memory>
 #include <vector>
 
 namespace algvor {
@@ -36,10 +38,13 @@ struct LeafPair {
     double slope_width = 0; ///< width of the enclosure of g' over the box
     /// Tracked through range and gradient enclosures (an implicit field takes part): finer
     /// slopes come from enclose_difference on sub-boxes (fields/difference.hpp); otherwise
-    /// from the derivative patches of the bisector, which the meshing remakes for the arcs
-    /// that need them (not kept here: two patches per pair were a fifth of the peak memory,
-    /// and linear bisectors, the most common, never need them).
+    /// from the partial derivative patches of the bisector over the box.
     bool enclosures = false;
+    /// Those patches (d/dx, d/dy), kept only for a curved bisector, whose arcs the meshing
+    /// refines: a linear one's slope is known to rounding (two patches per pair were a fifth
+    /// of the peak memory on point scenes). Where they are not kept and still needed, the
+    /// meshing remakes them from the fields (slower: exact conversion above degree 2).
+    std::shared_ptr<const std::array<Patch, 2>> derivatives;
 };
 
 struct LeafZero {
