@@ -100,7 +100,7 @@ Krawczyk krawczyk(const Eval& F_at, const Box& box, const Interval J[2][2]) {
 
 bool analyze_leaf(const Box& box, const std::vector<int>& fields,
                   const std::vector<const Patch*>& patches, const FieldSet& fs, LeafMesh& out,
-                  const LeafLadder* ladder) {
+                  const LeafLadder* ladder, bool grown_vertex_test) {
     auto field = [&](std::size_t i) -> const Field& { return *fs.fields[std::size_t(fields[i])]; };
     // Pairs with an implicit field are tracked through range and gradient enclosures
     // (fields/difference.hpp): their patches are constants.
@@ -279,7 +279,46 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields,
                                            : evaluate(diff[i][j], box, m);
             }
         };
-        const Krawczyk kr = krawczyk(F_at, box, J);
+        Krawczyk kr = krawczyk(F_at, box, J);
+        // A vertex closer to the box's boundary than the width of K(X) (about the box's size
+        // times the spread of the Jacobian over it) fails the test on every box that holds
+        // it, down to the size limit: the split lines are fixed, so a vertex next to one stays
+        // next to the boundary of every box along it. Retried on the box grown by a quarter of
+        // its sides (patches of the grown box from the fields): a unique zero there,
+        // contracted to its tight enclosure, lies inside the box (the vertex), outside it
+        // (none here: a neighbour holds it), or still on the boundary (undecided).
+        if (kr.result == Krawczyk::undecided && grown_vertex_test &&
+            !by_enclosures(bis[0][0], bis[0][1]) && !by_enclosures(bis[1][0], bis[1][1])) {
+            Box big = box;
+            for (std::size_t a = 0; a < 2; ++a) {
+                const double g = 0.25 * box.width(int(a)); // exact: boxes are dyadic
+                big.lo[a] -= g;
+                big.hi[a] += g;
+            }
+            Patch d[2];
+            Interval Jb[2][2];
+            for (std::size_t c = 0; c < 2; ++c) {
+                const auto [i, j] = bis[c];
+                d[c] = sub(field(i).on_box(big), field(j).on_box(big));
+                for (int a = 0; a < 2; ++a)
+                    Jb[c][a] = bounds(derivative(d[c], a, big.width(a)));
+            }
+            auto F_big = [&](const double* m, Interval F[2]) {
+                for (std::size_t c = 0; c < 2; ++c)
+                    F[c] = evaluate(d[c], big, m);
+            };
+            const Krawczyk kb = krawczyk(F_big, big, Jb);
+            if (kb.result == Krawczyk::none) {
+                kr.result = Krawczyk::none;
+            } else if (kb.result == Krawczyk::unique) {
+                if (kb.x_lo > box.lo[0] && kb.x_hi < box.hi[0] && kb.y_lo > box.lo[1] &&
+                    kb.y_hi < box.hi[1])
+                    kr = kb;
+                else if (kb.x_hi < box.lo[0] || kb.x_lo > box.hi[0] || kb.y_hi < box.lo[1] ||
+                         kb.y_lo > box.hi[1])
+                    kr.result = Krawczyk::none;
+            }
+        }
         if (kr.result == Krawczyk::undecided)
             return false;
         if (kr.result == Krawczyk::unique) {

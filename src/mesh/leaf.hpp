@@ -10,7 +10,9 @@
 //     partial derivative of certain sign (it is a graph over one axis: no loops, no
 //     singular points), its crossings with the four sides are isolated (no cluster), and,
 //     for three fields, the common zero of b_ab and b_ac in the box is proved unique by the
-//     Krawczyk test or proved absent.
+//     Krawczyk test or proved absent. With `grown_vertex_test` (explicit fields, boxes at
+//     the size limit), a test that fails is retried on the box grown by a quarter of each
+//     side: a vertex next to the boundary is then proved inside or outside the box.
 //   It returns false when it cannot prove that: the caller splits the box (or, at eps, marks
 //   the leaf for the fallback).
 // - On success the LeafMesh holds the bisectors' zeros on the sides (certified intervals),
@@ -84,6 +86,6 @@ struct LeafLadder {
 /// On success fills `out` (dominated fields removed) and returns true.
 bool analyze_leaf(const Box& box, const std::vector<int>& fields,
                   const std::vector<const Patch*>& patches, const FieldSet& fs, LeafMesh& out,
-                  const LeafLadder* ladder = nullptr);
+                  const LeafLadder* ladder = nullptr, bool grown_vertex_test = false);
 
 } // namespace algvor

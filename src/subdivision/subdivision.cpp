@@ -223,8 +223,12 @@ SubdivisionResult subdivide(const FieldSet& fs, const Box& domain, const Subdivi
                 leaf_patches.clear();
                 for (std::size_t k = 0; k < count; ++k)
                     leaf_patches.push_back(&pool[it.first + k]);
-                if (!exact_forced && analyze_leaf(it.box, leaf_fields, leaf_patches, fs, mesh,
-                                                  size <= opt.eps ? opt.ladder : nullptr)) {
+                // At eps and below, a three-field vertex next to the boundary is retried on
+                // the grown box (leaf.hpp); not for a linear family (its exact rung decides).
+                if (!exact_forced &&
+                    analyze_leaf(it.box, leaf_fields, leaf_patches, fs, mesh,
+                                 size <= opt.eps ? opt.ladder : nullptr,
+                                 !opt.paper && size <= opt.eps && !linear)) {
                     is_leaf = true;
                 } else if (linear && (at_eps || exact_forced ||
                                       bisector_on_boundary(*opt.linear, it.box, leaf_fields) ||
