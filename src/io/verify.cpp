@@ -461,8 +461,9 @@ void taylor_upper(arf_t ub, const Jet& at_mid, const Ball& d2_on_T, const arf_t 
 /// error: it is small (about 2^(30 - prec) of the scale) unless a maximum was missed by the
 /// sampling, when the branch and bound stops at its depth limit and U stays wide.
 Ball convex_distance(const ConvexCurve& c, double x, double y, slong prec) {
-    // Where the maxima are, in doubles.
-    const int N = 64 * c.K;
+    // Where the maxima are, in doubles (K = 0, a support function that is a constant, is a
+    // circle: still sampled, its maximum is towards (x, y)).
+    const int N = 64 * std::max(c.K, 1);
     const double two_pi = 6.283185307179586;
     const double wxd = x - c.dcx, wyd = y - c.dcy;
     std::vector<double> ph(std::size_t(N), 0.0);

@@ -236,6 +236,24 @@ TEST_CASE("oracle: a support curve against its parametrization; [r, 0, 0] is a c
     CHECK(c.hi >= -0.375 - 1e-15);
 }
 
+// One coefficient only (no harmonic at all) is a circle too; the oracle once sampled zero
+// directions for it and crashed (QA: {"fourier": [0.5]} beside another support site).
+TEST_CASE("oracle: a support function with its constant term only is a circle", "[verify]") {
+    const Scene s = scene_of(
+        R"({"type": "support", "c": ["1/3", "1/5"], "fourier": ["3/8"]},
+           {"type": "circle", "c": ["1/3", "1/5"], "r": "3/8"})");
+    std::mt19937_64 rng(Catch::rngSeed() + 3);
+    std::uniform_real_distribution<double> U(-2, 2);
+    for (int i = 0; i < 50; ++i) {
+        const double x = U(rng), y = U(rng);
+        INFO("at (" << x << ", " << y << ")");
+        const Interval a = site_distance(s.sites[0], x, y), b = site_distance(s.sites[1], x, y);
+        CHECK(a.lo <= b.hi);
+        CHECK(b.lo <= a.hi);
+        CHECK(a.hi - a.lo <= 1e-14);
+    }
+}
+
 TEST_CASE("oracle: implicit sites are the smallest root z >= 0 of g", "[verify]") {
     const Scene s = scene_of(R"~({"type": "implicit", "g": "(x-0.2)^2 + (y-0.1)^2 - (z+0.05)^2"},
                                 {"type": "implicit", "g": "z^2 - x^2 - y^2"},
