@@ -141,12 +141,14 @@ Diagram compute_diagram(const Scene& scene, const DiagramOptions& opt) {
                 want_exact.clear();
                 if (mesh_linear_leaf(sub.leaves, int(i), sm, lf, out[i], want_exact))
                     continue;
+                // Only a neighbour not yet asked for makes a rerun worth it: one asked for
+                // already (or exact already) would leave this leaf skipped, and the rerun
+                // loop ends when nothing new is asked, so its area went missing silently.
                 bool asked = false;
                 for (int w : want_exact)
-                    if (linear(sub.leaves[std::size_t(w)]) && round < 8) {
-                        force_exact.insert(key(sub.leaves[std::size_t(w)]));
+                    if (linear(sub.leaves[std::size_t(w)]) && round < 8 &&
+                        force_exact.insert(key(sub.leaves[std::size_t(w)])).second)
                         asked = true;
-                    }
                 if (asked)
                     continue; // rerun with the neighbour exact
                 leaf.exact = false;

@@ -188,3 +188,18 @@ TEST_CASE("lp8 n = 100: every leaf meshed", "[pipeline][tiling][lp8][unmeshed]")
     CHECK(d.stats.unmeshed_leaves == 0);
     check_diagram_against_fields(s, d, 20000, 101);
 }
+
+// A vertex exactly at a dyadic corner, (0, 1), of two point sites and an l_4 site (all three
+// fields equal 1 there; found by QA). Two exact leaves of the point pair asked for an exact
+// neighbour that had been asked for already, were skipped for a rerun that the loop never made
+// (nothing new was asked), and left a hole of 7.3e-11 with no unmeshed leaf reported.
+TEST_CASE("a leaf waiting for an exact neighbour is never left out of the cells",
+          "[pipeline][tiling][unmeshed]") {
+    const Scene s = algvor::parse_scene(
+        R"({"domain": [-2, 2, -2, 2], "sites": [{"type": "point", "p": [1, 1]},
+            {"type": "lp", "p": [-1, 1], "exponent": 4}, {"type": "point", "p": [0, 0]}]})");
+    const Diagram d = algvor::compute_diagram(s, {});
+    CHECK(d.stats.unmeshed_leaves == 0);
+    CHECK(std::fabs(total_area(d) - 16) <= 1e-12);
+    check_diagram_against_fields(s, d, 20000, 91);
+}
