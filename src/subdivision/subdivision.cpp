@@ -22,8 +22,8 @@ struct Item {
 // hidden by it (a choice: only the cost depends on it, the ladder proves what it decides).
 // Differences of sites at distance d span about 2 d w on a box of side w, against a radius
 // of about 1e-16 of the fields' largest value (16 for points on [-2, 2]^2): at eps = 1e-3
-// only pairs closer than about 1e-10 meet it; l_8 fields (values to 4^8) meet it near their
-// flat bisectors, where splitting does not help either.
+// only pairs closer than about 1e-10 meet it. (l_8 fields, values to 4^8 on the root box,
+// met it near their flat bisectors until their patches were taken in closed form per box.)
 constexpr double hidden_factor = 64;
 
 // Whether the difference a - b is hidden by the radius: every control coefficient within

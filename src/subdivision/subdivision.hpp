@@ -34,8 +34,11 @@
 //   grows as the box shrinks. Both cells are kept however close the sites are (only equal
 //   fields are merged, scene.hpp): the bisector lies where it is, within eps, and a thin or
 //   half-plane cell is the right answer. Point, power and Moebius scenes without such pairs
-//   are unchanged; l_8 scenes meet the threshold near their flat bisectors (random lp8
-//   n = 50: about 770 decisions, 4% fewer leaves).
+//   are unchanged. (l_8 scenes met the threshold near their flat bisectors, about 770
+//   decisions for random lp8 n = 50, until l_p patches were taken in closed form on each
+//   box, with radii of their own size: none now.)
+// - Fields with `fresh_patches` (l_p, p > 2: fields/field.hpp) take each child's patch from
+//   on_box_into instead of splitting the parent's.
 // - Leaves come out in a deterministic order that depends only on the input.
 #pragma once
 
