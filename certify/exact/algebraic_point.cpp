@@ -354,6 +354,15 @@ void zeros_over(const Polynomial& f, const Polynomial& g, const std::array<Ratio
         settled = false;
         return;
     }
+    // Neither depends on the eliminated variable: Res is the empty Sylvester determinant, 1,
+    // whatever f and g are, so it cannot tell whether they share a root in the base. If they
+    // do (gcd not constant), f and g vanish on whole lines: nothing isolated, not settled.
+    // (Found by review: f = x^2 - 2, g = (x^2 - 2)(x + 3) was reported complete with no zero.)
+    if (f.degree(other) == 0 && g.degree(other) == 0) {
+        const Polynomial h = gcd(f, g);
+        settled = !h.is_zero() && h.degree(base) == 0;
+        return;
+    }
     const Polynomial R = resultant(f, g, other);
     QPoly r;
     if (!fmpq_mpoly_get_fmpq_poly(r.get(), R.get(), base, R.ctx()) || r.is_zero()) {
