@@ -343,6 +343,9 @@ bool other_coordinate(const AlgebraicCoordinate& base, const QPoly& rep,
 
 // The points found with `base` as the generating coordinate; `settled` false when some root
 // of the resultant in the box's base range had no linear gcd.
+// The largest degree of the field Q(x*) in which the gcd is computed (see zeros_over).
+constexpr long max_field_degree = 16;
+
 void zeros_over(const Polynomial& f, const Polynomial& g, const std::array<Rational, 4>& box,
                 int base, long max_resultant_degree, std::vector<AlgebraicPoint>& out,
                 std::set<std::string>& keys, bool& settled) {
@@ -381,6 +384,16 @@ void zeros_over(const Polynomial& f, const Polynomial& g, const std::array<Ratio
     for (const QPoly& m : factors(r)) {
         if (!may_vanish_on(m, b0, b1))
             continue; // no root in the box's range: not isolated at all
+        // Euclid in Q[t]/(m) lets the rational coefficients grow with deg m and the input's
+        // bits: a near-degenerate l_8 scene (four sites, one moved by 2^-30) has irreducible
+        // factors of degree about 49 and spent over 10 minutes here (review). A factor of
+        // higher degree that may vanish in the box's range is left unsettled (nothing
+        // claimed); the degenerate vertices of symmetric and rational inputs lie on factors of
+        // low degree (l_8 mirror pairs: 7).
+        if (m.degree() > max_field_degree) {
+            settled = false;
+            continue;
+        }
         if (!real_roots(m, roots)) {
             settled = false;
             continue;

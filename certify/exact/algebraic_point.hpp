@@ -27,7 +27,10 @@
 //   same key) are returned once. Cost grows fast with the degree of the resultant (factoring,
 //   root isolation, arithmetic in Q(x*)): a direction whose resultant has degree above
 //   `max_resultant_degree` (bounded first by the product of the total degrees) is not tried
-//   (incomplete). l_8 bisectors give degree 49, l_16 ones 225.
+//   (incomplete). l_8 bisectors give degree 49, l_16 ones 225. Nor is a root of an
+//   irreducible factor of degree above 16 (Euclid over that field grows too costly: minutes
+//   for near-degenerate l_8 sites); and where f and g both lack the eliminated variable,
+//   the direction is settled only if they have no common factor (their Res is 1).
 // - FLINT's elimination failures throw EliminationError (certify/exact/resultant.hpp).
 #pragma once
 

@@ -22,6 +22,9 @@
 //   point only the y-route settles): one exact vertex of four at the root of the univariate
 //   equation written out by hand below, no unresolved vertex; moved by 2^-30, no exact one.
 //   Polynomial fields meeting at (+-sqrt 2, 0) on a split line: each vertex once.
+// - l_6 and l_8 mirror pairs (exact vertex at the root computed in rationals), the l_8 one
+//   moved by 2^-30 (no exact vertex, in seconds), and an x <-> -x mirror whose point lies
+//   on the split line x = 0 (one vertex from the leaves on both sides).
 // - On random scenes most decisions stay at the double level.
 #include "pipeline_support.hpp"
 
@@ -424,6 +427,79 @@ TEST_CASE("curved bisectors meeting at an irrational point", "[pipeline][degener
     for (const algvor::Vertex& v : d.vertices)
         CHECK(v.certificate != algvor::Certificate::exact);
     check_diagram_against_fields(s, d, 4000, test_seed(81));
+}
+
+TEST_CASE("curved degenerate vertices: l_6 and l_8 mirror pairs, a split line through the point",
+          "[pipeline][degenerate]") {
+    // Review cases. On the diagonal, (t-1)^e + t^e = (t+1)^e + (t+3)^e: one exact vertex of
+    // four at its root in [-1, -0.9] (e = 6, 8; by bisection in exact rationals below).
+    auto root = [](int e) {
+        auto q = [e](const Rational& t) {
+            auto pw = [e](const Rational& b) {
+                Rational r(1);
+                for (int k = 0; k < e; ++k)
+                    r = r * b;
+                return r;
+            };
+            return pw(t - Rational(1)) + pw(t) - pw(t + Rational(1)) - pw(t + Rational(3));
+        };
+        Rational lo(-1), hi(-9, 10);
+        REQUIRE(q(lo).sign() * q(hi).sign() < 0);
+        for (int i = 0; i < 70; ++i) {
+            const Rational mid = (lo + hi) * Rational(1, 2);
+            (q(lo).sign() == q(mid).sign() ? lo : hi) = mid;
+        }
+        return lo.to_double_down();
+    };
+    auto scene = [](int e, const char* a0) {
+        const std::string ex = std::to_string(e);
+        return algvor::parse_scene(
+            std::string(R"({"domain": [-2.1, 1.9, -1.7, 2.3], "eps": 0.001, "max_box": 0.05, "sites": [)") +
+            R"({"type": "lp", "p": [)" + a0 + R"(, 0], "exponent": )" + ex + "}, " +
+            R"({"type": "lp", "p": [0, 1], "exponent": )" + ex + "}, " +
+            R"({"type": "lp", "p": [-1, -3], "exponent": )" + ex + "}, " +
+            R"({"type": "lp", "p": [-3, -1], "exponent": )" + ex + "}]}");
+    };
+    for (int e : {6, 8}) {
+        INFO("exponent " << e);
+        const Scene s = scene(e, "1");
+        const Diagram d = algvor::compute_diagram(s, {});
+        const double t = root(e);
+        REQUIRE(d.vertices.size() == 1);
+        CHECK(d.vertices[0].sites == std::vector<int>{0, 1, 2, 3});
+        CHECK(d.vertices[0].certificate == algvor::Certificate::exact);
+        CHECK(std::fabs(d.vertices[0].p[0] - t) <= 1e-14);
+        CHECK(std::fabs(d.vertices[0].p[1] - t) <= 1e-14);
+        CHECK(d.stats.unresolved == 0);
+        check_diagram_against_fields(s, d, 2000, test_seed(83));
+    }
+    {
+        // l_8 with a site moved by 2^-30: no degenerate vertex. The resultants' factors have
+        // degree about 49 and huge coefficients; Euclid over such a field took over 10 minutes
+        // in one fallback leaf before the search capped the field's degree (algebraic_point).
+        const Scene s = scene(8, R"("1.000000000931322574615478515625")");
+        const Diagram d = algvor::compute_diagram(s, {});
+        for (const algvor::Vertex& v : d.vertices)
+            CHECK(v.certificate != algvor::Certificate::exact);
+        CHECK(d.stats.time_total <= 120); // 3 s measured; was > 600 s
+        check_diagram_against_fields(s, d, 2000, test_seed(84));
+    }
+    {
+        // l_4 mirrored by x <-> -x in a domain whose split line x = 0 contains the point
+        // (0, t), 8 t^3 + 24 t^2 + 32 t + 31 = 0: the leaves on both sides prove it, one vertex.
+        const Scene s = algvor::parse_scene(
+            R"({"domain": [-2, 2, -3, 1], "eps": 0.001, "max_box": 0.05, "sites": [
+            {"type": "lp", "p": [1, 0], "exponent": 4}, {"type": "lp", "p": [-1, 0], "exponent": 4},
+            {"type": "lp", "p": [2, -2], "exponent": 4}, {"type": "lp", "p": [-2, -2], "exponent": 4}]})");
+        const Diagram d = algvor::compute_diagram(s, {});
+        REQUIRE(d.vertices.size() == 1);
+        CHECK(d.vertices[0].sites == std::vector<int>{0, 1, 2, 3});
+        CHECK(d.vertices[0].certificate == algvor::Certificate::exact);
+        CHECK(d.vertices[0].p[0] == 0);
+        CHECK(std::fabs(d.vertices[0].p[1] - -1.9679897057028197) <= 1e-14);
+        CHECK(d.stats.unresolved == 0);
+        check_diagram_against_fields(s, d, 2000, test_seed(85));
+    }
 }
 
 TEST_CASE("without the exact rung the grid stays unresolved", "[pipeline][degenerate]") {
