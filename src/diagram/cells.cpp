@@ -233,6 +233,39 @@ std::vector<Edge> assemble_edges(const std::vector<LeafOutput>& leaves,
         for (const ArcPolyline& a : lo.arcs)
             if (a.pts.size() >= 2 && a.pts.front() != a.pts.back())
                 arcs.push_back({a.sites, &a.pts});
+    // The same arc twice (a fallback star whose boundary holds one point as two nodes, both
+    // taken as transitions) is one piece of bisector: kept once, so that the pieces meeting at
+    // its ends still chain into one edge.
+    {
+        auto forward = [](const A& a) { return a.pts->front() < a.pts->back(); };
+        auto less = [&](const A& x, const A& y) {
+            if (x.sites != y.sites)
+                return x.sites < y.sites;
+            if (x.pts->size() != y.pts->size())
+                return x.pts->size() < y.pts->size();
+            const bool fx = forward(x), fy = forward(y);
+            for (std::size_t k = 0; k < x.pts->size(); ++k) {
+                const Point2 p = fx ? (*x.pts)[k] : (*x.pts)[x.pts->size() - 1 - k],
+                             q = fy ? (*y.pts)[k] : (*y.pts)[y.pts->size() - 1 - k];
+                if (p != q)
+                    return p < q;
+            }
+            return false;
+        };
+        std::vector<std::size_t> order(arcs.size());
+        for (std::size_t i = 0; i < order.size(); ++i)
+            order[i] = i;
+        std::stable_sort(order.begin(), order.end(),
+                         [&](std::size_t x, std::size_t y) { return less(arcs[x], arcs[y]); });
+        std::vector<bool> twice(arcs.size(), false); // all but the first of equal arcs
+        for (std::size_t k = 1; k < order.size(); ++k)
+            twice[order[k]] = !less(arcs[order[k - 1]], arcs[order[k]]);
+        std::size_t w = 0;
+        for (std::size_t i = 0; i < arcs.size(); ++i)
+            if (!twice[i])
+                arcs[w++] = arcs[i];
+        arcs.resize(w);
+    }
     std::unordered_map<PointKey, bool, Hash> is_vertex;
     for (const Vertex& v : vertices)
         is_vertex[key(v.p)] = true;
