@@ -86,6 +86,12 @@ Diagram compute_diagram(const Scene& scene, const DiagramOptions& opt) {
             so.ladder = &ladder;
     }
 
+    // Fallback leaves of four or more fields search an exact degenerate vertex (a rational
+    // point, then algebraic points by resultants: faces.hpp). Not in --paper mode: it stops at
+    // eps by definition, so nearly every vertex of a curved scene ends in such leaves, and the
+    // searches (resultants of degree up to 49 for l_8) took lp8 n = 100 from 1.1 s past 240 s;
+    // the paper reports those as one vertex of high valency, as --paper does (unresolved).
+    const bool exact_vertices = opt.escalate && !opt.paper;
     SubdivisionResult sub;
     SegmentMap sm;
     std::vector<LeafOutput> out;
@@ -152,7 +158,7 @@ Diagram compute_diagram(const Scene& scene, const DiagramOptions& opt) {
                 if (asked)
                     continue; // rerun with the neighbour exact
                 leaf.exact = false;
-            } else if (mesh_leaf(leaf, int(i), sm, fs, 0.5 * d.eps, opt.escalate, out[i])) {
+            } else if (mesh_leaf(leaf, int(i), sm, fs, 0.5 * d.eps, exact_vertices, out[i])) {
                 continue;
             }
             if (big(leaf) && round < 8 && !linear(leaf)) {
@@ -163,7 +169,7 @@ Diagram compute_diagram(const Scene& scene, const DiagramOptions& opt) {
                 leaf.fallback = true;
                 leaf.exact = false;
                 ++sub.fallback_leaves;
-                if (!mesh_leaf(leaf, int(i), sm, fs, 0.5 * d.eps, opt.escalate, out[i])) {
+                if (!mesh_leaf(leaf, int(i), sm, fs, 0.5 * d.eps, exact_vertices, out[i])) {
                     out[i] = LeafOutput{}; // nothing half-traced goes into the cells
                     unmeshed[i] = true;
                 }
