@@ -1,6 +1,7 @@
 #include "algebra/exact/rational.hpp"
 
 #include <flint/fmpz.h>
+#include <mpfr.h>
 
 #include <cctype>
 #include <cfloat>
@@ -110,34 +111,36 @@ bool Rational::parse(const std::string& text, Rational& r) {
 }
 
 namespace {
-// mpq_get_d truncates toward zero (and gives +-inf or 0 out of range); step once outward where
-// that lost something. Beyond the double range the bound is the largest double or infinity.
-double nearest_toward_zero(const fmpq* v) {
+// v correctly rounded to a double in the direction rnd (MPFR_RNDD or MPFR_RNDU): one MPFR
+// conversion at 53 bits, then an exact (or outward) step to double. Dyadic values with a
+// numerator of at most 53 bits (doubles, small integers: most inputs) are exact doubles and
+// are taken directly. (The former route, mpq_get_d then an exact comparison and a step, cost
+// about 2000 instructions per call and a tenth of the time of small point scenes.) Beyond
+// the double range the result is the largest double or infinity, by the direction.
+double rounded(const fmpq* v, mpfr_rnd_t rnd) {
+    const fmpz num = *fmpq_numref(v), den = *fmpq_denref(v);
+    if (!COEFF_IS_MPZ(num) && !COEFF_IS_MPZ(den) && (den & (den - 1)) == 0 &&
+        num > -(slong(1) << 53) && num < (slong(1) << 53))
+        return std::ldexp(double(num), -__builtin_ctzll((unsigned long long)den));
     mpq_t q;
     mpq_init(q);
     fmpq_get_mpq(q, v);
-    const double d = mpq_get_d(q);
+    mpfr_t x;
+    mpfr_init2(x, 53);
+    mpfr_set_q(x, q, rnd);
+    const double d = mpfr_get_d(x, rnd);
+    mpfr_clear(x);
     mpq_clear(q);
     return d;
 }
 } // namespace
 
 double Rational::to_double_down() const {
-    double d = nearest_toward_zero(v_);
-    if (std::isinf(d))
-        return d > 0 ? DBL_MAX : -INFINITY;
-    if (fmpq_cmp(from_double(d).v_, v_) > 0)
-        d = std::nextafter(d, -INFINITY);
-    return d;
+    return rounded(v_, MPFR_RNDD);
 }
 
 double Rational::to_double_up() const {
-    double d = nearest_toward_zero(v_);
-    if (std::isinf(d))
-        return d > 0 ? INFINITY : -DBL_MAX;
-    if (fmpq_cmp(from_double(d).v_, v_) < 0)
-        d = std::nextafter(d, INFINITY);
-    return d;
+    return rounded(v_, MPFR_RNDU);
 }
 
 std::string Rational::str() const {

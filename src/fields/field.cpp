@@ -13,8 +13,7 @@ namespace algvor {
 
 namespace {
 
-Grid<Interval> enclose_coefficients(const Polynomial& f) {
-    const Grid<Rational> q = f.dense();
+Grid<Interval> enclose_coefficients(const Grid<Rational>& q) {
     Grid<Interval> g(2, q.deg);
     for (std::size_t k = 0; k < q.c.size(); ++k)
         g.c[k] = {q.c[k].to_double_down(), q.c[k].to_double_up()};
@@ -74,11 +73,11 @@ void set_from_intervals(Patch& out, const Interval* v) {
 PolynomialField::PolynomialField(Polynomial f) : f_(std::move(f)) {
     if (f_.nvars() != 2)
         throw std::invalid_argument("PolynomialField: a polynomial in x, y is needed");
-    power_ = enclose_coefficients(f_);
+    const Grid<Rational> q = f_.dense(); // once: each conversion from FLINT costs
+    power_ = enclose_coefficients(q);
     // An l_p field (x - a)^p + (y - b)^p, p > 2: a and b from the coefficients of x^(p-1) and
     // y^(p-1), the form confirmed exactly. (p = 2, points, keeps the interval route.)
     {
-        const Grid<Rational> q = f_.dense();
         const int p = q.deg[0];
         if (p > 2 && q.deg[1] == p && q.at(p, 0) == Rational(1) && q.at(0, p) == Rational(1)) {
             const Rational a = Rational(0) - q.at(p - 1, 0) / Rational(p),
@@ -94,7 +93,6 @@ PolynomialField::PolynomialField(Polynomial f) : f_(std::move(f)) {
     }
     // The partial derivatives' coefficients, exactly ((i + 1) c_{i+1,j} is a product of a
     // small integer and a rational), then enclosed.
-    const Grid<Rational> q = f_.dense();
     for (int axis = 0; axis < 2; ++axis) {
         std::array<int, max_vars> deg = q.deg;
         deg[std::size_t(axis)] = std::max(0, deg[std::size_t(axis)] - 1);
