@@ -1,6 +1,7 @@
 #include "src/fields/difference.hpp"
 
 #include "algebra/numeric/rounding.hpp"
+#include "src/fields/implicit.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -66,6 +67,12 @@ BoxEnclosure DifferencesOnBox::operator()(int site_a, int site_b) {
     return combine(ea, entry(site_b), box_);
 }
 
+bool tied_on_line(const Field& a, const Field& b, int fixed_axis, double c) {
+    const auto* ia = dynamic_cast<const ImplicitField*>(&a);
+    const auto* ib = dynamic_cast<const ImplicitField*>(&b);
+    return ia && ib && ia->mirror_of(*ib, fixed_axis, c);
+}
+
 std::vector<RootInterval> difference_roots(const Field& a, const Field& b, int fixed_axis, double c,
                                            double lo, double hi, const IsolateOptions& opt) {
     if (!needs_enclosures(a, b))
@@ -102,7 +109,24 @@ std::vector<RootInterval> difference_roots(const Field& a, const Field& b, int f
         Interval f0, f1;
     };
     std::vector<RootInterval> out;
-    std::vector<Piece> stack{{lo, hi, value_at(lo), value_at(hi)}};
+    const Interval v_lo = value_at(lo), v_hi = value_at(hi);
+    // D vanishing on the whole segment (two mirror images about its line) would be bisected
+    // to the work limit, every piece's range holding 0; a zero exactly at an end (the
+    // segment crosses such a line there) would be bisected down to the cluster width, each
+    // piece an enclosure (hundreds of microseconds for an ellipse). Both give a cluster
+    // touching an end, which every caller takes as a failure: one cluster at once.
+    if ((sign_of(v_lo) == 0 && sign_of(v_hi) == 0 && sign_of(value_at(0.5 * (lo + hi))) == 0 &&
+         tied_on_line(a, b, fixed_axis, c)) ||
+        (sign_of(v_lo) == 0 && tied_on_line(a, b, int(fr), lo)) ||
+        (sign_of(v_hi) == 0 && tied_on_line(a, b, int(fr), hi))) {
+        RootInterval r;
+        r.lo = 0;
+        r.hi = 1;
+        r.kind = RootInterval::Kind::cluster;
+        r.max_roots = -1;
+        return {r};
+    }
+    std::vector<Piece> stack{{lo, hi, v_lo, v_hi}};
     long pieces = 0;
     while (!stack.empty()) {
         const Piece p = stack.back();

@@ -13,6 +13,11 @@
 //   `cluster` (not separated down to options.cluster_width, or a zero that may be at an end
 //   of the segment: reported as a cluster touching that end). Every zero lies in one of them.
 //   Where both fields have polynomial patches it is isolate_roots on the patch difference.
+//   A segment on which D vanishes identically (tied_on_line) is one cluster [0, 1], found
+//   without bisection.
+// - `tied_on_line(a, b, fixed_axis, c)`: D = 0 on the whole line {x_fixed = c}, proved
+//   exactly (two implicit fields, mirror images about it: ImplicitField::mirror_of). False
+//   when not proved (explicit fields: their exact bisector decides that elsewhere).
 // - `difference_value(a, b, x, y)`: an enclosure of D at a point.
 // - `DifferencesOnBox`: the same enclosures as enclose_difference for the pairs of a box.
 #pragma once
@@ -28,6 +33,8 @@ std::vector<RootInterval> difference_roots(const Field& a, const Field& b, int f
                                            double lo, double hi, const IsolateOptions& options);
 
 Interval difference_value(const Field& a, const Field& b, double x, double y);
+
+bool tied_on_line(const Field& a, const Field& b, int fixed_axis, double c);
 
 /// enclose_difference over one box for several pairs, each field's enclosure and centre value
 /// computed once (an implicit field's enclosure costs a 3-variate patch).

@@ -591,4 +591,71 @@ Patch ImplicitField::on_segment(int fixed_axis, double c, double lo, double hi) 
     return constant_patch(range(b), 1);
 }
 
+namespace {
+
+// p divided by its first coefficient (FLINT's term order): equal for polynomials that differ
+// by a constant factor only.
+Polynomial normalized(const Polynomial& p) {
+    Polynomial out = p;
+    if (fmpq_mpoly_length(out.get(), out.ctx()) == 0)
+        return out;
+    fmpq_t lc;
+    fmpq_init(lc);
+    fmpq_mpoly_get_term_coeff_fmpq(lc, out.get(), 0, out.ctx());
+    fmpq_mpoly_scalar_div_fmpq(out.get(), out.get(), lc, out.ctx());
+    fmpq_clear(lc);
+    return out;
+}
+
+// p with variable `axis` replaced by 2 c - that variable.
+Polynomial reflected(const Polynomial& p, int axis, double c) {
+    const int n = p.nvars();
+    std::vector<Polynomial> img;
+    for (int v = 0; v < n; ++v)
+        img.push_back(v == axis ? Polynomial(n, Rational::from_double(c) * Rational(2)) -
+                                      Polynomial::variable(n, v)
+                                : Polynomial::variable(n, v));
+    std::vector<fmpq_mpoly_struct*> ptr;
+    for (Polynomial& q : img)
+        ptr.push_back(q.get());
+    Polynomial out(n);
+    fmpq_mpoly_compose_fmpq_mpoly(out.get(), p.get(), ptr.data(), p.ctx(), out.ctx());
+    return out;
+}
+
+} // namespace
+
+bool ImplicitField::mirror_of(const ImplicitField& other, int fixed_axis, double c) const {
+    if (type_ != other.type_ || !std::isfinite(c) || im_->g.nvars() != other.im_->g.nvars())
+        return false;
+    for (int a = 0; a < im_->g.nvars(); ++a)
+        if (im_->g.degree(a) != other.im_->g.degree(a))
+            return false;
+    std::shared_ptr<const Polynomial> mine;
+    {
+        std::lock_guard<std::mutex> lock(mirror_mutex_);
+        for (const Mirror& m : mirrors_)
+            if (m.axis == fixed_axis && m.c == c)
+                mine = m.g;
+    }
+    if (!mine) {
+        mine = std::make_shared<const Polynomial>(normalized(reflected(im_->g, fixed_axis, c)));
+        std::lock_guard<std::mutex> lock(mirror_mutex_);
+        if (mirrors_.size() >= 64) // a few lines per field; bounded memory
+            mirrors_.erase(mirrors_.begin());
+        mirrors_.push_back({fixed_axis, c, mine});
+    }
+    std::shared_ptr<const Polynomial> theirs;
+    {
+        std::lock_guard<std::mutex> lock(other.mirror_mutex_);
+        theirs = other.normalized_g_;
+    }
+    if (!theirs) {
+        theirs = std::make_shared<const Polynomial>(normalized(other.im_->g));
+        std::lock_guard<std::mutex> lock(other.mirror_mutex_);
+        other.normalized_g_ = theirs;
+    }
+    return *mine == *theirs;
+}
+
 } // namespace algvor

@@ -62,7 +62,10 @@
 #include "src/fields/field.hpp"
 
 #include <array>
+#include <memory>
+#include <mutex>
 #include <optional>
+#include <vector>
 
 namespace algvor {
 
@@ -83,6 +86,13 @@ class ImplicitField final : public Field {
     std::array<Interval, 2> gradient(const Box& box) const;
 
     SiteType type() const { return type_; }
+
+    /// Whether `other` is this field's mirror image about the line {x_fixed = c}, proved
+    /// exactly: the same type and other's g equal to this g with x_fixed -> 2 c - x_fixed, up
+    /// to a constant factor. Then d_other(q) = d(R q), R the reflection (each type's distance
+    /// is a function of its g alone: a root of it chosen by a rule that commutes with R), so
+    /// the two fields are equal on the whole line. False when not proved.
+    bool mirror_of(const ImplicitField& other, int fixed_axis, double c) const;
 
   private:
     Interval bounded_range(const Box& box) const;
@@ -106,6 +116,14 @@ class ImplicitField final : public Field {
 
     SiteType type_;
     std::shared_ptr<const ImplicitSite> im_;
+    struct Mirror {
+        int axis;
+        double c;
+        std::shared_ptr<const Polynomial> g; ///< this g reflected, first coefficient 1
+    };
+    mutable std::mutex mirror_mutex_;
+    mutable std::vector<Mirror> mirrors_; ///< reflected g's, a few lines
+    mutable std::shared_ptr<const Polynomial> normalized_g_; ///< g, first coefficient 1
     Grid<Interval> g_;            ///< monomial coefficients of g, enclosed
     Grid<Interval> gx_, gy_, gz_; ///< of its partial derivatives
     Interval cx_, cy_, r_, a2_, b2_, rc_, rs_;
