@@ -141,6 +141,16 @@ Diagram compute_diagram(const Scene& scene, const DiagramOptions& opt) {
         out.assign(sub.leaves.size(), LeafOutput{});
         unmeshed.assign(sub.leaves.size(), false);
         std::vector<int> want_exact;
+        // A leaf reads the segments tied along its sides in its own view (segments.hpp), and
+        // the low leaf of each draws that edge.
+        auto mesh = [&](const LeafMesh& leaf, std::size_t i) {
+            tie_view(sm, int(i));
+            const bool ok = mesh_leaf(leaf, int(i), sm, fs, 0.5 * d.eps, exact_vertices, out[i]);
+            tie_view(sm, int(i));
+            if (ok)
+                tie_arcs(sm, int(i), out[i].arcs);
+            return ok;
+        };
         for (std::size_t i = 0; i < sub.leaves.size(); ++i) {
             LeafMesh& leaf = sub.leaves[i];
             if (leaf.exact) {
@@ -158,7 +168,7 @@ Diagram compute_diagram(const Scene& scene, const DiagramOptions& opt) {
                 if (asked)
                     continue; // rerun with the neighbour exact
                 leaf.exact = false;
-            } else if (mesh_leaf(leaf, int(i), sm, fs, 0.5 * d.eps, exact_vertices, out[i])) {
+            } else if (mesh(leaf, i)) {
                 continue;
             }
             if (big(leaf) && round < 8 && !linear(leaf)) {
@@ -169,7 +179,7 @@ Diagram compute_diagram(const Scene& scene, const DiagramOptions& opt) {
                 leaf.fallback = true;
                 leaf.exact = false;
                 ++sub.fallback_leaves;
-                if (!mesh_leaf(leaf, int(i), sm, fs, 0.5 * d.eps, exact_vertices, out[i])) {
+                if (!mesh(leaf, i)) {
                     out[i] = LeafOutput{}; // nothing half-traced goes into the cells
                     unmeshed[i] = true;
                 }

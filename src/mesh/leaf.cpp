@@ -96,6 +96,33 @@ Krawczyk krawczyk(const Eval& F_at, const Box& box, const Interval J[2][2]) {
     return r;
 }
 
+// The sign of D = f_a - f_b in the box off one of its sides, where D vanishes on that whole
+// side (tied_on_line: a bisector on a split line) and its partial derivative across the side
+// has a certain sign over the box: then D = -(integral of that derivative from the point to
+// the side) has that certain sign everywhere else in the closed box (0 on the side only). The
+// field that is larger there is minimal in the box on the side alone, a set of no area: the
+// cell boundary along the side is the segment envelope's (segments.hpp, ties), so the field
+// is dropped as dominated. Unknown when no side is such.
+Sign sign_off_tied_side(const Field& a, const Field& b, const Box& box, const BoxEnclosure& e) {
+    for (int fa = 0; fa < 2; ++fa) {
+        const Interval& g = e.gradient[std::size_t(fa)];
+        if (!(g.lo > 0 || g.hi < 0))
+            continue;
+        const int gs = g.lo > 0 ? 1 : -1;
+        for (int end = 0; end < 2; ++end) {
+            const double c = end ? box.hi[std::size_t(fa)] : box.lo[std::size_t(fa)];
+            const double u = 0.5 * (box.lo[std::size_t(1 - fa)] + box.hi[std::size_t(1 - fa)]);
+            const Interval v = fa == 0 ? difference_value(a, b, c, u) : difference_value(a, b, u, c);
+            if (v.lo > 0 || v.hi < 0 || !tied_on_line(a, b, fa, c))
+                continue;
+            // On the high side x = hi: D(x) = -int_x^hi D_x, of sign -gs; on the low side +gs.
+            const int s = end ? -gs : gs;
+            return s > 0 ? Sign::positive : Sign::negative;
+        }
+    }
+    return Sign::unknown;
+}
+
 } // namespace
 
 bool analyze_leaf(const Box& box, const std::vector<int>& fields,
@@ -130,6 +157,8 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields,
                 enc[i][j] = dob(fields[i], fields[j]);
                 const Interval& r = enc[i][j].range;
                 sgn[i][j] = r.lo > 0 ? Sign::positive : r.hi < 0 ? Sign::negative : Sign::unknown;
+                if (sgn[i][j] == Sign::unknown)
+                    sgn[i][j] = sign_off_tied_side(field(i), field(j), box, enc[i][j]);
                 continue;
             }
             diff[i][j] = sub(*patches[i], *patches[j]);

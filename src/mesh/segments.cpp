@@ -220,13 +220,74 @@ bool envelope_on_ladder(const Segment& s, const Sites& f, const FieldSet& fs,
 
 } // namespace
 
+namespace {
+
+void envelope_of(Segment& s, const Sites& f, const std::vector<LeafMesh>& leaves,
+                 const FieldSet& fs, const LeafLadder* ladder);
+
+// A tie across the segment: the low leaf has exactly one field a that the high one has not,
+// the high leaf one field b that the low one has not, and a, b are tied on the whole line
+// (tied_on_line). Returns {a, b} or {-1, -1}.
+std::array<int, 2> tie_across(const Segment& s, const std::vector<LeafMesh>& leaves,
+                              const FieldSet& fs) {
+    if (s.leaf_lo < 0 || s.leaf_hi < 0)
+        return {-1, -1};
+    const Sites L = sorted(leaves[std::size_t(s.leaf_lo)].fields),
+                R = sorted(leaves[std::size_t(s.leaf_hi)].fields);
+    Sites only_l, only_r;
+    std::set_difference(L.begin(), L.end(), R.begin(), R.end(), std::back_inserter(only_l));
+    std::set_difference(R.begin(), R.end(), L.begin(), L.end(), std::back_inserter(only_r));
+    if (only_l.size() != 1 || only_r.size() != 1)
+        return {-1, -1};
+    const Field &a = *fs.fields[std::size_t(only_l[0])], &b = *fs.fields[std::size_t(only_r[0])];
+    if (!needs_enclosures(a, b))
+        return {-1, -1};
+    const double u = 0.5 * (s.lo + s.hi);
+    const Interval v = s.fixed_axis == 0 ? difference_value(a, b, s.c, u)
+                                         : difference_value(a, b, u, s.c);
+    if (v.lo > 0 || v.hi < 0 || !tied_on_line(a, b, s.fixed_axis, s.c))
+        return {-1, -1};
+    return {only_l[0], only_r[0]};
+}
+
+} // namespace
+
+void tie_view(SegmentMap& sm, int li) {
+    for (const auto& side : sm.sides[std::size_t(li)])
+        for (int si : side) {
+            Segment& s = sm.segments[std::size_t(si)];
+            if (s.tie[0] < 0 || s.leaf_hi != li)
+                continue;
+            for (int& l : s.labels)
+                l = l == s.tie[0] ? s.tie[1] : l == s.tie[1] ? s.tie[0] : l;
+        }
+}
+
 void compute_envelope(Segment& s, const std::vector<LeafMesh>& leaves, const FieldSet& fs,
                       const LeafLadder* ladder) {
-    const Sites f =
-        s.leaf_lo >= 0 && s.leaf_hi >= 0
-            ? intersect_sorted(leaves[std::size_t(s.leaf_lo)].fields,
-                               leaves[std::size_t(s.leaf_hi)].fields)
-            : sorted(leaves[std::size_t(s.leaf_lo >= 0 ? s.leaf_lo : s.leaf_hi)].fields);
+    Sites f = s.leaf_lo >= 0 && s.leaf_hi >= 0
+                  ? intersect_sorted(leaves[std::size_t(s.leaf_lo)].fields,
+                                     leaves[std::size_t(s.leaf_hi)].fields)
+                  : sorted(leaves[std::size_t(s.leaf_lo >= 0 ? s.leaf_lo : s.leaf_hi)].fields);
+    s.tie = {-1, -1};
+    const std::array<int, 2> tie = tie_across(s, leaves, fs);
+    if (tie[0] >= 0) { // the envelope of the common fields and a (equal to b on the line)
+        f.push_back(tie[0]);
+        std::sort(f.begin(), f.end());
+    }
+    envelope_of(s, f, leaves, fs, ladder);
+    if (tie[0] < 0 || std::find(s.labels.begin(), s.labels.end(), tie[0]) == s.labels.end())
+        return; // no tie, or a common field lower on the whole segment: one view for both
+    if (s.certified && s.labels.size() == 1)
+        s.tie = tie;
+    else
+        s.certified = false; // a vertex of a, b and a third field on the line: not here
+}
+
+namespace {
+
+void envelope_of(Segment& s, const Sites& f, const std::vector<LeafMesh>& leaves,
+                 const FieldSet& fs, const LeafLadder* ladder) {
     s.cuts.clear();
     s.pairs.clear();
     s.labels.clear();
@@ -336,5 +397,7 @@ void compute_envelope(Segment& s, const std::vector<LeafMesh>& leaves, const Fie
         s.labels.push_back(f[B]);
     }
 }
+
+} // namespace
 
 } // namespace algvor

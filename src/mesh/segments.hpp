@@ -25,6 +25,7 @@
 #include "src/fields/field.hpp"
 #include "src/mesh/leaf.hpp"
 
+#include <algorithm>
 #include <array>
 #include <vector>
 
@@ -41,6 +42,12 @@ struct Segment {
     SmallVector<int, 2> labels;               ///< site of each piece: cuts.size() + 1
     bool certified = true;
     bool on_ladder = false; ///< certified by the ladder after the doubles failed
+    /// A bisector along the segment (two implicit fields tied on its whole line, proved:
+    /// tied_on_line): tie[0] is minimal in the low leaf, tie[1] in the high one, and each
+    /// leaf dropped the other as dominated off the side (leaf.cpp). `labels` are the low
+    /// leaf's view; the high leaf reads tie[1] for tie[0] (tie_view). Set only when the tie
+    /// is the whole envelope (one piece, certified); {-1, -1} otherwise.
+    std::array<int, 2> tie{-1, -1};
 };
 
 struct SegmentMap {
@@ -53,5 +60,25 @@ SegmentMap build_segments(const std::vector<LeafMesh>& leaves);
 
 void compute_envelope(Segment& s, const std::vector<LeafMesh>& leaves, const FieldSet& fields,
                       const LeafLadder* ladder = nullptr);
+
+/// Swaps tie[0] and tie[1] in the labels of the tied segments on the sides of leaf `li` of
+/// which it is the high leaf: before meshing it (its view) and again after (the low view).
+void tie_view(SegmentMap& segments, int li);
+
+/// The Voronoi edges along the tied segments of which leaf `li` is the low leaf (once per
+/// segment), appended to `arcs` (faces.hpp's ArcPolyline: sites ascending, two points).
+template <class Arcs> void tie_arcs(const SegmentMap& segments, int li, Arcs& arcs) {
+    for (const auto& side : segments.sides[std::size_t(li)])
+        for (int si : side) {
+            const Segment& s = segments.segments[std::size_t(si)];
+            if (s.tie[0] < 0 || s.leaf_lo != li)
+                continue;
+            auto point = [&](double u) -> Point2 {
+                return s.fixed_axis == 0 ? Point2{s.c, u} : Point2{u, s.c};
+            };
+            arcs.push_back({{std::min(s.tie[0], s.tie[1]), std::max(s.tie[0], s.tie[1])},
+                            {point(s.lo), point(s.hi)}});
+        }
+}
 
 } // namespace algvor
