@@ -73,6 +73,12 @@ bool tied_on_line(const Field& a, const Field& b, int fixed_axis, double c) {
     return ia && ib && ia->mirror_of(*ib, fixed_axis, c);
 }
 
+bool tied_at(const Field& a, const Field& b, double x, double y) {
+    const auto* ia = dynamic_cast<const ImplicitField*>(&a);
+    const auto* ib = dynamic_cast<const ImplicitField*>(&b);
+    return ia && ib && ia->mirror_through(*ib, x, y);
+}
+
 std::vector<RootInterval> difference_roots(const Field& a, const Field& b, int fixed_axis, double c,
                                            double lo, double hi, const IsolateOptions& opt) {
     if (!needs_enclosures(a, b))
@@ -117,8 +123,8 @@ std::vector<RootInterval> difference_roots(const Field& a, const Field& b, int f
     // touching an end, which every caller takes as a failure: one cluster at once.
     if ((sign_of(v_lo) == 0 && sign_of(v_hi) == 0 && sign_of(value_at(0.5 * (lo + hi))) == 0 &&
          tied_on_line(a, b, fixed_axis, c)) ||
-        (sign_of(v_lo) == 0 && tied_on_line(a, b, int(fr), lo)) ||
-        (sign_of(v_hi) == 0 && tied_on_line(a, b, int(fr), hi))) {
+        (sign_of(v_lo) == 0 && (fixed_axis == 0 ? tied_at(a, b, c, lo) : tied_at(a, b, lo, c))) ||
+        (sign_of(v_hi) == 0 && (fixed_axis == 0 ? tied_at(a, b, c, hi) : tied_at(a, b, hi, c)))) {
         RootInterval r;
         r.lo = 0;
         r.hi = 1;

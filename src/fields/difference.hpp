@@ -18,6 +18,8 @@
 // - `tied_on_line(a, b, fixed_axis, c)`: D = 0 on the whole line {x_fixed = c}, proved
 //   exactly (two implicit fields, mirror images about it: ImplicitField::mirror_of). False
 //   when not proved (explicit fields: their exact bisector decides that elsewhere).
+//   `tied_at(a, b, x, y)`: D = 0 at the point, proved the same way (a zero exactly at a
+//   segment's end: difference_roots reports it as one cluster at once).
 // - `difference_value(a, b, x, y)`: an enclosure of D at a point.
 // - `DifferencesOnBox`: the same enclosures as enclose_difference for the pairs of a box.
 #pragma once
@@ -35,6 +37,10 @@ std::vector<RootInterval> difference_roots(const Field& a, const Field& b, int f
 Interval difference_value(const Field& a, const Field& b, double x, double y);
 
 bool tied_on_line(const Field& a, const Field& b, int fixed_axis, double c);
+
+/// D(x, y) = 0, proved: mirror images about a line through (x, y) of slope 0, infinity, 1
+/// or -1 (ImplicitField::mirror_through). False when not proved.
+bool tied_at(const Field& a, const Field& b, double x, double y);
 
 /// enclose_difference over one box for several pairs, each field's enclosure and centre value
 /// computed once (an implicit field's enclosure costs a 3-variate patch).

@@ -607,14 +607,21 @@ Polynomial normalized(const Polynomial& p) {
     return out;
 }
 
-// p with variable `axis` replaced by 2 c - that variable.
-Polynomial reflected(const Polynomial& p, int axis, double c) {
+// p after the reflection about a line: kind 0: x = k; 1: y = k; 2: y - x = k ((x, y) ->
+// (y - k, x + k)); 3: y + x = k ((x, y) -> (k - y, k - x)).
+Polynomial reflected(const Polynomial& p, int kind, const Rational& k) {
     const int n = p.nvars();
+    const Polynomial X = Polynomial::variable(n, 0), Y = Polynomial::variable(n, 1),
+                     K(n, k), K2(n, k * Rational(2));
     std::vector<Polynomial> img;
     for (int v = 0; v < n; ++v)
-        img.push_back(v == axis ? Polynomial(n, Rational::from_double(c) * Rational(2)) -
-                                      Polynomial::variable(n, v)
-                                : Polynomial::variable(n, v));
+        img.push_back(Polynomial::variable(n, v));
+    switch (kind) {
+    case 0: img[0] = K2 - X; break;
+    case 1: img[1] = K2 - Y; break;
+    case 2: img[0] = Y - K; img[1] = X + K; break;
+    default: img[0] = K - Y; img[1] = K - X; break;
+    }
     std::vector<fmpq_mpoly_struct*> ptr;
     for (Polynomial& q : img)
         ptr.push_back(q.get());
@@ -625,8 +632,8 @@ Polynomial reflected(const Polynomial& p, int axis, double c) {
 
 } // namespace
 
-bool ImplicitField::mirror_of(const ImplicitField& other, int fixed_axis, double c) const {
-    if (type_ != other.type_ || !std::isfinite(c) || im_->g.nvars() != other.im_->g.nvars())
+bool ImplicitField::mirror_about(const ImplicitField& other, int kind, const Rational& k) const {
+    if (type_ != other.type_ || im_->g.nvars() != other.im_->g.nvars())
         return false;
     for (int a = 0; a < im_->g.nvars(); ++a)
         if (im_->g.degree(a) != other.im_->g.degree(a))
@@ -635,15 +642,15 @@ bool ImplicitField::mirror_of(const ImplicitField& other, int fixed_axis, double
     {
         std::lock_guard<std::mutex> lock(mirror_mutex_);
         for (const Mirror& m : mirrors_)
-            if (m.axis == fixed_axis && m.c == c)
+            if (m.kind == kind && m.k == k)
                 mine = m.g;
     }
     if (!mine) {
-        mine = std::make_shared<const Polynomial>(normalized(reflected(im_->g, fixed_axis, c)));
+        mine = std::make_shared<const Polynomial>(normalized(reflected(im_->g, kind, k)));
         std::lock_guard<std::mutex> lock(mirror_mutex_);
         if (mirrors_.size() >= 64) // a few lines per field; bounded memory
             mirrors_.erase(mirrors_.begin());
-        mirrors_.push_back({fixed_axis, c, mine});
+        mirrors_.push_back({kind, k, mine});
     }
     std::shared_ptr<const Polynomial> theirs;
     {
@@ -656,6 +663,18 @@ bool ImplicitField::mirror_of(const ImplicitField& other, int fixed_axis, double
         other.normalized_g_ = theirs;
     }
     return *mine == *theirs;
+}
+
+bool ImplicitField::mirror_of(const ImplicitField& other, int fixed_axis, double c) const {
+    return std::isfinite(c) && mirror_about(other, fixed_axis, Rational::from_double(c));
+}
+
+bool ImplicitField::mirror_through(const ImplicitField& other, double x, double y) const {
+    if (!std::isfinite(x) || !std::isfinite(y))
+        return false;
+    const Rational X = Rational::from_double(x), Y = Rational::from_double(y);
+    return mirror_about(other, 0, X) || mirror_about(other, 1, Y) ||
+           mirror_about(other, 2, Y - X) || mirror_about(other, 3, Y + X);
 }
 
 } // namespace algvor

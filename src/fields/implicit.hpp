@@ -93,6 +93,9 @@ class ImplicitField final : public Field {
     /// is a function of its g alone: a root of it chosen by a rule that commutes with R), so
     /// the two fields are equal on the whole line. False when not proved.
     bool mirror_of(const ImplicitField& other, int fixed_axis, double c) const;
+    /// The same about one of the four lines through (x, y) of slope 0, infinity, 1 or -1
+    /// (where a bisector meets dyadic corners): d = d_other at (x, y), proved.
+    bool mirror_through(const ImplicitField& other, double x, double y) const;
 
   private:
     Interval bounded_range(const Box& box) const;
@@ -116,9 +119,11 @@ class ImplicitField final : public Field {
 
     SiteType type_;
     std::shared_ptr<const ImplicitSite> im_;
+    /// The reflection about line `kind` (0: x = k, 1: y = k, 2: y - x = k, 3: y + x = k).
+    bool mirror_about(const ImplicitField& other, int kind, const Rational& k) const;
     struct Mirror {
-        int axis;
-        double c;
+        int kind;
+        Rational k;
         std::shared_ptr<const Polynomial> g; ///< this g reflected, first coefficient 1
     };
     mutable std::mutex mirror_mutex_;

@@ -2,7 +2,8 @@
 # compute_diagram, checked against the exact fields and, where CGAL is installed, against
 # CGAL's exact Delaunay and regular triangulations (CGAL is a test oracle only; the library
 # never links it). Run them in a Release build: ctest -L pipeline.
-set(_pipeline_tests tiling_test topology_test invariance_test coincident_test lp8_test)
+set(_pipeline_tests tiling_test topology_test invariance_test coincident_test lp8_test
+    implicit_tie_test)
 foreach(_test IN LISTS _pipeline_tests)
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_test}.cpp)
         algvor_add_test(NAME pipeline.${_test}
