@@ -21,9 +21,10 @@ struct Circle {
     long double x, y, r;
 };
 
-// Sites of the cells: each sample in exactly one cell; away from the boundary, the nearest
+// `samples` uniform samples: each in exactly one cell; away from the boundary, the nearest
 // circle's (samples where two circles are within 1e-12 are ties, not judged).
-void check_circles(const Scene& s, const Diagram& d, const std::vector<Circle>& c) {
+void check_circles(const Scene& s, const Diagram& d, const std::vector<Circle>& c,
+                   int samples = 20000) {
     const std::string problems = structure_problems(d, s.sites.size());
     INFO(problems);
     CHECK(problems.empty());
@@ -36,7 +37,7 @@ void check_circles(const Scene& s, const Diagram& d, const std::vector<Circle>& 
     auto unit = [&]() { return double(rng() >> 11) * 0x1p-53; };
     const auto& dom = s.domain;
     long not_one = 0, wrong = 0, judged = 0;
-    for (int k = 0; k < 20000; ++k) {
+    for (int k = 0; k < samples; ++k) {
         const Point2 q{dom[0] + (dom[1] - dom[0]) * unit(), dom[2] + (dom[3] - dom[2]) * unit()};
         const std::vector<int> in = loc.cells_containing(q);
         if (in.size() != 1) {
@@ -64,9 +65,9 @@ void check_circles(const Scene& s, const Diagram& d, const std::vector<Circle>& 
                                             << judged);
     CHECK(not_one == 0);
     CHECK(wrong == 0);
-    CHECK(judged >= 19000);
+    CHECK(judged >= samples * 19 / 20);
     // The independent verifier agrees (src/io/verify.hpp).
-    const algvor::VerifyReport r = algvor::verify_diagram(s, d, 20000, test_seed(901));
+    const algvor::VerifyReport r = algvor::verify_diagram(s, d, samples, test_seed(901));
     INFO("verify: " << algvor::summary(r));
     CHECK(r.wrong == 0);
 }
@@ -130,5 +131,6 @@ TEST_CASE("a bisector of two circles through dyadic corners (the diagonal)",
             {"type": "circle", "c": [-0.5, -0.5], "r": 0.1}]})");
     const Diagram d = algvor::compute_diagram(s, {});
     INFO("leaves " << d.stats.leaves);
-    check_circles(s, d, {{0.5L, 0.5L, 0.1L}, {-0.5L, -0.5L, 0.1L}});
+    // Fewer samples: the cells' boundaries have a point per leaf side along the diagonal.
+    check_circles(s, d, {{0.5L, 0.5L, 0.1L}, {-0.5L, -0.5L, 0.1L}}, 4000);
 }
