@@ -111,6 +111,19 @@ Sign sign_off_tied_side(const Field& a, const Field& b, const Box& box, const Bo
         const int gs = g.lo > 0 ? 1 : -1;
         for (int end = 0; end < 2; ++end) {
             const double c = end ? box.hi[std::size_t(fa)] : box.lo[std::size_t(fa)];
+            {
+                // The mean-value form on that side first (no value needed): most sides of
+                // most boxes are far from any zero of D.
+                const std::array<double, 2> m = box_centre(box);
+                UpwardRounding guard;
+                const std::size_t fr = std::size_t(1 - fa);
+                Interval side = iadd(e.centre_value,
+                                     imul(g, isub(Interval::point(c), Interval::point(m[std::size_t(fa)]))));
+                side = iadd(side, imul(e.gradient[fr], isub(Interval{box.lo[fr], box.hi[fr]},
+                                                            Interval::point(m[fr]))));
+                if (side.lo > 0 || side.hi < 0)
+                    continue;
+            }
             const double u = 0.5 * (box.lo[std::size_t(1 - fa)] + box.hi[std::size_t(1 - fa)]);
             const Interval v = fa == 0 ? difference_value(a, b, c, u) : difference_value(a, b, u, c);
             if (v.lo > 0 || v.hi < 0 || !tied_on_line(a, b, fa, c))
