@@ -225,6 +225,7 @@ Diagram compute_diagram(const Scene& scene, const DiagramOptions& opt) {
                 it->second.sites.insert(it->second.sites.end(), e.sites.begin(), e.sites.end());
             }
         std::vector<const Merged*> degenerate; // exact vertices of four or more sites
+        std::vector<std::string> degenerate_keys; // the keys of all exact vertices reported
         for (auto& [k, m] : at) {
             std::sort(m.sites.begin(), m.sites.end());
             m.sites.erase(std::unique(m.sites.begin(), m.sites.end()), m.sites.end());
@@ -232,12 +233,15 @@ Diagram compute_diagram(const Scene& scene, const DiagramOptions& opt) {
                 const Certificate c = incidence_certificate(fs, m.sites);
                 ball_vertices += c == Certificate::ball;
                 d.vertices.push_back({m.p, m.sites, c});
+                degenerate_keys.push_back(k);
                 if (m.sites.size() >= 4)
                     degenerate.push_back(&m);
             }
         }
         // A fallback star's junction near a degenerate vertex, of sites among the vertex's,
-        // is that vertex drawn within the leaf's size (faces.hpp): not a vertex of its own.
+        // is that vertex drawn within the leaf's size (faces.hpp): not a vertex of its own,
+        // unless another vertex is found in the leaf (another_vertex_in_leaf; searched last,
+        // as the costliest test).
         for (std::size_t i = 0; i < out.size(); ++i) {
             const std::optional<Vertex>& v = out[i].vertex;
             if (!v)
@@ -252,7 +256,8 @@ Diagram compute_diagram(const Scene& scene, const DiagramOptions& opt) {
                            std::includes(m->sites.begin(), m->sites.end(), v->sites.begin(),
                                          v->sites.end()) &&
                            incidence_near(*m->first, b);
-                });
+                }) &&
+                !another_vertex_in_leaf(sub.leaves[i], fs, degenerate_keys);
             if (!absorbed)
                 d.vertices.push_back(*v);
         }

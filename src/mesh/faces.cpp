@@ -279,6 +279,14 @@ bool algebraic_common_point(const LeafMesh& leaf, const FieldSet& fs, ExactIncid
     return false;
 }
 
+// The key incidence_key gives the incidence made from this point (rational points are keyed
+// by their coordinates, as the exact leaves' are).
+std::string point_key(const AlgebraicPoint& p) {
+    if (p.c[0].m.degree() == 1 && p.c[1].m.degree() == 1)
+        return p.c[0].lo.str() + "," + p.c[1].lo.str();
+    return "a:" + p.key();
+}
+
 double angle(Point2 from, Point2 to) {
     return std::atan2(to[1] - from[1], to[0] - from[0]);
 }
@@ -404,6 +412,49 @@ bool incidence_inside(const ExactIncidence& e, const std::array<double, 4>& doma
     return incidence_in(e, b, false);
 }
 
+bool another_vertex_in_leaf(const LeafMesh& leaf, const FieldSet& fs,
+                            const std::vector<std::string>& keys) {
+    const std::size_t k = leaf.fields.size();
+    if (k < 3 || k > 8)
+        return false;
+    std::vector<Polynomial> F;
+    for (int site : leaf.fields) {
+        F.push_back(fs.fields[std::size_t(site)]->exact());
+        if (F.back().nvars() != 2)
+            return false;
+    }
+    std::array<Rational, 4> closed;
+    for (int a = 0; a < 2; ++a) {
+        closed[std::size_t(2 * a)] = Rational::from_double(leaf.box.lo[std::size_t(a)]);
+        closed[std::size_t(2 * a + 1)] = Rational::from_double(leaf.box.hi[std::size_t(a)]);
+    }
+    for (std::size_t a = 0; a < k; ++a)
+        for (std::size_t b = a + 1; b < k; ++b)
+            for (std::size_t c = b + 1; c < k; ++c) {
+                const Polynomial d1 = F[a] - F[b], d2 = F[a] - F[c];
+                if (d1.is_zero() || d2.is_zero())
+                    continue; // identical fields: a curve of ties, no isolated point
+                bool complete = false;
+                std::vector<AlgebraicPoint> pts;
+                try {
+                    pts = common_zeros(d1, d2, closed, complete);
+                } catch (const EliminationError&) {
+                    continue;
+                }
+                for (const AlgebraicPoint& p : pts) {
+                    if (std::find(keys.begin(), keys.end(), point_key(p)) != keys.end())
+                        continue;
+                    bool least = true;
+                    for (std::size_t j = 0; j < k && least; ++j)
+                        if (j != a && j != b && j != c)
+                            least = p.sign(F[j] - F[a]) == 1 || p.sign(F[j] - F[a]) == 0;
+                    if (least)
+                        return true;
+                }
+            }
+    return false;
+}
+
 bool incidence_near(const ExactIncidence& e, const Box& box) {
     std::array<Rational, 4> b;
     for (int a = 0; a < 2; ++a) {
@@ -469,7 +520,10 @@ bool mesh_leaf(const LeafMesh& leaf, int li, const SegmentMap& sm, const FieldSe
             out.arcs.push_back({a.sites, a.pts});
         if (ex) // merged with the other leaves' by its exact point: one exact vertex
             out.incidences.push_back(*ex);
-        else if (sites.size() >= 3 && v)
+        // The star's junction is a vertex of its own, also beside the exact one when another
+        // is found in the leaf (a three-site vertex next to it was lost silently).
+        if (sites.size() >= 3 && v &&
+            (!ex || another_vertex_in_leaf(leaf, fs, {incidence_key(*ex)})))
             out.vertex = Vertex{*v, sites, Certificate::unresolved};
         return true;
     }

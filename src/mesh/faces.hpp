@@ -84,6 +84,16 @@ std::string incidence_key(const ExactIncidence& e);
 bool incidence_inside(const ExactIncidence& e, const std::array<double, 4>& domain);
 /// Whether it lies in `box` grown by the box's width on every side (closed), exactly.
 bool incidence_near(const ExactIncidence& e, const Box& box);
+/// Whether the fallback leaf holds, found and proved, a vertex other than those keyed in
+/// `keys`: for a triple of its (explicit) fields, a common zero of two of their bisectors in
+/// the closed leaf (certify/exact/algebraic_point.hpp) where, decided exactly, no field of the
+/// leaf is lower than the triple's. Searches that are incomplete or undecided give no such
+/// evidence (mirror-symmetric grids: bisectors along the leaf's sides), so false is not a
+/// proof of absence. The merge keeps a fallback star's junction next to a degenerate vertex
+/// as `unresolved` when this is true (a true three-site vertex 1e-9 from a four-site one was
+/// dropped without it).
+bool another_vertex_in_leaf(const LeafMesh& leaf, const FieldSet& fs,
+                            const std::vector<std::string>& keys);
 
 struct LeafOutput {
     std::vector<LabelledPolygon> polygons;

@@ -531,3 +531,33 @@ TEST_CASE("on random scenes most decisions stay at the double level", "[pipeline
         CHECK(d.stats.unresolved == 0);
     }
 }
+
+// Four polynomial fields tie at (+-sqrt 2, 0), and three of them meet again at (+-sqrt 2,
+// 1e-9), a true three-site vertex where the fourth is larger by about 0.5e-18 (the review's
+// scene). The fallback leaf draws its star from the degenerate vertex; the second vertex was
+// dropped without a trace. Now a leaf where the search finds another point of three least
+// fields keeps its junction, `unresolved`, beside the exact vertex.
+TEST_CASE("a vertex next to a degenerate one is flagged, not lost", "[pipeline][degenerate]") {
+    const Scene s = algvor::parse_scene(R"~({"domain": [-2.1, 1.9, -2, 2], "sites": [
+        {"type": "polynomial", "f": "(x-1.4)^2 + y^2 + 0.1*(x^2-2) + 0.3*(y^2 - 1e-9*y)"},
+        {"type": "polynomial", "f": "(x-1.4)^2 + y^2 - 0.1*(x^2-2) + 0.2*(y^2 - 1e-9*y)"},
+        {"type": "polynomial", "f": "(x-1.4)^2 + y^2 + 0.2*(x^2-2) - 0.3*(y^2 - 1e-9*y)"},
+        {"type": "polynomial",
+         "f": "(x-1.4)^2 + y^2 - 0.2*(x^2-2) - 0.2*(y^2 - 1e-9*y) + 0.5*1e-9*y"}]})~");
+    const Diagram d = algvor::compute_diagram(s, {});
+    int exact = 0, unresolved_near[2] = {0, 0};
+    for (const algvor::Vertex& v : d.vertices) {
+        if (v.certificate == algvor::Certificate::exact) {
+            ++exact;
+            CHECK(v.sites.size() == 4);
+            CHECK(std::fabs(std::fabs(v.p[0]) - std::sqrt(2.0)) < 1e-9);
+        }
+        if (v.certificate == algvor::Certificate::unresolved && std::fabs(v.p[1]) < 1e-4 &&
+            std::fabs(std::fabs(v.p[0]) - std::sqrt(2.0)) < 1e-4)
+            ++unresolved_near[v.p[0] > 0];
+    }
+    CHECK(exact == 2);
+    CHECK(unresolved_near[0] >= 1);
+    CHECK(unresolved_near[1] >= 1);
+    check_diagram_against_fields(s, d, 20000, 131);
+}
