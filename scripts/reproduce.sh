@@ -74,7 +74,13 @@ fi
 if has scaling; then
     echo "reproduce: scaling and CGAL" >&2
     l0=$(load)
-    "$bin/bench_diagram" "${qflag[@]}" --out "$out/results"
+    # The largest runs (10^6 points: about 13 GB, 750 s) get 85% of the memory available now
+    # (at least the harness's default 8 GB) and 1500 s; bench_diagram skips, and reports, any
+    # n whose extrapolated need exceeds them.
+    avail_kb=$(awk '/^MemAvailable:/ {print $2}' /proc/meminfo)
+    mem_gb=$(( avail_kb * 85 / 100 / 1048576 ))
+    (( mem_gb < 8 )) && mem_gb=8
+    "$bin/bench_diagram" "${qflag[@]}" --out "$out/results" --memory-gb "$mem_gb" --limit 1500
     echo "- scaling: load average $l0 at the start, $(load) at the end ($(date -u +%H:%MZ))" > "$out/results/load-scaling.txt"
 fi
 
