@@ -199,6 +199,22 @@ std::optional<ExactIncidence> exact_common_point(const LeafMesh& leaf, const Fie
     return e;
 }
 
+// The exact polynomials of the leaf's fields and its closed box in rationals, for the
+// algebraic searches below; false if a field is implicit (its g has z: no polynomial value).
+bool exact_leaf_data(const LeafMesh& leaf, const FieldSet& fs, std::vector<Polynomial>& F,
+                     std::array<Rational, 4>& closed) {
+    for (int site : leaf.fields) {
+        F.push_back(fs.fields[std::size_t(site)]->exact());
+        if (F.back().nvars() != 2)
+            return false;
+    }
+    for (int a = 0; a < 2; ++a) {
+        closed[std::size_t(2 * a)] = Rational::from_double(leaf.box.lo[std::size_t(a)]);
+        closed[std::size_t(2 * a + 1)] = Rational::from_double(leaf.box.hi[std::size_t(a)]);
+    }
+    return true;
+}
+
 // The exact rung past the simplest rational point (see the header): the degenerate vertex
 // of four or more of the leaf's explicit fields at an algebraic point of the closed leaf.
 bool algebraic_common_point(const LeafMesh& leaf, const FieldSet& fs, ExactIncidence& out) {
@@ -206,16 +222,9 @@ bool algebraic_common_point(const LeafMesh& leaf, const FieldSet& fs, ExactIncid
     if (k < 4 || k > 8) // C(8, 3) = 56 triples at most
         return false;
     std::vector<Polynomial> F;
-    for (int site : leaf.fields) {
-        F.push_back(fs.fields[std::size_t(site)]->exact());
-        if (F.back().nvars() != 2)
-            return false;
-    }
     std::array<Rational, 4> closed;
-    for (int a = 0; a < 2; ++a) {
-        closed[std::size_t(2 * a)] = Rational::from_double(leaf.box.lo[std::size_t(a)]);
-        closed[std::size_t(2 * a + 1)] = Rational::from_double(leaf.box.hi[std::size_t(a)]);
-    }
+    if (!exact_leaf_data(leaf, fs, F, closed))
+        return false;
     // Four-sets of the leaf's fields (bit masks) that cannot meet in the leaf: a triple
     // of theirs was searched completely and gave no point of four or more equal fields.
     std::set<unsigned> excluded;
@@ -418,16 +427,9 @@ bool another_vertex_in_leaf(const LeafMesh& leaf, const FieldSet& fs,
     if (k < 3 || k > 8)
         return false;
     std::vector<Polynomial> F;
-    for (int site : leaf.fields) {
-        F.push_back(fs.fields[std::size_t(site)]->exact());
-        if (F.back().nvars() != 2)
-            return false;
-    }
     std::array<Rational, 4> closed;
-    for (int a = 0; a < 2; ++a) {
-        closed[std::size_t(2 * a)] = Rational::from_double(leaf.box.lo[std::size_t(a)]);
-        closed[std::size_t(2 * a + 1)] = Rational::from_double(leaf.box.hi[std::size_t(a)]);
-    }
+    if (!exact_leaf_data(leaf, fs, F, closed))
+        return false;
     for (std::size_t a = 0; a < k; ++a)
         for (std::size_t b = a + 1; b < k; ++b)
             for (std::size_t c = b + 1; c < k; ++c) {
@@ -446,8 +448,10 @@ bool another_vertex_in_leaf(const LeafMesh& leaf, const FieldSet& fs,
                         continue;
                     bool least = true;
                     for (std::size_t j = 0; j < k && least; ++j)
-                        if (j != a && j != b && j != c)
-                            least = p.sign(F[j] - F[a]) == 1 || p.sign(F[j] - F[a]) == 0;
+                        if (j != a && j != b && j != c) {
+                            const int sj = p.sign(F[j] - F[a]); // 2: undecided, no evidence
+                            least = sj == 0 || sj == 1;
+                        }
                     if (least)
                         return true;
                 }
