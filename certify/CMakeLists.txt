@@ -12,5 +12,6 @@ algvor_library(NAME algvor_certify EXPORT_NAME certify
         ladder/ladder.cpp
         ladder/line_roots.cpp
         ladder/ball_vertex.cpp
+        ladder/ball_krawczyk.cpp
     DEPS algvor::algebra Arb::Arb MPFR::MPFR
     HEADERS certify)

@@ -612,7 +612,8 @@ bool mesh_leaf(const LeafMesh& leaf, int li, const SegmentMap& sm, const FieldSe
     if (leaf.has_vertex) {
         std::vector<int> sites = leaf.fields;
         std::sort(sites.begin(), sites.end());
-        out.vertex = Vertex{*v, sites, Certificate::interval};
+        out.vertex =
+            Vertex{*v, sites, leaf.ball_vertex ? Certificate::ball : Certificate::interval};
     }
     return true;
 }

@@ -2,6 +2,7 @@
 
 #include "algebra/numeric/rounding.hpp"
 #include "algebra/roots/isolate.hpp"
+#include "certify/ladder/ball_krawczyk.hpp"
 #include "src/fields/difference.hpp"
 
 #include <algorithm>
@@ -140,7 +141,8 @@ Sign sign_off_tied_side(const Field& a, const Field& b, const Box& box, const Bo
 
 bool analyze_leaf(const Box& box, const std::vector<int>& fields,
                   const std::vector<const Patch*>& patches, const FieldSet& fs, LeafMesh& out,
-                  const LeafLadder* ladder, bool grown_vertex_test) {
+                  const LeafLadder* ladder, bool grown_vertex_test,
+                  const LeafLadder* vertex_ladder) {
     auto field = [&](std::size_t i) -> const Field& { return *fs.fields[std::size_t(fields[i])]; };
     // Pairs with an implicit field are tracked through range and gradient enclosures
     // (fields/difference.hpp): their patches are constants.
@@ -322,6 +324,14 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields,
             }
         };
         Krawczyk kr = krawczyk(F_at, box, J);
+        const bool explicit_pairs =
+            !by_enclosures(bis[0][0], bis[0][1]) && !by_enclosures(bis[1][0], bis[1][1]);
+        Box big = box;
+        for (std::size_t a = 0; a < 2; ++a) {
+            const double g = 0.25 * box.width(int(a)); // exact: boxes are dyadic
+            big.lo[a] -= g;
+            big.hi[a] += g;
+        }
         // A vertex closer to the box's boundary than the width of K(X) (about the box's size
         // times the spread of the Jacobian over it) fails the test on every box that holds
         // it, down to the size limit: the split lines are fixed, so a vertex next to one stays
@@ -329,14 +339,7 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields,
         // its sides (patches of the grown box from the fields): a unique zero there,
         // contracted to its tight enclosure, lies inside the box (the vertex), outside it
         // (none here: a neighbour holds it), or still on the boundary (undecided).
-        if (kr.result == Krawczyk::undecided && grown_vertex_test &&
-            !by_enclosures(bis[0][0], bis[0][1]) && !by_enclosures(bis[1][0], bis[1][1])) {
-            Box big = box;
-            for (std::size_t a = 0; a < 2; ++a) {
-                const double g = 0.25 * box.width(int(a)); // exact: boxes are dyadic
-                big.lo[a] -= g;
-                big.hi[a] += g;
-            }
+        if (kr.result == Krawczyk::undecided && grown_vertex_test && explicit_pairs) {
             Patch d[2];
             Interval Jb[2][2];
             for (std::size_t c = 0; c < 2; ++c) {
@@ -359,6 +362,27 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields,
                 else if (kb.x_hi < box.lo[0] || kb.x_lo > box.hi[0] || kb.y_hi < box.lo[1] ||
                          kb.y_lo > box.hi[1])
                     kr.result = Krawczyk::none;
+            }
+        }
+        // Still undecided in doubles: the same test on Arb balls from the exact polynomials
+        // (three explicit fields), on the box, then as above on the grown box. Reached only
+        // here: on generic input the double test decides nearly every vertex leaf.
+        if (kr.result == Krawczyk::undecided && vertex_ladder && explicit_pairs &&
+            field(bis[0][0]).exact().nvars() == 2 && field(bis[0][1]).exact().nvars() == 2 &&
+            field(bis[1][1]).exact().nvars() == 2) {
+            const Polynomial p = field(bis[0][0]).exact() - field(bis[0][1]).exact();
+            const Polynomial q = field(bis[1][0]).exact() - field(bis[1][1]).exact();
+            BallKrawczyk kb =
+                ball_krawczyk(p, q, box, vertex_ladder->options, *vertex_ladder->counts);
+            if (kb.result == BallKrawczyk::undecided && grown_vertex_test)
+                kb = ball_krawczyk(p, q, big, vertex_ladder->options, *vertex_ladder->counts,
+                                   &box);
+            if (kb.result == BallKrawczyk::none) {
+                kr.result = Krawczyk::none;
+            } else if (kb.result == BallKrawczyk::unique) {
+                kr.result = Krawczyk::unique;
+                kr.x_lo = kb.lo[0], kr.x_hi = kb.hi[0], kr.y_lo = kb.lo[1], kr.y_hi = kb.hi[1];
+                out.ball_vertex = true;
             }
         }
         if (kr.result == Krawczyk::undecided)

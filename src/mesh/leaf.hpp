@@ -12,7 +12,10 @@
 //     for three fields, the common zero of b_ab and b_ac in the box is proved unique by the
 //     Krawczyk test or proved absent. With `grown_vertex_test` (explicit fields, boxes at
 //     the size limit), a test that fails is retried on the box grown by a quarter of each
-//     side: a vertex next to the boundary is then proved inside or outside the box.
+//     side: a vertex next to the boundary is then proved inside or outside the box. With a
+//     `vertex_ladder`, a test that doubles leave undecided (on the box and the grown box) is
+//     redone on Arb balls at rising precision: proved there, the vertex's certificate is
+//     `ball`.
 //   It returns false when it cannot prove that: the caller splits the box (or, at eps, marks
 //   the leaf for the fallback).
 // - On success the LeafMesh holds the bisectors' zeros on the sides (certified intervals),
@@ -71,6 +74,8 @@ struct LeafMesh {
     Point2 vertex{0, 0};
     bool fallback = false; ///< not proved simple at the size limit (see mesh_leaf)
     bool exact = false;    ///< meshed exactly in rationals (one family of linear bisectors)
+    /// The vertex's uniqueness was proved on Arb balls (certificate `ball`), not in doubles.
+    bool ball_vertex = false;
 };
 
 /// The certification ladder for the signs that the double patches cannot decide because of
@@ -84,8 +89,14 @@ struct LeafLadder {
 
 /// `fields` are site indices into `fs`, `patches[k]` the patch of fields[k] over `box`.
 /// On success fills `out` (dominated fields removed) and returns true.
+/// `vertex_ladder`: where the double Krawczyk test (and its retry on the grown box) leaves a
+/// vertex of three explicit fields undecided, the same test is redone on Arb balls from the
+/// fields' exact polynomials at rising precision (certify/ladder/ball_krawczyk.hpp; its
+/// decisions counted in vertex_ladder->counts); a vertex proved there has `ball_vertex`.
+/// Null: doubles only.
 bool analyze_leaf(const Box& box, const std::vector<int>& fields,
                   const std::vector<const Patch*>& patches, const FieldSet& fs, LeafMesh& out,
-                  const LeafLadder* ladder = nullptr, bool grown_vertex_test = false);
+                  const LeafLadder* ladder = nullptr, bool grown_vertex_test = false,
+                  const LeafLadder* vertex_ladder = nullptr);
 
 } // namespace algvor
