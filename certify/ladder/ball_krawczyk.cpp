@@ -199,10 +199,10 @@ void check(const Polynomial& p, const Polynomial& q, const Box& box, const Box* 
         fail("polynomials must be in 2 variables");
     if (box.nvars != 2 || !(box.lo[0] < box.hi[0]) || !(box.lo[1] < box.hi[1]))
         fail("box must be a nonempty box in 2 variables");
-    if (inner && (inner->nvars != 2 || !(box.lo[0] <= inner->lo[0]) ||
-                  !(inner->lo[0] < inner->hi[0]) || !(inner->hi[0] <= box.hi[0]) ||
-                  !(box.lo[1] <= inner->lo[1]) || !(inner->lo[1] < inner->hi[1]) ||
-                  !(inner->hi[1] <= box.hi[1])))
+    if (inner &&
+        (inner->nvars != 2 || !(box.lo[0] <= inner->lo[0]) || !(inner->lo[0] < inner->hi[0]) ||
+         !(inner->hi[0] <= box.hi[0]) || !(box.lo[1] <= inner->lo[1]) ||
+         !(inner->lo[1] < inner->hi[1]) || !(inner->hi[1] <= box.hi[1])))
         fail("inner must be a nonempty box inside box");
     if (opt.first_prec < 2)
         fail("first_prec below 2 bits");

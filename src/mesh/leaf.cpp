@@ -324,14 +324,18 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields,
             }
         };
         Krawczyk kr = krawczyk(F_at, box, J);
-        const bool explicit_pairs =
-            !by_enclosures(bis[0][0], bis[0][1]) && !by_enclosures(bis[1][0], bis[1][1]);
-        Box big = box;
-        for (std::size_t a = 0; a < 2; ++a) {
-            const double g = 0.25 * box.width(int(a)); // exact: boxes are dyadic
-            big.lo[a] -= g;
-            big.hi[a] += g;
-        }
+        auto explicit_pairs = [&] {
+            return !by_enclosures(bis[0][0], bis[0][1]) && !by_enclosures(bis[1][0], bis[1][1]);
+        };
+        auto grown = [&] {
+            Box big = box;
+            for (std::size_t a = 0; a < 2; ++a) {
+                const double g = 0.25 * box.width(int(a)); // exact: boxes are dyadic
+                big.lo[a] -= g;
+                big.hi[a] += g;
+            }
+            return big;
+        };
         // A vertex closer to the box's boundary than the width of K(X) (about the box's size
         // times the spread of the Jacobian over it) fails the test on every box that holds
         // it, down to the size limit: the split lines are fixed, so a vertex next to one stays
@@ -339,7 +343,8 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields,
         // its sides (patches of the grown box from the fields): a unique zero there,
         // contracted to its tight enclosure, lies inside the box (the vertex), outside it
         // (none here: a neighbour holds it), or still on the boundary (undecided).
-        if (kr.result == Krawczyk::undecided && grown_vertex_test && explicit_pairs) {
+        if (kr.result == Krawczyk::undecided && grown_vertex_test && explicit_pairs()) {
+            const Box big = grown();
             Patch d[2];
             Interval Jb[2][2];
             for (std::size_t c = 0; c < 2; ++c) {
@@ -367,7 +372,7 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields,
         // Still undecided in doubles: the same test on Arb balls from the exact polynomials
         // (three explicit fields), on the box, then as above on the grown box. Reached only
         // here: on generic input the double test decides nearly every vertex leaf.
-        if (kr.result == Krawczyk::undecided && vertex_ladder && explicit_pairs &&
+        if (kr.result == Krawczyk::undecided && vertex_ladder && explicit_pairs() &&
             field(bis[0][0]).exact().nvars() == 2 && field(bis[0][1]).exact().nvars() == 2 &&
             field(bis[1][1]).exact().nvars() == 2) {
             const Polynomial p = field(bis[0][0]).exact() - field(bis[0][1]).exact();
@@ -375,8 +380,8 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields,
             BallKrawczyk kb =
                 ball_krawczyk(p, q, box, vertex_ladder->options, *vertex_ladder->counts);
             if (kb.result == BallKrawczyk::undecided && grown_vertex_test)
-                kb = ball_krawczyk(p, q, big, vertex_ladder->options, *vertex_ladder->counts,
-                                   &box);
+                kb = ball_krawczyk(p, q, grown(), vertex_ladder->options,
+                                   *vertex_ladder->counts, &box);
             if (kb.result == BallKrawczyk::none) {
                 kr.result = Krawczyk::none;
             } else if (kb.result == BallKrawczyk::unique) {

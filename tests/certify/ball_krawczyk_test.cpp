@@ -14,32 +14,16 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
-#include <string>
 
 using namespace algvor;
 
 namespace {
 
-// 2^k in decimal (k >= 0).
-std::string pow2(int k) {
-    std::string s = "1";
-    for (int i = 0; i < k; ++i) {
-        int carry = 0;
-        for (auto it = s.rbegin(); it != s.rend(); ++it) {
-            const int v = (*it - '0') * 2 + carry;
-            *it = char('0' + v % 10);
-            carry = v / 10;
-        }
-        if (carry)
-            s.insert(s.begin(), char('0' + carry));
-    }
-    return s;
-}
-
-// 2^-k as a rational.
+// 2^-k, exactly.
 Rational inverse_pow2(int k) {
-    Rational r;
-    REQUIRE(Rational::parse("1/" + pow2(k), r));
+    Rational r(1);
+    for (int i = 0; i < k; ++i)
+        r = r * Rational(1, 2);
     return r;
 }
 
@@ -52,7 +36,7 @@ Box box_u(double i0, double i1, double j0, double j1) {
 
 struct System {
     Polynomial fa = Polynomial::parse("(x - 1/2)^2 + (y - 1/2)^2 + 1", 2);
-    Polynomial fb = Polynomial::parse("1 + 1/" + pow2(70), 2);
+    Polynomial fb = Polynomial(2, Rational(1) + inverse_pow2(70));
     Polynomial p = fa - fb;
     Polynomial q = Polynomial::parse("y - x", 2);
 };
