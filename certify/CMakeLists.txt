@@ -9,6 +9,7 @@ algvor_library(NAME algvor_certify EXPORT_NAME certify
         exact/resultant.cpp
         exact/implicitize.cpp
         exact/algebraic_point.cpp
+        exact/apollonius.cpp
         ladder/ladder.cpp
         ladder/line_roots.cpp
         ladder/ball_vertex.cpp

@@ -2,8 +2,10 @@
 
 #include "algebra/numeric/rounding.hpp"
 #include "algebra/roots/isolate.hpp"
+#include "certify/exact/apollonius.hpp"
 #include "certify/exact/resultant.hpp"
 #include "src/fields/difference.hpp"
+#include "src/fields/implicit.hpp"
 
 #include <flint/fmpq.h>
 
@@ -288,6 +290,90 @@ bool algebraic_common_point(const LeafMesh& leaf, const FieldSet& fs, ExactIncid
     return false;
 }
 
+// The circles that can be least somewhere on the closed leaf, when they are all circle sites
+// (each g proved to be the cone of its (cx, cy, r): certify/exact/apollonius.hpp), with their
+// sites, and the closed box. These are the leaf's fields and every other participating
+// field whose range on the box reaches below the least upper bound of the leaf's: the
+// subdivision drops a field that is nowhere below another on the box, also one tied with it
+// along a side, so that a vertex on a split line (grids) has its sites shared out between
+// the leaves on either side; taken back here, each leaf finds all of them. The fields left
+// out are larger than one of the leaf's at every point of the box. False if one of the
+// fields kept is no circle.
+bool circle_leaf_data(const LeafMesh& leaf, const FieldSet& fs, std::vector<ExactCircle>& C,
+                      std::vector<int>& sites, std::array<Rational, 4>& closed) {
+    auto circle = [&](int site, ExactCircle& c) {
+        const auto* f = dynamic_cast<const ImplicitField*>(fs.fields[std::size_t(site)].get());
+        return f && f->type() == SiteType::circle && circle_from_offset(f->exact(), c);
+    };
+    const Box& box = leaf.box;
+    double least_hi = INFINITY;
+    for (int site : leaf.fields) {
+        const auto* f = dynamic_cast<const ImplicitField*>(fs.fields[std::size_t(site)].get());
+        if (!f || f->type() != SiteType::circle)
+            return false;
+        least_hi = std::min(least_hi, f->range(box).hi);
+    }
+    sites = leaf.fields;
+    for (int site : fs.participants)
+        if (std::find(leaf.fields.begin(), leaf.fields.end(), site) == leaf.fields.end()) {
+            const auto* f = dynamic_cast<const ImplicitField*>(fs.fields[std::size_t(site)].get());
+            const double lo = f ? f->range(box).lo : min_bound(fs.fields[std::size_t(site)]->on_box(box));
+            if (!(lo > least_hi))
+                sites.push_back(site);
+        }
+    if (sites.size() > 16) // C(16, 3) = 560 triples at most
+        return false;
+    for (int site : sites) {
+        ExactCircle c;
+        if (!circle(site, c))
+            return false;
+        C.push_back(std::move(c));
+    }
+    for (int a = 0; a < 2; ++a) {
+        closed[std::size_t(2 * a)] = Rational::from_double(box.lo[std::size_t(a)]);
+        closed[std::size_t(2 * a + 1)] = Rational::from_double(box.hi[std::size_t(a)]);
+    }
+    return true;
+}
+
+// The incidence of an Apollonius point: the sites at the common distance, keyed as the other
+// exact vertices (rational coordinates, or the canonical algebraic point).
+ExactIncidence circle_incidence(const std::vector<int>& sites, ApolloniusPoint&& ap) {
+    ExactIncidence e;
+    for (int i : ap.equal)
+        e.sites.push_back(sites[std::size_t(i)]);
+    std::sort(e.sites.begin(), e.sites.end());
+    e.p = {ap.approx[0], ap.approx[1]};
+    if (ap.rational) {
+        e.x = std::move(ap.x);
+        e.y = std::move(ap.y);
+    } else {
+        e.algebraic = std::make_shared<const AlgebraicPoint>(std::move(ap.point));
+    }
+    return e;
+}
+
+// The exact rung for circle sites (Apollonius fields, see the header): every point of the
+// closed leaf where, decided exactly in Q(sqrt D), four or more circles are at one common
+// distance and none is nearer (over circle_leaf_data's circles: the others are larger there).
+// Empty when a field that may be least on the leaf is not a circle.
+// `searched`: whether the search ran (four or more circles); `sites`: the circles searched.
+std::vector<ExactIncidence> circle_common_points(const LeafMesh& leaf, const FieldSet& fs,
+                                                 bool& searched, std::vector<int>& sites) {
+    std::vector<ExactIncidence> out;
+    std::vector<ExactCircle> C;
+    std::array<Rational, 4> closed;
+    searched = false;
+    if (leaf.fields.size() < 2 || !circle_leaf_data(leaf, fs, C, sites, closed) || C.size() < 4)
+        return out;
+    searched = true;
+    bool complete = false;
+    for (ApolloniusPoint& ap : apollonius_points(C, closed, complete))
+        if (ap.equal.size() >= 4)
+            out.push_back(circle_incidence(sites, std::move(ap)));
+    return out;
+}
+
 // The key incidence_key gives the incidence made from this point (rational points are keyed
 // by their coordinates, as the exact leaves' are).
 std::string point_key(const AlgebraicPoint& p) {
@@ -424,7 +510,24 @@ bool incidence_inside(const ExactIncidence& e, const std::array<double, 4>& doma
 bool another_vertex_in_leaf(const LeafMesh& leaf, const FieldSet& fs,
                             const std::vector<std::string>& keys) {
     const std::size_t k = leaf.fields.size();
-    if (k < 3 || k > 8)
+    if (k < 3)
+        return false;
+    {
+        // Circle sites: the leaf's Apollonius points (three or more circles equal, none
+        // nearer), all of them, exactly.
+        std::vector<ExactCircle> C;
+        std::vector<int> sites;
+        std::array<Rational, 4> closed;
+        if (circle_leaf_data(leaf, fs, C, sites, closed)) {
+            bool complete = false;
+            for (ApolloniusPoint& ap : apollonius_points(C, closed, complete))
+                if (std::find(keys.begin(), keys.end(),
+                              incidence_key(circle_incidence(sites, std::move(ap)))) == keys.end())
+                    return true;
+            return false;
+        }
+    }
+    if (k > 8)
         return false;
     std::vector<Polynomial> F;
     std::array<Rational, 4> closed;
@@ -492,9 +595,35 @@ bool mesh_leaf(const LeafMesh& leaf, int li, const SegmentMap& sm, const FieldSe
             if (algebraic_common_point(leaf, fs, a))
                 ex = std::move(a);
         }
+        // Circle sites: every Apollonius vertex of four or more proved in the closed leaf
+        // (the star is drawn from the first); the others are incidences too.
+        std::vector<ExactIncidence> more;
+        std::vector<int> circle_sites;
+        const bool circle_search = !ex && exact_vertices && leaf.fields.size() >= 2;
+        if (circle_search) {
+            bool searched = false;
+            more = circle_common_points(leaf, fs, searched, circle_sites);
+            if (searched && leaf.fields.size() < 4)
+                ++out.exact_searches; // (counted above for four or more)
+            if (!more.empty()) {
+                ex = std::move(more.front());
+                more.erase(more.begin());
+            }
+        }
         v = Point2{0.5 * (box.lo[0] + box.hi[0]), 0.5 * (box.lo[1] + box.hi[1])};
         if (ex && ex->p[0] > box.lo[0] && ex->p[0] < box.hi[0] &&
             ex->p[1] > box.lo[1] && ex->p[1] < box.hi[1])
+            v = ex->p;
+        // A circle vertex on the leaf's side (a split line through it: grids) is the star's
+        // centre too. The leaf has then dropped a field tied with another along that side,
+        // and its envelope there takes the lower index: a star from the leaf's centre would
+        // join two cells that meet only at the vertex (diagonal neighbours of a grid) by an
+        // edge of the leaf's size. From the vertex, the pieces of the tie shrink to nothing
+        // (dropped below); the fan from a point of the closed box still tiles it.
+        const bool on_side = circle_search && ex && !(v == ex->p) && ex->p[0] >= box.lo[0] &&
+                             ex->p[0] <= box.hi[0] && ex->p[1] >= box.lo[1] &&
+                             ex->p[1] <= box.hi[1];
+        if (on_side)
             v = ex->p;
         // Where the labels change at a node that is no transition (the envelopes of two
         // sides disagree at their common corner: a bisector through the corner, a tie there),
@@ -520,14 +649,82 @@ bool mesh_leaf(const LeafMesh& leaf, int li, const SegmentMap& sm, const FieldSe
             v.reset();
         if (!trace(nodes, lab, arcs, v, true, out))
             return false;
-        for (const Arc& a : arcs)
-            out.arcs.push_back({a.sites, a.pts});
+        if (on_side) {
+            // Repeated points out, and the polygons and arcs that are left without length.
+            std::vector<LabelledPolygon> kept;
+            for (LabelledPolygon& poly : out.polygons) {
+                std::vector<Point2> pts;
+                for (const Point2& q : poly.pts)
+                    if (pts.empty() || !(pts.back() == q))
+                        pts.push_back(q);
+                while (pts.size() > 1 && pts.front() == pts.back())
+                    pts.pop_back();
+                double area2 = 0;
+                for (std::size_t k = 0; k < pts.size(); ++k) {
+                    const Point2 &a = pts[k], &b = pts[(k + 1) % pts.size()];
+                    area2 += a[0] * b[1] - b[0] * a[1];
+                }
+                if (pts.size() >= 3 && area2 != 0)
+                    kept.push_back({poly.site, std::move(pts)});
+            }
+            out.polygons = std::move(kept);
+        }
+        for (const Arc& a : arcs) {
+            if (!on_side) {
+                out.arcs.push_back({a.sites, a.pts});
+                continue;
+            }
+            const Point2 n = a.pts.front();
+            if (n == *v)
+                continue; // no length
+            // An arc along the side holding the vertex runs between the cell inside and the
+            // one beyond the side, tied with it along the whole side line: the mirror image
+            // of the inside circle about that line (proved exactly). The envelope's label of
+            // the piece (the lower index of a tie) is not that one; the leaf beyond draws the
+            // same arc, or its part, kept once by the edge assembly.
+            int axis = -1;
+            double c = 0;
+            for (int a0 = 0; a0 < 2 && axis < 0; ++a0)
+                for (const double side : {box.lo[std::size_t(a0)], box.hi[std::size_t(a0)]})
+                    if (n[std::size_t(a0)] == side && (*v)[std::size_t(a0)] == side) {
+                        axis = a0;
+                        c = side;
+                        break;
+                    }
+            if (axis < 0) {
+                out.arcs.push_back({a.sites, a.pts});
+                continue;
+            }
+            int inside = -1;
+            for (const LabelledPolygon& poly : out.polygons)
+                for (std::size_t k = 0; k < poly.pts.size() && inside < 0; ++k) {
+                    const Point2 &p0 = poly.pts[k], &p1 = poly.pts[(k + 1) % poly.pts.size()];
+                    if ((p0 == n && p1 == *v) || (p0 == *v && p1 == n))
+                        inside = poly.site;
+                }
+            const auto* fi = inside < 0 ? nullptr
+                                        : dynamic_cast<const ImplicitField*>(
+                                              fs.fields[std::size_t(inside)].get());
+            if (!fi)
+                continue;
+            for (int j : circle_sites) {
+                const auto* fj = dynamic_cast<const ImplicitField*>(fs.fields[std::size_t(j)].get());
+                if (j != inside && fj && fi->mirror_of(*fj, axis, c)) {
+                    out.arcs.push_back({{std::min(inside, j), std::max(inside, j)}, a.pts});
+                    break;
+                }
+            }
+        }
         if (ex) // merged with the other leaves' by its exact point: one exact vertex
             out.incidences.push_back(*ex);
+        for (ExactIncidence& e : more)
+            out.incidences.push_back(std::move(e));
         // The star's junction is a vertex of its own, also beside the exact one when another
         // is found in the leaf (a three-site vertex next to it was lost silently).
-        if (sites.size() >= 3 && v &&
-            (!ex || another_vertex_in_leaf(leaf, fs, {incidence_key(*ex)})))
+        std::vector<std::string> keys;
+        for (const ExactIncidence& e : out.incidences)
+            keys.push_back(incidence_key(e));
+        if (sites.size() >= 3 && v && (!ex || another_vertex_in_leaf(leaf, fs, keys)))
             out.vertex = Vertex{*v, sites, Certificate::unresolved};
         return true;
     }

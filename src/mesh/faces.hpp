@@ -37,6 +37,16 @@
 //   (the vertex in the leaf grown by its width on every side: incidence_near) whose sites
 //   are among the vertex's is that vertex, drawn within the leaf's size: the merge drops its
 //   unresolved junction.
+//   Circle sites (all fields that may be least on the leaf are circles: its own and every
+//   other whose range on the box reaches below theirs, so that a vertex on a split line is
+//   seen with all its sites from the leaves on both sides) take the Apollonius rung instead
+//   (certify/exact/apollonius.hpp): every point of the closed leaf where, decided exactly in
+//   Q(sqrt D), four or more circles are at one least distance is an exact vertex, output as
+//   an incidence keyed like the others. The star is drawn from the first, also when it lies
+//   on the leaf's side (then the pieces of a tie along that side shrink to the vertex, and
+//   an arc along the side gets the inside cell and its mirror image about the side line,
+//   proved by ImplicitField::mirror_of); another_vertex_in_leaf lists the leaf's Apollonius
+//   points of three or more exactly.
 // - Exact leaves (LeafMesh::exact) are meshed by mesh_linear_leaf (degenerate.hpp), not here.
 // - Returns false if the leaf's data are inconsistent (the caller splits it, or at the limit
 //   meshes it as a fallback).

@@ -561,3 +561,184 @@ TEST_CASE("a vertex next to a degenerate one is flagged, not lost", "[pipeline][
     CHECK(unresolved_near[1] >= 1);
     check_diagram_against_fields(s, d, 20000, 131);
 }
+
+// ---------------------------------------------------------------------------------------
+// Circle sites (Apollonius fields, implicit): the exact rung of certify/exact/apollonius.hpp
+// in fallback leaves (mesh/faces.hpp).
+// - A 10 x 10 grid of equal circles at integer centres: the diagram is the point diagram of
+//   the centres, so CGAL's exact Delaunay triangulation with coincident circumcentres merged
+//   (as above) is the answer: 81 vertices of four sites, all `exact`, the same edges.
+// - Five circles of different radii tangent to one circle at rational data: one exact
+//   vertex of all five at the common centre; one radius changed by 2^-30: no exact vertex.
+// - Each diagram sampled against the circles' distances computed here (long double; a point
+//   whose least distance is below the second by more than 4 eps is farther than 2 eps from
+//   every bisector of its site, a difference of distances being 2-Lipschitz: it must lie in
+//   that cell and no other), its cells structurally sound and tiling the domain.
+namespace {
+
+std::string circle_scene(const std::vector<std::array<std::string, 3>>& circles,
+                         const std::array<double, 4>& dom) {
+    std::ostringstream j;
+    j.precision(17);
+    j << "{\"domain\": [" << dom[0] << ", " << dom[1] << ", " << dom[2] << ", " << dom[3]
+      << "], \"sites\": [";
+    for (std::size_t i = 0; i < circles.size(); ++i)
+        j << (i ? ", " : "") << "{\"type\": \"circle\", \"c\": [\"" << circles[i][0] << "\", \""
+          << circles[i][1] << "\"], \"r\": \"" << circles[i][2] << "\"}";
+    j << "]}";
+    return j.str();
+}
+
+void check_circles(const Scene& s, const Diagram& d, long samples, std::uint64_t seed) {
+    const std::string problems = structure_problems(d, s.sites.size());
+    INFO(problems);
+    CHECK(problems.empty());
+    const double A = domain_area(s.domain);
+    INFO("sum of cell areas " << total_area(d) << ", domain area " << A);
+    CHECK(std::fabs(total_area(d) - A) <= 1e-9 * A);
+    struct C {
+        long double x, y, r;
+    };
+    std::vector<C> c;
+    for (const algvor::Site& site : s.sites)
+        c.push_back({site.implicit->cx.to_double_down(), site.implicit->cy.to_double_down(),
+                     site.implicit->r.to_double_down()});
+    const Locator loc(d);
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> ux(s.domain[0], s.domain[1]), uy(s.domain[2], s.domain[3]);
+    long judged = 0, wrong = 0;
+    std::ostringstream msg;
+    for (long k = 0; k < samples; ++k) {
+        const Point2 q{ux(rng), uy(rng)};
+        long double best = INFINITY, second = INFINITY;
+        int arg = -1;
+        for (std::size_t i = 0; i < c.size(); ++i) {
+            const long double v = std::hypot(q[0] - c[i].x, q[1] - c[i].y) - c[i].r;
+            if (v < best) {
+                second = best;
+                best = v;
+                arg = int(i);
+            } else if (v < second) {
+                second = v;
+            }
+        }
+        if (!(second - best > 4 * d.eps))
+            continue;
+        ++judged;
+        const std::vector<int> in = loc.cells_containing(q);
+        if (in.size() != 1 || in[0] != arg) {
+            if (++wrong <= 5)
+                msg << " (" << q[0] << ", " << q[1] << ") nearest " << arg << ", in "
+                    << in.size() << " cells;";
+        }
+    }
+    INFO("samples judged " << judged << ", wrong " << wrong << msg.str());
+    CHECK(judged > samples / 2);
+    CHECK(wrong == 0);
+}
+
+std::vector<std::array<std::string, 3>> circle_grid(int n, const std::string& r) {
+    std::vector<std::array<std::string, 3>> out;
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j)
+            out.push_back({std::to_string(i), std::to_string(j), r});
+    return out;
+}
+
+// Centres C + (R + r_i) u_i, u_i rational unit vectors, C = (1/3, 1/5), R = 1: each circle is
+// tangent to the circle (C, R), so |C - c_i| - r_i = R for all five. `moved`: radius 2 is
+// that plus 2^-30.
+std::vector<std::array<std::string, 3>> tangent_five(bool moved) {
+    const char* c[5][2] = {{"13/12", "6/5"},
+                           {"-13/15", "11/10"},
+                           {"-41/120", "-7/10"},
+                           {"269/312", "-139/130"},
+                           {"5/3", "1/5"}};
+    const char* r[5] = {"1/4", "1/2", moved ? "134217729/1073741824" : "1/8", "3/8", "1/3"};
+    std::vector<std::array<std::string, 3>> out;
+    for (int i = 0; i < 5; ++i)
+        out.push_back({c[i][0], c[i][1], r[i]});
+    return out;
+}
+
+} // namespace
+
+TEST_CASE("a 10 x 10 grid of equal circles: 81 exact vertices of four sites, CGAL's topology",
+          "[pipeline][cgal][degenerate][circle]") {
+    // Split lines through a row and a column of vertices (x, y = 4.5), and a domain whose
+    // split lines miss them all.
+    const std::array<double, 4> doms[2] = {{-0.5, 9.5, -0.5, 9.5}, {-0.7, 9.6, -0.6, 9.7}};
+    const char* radii[2] = {"1/4", "0.3"};
+    for (int k = 0; k < 2; ++k) {
+        INFO("domain " << k << ", radius " << radii[k]);
+        const Scene s = algvor::parse_scene(circle_scene(circle_grid(10, radii[k]), doms[k]));
+        const Diagram d = algvor::compute_diagram(s, {});
+        std::vector<Point2> centres;
+        for (int i = 0; i < 10; ++i)
+            for (int j = 0; j < 10; ++j)
+                centres.push_back({double(i), double(j)});
+        const MergedOracle o = oracle(centres, doms[k]);
+        CHECK(o.vertices.size() == 81);
+        CHECK(d.stats.unresolved == 0);
+        CHECK(d.vertices.size() == 81);
+        std::ostringstream bad;
+        for (const algvor::Vertex& v : d.vertices) {
+            if (v.certificate != algvor::Certificate::exact || v.sites.size() != 4)
+                bad << " vertex (" << v.p[0] << ", " << v.p[1] << ") of " << v.sites.size()
+                    << " sites, " << algvor::to_string(v.certificate) << ";";
+            const auto it = o.vertices.find(v.sites);
+            if (it == o.vertices.end())
+                bad << " vertex (" << v.p[0] << ", " << v.p[1] << ") is no CGAL vertex;";
+            else if (std::hypot(v.p[0] - it->second[0], v.p[1] - it->second[1]) > d.eps)
+                bad << " vertex off CGAL's by more than eps;";
+        }
+        std::set<std::array<int, 2>> ours;
+        for (const algvor::Edge& e : d.edges)
+            ours.insert(e.sites);
+        for (const auto& e : o.edges)
+            if (!ours.count(e))
+                bad << " CGAL edge " << e[0] << "-" << e[1] << " missing;";
+        for (const auto& e : ours)
+            if (!o.edges.count(e))
+                bad << " edge " << e[0] << "-" << e[1] << " is no CGAL edge;";
+        INFO(bad.str());
+        CHECK(bad.str().empty());
+        CHECK(ours.size() == o.edges.size());
+        check_circles(s, d, 20000, test_seed(140 + std::uint64_t(k)));
+    }
+}
+
+TEST_CASE("five circles tangent to one circle: one exact vertex of five; moved, none",
+          "[pipeline][degenerate][circle]") {
+    const std::array<double, 4> dom = {-3, 3.5, -3, 3.5};
+    const Scene s = algvor::parse_scene(circle_scene(tangent_five(false), dom));
+    const Diagram d = algvor::compute_diagram(s, {});
+    REQUIRE(d.vertices.size() == 1);
+    CHECK(d.vertices[0].certificate == algvor::Certificate::exact);
+    CHECK(d.vertices[0].sites == std::vector<int>{0, 1, 2, 3, 4});
+    CHECK(std::fabs(d.vertices[0].p[0] - 1.0 / 3) <= 1e-15);
+    CHECK(std::fabs(d.vertices[0].p[1] - 0.2) <= 1e-15);
+    CHECK(d.stats.unresolved == 0);
+    check_circles(s, d, 20000, test_seed(150));
+
+    const Scene m = algvor::parse_scene(circle_scene(tangent_five(true), dom));
+    const Diagram dm = algvor::compute_diagram(m, {});
+    CHECK(!dm.vertices.empty());
+    for (const algvor::Vertex& v : dm.vertices) {
+        INFO("vertex (" << v.p[0] << ", " << v.p[1] << ") of " << v.sites.size() << " sites, "
+                        << algvor::to_string(v.certificate));
+        CHECK(v.certificate != algvor::Certificate::exact);
+        CHECK((v.sites.size() == 3 || v.certificate == algvor::Certificate::unresolved));
+        CHECK(std::hypot(v.p[0] - 1.0 / 3, v.p[1] - 0.2) <= 1e-3);
+    }
+    check_circles(m, dm, 20000, test_seed(151));
+}
+
+TEST_CASE("random circle scenes run no exact search", "[pipeline][degenerate][circle]") {
+    const Scene s =
+        algvor::parse_scene(algvor::random_scene_json("circle", 200, test_seed(160), {-2, 2, -2, 2}));
+    const Diagram d = algvor::compute_diagram(s, {});
+    INFO("leaves " << d.stats.leaves << ", escalations exact " << d.stats.escalations_exact);
+    CHECK(d.stats.escalations_exact * 100 <= d.stats.leaves);
+    CHECK(d.stats.unresolved == 0);
+}
