@@ -115,15 +115,9 @@ std::string point_scene(const std::vector<Point2>& pts, const std::array<double,
     return j.str();
 }
 
-// The whole comparison; returns the diagram for further checks.
-Diagram check_against_cgal(const std::vector<Point2>& pts, const std::array<double, 4>& dom,
-                           double eps, double max_box) {
-    const Scene s = algvor::parse_scene(point_scene(pts, dom, eps, max_box));
-    const Diagram d = algvor::compute_diagram(s, {});
-    const MergedOracle o = oracle(pts, dom);
-    INFO("leaves " << d.stats.leaves << ", exact leaves " << d.stats.exact_leaves << ", unresolved "
-                   << d.stats.unresolved);
-    CHECK(d.stats.unresolved == 0);
+// The differences between the diagram and the oracle (empty if none): vertex site sets,
+// vertices within eps of CGAL's, edges (adjacent pairs).
+std::string cgal_differences(const MergedOracle& o, const Diagram& d) {
     std::ostringstream bad;
     bad.precision(17);
     std::set<std::vector<int>> seen;
@@ -136,7 +130,7 @@ Diagram check_against_cgal(const std::vector<Point2>& pts, const std::array<doub
                 << " sites is no CGAL vertex;";
             continue;
         }
-        if (std::hypot(v.p[0] - it->second[0], v.p[1] - it->second[1]) > eps)
+        if (std::hypot(v.p[0] - it->second[0], v.p[1] - it->second[1]) > d.eps)
             bad << " vertex off CGAL's by more than eps;";
     }
     for (const auto& [sites, p] : o.vertices)
@@ -152,10 +146,23 @@ Diagram check_against_cgal(const std::vector<Point2>& pts, const std::array<doub
     for (const auto& e : ours)
         if (!o.edges.count(e))
             bad << " edge " << e[0] << "-" << e[1] << " is no CGAL edge;";
+    return bad.str();
+}
+
+// The whole comparison; returns the diagram for further checks.
+Diagram check_against_cgal(const std::vector<Point2>& pts, const std::array<double, 4>& dom,
+                           double eps, double max_box) {
+    const Scene s = algvor::parse_scene(point_scene(pts, dom, eps, max_box));
+    const Diagram d = algvor::compute_diagram(s, {});
+    const MergedOracle o = oracle(pts, dom);
+    INFO("leaves " << d.stats.leaves << ", exact leaves " << d.stats.exact_leaves << ", unresolved "
+                   << d.stats.unresolved);
+    CHECK(d.stats.unresolved == 0);
+    const std::string bad = cgal_differences(o, d);
     INFO("CGAL: " << o.vertices.size() << " vertices, " << o.edges.size() << " edges; ours "
-                  << d.vertices.size() << ", " << ours.size() << "\n"
-                  << bad.str());
-    CHECK(bad.str().empty());
+                  << d.vertices.size() << ", " << d.edges.size() << "\n"
+                  << bad);
+    CHECK(bad.empty());
     CHECK(d.vertices.size() == o.vertices.size());
     check_diagram_against_fields(s, d, 4000, test_seed(77));
     return d;
@@ -681,29 +688,16 @@ TEST_CASE("a 10 x 10 grid of equal circles: 81 exact vertices of four sites, CGA
         CHECK(o.vertices.size() == 81);
         CHECK(d.stats.unresolved == 0);
         CHECK(d.vertices.size() == 81);
-        std::ostringstream bad;
-        for (const algvor::Vertex& v : d.vertices) {
+        std::ostringstream not_exact;
+        for (const algvor::Vertex& v : d.vertices)
             if (v.certificate != algvor::Certificate::exact || v.sites.size() != 4)
-                bad << " vertex (" << v.p[0] << ", " << v.p[1] << ") of " << v.sites.size()
-                    << " sites, " << algvor::to_string(v.certificate) << ";";
-            const auto it = o.vertices.find(v.sites);
-            if (it == o.vertices.end())
-                bad << " vertex (" << v.p[0] << ", " << v.p[1] << ") is no CGAL vertex;";
-            else if (std::hypot(v.p[0] - it->second[0], v.p[1] - it->second[1]) > d.eps)
-                bad << " vertex off CGAL's by more than eps;";
-        }
-        std::set<std::array<int, 2>> ours;
-        for (const algvor::Edge& e : d.edges)
-            ours.insert(e.sites);
-        for (const auto& e : o.edges)
-            if (!ours.count(e))
-                bad << " CGAL edge " << e[0] << "-" << e[1] << " missing;";
-        for (const auto& e : ours)
-            if (!o.edges.count(e))
-                bad << " edge " << e[0] << "-" << e[1] << " is no CGAL edge;";
-        INFO(bad.str());
-        CHECK(bad.str().empty());
-        CHECK(ours.size() == o.edges.size());
+                not_exact << " vertex (" << v.p[0] << ", " << v.p[1] << ") of " << v.sites.size()
+                          << " sites, " << algvor::to_string(v.certificate) << ";";
+        INFO(not_exact.str());
+        CHECK(not_exact.str().empty());
+        const std::string bad = cgal_differences(o, d);
+        INFO(bad);
+        CHECK(bad.empty());
         check_circles(s, d, 20000, test_seed(140 + std::uint64_t(k)));
     }
 }
