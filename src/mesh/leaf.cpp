@@ -137,6 +137,49 @@ Sign sign_off_tied_side(const Field& a, const Field& b, const Box& box, const Bo
     return Sign::unknown;
 }
 
+// Whether field d lies above the lower envelope of `others` on the whole closed box, shown
+// on sub-boxes that each have one field certainly below d (their double patches' difference
+// of certain sign). That is the dominance test by the envelope, not by one field: a field
+// whose bisectors with three others cross next to their vertex (a near-degenerate quadruple)
+// is below each of them somewhere in the box, yet never minimal. False when some sub-box has
+// d below all the others (d is minimal there) or after `budget` sub-boxes.
+bool above_envelope(const Field& d, const std::vector<const Field*>& others, const Box& box,
+                    int budget) {
+    std::vector<Box> stack{box};
+    std::vector<Patch> po(others.size());
+    Patch pd;
+    while (!stack.empty()) {
+        if (budget-- <= 0)
+            return false;
+        const Box b = stack.back();
+        stack.pop_back();
+        d.on_box_into(b, pd);
+        bool above_one = false, below_all = true;
+        for (std::size_t j = 0; j < others.size() && !above_one; ++j) {
+            others[j]->on_box_into(b, po[j]);
+            const Sign s = sign_of_difference(pd, po[j]);
+            above_one = s == Sign::positive;
+            below_all = below_all && s == Sign::negative;
+        }
+        if (above_one)
+            continue;
+        if (below_all)
+            return false;
+        // Quadrants at the midpoints (exact for the subdivision's dyadic boxes; any double
+        // between the ends would do: the quadrants cover b).
+        const double mx = 0.5 * (b.lo[0] + b.hi[0]), my = 0.5 * (b.lo[1] + b.hi[1]);
+        if (!(b.lo[0] < mx && mx < b.hi[0] && b.lo[1] < my && my < b.hi[1]))
+            return false; // at the resolution of doubles
+        for (int q = 0; q < 4; ++q) {
+            Box c = b;
+            (q & 1 ? c.lo[0] : c.hi[0]) = mx;
+            (q & 2 ? c.lo[1] : c.hi[1]) = my;
+            stack.push_back(c);
+        }
+    }
+    return true;
+}
+
 } // namespace
 
 bool analyze_leaf(const Box& box, const std::vector<int>& fields,
@@ -191,6 +234,26 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields,
             if ((i < j && s == Sign::positive) || (i > j && s == Sign::negative))
                 alive[i] = false;
         }
+    // More than three fields left at the last size (where the caller passes vertex_ladder):
+    // one may still be above the envelope of the others without being above any one of
+    // them on the whole box; shown on sub-boxes (explicit fields), it is dropped too.
+    auto alive_count = [&] { return std::size_t(std::count(alive.begin(), alive.end(), true)); };
+    if (vertex_ladder && alive_count() > 3) {
+        bool explicit_fields = true;
+        for (std::size_t i = 0; i < k0 && explicit_fields; ++i)
+            for (std::size_t j = i + 1; j < k0 && explicit_fields; ++j)
+                explicit_fields = !(alive[i] && alive[j] && by_enclosures(i, j));
+        for (std::size_t d = 0; d < k0 && explicit_fields && alive_count() > 3; ++d) {
+            if (!alive[d])
+                continue;
+            std::vector<const Field*> others;
+            for (std::size_t j = 0; j < k0; ++j)
+                if (j != d && alive[j])
+                    others.push_back(&field(j));
+            if (above_envelope(field(d), others, box, 1024))
+                alive[d] = false;
+        }
+    }
     std::vector<std::size_t> keep;
     for (std::size_t i = 0; i < k0; ++i)
         if (alive[i])

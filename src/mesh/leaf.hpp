@@ -5,7 +5,9 @@
 //   configuration inside is proved simple:
 //   * one field: the box lies in one cell;
 //   * fields whose difference with another has a certain sign on the box are dropped (they are
-//     never minimal there);
+//     never minimal there); with a `vertex_ladder` (the last box size), so are fields left
+//     beyond three that lie above the envelope of the others, shown on sub-boxes that each
+//     have one field certainly below (a near-degenerate quadruple's fourth field);
 //   * two or three fields: every bisector b = f_a - f_b that may vanish in the box has a
 //     partial derivative of certain sign (it is a graph over one axis: no loops, no
 //     singular points), its crossings with the four sides are isolated (no cluster), and,
@@ -89,11 +91,12 @@ struct LeafLadder {
 
 /// `fields` are site indices into `fs`, `patches[k]` the patch of fields[k] over `box`.
 /// On success fills `out` (dominated fields removed) and returns true.
-/// `vertex_ladder`: where the double Krawczyk test (and its retry on the grown box) leaves a
-/// vertex of three explicit fields undecided, the same test is redone on Arb balls from the
-/// fields' exact polynomials at rising precision (certify/ladder/ball_krawczyk.hpp; its
-/// decisions counted in vertex_ladder->counts); a vertex proved there has `ball_vertex`.
-/// Null: doubles only.
+/// `vertex_ladder`, given at the last box size (before the fallback): where the double
+/// Krawczyk test (and its retry on the grown box) leaves a vertex of three explicit fields
+/// undecided, the same test is redone on Arb balls from the fields' exact polynomials at
+/// rising precision (certify/ladder/ball_krawczyk.hpp; its decisions counted in
+/// vertex_ladder->counts); a vertex proved there has `ball_vertex`. More than three explicit
+/// fields left: the sub-box dominance test above (doubles, not counted). Null: neither.
 bool analyze_leaf(const Box& box, const std::vector<int>& fields,
                   const std::vector<const Patch*>& patches, const FieldSet& fs, LeafMesh& out,
                   const LeafLadder* ladder = nullptr, bool grown_vertex_test = false,
