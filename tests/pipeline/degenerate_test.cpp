@@ -736,3 +736,21 @@ TEST_CASE("random circle scenes run no exact search", "[pipeline][degenerate][ci
     CHECK(d.stats.escalations_exact * 100 <= d.stats.leaves);
     CHECK(d.stats.unresolved == 0);
 }
+
+TEST_CASE("a circle grid perturbed by 2^-30: no exact vertex", "[pipeline][degenerate][circle]") {
+    // The centres of grid() moved by small multiples of 2^-30 (exact dyadics); radius 1/4.
+    std::vector<std::array<std::string, 3>> circles;
+    for (const Point2& p : grid(5, 0x1p-30))
+        circles.push_back(
+            {Rational::from_double(p[0]).str(), Rational::from_double(p[1]).str(), "1/4"});
+    const Scene s = algvor::parse_scene(circle_scene(circles, {-0.5, 4.5, -0.5, 4.5}));
+    const Diagram d = algvor::compute_diagram(s, {});
+    CHECK(!d.vertices.empty());
+    for (const algvor::Vertex& v : d.vertices) {
+        INFO("vertex (" << v.p[0] << ", " << v.p[1] << ") of " << v.sites.size() << " sites, "
+                        << algvor::to_string(v.certificate));
+        CHECK(v.certificate != algvor::Certificate::exact);
+        CHECK((v.sites.size() == 3 || v.certificate == algvor::Certificate::unresolved));
+    }
+    check_circles(s, d, 20000, test_seed(170));
+}
