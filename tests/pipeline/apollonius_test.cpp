@@ -283,3 +283,29 @@ TEST_CASE("circle scenes against CGAL's Apollonius graph", "[pipeline][cgal][cir
                     "nested and hidden circles");
     }
 }
+
+// Four circles of different radii tangent to one circle (centre (1/4, -1/8), radius 1/2) along
+// the axes, all data dyadic (CGAL reads them exactly), and two more circles: the four meet
+// in one exact vertex (certify/exact/apollonius.hpp), on split lines of the subdivision; the
+// adjacent pairs are CGAL's (its diagonal pair of the four has an edge of length 0).
+TEST_CASE("four circles tangent to one circle: one exact vertex, CGAL's pairs",
+          "[pipeline][cgal][circle][degenerate]") {
+    const Scene s = algvor::parse_scene(R"({"domain": [-2, 2, -2, 2], "sites": [
+        {"type": "circle", "c": [0.875, -0.125], "r": 0.125},
+        {"type": "circle", "c": [0.25, 0.625], "r": 0.25},
+        {"type": "circle", "c": [-0.625, -0.125], "r": 0.375},
+        {"type": "circle", "c": [0.25, -0.6875], "r": 0.0625},
+        {"type": "circle", "c": [1.5, 1.5], "r": 0.2},
+        {"type": "circle", "c": [-1.5, 1.25], "r": 0.1}]})");
+    run_circles(s, "four circles tangent to one circle");
+    const Diagram d = algvor::compute_diagram(s, {});
+    int exact = 0;
+    for (const algvor::Vertex& v : d.vertices)
+        if (v.certificate == algvor::Certificate::exact) {
+            ++exact;
+            CHECK(v.sites == std::vector<int>{0, 1, 2, 3});
+            CHECK(v.p == Point2{0.25, -0.125});
+        }
+    CHECK(exact == 1);
+    CHECK(d.stats.unresolved == 0);
+}
