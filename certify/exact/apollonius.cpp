@@ -1,7 +1,5 @@
 #include "certify/exact/apollonius.hpp"
 
-#include "certify/exact/implicitize.hpp"
-
 #include <flint/fmpq.h>
 #include <flint/fmpz.h>
 
@@ -16,12 +14,30 @@ namespace algvor {
 bool circle_from_offset(const Polynomial& g, ExactCircle& out) {
     if (g.nvars() != 3 || g.degree(0) != 2 || g.degree(1) != 2 || g.degree(2) != 2)
         return false;
+    // g = x^2 + y^2 - z^2 - 2 cx x - 2 cy y - 2 r z + (cx^2 + cy^2 - r^2), term by term (the
+    // form of circle_offset, implicitize.hpp), and no other term.
     const Grid<Rational> q = g.dense();
     const Rational minus_half(-1, 2);
     ExactCircle c{q.at(1, 0, 0) * minus_half, q.at(0, 1, 0) * minus_half,
                   q.at(0, 0, 1) * minus_half};
-    if (c.r.sign() < 0 || !(circle_offset(c.cx, c.cy, c.r) == g))
+    if (c.r.sign() < 0)
         return false;
+    for (int k = 0; k <= 2; ++k)
+        for (int j = 0; j <= 2; ++j)
+            for (int i = 0; i <= 2; ++i) {
+                const int total = i + j + k;
+                Rational want(0);
+                if (total == 0)
+                    want = c.cx * c.cx + c.cy * c.cy - c.r * c.r;
+                else if (total == 1)
+                    continue; // the linear terms define c
+                else if (total == 2 && (i == 2 || j == 2))
+                    want = Rational(1);
+                else if (total == 2 && k == 2)
+                    want = Rational(-1);
+                if (!(q.at(i, j, k) == want))
+                    return false;
+            }
     out = std::move(c);
     return true;
 }

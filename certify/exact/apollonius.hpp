@@ -5,7 +5,8 @@
 // - A circle site is c = (cx, cy), r >= 0 in Q, its distance d(q) = |q - c| - r (negative
 //   inside). `circle_from_offset` recovers (cx, cy, r) from the site's exact
 //   g = (x - cx)^2 + (y - cy)^2 - (z + r)^2 (certify/exact/implicitize.hpp circle_offset),
-//   proved by rebuilding g from them and comparing exactly; false for any other polynomial.
+//   proved by comparing every coefficient of g with that form exactly; false for any other
+//   polynomial.
 // - q with d_i(q) = t for i in a triple satisfies |q - c_i|^2 = (t + r_i)^2 and t + r_i >= 0.
 //   The pairwise differences are two equations linear in (x, y, t) over Q; where their 2 x 3
 //   matrix has rank 2, two unknowns are affine in the third (the pivot is a 2 x 2 minor that is

@@ -357,20 +357,27 @@ ExactIncidence circle_incidence(const std::vector<int>& sites, ApolloniusPoint&&
 // closed leaf where, decided exactly in Q(sqrt D), four or more circles are at one common
 // distance and none is nearer (over circle_leaf_data's circles: the others are larger there).
 // Empty when a field that may be least on the leaf is not a circle.
-// `searched`: whether the search ran (four or more circles); `sites`: the circles searched.
+// `searched`: whether the search ran (four or more circles); `sites`: the circles searched;
+// `three`: whether it found a point of exactly three (another_vertex_in_leaf's answer, given
+// the keys of the points returned).
 std::vector<ExactIncidence> circle_common_points(const LeafMesh& leaf, const FieldSet& fs,
-                                                 bool& searched, std::vector<int>& sites) {
+                                                 bool& searched, std::vector<int>& sites,
+                                                 bool& three) {
     std::vector<ExactIncidence> out;
     std::vector<ExactCircle> C;
     std::array<Rational, 4> closed;
     searched = false;
+    three = false;
     if (leaf.fields.size() < 2 || !circle_leaf_data(leaf, fs, C, sites, closed) || C.size() < 4)
         return out;
     searched = true;
     bool complete = false;
-    for (ApolloniusPoint& ap : apollonius_points(C, closed, complete))
+    for (ApolloniusPoint& ap : apollonius_points(C, closed, complete)) {
         if (ap.equal.size() >= 4)
             out.push_back(circle_incidence(sites, std::move(ap)));
+        else
+            three = true;
+    }
     return out;
 }
 
@@ -599,10 +606,11 @@ bool mesh_leaf(const LeafMesh& leaf, int li, const SegmentMap& sm, const FieldSe
         // (the star is drawn from the first); the others are incidences too.
         std::vector<ExactIncidence> more;
         std::vector<int> circle_sites;
+        bool circle_three = false;
         const bool circle_search = !ex && exact_vertices && leaf.fields.size() >= 2;
         if (circle_search) {
             bool searched = false;
-            more = circle_common_points(leaf, fs, searched, circle_sites);
+            more = circle_common_points(leaf, fs, searched, circle_sites, circle_three);
             if (searched && leaf.fields.size() < 4)
                 ++out.exact_searches; // (counted above for four or more)
             if (!more.empty()) {
@@ -721,10 +729,12 @@ bool mesh_leaf(const LeafMesh& leaf, int li, const SegmentMap& sm, const FieldSe
             out.incidences.push_back(std::move(e));
         // The star's junction is a vertex of its own, also beside the exact one when another
         // is found in the leaf (a three-site vertex next to it was lost silently).
-        std::vector<std::string> keys;
-        for (const ExactIncidence& e : out.incidences)
-            keys.push_back(incidence_key(e));
-        if (sites.size() >= 3 && v && (!ex || another_vertex_in_leaf(leaf, fs, keys)))
+        auto another = [&]() {
+            if (circle_search) // the circle search has answered it already
+                return circle_three;
+            return another_vertex_in_leaf(leaf, fs, {incidence_key(*ex)});
+        };
+        if (sites.size() >= 3 && v && (!ex || another()))
             out.vertex = Vertex{*v, sites, Certificate::unresolved};
         return true;
     }
