@@ -10,12 +10,16 @@
 #include "src/mesh/faces.hpp"
 #include "src/subdivision/subdivision.hpp"
 
+#include <flint/fmpq_mpoly.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <map>
 #include <set>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace algvor {
 
@@ -47,10 +51,9 @@ Certificate incidence_certificate(const FieldSet& fs, const std::vector<int>& si
     }
     return ball_line_intersection(line[0], line[1]) ? Certificate::ball : Certificate::exact;
 }
-} // namespace
-
-Diagram compute_diagram(const Scene& scene, const DiagramOptions& opt) {
-    const auto t0 = std::chrono::steady_clock::now();
+// The diagram of a scene whose sites are in canonical order (compute_diagram below); its
+// site indices are those of that order.
+Diagram compute_in_order(const Scene& scene, const DiagramOptions& opt) {
     Diagram d;
     d.domain = scene.domain;
     d.eps = opt.eps.value_or(scene.eps);
@@ -301,6 +304,145 @@ Diagram compute_diagram(const Scene& scene, const DiagramOptions& opt) {
                 {l.box.lo[0], l.box.hi[0], l.box.lo[1], l.box.hi[1], int(l.fields.size())});
     d.stats.time_subdivision = t_sub;
     d.stats.time_reconstruction = seconds_since(tr);
+    return d;
+}
+// The exact order of two sites' fields that compute_diagram computes in: explicit fields
+// before implicit ones, implicit ones by type, then the exact polynomial (f, or g for implicit
+// sites) in FLINT's fixed total order of canonical fmpq_mpoly, then for implicit sites the
+// numbers they are made of (an ellipse with a = b has the same g at every angle). Returns
+// -1, 0 or 1; 0 for sites whose computations are the same (an explicit field reads only f).
+int compare_sites(const Site& x, const Site& y) {
+    const bool ix = is_implicit(x.type), iy = is_implicit(y.type);
+    if (ix != iy)
+        return ix ? 1 : -1;
+    if (ix && x.type != y.type)
+        return x.type < y.type ? -1 : 1;
+    const Polynomial& p = ix ? x.implicit->g : x.field;
+    const Polynomial& q = iy ? y.implicit->g : y.field;
+    if (p.nvars() != q.nvars())
+        return p.nvars() < q.nvars() ? -1 : 1;
+    if (const int c = fmpq_mpoly_cmp(p.get(), q.get(), p.ctx()); c != 0)
+        return c < 0 ? -1 : 1;
+    if (!ix)
+        return 0;
+    const ImplicitSite &a = *x.implicit, &b = *y.implicit;
+    auto cmp = [](const Rational& u, const Rational& v) { return u < v ? -1 : v < u ? 1 : 0; };
+    const Rational* const numbers[][2] = {{&a.cx, &b.cx}, {&a.cy, &b.cy}, {&a.r, &b.r},
+                                          {&a.a, &b.a},   {&a.b, &b.b},   {&a.rc, &b.rc},
+                                          {&a.rs, &b.rs}};
+    for (const auto& uv : numbers)
+        if (const int c = cmp(*uv[0], *uv[1]); c != 0)
+            return c;
+    if (a.fourier.size() != b.fourier.size())
+        return a.fourier.size() < b.fourier.size() ? -1 : 1;
+    for (std::size_t k = 0; k < a.fourier.size(); ++k)
+        if (const int c = cmp(a.fourier[k], b.fourier[k]); c != 0)
+            return c;
+    return 0;
+}
+
+// The computation in canonical order: the scene's sites sorted by compare_sites (ties by
+// input index), and the output index of each canonical position.
+struct CanonicalScene {
+    Scene scene;             ///< sites in canonical order, duplicates in canonical indices
+    std::vector<int> to_out; ///< canonical index -> input index (a permutation)
+    bool identity = true;    ///< the input order is canonical already (scene left empty)
+};
+
+CanonicalScene canonical_scene(const Scene& in) {
+    const std::size_t n = in.sites.size();
+    CanonicalScene c;
+    std::vector<int> order(n);
+    for (std::size_t i = 0; i < n; ++i)
+        order[i] = int(i);
+    std::sort(order.begin(), order.end(), [&](int a, int b) {
+        const int k = compare_sites(in.sites[std::size_t(a)], in.sites[std::size_t(b)]);
+        return k != 0 ? k < 0 : a < b;
+    });
+    std::vector<int> at(n); // input index -> canonical index
+    for (std::size_t k = 0; k < n; ++k)
+        at[std::size_t(order[k])] = int(k);
+    c.to_out = order;
+    // A group of identical sites (an owner and its duplicates, Scene::duplicates) is computed
+    // with its first canonical position as the owner, whichever input site is there (their
+    // fields are the same), and that position's cell goes to the scene's owner: the lowest
+    // input index (FORMATS.md). The other positions, empty cells, take the other members.
+    std::map<int, std::vector<int>> groups; // input owner -> its duplicates' input indices
+    for (const auto& [dup, owner] : in.duplicates)
+        groups[owner].push_back(dup);
+    std::vector<std::pair<int, int>> duplicates; // canonical (duplicate, owner)
+    for (auto& [owner, dups] : groups) {
+        std::vector<int> pos{at[std::size_t(owner)]};
+        for (int m : dups)
+            pos.push_back(at[std::size_t(m)]);
+        std::sort(pos.begin(), pos.end());
+        std::sort(dups.begin(), dups.end());
+        c.to_out[std::size_t(pos[0])] = owner;
+        for (std::size_t j = 1; j < pos.size(); ++j) {
+            c.to_out[std::size_t(pos[j])] = dups[j - 1];
+            duplicates.emplace_back(pos[j], pos[0]);
+        }
+    }
+    std::sort(duplicates.begin(), duplicates.end());
+    for (std::size_t k = 0; k < n; ++k)
+        c.identity = c.identity && c.to_out[k] == int(k);
+    c.identity = c.identity && duplicates == in.duplicates;
+    if (c.identity)
+        return c;
+    c.scene.domain = in.domain;
+    c.scene.eps = in.eps;
+    c.scene.max_box = in.max_box;
+    c.scene.sites.reserve(n);
+    for (int i : order)
+        c.scene.sites.push_back(in.sites[std::size_t(i)]);
+    c.scene.duplicates = std::move(duplicates);
+    return c;
+}
+
+// Site indices of a diagram computed in canonical order, back to the input's; the edges
+// and vertices sorted again by their new sites (sites ascending within each).
+void relabel(Diagram& d, const std::vector<int>& to_out) {
+    std::vector<Cell> cells(d.cells.size());
+    for (std::size_t k = 0; k < d.cells.size(); ++k) {
+        const std::size_t i = std::size_t(to_out[k]);
+        cells[i] = std::move(d.cells[k]);
+        cells[i].site = int(i);
+    }
+    d.cells = std::move(cells);
+    for (Edge& e : d.edges) {
+        // The polyline keeps its direction: which end comes first does not depend on labels.
+        e.sites = {to_out[std::size_t(e.sites[0])], to_out[std::size_t(e.sites[1])]};
+        if (e.sites[0] > e.sites[1])
+            std::swap(e.sites[0], e.sites[1]);
+    }
+    for (Vertex& v : d.vertices) {
+        for (int& i : v.sites)
+            i = to_out[std::size_t(i)];
+        std::sort(v.sites.begin(), v.sites.end());
+    }
+}
+
+} // namespace
+
+// The computation runs on the sites in canonical order (canonical_scene), so that it is one
+// and the same for every order of the input, bit for bit; only the labels are the input's.
+Diagram compute_diagram(const Scene& scene, const DiagramOptions& opt) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const CanonicalScene c = canonical_scene(scene);
+    Diagram d = compute_in_order(c.identity ? scene : c.scene, opt);
+    relabel(d, c.to_out);
+    // Listed in an order of the output alone: edges by sites, then first point; vertices by
+    // point, then sites; ties keep the canonical computation's order.
+    std::stable_sort(d.edges.begin(), d.edges.end(), [](const Edge& a, const Edge& b) {
+        if (a.sites != b.sites)
+            return a.sites < b.sites;
+        return a.pts.front() < b.pts.front();
+    });
+    std::stable_sort(d.vertices.begin(), d.vertices.end(), [](const Vertex& a, const Vertex& b) {
+        if (a.p != b.p)
+            return a.p < b.p;
+        return a.sites < b.sites;
+    });
     d.stats.time_total = seconds_since(t0);
     return d;
 }

@@ -5,6 +5,13 @@
 //   published, min/max filter only), certified meshing of every leaf, and the reconstruction
 //   of cells and of the Voronoi graph. It is a pure function of the scene and the options:
 //   the same input gives the same Diagram, bit for bit, for any thread count.
+// - Invariant under permuting the sites, bit for bit: the computation runs on the sites
+//   sorted by an exact key of their fields (the exact polynomial; for implicit sites their
+//   type, g and defining numbers), identical sites by input index, and every output is
+//   relabelled to input indices: permuting the sites permutes the cells and relabels the
+//   edges and vertices, nothing else (polylines keep their direction). Identical sites: the
+//   scene's owner (the lowest index, Scene::duplicates) gets the cell. Edges are listed by
+//   sites, then first point; vertices by point, then sites.
 // - eps and max_box: the options override the scene's.
 // - It never throws for a valid scene of explicit sites; degenerate places it cannot prove
 //   become vertices with certificate `unresolved` (counted in stats), and no cell is lost.

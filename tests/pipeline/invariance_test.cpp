@@ -176,16 +176,21 @@ struct PermutedRuns {
     Diagram d0, d1;        ///< original and permuted
 };
 
-PermutedRuns permuted_runs(const char* type, long n, std::uint64_t seed) {
+// A random permutation (shuffled with seed + 17), or the reversal.
+PermutedRuns permuted_runs(const char* type, long n, std::uint64_t seed, bool reverse = false) {
     PermutedRuns r;
     std::ostringstream name;
-    name << "random_scene_json(\"" << type << "\", " << n << ", " << seed << ", {-2, 2, -2, 2})";
+    name << "random_scene_json(\"" << type << "\", " << n << ", " << seed << ", {-2, 2, -2, 2})"
+         << (reverse ? " reversed" : "");
     r.scene = name.str();
     const std::string json = algvor::random_scene_json(type, n, seed, {-2, 2, -2, 2});
     r.perm.resize(static_cast<std::size_t>(n));
     std::iota(r.perm.begin(), r.perm.end(), 0);
     std::mt19937_64 rng(seed + 17);
-    std::shuffle(r.perm.begin(), r.perm.end(), rng);
+    if (reverse)
+        std::reverse(r.perm.begin(), r.perm.end());
+    else
+        std::shuffle(r.perm.begin(), r.perm.end(), rng);
     const Scene s0 = algvor::parse_scene(json);
     const Scene s1 = algvor::parse_scene(permuted_scene(json, r.perm));
     REQUIRE(s1.sites.size() == s0.sites.size());
@@ -195,6 +200,45 @@ PermutedRuns permuted_runs(const char* type, long n, std::uint64_t seed) {
     r.d1 = algvor::compute_diagram(s1, {});
     return r;
 }
+
+// The diagram d with site k renamed to_old[k] (a permutation), listed as compute.hpp says
+// a diagram is: cells in site order, sites ascending within edges and vertices, edges by
+// sites then first point, vertices by point then sites (ties in d's order).
+Diagram relabelled(Diagram d, const std::vector<int>& to_old) {
+    std::vector<Cell> cells(d.cells.size());
+    for (std::size_t k = 0; k < d.cells.size(); ++k) {
+        const std::size_t i = std::size_t(to_old[k]);
+        cells[i] = d.cells[k];
+        cells[i].site = int(i);
+    }
+    d.cells = cells;
+    for (Edge& e : d.edges) {
+        e.sites = {to_old[std::size_t(e.sites[0])], to_old[std::size_t(e.sites[1])]};
+        std::sort(e.sites.begin(), e.sites.end());
+    }
+    for (Vertex& v : d.vertices) {
+        for (int& i : v.sites)
+            i = to_old[std::size_t(i)];
+        std::sort(v.sites.begin(), v.sites.end());
+    }
+    std::stable_sort(d.edges.begin(), d.edges.end(), [](const Edge& a, const Edge& b) {
+        return a.sites != b.sites ? a.sites < b.sites : a.pts.front() < b.pts.front();
+    });
+    std::stable_sort(d.vertices.begin(), d.vertices.end(), [](const Vertex& a, const Vertex& b) {
+        return a.p != b.p ? a.p < b.p : a.sites < b.sites;
+    });
+    return d;
+}
+
+#if ALGVOR_TEST_GEOJSON
+// The GeoJSON text up to the timings (its last numbers).
+std::string geojson_without_times(const Diagram& d) {
+    const std::string t = algvor::to_geojson(d);
+    const std::size_t at = t.rfind("\"time_s\"");
+    REQUIRE(at != std::string::npos);
+    return t.substr(0, at);
+}
+#endif
 
 std::vector<std::array<Point2, 2>> boundary_segments(const Cell& c) {
     std::vector<std::array<Point2, 2>> segs;
@@ -288,43 +332,67 @@ TEST_CASE("permuting the sites permutes the topology, and the cells within the p
     }
 }
 
-// The stronger form, found failing by this suite: the same polygons as point sets, areas
-// equal to 1e-12, edges and vertices identical after relabelling. Two causes, seen with
-// random_scene_json("moebius", 40, 2857242014938681421, {-2, 2, -2, 2}) reversed:
-//  - Voronoi vertices move by an ulp with the order of their sites (vertex
-//    (1.7930105406778061, 0.14674987227934178) becomes (1.7930105406778063, ...)), and
-//  - the subdivision itself depends on the order (4041 boxes, 4033 reversed), so polylines
-//    are refined differently: cells differ by up to 0.01 as point sets and 1e-6 in area.
-TEST_CASE("permuting the sites permutes the cells bit for bit",
-          "[pipeline][invariance][!mayfail]") {
+namespace {
+
+// The strong form: the permuted scene's diagram, relabelled, is the original's bit for bit
+// (cells, edges, vertices, statistics; the GeoJSON byte for byte apart from the timings).
+// It failed before compute_diagram computed in a canonical order of the sites: Voronoi
+// vertices moved by an ulp with the order of their sites, and the subdivision itself
+// depended on it (random_scene_json("moebius", 40, 2857242014938681421, {-2, 2, -2, 2})
+// reversed: 4041 boxes against 4033). The weak checks of the test above come first, as
+// messages that say more than a bit difference.
+void check_strong_invariance(const PermutedRuns& r) {
+    INFO("scene: " << r.scene);
+    const auto id = identity_map(r.perm.size());
+    int exact_mismatch = 0, area_mismatch = 0;
+    double worst = 0, worst_area = 0;
+    for (std::size_t k = 0; k < r.perm.size(); ++k) {
+        const Cell& c1 = r.d1.cells[k];
+        const Cell& c0 = r.d0.cells[std::size_t(r.perm[k])];
+        const auto p0 = sorted_points(c0), p1 = sorted_points(c1);
+        if (p0 != p1) {
+            ++exact_mismatch;
+            worst = std::max(worst, point_set_distance(p0, p1));
+        }
+        if (!same_bits(c1.area, c0.area))
+            ++area_mismatch;
+        worst_area = std::max(worst_area, std::fabs(c1.area - c0.area));
+    }
+    INFO(exact_mismatch << " cells differ as point sets (largest distance " << worst << "), "
+                        << area_mismatch << " in area (largest " << worst_area << "); boxes "
+                        << r.d0.stats.boxes << " and " << r.d1.stats.boxes);
+    CHECK(exact_mismatch == 0);
+    CHECK(area_mismatch == 0);
+    CHECK((edge_keys(r.d1, r.perm) == edge_keys(r.d0, id)));
+    CHECK((vertex_keys(r.d1, r.perm) == vertex_keys(r.d0, id)));
+    const Diagram back = relabelled(r.d1, r.perm);
+    CHECK(diagram_difference(back, r.d0) == "");
+#if ALGVOR_TEST_GEOJSON
+    CHECK(geojson_without_times(back) == geojson_without_times(r.d0));
+#endif
+}
+
+} // namespace
+
+TEST_CASE("permuting the sites permutes the cells bit for bit", "[pipeline][invariance]") {
     for (const char* type : {"point", "anisotropic", "moebius", "mixed"}) {
         DYNAMIC_SECTION(type) {
-            const PermutedRuns r =
-                permuted_runs(type, 40, test_seed(std::hash<std::string>{}(type)));
-            INFO("scene: " << r.scene);
-            const auto id = identity_map(r.perm.size());
-            int exact_mismatch = 0, area_mismatch = 0;
-            double worst = 0, worst_area = 0;
-            for (std::size_t k = 0; k < r.perm.size(); ++k) {
-                const Cell& c1 = r.d1.cells[k];
-                const Cell& c0 = r.d0.cells[std::size_t(r.perm[k])];
-                const auto p0 = sorted_points(c0), p1 = sorted_points(c1);
-                if (p0 != p1) {
-                    ++exact_mismatch;
-                    worst = std::max(worst, point_set_distance(p0, p1));
-                }
-                if (std::fabs(c1.area - c0.area) > 1e-12)
-                    ++area_mismatch;
-                worst_area = std::max(worst_area, std::fabs(c1.area - c0.area));
-            }
-            INFO(exact_mismatch << " cells differ as point sets (largest distance " << worst
-                                << "), " << area_mismatch << " in area (largest " << worst_area
-                                << "); boxes " << r.d0.stats.boxes << " and " << r.d1.stats.boxes);
-            CHECK(exact_mismatch == 0);
-            CHECK(area_mismatch == 0);
-            CHECK((edge_keys(r.d1, r.perm) == edge_keys(r.d0, id)));
-            CHECK((vertex_keys(r.d1, r.perm) == vertex_keys(r.d0, id)));
+            check_strong_invariance(
+                permuted_runs(type, 40, test_seed(std::hash<std::string>{}(type))));
         }
+    }
+}
+
+TEST_CASE("permuting the sites permutes the cells bit for bit: more types and seeds",
+          "[pipeline][invariance]") {
+    for (const char* type : {"lp4", "power", "circle", "point", "mixed"}) {
+        DYNAMIC_SECTION(type) {
+            check_strong_invariance(
+                permuted_runs(type, 40, test_seed(std::hash<std::string>{}(type) + 2)));
+        }
+    }
+    SECTION("the reversed moebius scene that showed the defect") {
+        check_strong_invariance(permuted_runs("moebius", 40, 2857242014938681421ULL, true));
     }
 }
 
@@ -423,4 +491,86 @@ TEST_CASE("a scene of two identical sites", "[pipeline][invariance][duplicates]"
     CHECK(d.cells[1].polygons.empty());
     CHECK(d.edges.empty());
     CHECK(d.vertices.empty());
+}
+
+TEST_CASE("identical sites permuted: the lowest index still owns the cell, nothing else moves",
+          "[pipeline][invariance][duplicates]") {
+    const std::uint64_t seed = test_seed(98);
+    INFO("scene: random_scene_json(\"mixed\", 16, " << seed << ", {-2, 2, -2, 2}) + copies");
+    const std::string json = algvor::random_scene_json("mixed", 16, seed, {-2, 2, -2, 2});
+    std::string head;
+    std::vector<std::string> lines; // one site a line, as random_scene_json writes them
+    {
+        std::istringstream in(json);
+        std::string line;
+        while (std::getline(in, line))
+            if (line.find("\"type\"") != std::string::npos) {
+                if (line.back() == ',')
+                    line.pop_back();
+                lines.push_back(line);
+            } else if (lines.empty()) {
+                head += line + "\n";
+            }
+    }
+    REQUIRE(lines.size() == 16);
+    const Scene base = algvor::parse_scene(json);
+    // Sites 16, 17, 18 copy 3, 9, 3; 19 is site 1 written as a polynomial.
+    lines.push_back(lines[3]);
+    lines.push_back(lines[9]);
+    lines.push_back(lines[3]);
+    lines.push_back(R"({"type": "polynomial", "f": ")" + base.sites[1].field.str() + "\"}");
+    const std::vector<std::vector<int>> groups{{1, 19}, {3, 16, 18}, {9, 17}};
+    auto scene_of = [&](const std::vector<int>& perm) { // new site k = old site perm[k]
+        std::string t = head;
+        for (std::size_t k = 0; k < perm.size(); ++k)
+            t += lines[std::size_t(perm[k])] + (k + 1 < perm.size() ? ",\n" : "\n ]}\n");
+        return algvor::parse_scene(t);
+    };
+    const std::vector<int> id = identity_map(20);
+    const Scene s0 = scene_of(id);
+    const Diagram d0 = algvor::compute_diagram(s0, {});
+    std::vector<std::vector<int>> perms{std::vector<int>(id.rbegin(), id.rend())};
+    for (int t = 0; t < 2; ++t) {
+        perms.push_back(id);
+        std::mt19937_64 rng(seed + std::uint64_t(t));
+        std::shuffle(perms.back().begin(), perms.back().end(), rng);
+    }
+    for (const std::vector<int>& perm : perms) {
+        std::ostringstream p;
+        for (int i : perm)
+            p << i << " ";
+        INFO("new site k = old site perm[k], perm = " << p.str());
+        const Scene s1 = scene_of(perm);
+        std::vector<int> at(20); // old site -> new site
+        for (int k = 0; k < 20; ++k)
+            at[std::size_t(perm[std::size_t(k)])] = k;
+        // Independent of the pipeline: in each group the lowest new index owns the cell, and
+        // the others are its duplicates; the owner's cell is the one the lowest old index had.
+        std::set<std::pair<int, int>> want;
+        std::vector<int> to_old = perm;
+        for (const std::vector<int>& g : groups) {
+            std::vector<int> news;
+            for (int i : g)
+                news.push_back(at[std::size_t(i)]);
+            std::sort(news.begin(), news.end());
+            for (std::size_t j = 1; j < news.size(); ++j)
+                want.insert({news[j], news[0]});
+            to_old[std::size_t(news[0])] = g[0];
+            for (std::size_t j = 1; j < news.size(); ++j)
+                to_old[std::size_t(news[j])] = g[j];
+        }
+        CHECK(std::set<std::pair<int, int>>(s1.duplicates.begin(), s1.duplicates.end()) == want);
+        const Diagram d1 = algvor::compute_diagram(s1, {});
+        for (const auto& [dup, owner] : want) {
+            INFO("duplicate " << dup << " of " << owner);
+            CHECK(d1.cells[std::size_t(dup)].polygons.empty());
+            CHECK(d1.cells[std::size_t(owner)].area ==
+                  d0.cells[std::size_t(to_old[std::size_t(owner)])].area);
+        }
+        const Diagram back = relabelled(d1, to_old);
+        CHECK(diagram_difference(back, d0) == "");
+#if ALGVOR_TEST_GEOJSON
+        CHECK(geojson_without_times(back) == geojson_without_times(d0));
+#endif
+    }
 }
