@@ -306,12 +306,21 @@ Diagram compute_in_order(const Scene& scene, const DiagramOptions& opt) {
     d.stats.time_reconstruction = seconds_since(tr);
     return d;
 }
-// The exact order of two sites' fields that compute_diagram computes in: explicit fields
-// before implicit ones, implicit ones by type, then the exact polynomial (f, or g for implicit
-// sites) in FLINT's fixed total order of canonical fmpq_mpoly, then for implicit sites the
-// numbers they are made of (an ellipse with a = b has the same g at every angle). Returns
-// -1, 0 or 1; 0 for sites whose computations are the same (an explicit field reads only f).
+// The exact order of two sites that compute_diagram computes in: sites with a location
+// first, by location (x, then y, as doubles), then explicit fields before implicit ones,
+// implicit ones by type, then the exact polynomial (f, or g for implicit sites) in FLINT's
+// fixed total order of canonical fmpq_mpoly, then for implicit sites the numbers they are
+// made of (an ellipse with a = b has the same g at every angle). Returns -1, 0 or 1; 0 for
+// sites whose computations are the same (an explicit field reads only f). The location
+// comes first because the subdivision's work depends a little on the order of the fields
+// (which of several dominated fields goes first): in location order it is about what a
+// random order gives, while FLINT's order, which groups the sites by type, made up to 4%
+// more boxes (random mixed n = 200).
 int compare_sites(const Site& x, const Site& y) {
+    if (x.location.has_value() != y.location.has_value())
+        return x.location ? -1 : 1;
+    if (x.location && *x.location != *y.location)
+        return *x.location < *y.location ? -1 : 1;
     const bool ix = is_implicit(x.type), iy = is_implicit(y.type);
     if (ix != iy)
         return ix ? 1 : -1;

@@ -391,6 +391,10 @@ TEST_CASE("permuting the sites permutes the cells bit for bit: more types and se
                 permuted_runs(type, 40, test_seed(std::hash<std::string>{}(type) + 2)));
         }
     }
+    SECTION("ellipse") { // 3 sites: each diagram takes a few seconds
+        check_strong_invariance(
+            permuted_runs("ellipse", 3, test_seed(std::hash<std::string>{}("ellipse") + 2)));
+    }
     SECTION("the reversed moebius scene that showed the defect") {
         check_strong_invariance(permuted_runs("moebius", 40, 2857242014938681421ULL, true));
     }
