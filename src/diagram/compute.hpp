@@ -6,7 +6,7 @@
 //   of cells and of the Voronoi graph. It is a pure function of the scene and the options:
 //   the same input gives the same Diagram, bit for bit, for any thread count.
 // - Invariant under permuting the sites, bit for bit: the computation runs on the sites
-//   sorted by an exact key of their fields (the exact polynomial; for implicit sites their
+//   sorted by an exact key (location, then the exact polynomial; for implicit sites their
 //   type, g and defining numbers), identical sites by input index, and every output is
 //   relabelled to input indices: permuting the sites permutes the cells and relabels the
 //   edges and vertices, nothing else (polylines keep their direction). Identical sites: the
