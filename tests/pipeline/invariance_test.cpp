@@ -51,6 +51,24 @@ std::string permuted_scene(const std::string& json, const std::vector<int>& perm
     return out + tail;
 }
 
+// The text before the first site, and the sites, one a line as random_scene_json writes
+// them (without their commas).
+std::pair<std::string, std::vector<std::string>> split_sites(const std::string& json) {
+    std::string head;
+    std::vector<std::string> lines;
+    std::istringstream in(json);
+    std::string line;
+    while (std::getline(in, line))
+        if (line.find("\"type\"") != std::string::npos) {
+            if (line.back() == ',')
+                line.pop_back();
+            lines.push_back(line);
+        } else if (lines.empty()) {
+            head += line + "\n";
+        }
+    return {head, lines};
+}
+
 std::vector<Point2> sorted_points(const Cell& c) {
     std::vector<Point2> pts;
     for (const Polygon& p : c.polygons) {
@@ -439,17 +457,7 @@ TEST_CASE("identical sites: the lower index owns the cell", "[pipeline][invarian
     std::string json = algvor::random_scene_json("mixed", 16, seed, {-2, 2, -2, 2});
     // Copy sites 3 and 9 to the end (sites 16 and 17), and site 16 again (18), and one site
     // written differently but with the same exact field (19 = 0 as a polynomial).
-    std::vector<std::string> lines;
-    {
-        std::istringstream in(json);
-        std::string line;
-        while (std::getline(in, line))
-            if (line.find("\"type\"") != std::string::npos) {
-                if (line.back() == ',')
-                    line.pop_back();
-                lines.push_back(line);
-            }
-    }
+    const std::vector<std::string> lines = split_sites(json).second;
     const Scene base = algvor::parse_scene(json);
     REQUIRE(base.duplicates.empty());
     json.erase(json.rfind(']'));
@@ -502,20 +510,7 @@ TEST_CASE("identical sites permuted: the lowest index still owns the cell, nothi
     const std::uint64_t seed = test_seed(98);
     INFO("scene: random_scene_json(\"mixed\", 16, " << seed << ", {-2, 2, -2, 2}) + copies");
     const std::string json = algvor::random_scene_json("mixed", 16, seed, {-2, 2, -2, 2});
-    std::string head;
-    std::vector<std::string> lines; // one site a line, as random_scene_json writes them
-    {
-        std::istringstream in(json);
-        std::string line;
-        while (std::getline(in, line))
-            if (line.find("\"type\"") != std::string::npos) {
-                if (line.back() == ',')
-                    line.pop_back();
-                lines.push_back(line);
-            } else if (lines.empty()) {
-                head += line + "\n";
-            }
-    }
+    auto [head, lines] = split_sites(json);
     REQUIRE(lines.size() == 16);
     const Scene base = algvor::parse_scene(json);
     // Sites 16, 17, 18 copy 3, 9, 3; 19 is site 1 written as a polynomial.
