@@ -13,10 +13,9 @@
 //   scene's owner (the lowest index, Scene::duplicates) gets the cell. Edges are listed by
 //   sites, then first point; vertices by point, then sites.
 // - eps and max_box: the options override the scene's.
-// - It never throws for a valid scene of explicit sites; degenerate places it cannot prove
-//   become vertices with certificate `unresolved` (counted in stats), and no cell is lost.
-// - Scenes with implicit sites (circle, ellipse, support, implicit) throw SceneError naming
-//   the first one: their bisectors are not meshed yet.
+// - It never throws for a valid scene, explicit or implicit sites (circle, ellipse, support,
+//   implicit: tracked through enclosures, fields/implicit.hpp); degenerate places it cannot
+//   prove become vertices with certificate `unresolved` (counted in stats), and no cell is lost.
 // - Vertices found by exact leaves (mesh/degenerate.hpp) are merged over all leaves by their
 //   exact coordinates: a vertex on a corner shared by several leaves comes out once, with the
 //   sites of all of them, certificate `exact`.
