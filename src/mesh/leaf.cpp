@@ -97,6 +97,97 @@ Krawczyk krawczyk(const Eval& F_at, const Box& box, const Interval J[2][2]) {
     return r;
 }
 
+// The Krawczyk test for the vertex of three explicit fields on a box, from their patches
+// over that box.
+Krawczyk krawczyk_on(const Field* const f[3], const Box& b) {
+    Patch d[2];
+    Interval J[2][2];
+    for (std::size_t c = 0; c < 2; ++c) {
+        d[c] = sub(f[0]->on_box(b), f[c + 1]->on_box(b));
+        for (int a = 0; a < 2; ++a)
+            J[c][a] = bounds(derivative(d[c], a, b.width(a)));
+    }
+    auto F = [&](const double* m, Interval out[2]) {
+        for (std::size_t c = 0; c < 2; ++c)
+            out[c] = evaluate(d[c], b, m);
+    };
+    return krawczyk(F, b, J);
+}
+
+Box grown_box(const Box& box) {
+    Box big = box;
+    for (std::size_t a = 0; a < 2; ++a) {
+        const double g = 0.25 * box.width(int(a)); // exact: boxes are dyadic
+        big.lo[a] -= g;
+        big.hi[a] += g;
+    }
+    return big;
+}
+
+// The test on the box grown by a quarter of its sides, read for the box: a unique zero there,
+// contracted to its tight enclosure, lies inside the box (unique), outside it (none), or
+// still on its boundary (undecided).
+Krawczyk grown_krawczyk(const Field* const f[3], const Box& box) {
+    const Krawczyk kb = krawczyk_on(f, grown_box(box));
+    Krawczyk r;
+    if (kb.result == Krawczyk::none) {
+        r.result = Krawczyk::none;
+    } else if (kb.result == Krawczyk::unique) {
+        if (kb.x_lo > box.lo[0] && kb.x_hi < box.hi[0] && kb.y_lo > box.lo[1] &&
+            kb.y_hi < box.hi[1])
+            r = kb;
+        else if (kb.x_hi < box.lo[0] || kb.x_lo > box.hi[0] || kb.y_hi < box.lo[1] ||
+                 kb.y_lo > box.hi[1])
+            r.result = Krawczyk::none;
+    }
+    return r;
+}
+
+// The vertex test on sub-boxes of the box (quadrants, adaptively, at most `budget`): each is
+// excluded by a difference of certain sign, or decided by the Krawczyk test on it or on its
+// grown copy. Unique when exactly one sub-box holds a zero (sub-boxes' interiors are
+// disjoint, and a zero found is inside one's interior), none when none does; undecided when
+// two do (two vertices: the leaf cannot mesh them) or some sub-box stays undecided. For a
+// vertex whose bisectors meet at a small angle, next to the box: the Jacobian's spread over
+// the whole box defeats the test on it, not on smaller boxes.
+Krawczyk subbox_krawczyk(const Field* const f[3], const Box& box, int budget) {
+    Krawczyk found;
+    found.result = Krawczyk::none;
+    std::vector<Box> stack{box};
+    while (!stack.empty()) {
+        if (budget-- <= 0)
+            return {};
+        const Box b = stack.back();
+        stack.pop_back();
+        const Patch p[3] = {f[0]->on_box(b), f[1]->on_box(b), f[2]->on_box(b)};
+        if (sign_of_difference(p[0], p[1]) != Sign::unknown ||
+            sign_of_difference(p[0], p[2]) != Sign::unknown ||
+            sign_of_difference(p[1], p[2]) != Sign::unknown)
+            continue; // the three fields are not equal anywhere in b
+        Krawczyk k = krawczyk_on(f, b);
+        if (k.result == Krawczyk::undecided)
+            k = grown_krawczyk(f, b);
+        if (k.result == Krawczyk::none)
+            continue;
+        if (k.result == Krawczyk::unique) {
+            if (found.result == Krawczyk::unique)
+                return {}; // a second zero
+            found = k;
+            continue;
+        }
+        const double mx = 0.5 * (b.lo[0] + b.hi[0]), my = 0.5 * (b.lo[1] + b.hi[1]);
+        if (!(b.lo[0] < mx && mx < b.hi[0] && b.lo[1] < my && my < b.hi[1]))
+            return {};
+        for (int q = 0; q < 4; ++q) {
+            Box c = b;
+            (q & 1 ? c.lo[0] : c.hi[0]) = mx;
+            (q & 2 ? c.lo[1] : c.hi[1]) = my;
+            stack.push_back(c);
+        }
+    }
+    return found;
+}
+
 // The sign of D = f_a - f_b in the box off one of its sides, where D vanishes on that whole
 // side (tied_on_line: a bisector on a split line) and its partial derivative across the side
 // has a certain sign over the box: then D = -(integral of that derivative from the point to
@@ -390,15 +481,7 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields,
         auto explicit_pairs = [&] {
             return !by_enclosures(bis[0][0], bis[0][1]) && !by_enclosures(bis[1][0], bis[1][1]);
         };
-        auto grown = [&] {
-            Box big = box;
-            for (std::size_t a = 0; a < 2; ++a) {
-                const double g = 0.25 * box.width(int(a)); // exact: boxes are dyadic
-                big.lo[a] -= g;
-                big.hi[a] += g;
-            }
-            return big;
-        };
+        const Field* const f3[3] = {&field(bis[0][0]), &field(bis[0][1]), &field(bis[1][1])};
         // A vertex closer to the box's boundary than the width of K(X) (about the box's size
         // times the spread of the Jacobian over it) fails the test on every box that holds
         // it, down to the size limit: the split lines are fixed, so a vertex next to one stays
@@ -406,32 +489,8 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields,
         // its sides (patches of the grown box from the fields): a unique zero there,
         // contracted to its tight enclosure, lies inside the box (the vertex), outside it
         // (none here: a neighbour holds it), or still on the boundary (undecided).
-        if (kr.result == Krawczyk::undecided && grown_vertex_test && explicit_pairs()) {
-            const Box big = grown();
-            Patch d[2];
-            Interval Jb[2][2];
-            for (std::size_t c = 0; c < 2; ++c) {
-                const auto [i, j] = bis[c];
-                d[c] = sub(field(i).on_box(big), field(j).on_box(big));
-                for (int a = 0; a < 2; ++a)
-                    Jb[c][a] = bounds(derivative(d[c], a, big.width(a)));
-            }
-            auto F_big = [&](const double* m, Interval F[2]) {
-                for (std::size_t c = 0; c < 2; ++c)
-                    F[c] = evaluate(d[c], big, m);
-            };
-            const Krawczyk kb = krawczyk(F_big, big, Jb);
-            if (kb.result == Krawczyk::none) {
-                kr.result = Krawczyk::none;
-            } else if (kb.result == Krawczyk::unique) {
-                if (kb.x_lo > box.lo[0] && kb.x_hi < box.hi[0] && kb.y_lo > box.lo[1] &&
-                    kb.y_hi < box.hi[1])
-                    kr = kb;
-                else if (kb.x_hi < box.lo[0] || kb.x_lo > box.hi[0] || kb.y_hi < box.lo[1] ||
-                         kb.y_lo > box.hi[1])
-                    kr.result = Krawczyk::none;
-            }
-        }
+        if (kr.result == Krawczyk::undecided && grown_vertex_test && explicit_pairs())
+            kr = grown_krawczyk(f3, box);
         // Still undecided in doubles: the same test on Arb balls from the exact polynomials
         // (three explicit fields), on the box, then as above on the grown box. Reached only
         // here: on generic input the double test decides nearly every vertex leaf.
@@ -443,7 +502,7 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields,
             BallKrawczyk kb =
                 ball_krawczyk(p, q, box, vertex_ladder->options, *vertex_ladder->counts);
             if (kb.result == BallKrawczyk::undecided && grown_vertex_test)
-                kb = ball_krawczyk(p, q, grown(), vertex_ladder->options,
+                kb = ball_krawczyk(p, q, grown_box(box), vertex_ladder->options,
                                    *vertex_ladder->counts, &box);
             if (kb.result == BallKrawczyk::none) {
                 kr.result = Krawczyk::none;
@@ -452,6 +511,9 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields,
                 kr.x_lo = kb.lo[0], kr.x_hi = kb.hi[0], kr.y_lo = kb.lo[1], kr.y_hi = kb.hi[1];
                 out.ball_vertex = true;
             }
+            // Precision did not decide: smaller boxes may (doubles).
+            if (kr.result == Krawczyk::undecided)
+                kr = subbox_krawczyk(f3, box, 256);
         }
         if (kr.result == Krawczyk::undecided)
             return false;

@@ -17,7 +17,8 @@
 //     side: a vertex next to the boundary is then proved inside or outside the box. With a
 //     `vertex_ladder`, a test that doubles leave undecided (on the box and the grown box) is
 //     redone on Arb balls at rising precision: proved there, the vertex's certificate is
-//     `ball`.
+//     `ball`; when precision does not decide either (a Jacobian that varies too much over
+//     the box: bisectors at a small angle), the test runs on sub-boxes in doubles.
 //   It returns false when it cannot prove that: the caller splits the box (or, at eps, marks
 //   the leaf for the fallback).
 // - On success the LeafMesh holds the bisectors' zeros on the sides (certified intervals),
@@ -95,8 +96,9 @@ struct LeafLadder {
 /// Krawczyk test (and its retry on the grown box) leaves a vertex of three explicit fields
 /// undecided, the same test is redone on Arb balls from the fields' exact polynomials at
 /// rising precision (certify/ladder/ball_krawczyk.hpp; its decisions counted in
-/// vertex_ladder->counts); a vertex proved there has `ball_vertex`. More than three explicit
-/// fields left: the sub-box dominance test above (doubles, not counted). Null: neither.
+/// vertex_ladder->counts); a vertex proved there has `ball_vertex`; then on sub-boxes (up to
+/// 256, doubles). More than three explicit fields left: the sub-box dominance test above
+/// (doubles, not counted). Null: none of these.
 bool analyze_leaf(const Box& box, const std::vector<int>& fields,
                   const std::vector<const Patch*>& patches, const FieldSet& fs, LeafMesh& out,
                   const LeafLadder* ladder = nullptr, bool grown_vertex_test = false,
