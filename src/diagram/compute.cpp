@@ -172,6 +172,14 @@ Diagram compute_in_order(const Scene& scene, const DiagramOptions& opt) {
                     continue; // rerun with the neighbour exact
                 leaf.exact = false;
             } else if (mesh(leaf, i)) {
+                // A fallback star of two fields that pinches their cells (faces.cpp: its
+                // junction unresolved; a horn's neck across the leaf) is split past eps, down
+                // to min_box as a leaf of three fields is (subdivision.cpp); at the limit the
+                // junction stays, reported.
+                if (leaf.fallback && leaf.fields.size() == 2 && !opt.paper && !linear(leaf) &&
+                    out[i].vertex && out[i].vertex->certificate == Certificate::unresolved &&
+                    std::max(leaf.box.width(0), leaf.box.width(1)) > so.min_box && round < 8)
+                    force.insert(key(leaf));
                 continue;
             }
             if (big(leaf) && round < 8 && !linear(leaf)) {

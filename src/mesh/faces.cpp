@@ -728,13 +728,21 @@ bool mesh_leaf(const LeafMesh& leaf, int li, const SegmentMap& sm, const FieldSe
         for (ExactIncidence& e : more)
             out.incidences.push_back(std::move(e));
         // The star's junction is a vertex of its own, also beside the exact one when another
-        // is found in the leaf (a three-site vertex next to it was lost silently).
+        // is found in the leaf (a three-site vertex next to it was lost silently). Two sites
+        // whose cells the star cuts into two or more pieces each meet there in four or more
+        // arcs: each cell pinched to the junction, a topology no more proved than three sites'
+        // (a thin piece of cell across the leaf, whose true cell may be connected: the neck
+        // of a horn) and reported as such.
         auto another = [&]() {
             if (circle_search) // the circle search has answered it already
                 return circle_three;
             return another_vertex_in_leaf(leaf, fs, {incidence_key(*ex)});
         };
-        if (sites.size() >= 3 && v && (!ex || another()))
+        bool pinched = false;
+        for (std::size_t a = 0; a < out.polygons.size() && !pinched; ++a)
+            for (std::size_t b = a + 1; b < out.polygons.size() && !pinched; ++b)
+                pinched = out.polygons[a].site == out.polygons[b].site;
+        if ((sites.size() >= 3 || pinched) && v && (!ex || another()))
             out.vertex = Vertex{*v, sites, Certificate::unresolved};
         return true;
     }

@@ -17,7 +17,8 @@
 //   boundary (graph bisectors have no loops), so this finds them all.
 // - A fallback leaf (not proved simple at the size limit) is meshed as a star from its centre,
 //   which keeps the tiling; its centre becomes an `unresolved` vertex when three or more
-//   sites meet there. Where its boundary's label changes at a node that is no transition
+//   sites meet there, or when the star cuts a cell into two pieces or more (two sites in four
+//   arcs or more: each cell pinched to the centre, unproved). Where its boundary's label changes at a node that is no transition
 //   (the envelopes of two sides disagree at their common corner: a bisector through the
 //   corner), the star takes that node as a transition of the two sites; its arcs are ordered
 //   around the centre as their nodes are along the boundary (an envelope's cuts next to a

@@ -16,6 +16,7 @@ struct Item {
     std::size_t count = 0;
     bool below_paper_leaf = false; ///< paper mode: refinement inside a paper leaf
     bool separated = false;        ///< the box's hidden differences went to the ladder already
+    bool deep = false; ///< in a two-field box forced past eps: boxes of two go on to min_box
 };
 
 // How far below the radius a difference must stay, on every control coefficient, to count as
@@ -193,13 +194,18 @@ SubdivisionResult subdivide(const FieldSet& fs, const Box& domain, const Subdivi
         // A family of linear bisectors is decided exactly at eps instead.
         const bool linear =
             opt.linear && count > 1 && one_family(*opt.linear, &ids[it.first], count);
-        const double limit = opt.paper || count <= 2 || linear
-                                 ? opt.eps
-                                 : std::min(opt.eps, opt.min_box > 0 ? opt.min_box : opt.eps);
-        const bool at_eps = size <= limit;
         const bool forced =
             opt.force_split &&
             opt.force_split->count({it.box.lo[0], it.box.hi[0], it.box.lo[1], it.box.hi[1]}) > 0;
+        // A box of two fields at eps that the meshing forces on (its fallback star pinched a
+        // cell: compute.cpp), and every box below it, goes on down to min_box like a box of
+        // three: the piece of cell that crosses it is thinner than the box, not on a line.
+        const bool deep = !opt.paper && !linear &&
+                          (it.deep || (forced && count <= 2 && size <= opt.eps));
+        const double limit = opt.paper || (count <= 2 && !deep) || linear
+                                 ? opt.eps
+                                 : std::min(opt.eps, opt.min_box > 0 ? opt.min_box : opt.eps);
+        const bool at_eps = size <= limit;
         bool stop = count == 1 || size <= opt.eps || (count <= 3 && size <= opt.max_box);
         if (!opt.paper && count > 3 && !at_eps)
             stop = false;
@@ -301,6 +307,7 @@ SubdivisionResult subdivide(const FieldSet& fs, const Box& domain, const Subdivi
         lo.first = top;
         hi.first = top + count;
         lo.below_paper_leaf = hi.below_paper_leaf = it.below_paper_leaf || paper_leaf_here;
+        lo.deep = hi.deep = deep;
         if (pool.size() < top + 2 * count) {
             pool.resize(top + 2 * count);
             ids.resize(top + 2 * count);

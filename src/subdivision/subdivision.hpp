@@ -9,8 +9,11 @@
 // - `paper` = exactly that for the statistics. In both modes a stopped box with two or more
 //   fields must also pass `analyze_leaf` (mesh/leaf.hpp); if it fails it is split further
 //   (in paper mode below the paper's leaf, which the statistics keep counting as the leaf),
-//   down to eps, where it becomes a `fallback` leaf. The default mode also drops fields
-//   dominated by another (pairwise difference of certain sign) when at most 4 remain.
+//   down to eps, where it becomes a `fallback` leaf. A box of two fields at eps in
+//   `force_split` (the meshing found its fallback star pinching a cell: compute.cpp) is split
+//   on, and the boxes of two fields below it go down to min_box, as boxes of three do. The
+//   default mode also drops fields dominated by another (pairwise difference of certain
+//   sign) when at most 4 remain.
 // - The exact rung (when `linear` is given): a stopped box whose fields are of one family of
 //   linear bisectors (mesh/degenerate.hpp) and that the double analysis cannot prove simple
 //   becomes an `exact` leaf, meshed in rationals, at eps or at once when an exact test shows
