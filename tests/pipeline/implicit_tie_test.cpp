@@ -17,56 +17,11 @@ using namespace pipeline;
 
 namespace {
 
-struct Circle {
-    long double x, y, r;
-};
-
-// `samples` uniform samples: each in exactly one cell; away from the boundary, the nearest
-// circle's (samples where two circles are within 1e-12 are ties, not judged).
+// The shared closed-form check (pipeline_support.hpp), and the independent verifier agrees
+// (src/io/verify.hpp).
 void check_circles(const Scene& s, const Diagram& d, const std::vector<Circle>& c,
                    int samples = 20000) {
-    const std::string problems = structure_problems(d, s.sites.size());
-    INFO(problems);
-    CHECK(problems.empty());
-    CHECK(d.stats.unmeshed_leaves == 0);
-    const double A = domain_area(s.domain);
-    INFO("sum of cell areas " << total_area(d) << ", domain area " << A);
-    CHECK(std::fabs(total_area(d) - A) <= 1e-9 * A);
-    Locator loc(d);
-    std::mt19937_64 rng(test_seed(900));
-    auto unit = [&]() { return double(rng() >> 11) * 0x1p-53; };
-    const auto& dom = s.domain;
-    long not_one = 0, wrong = 0, judged = 0;
-    for (int k = 0; k < samples; ++k) {
-        const Point2 q{dom[0] + (dom[1] - dom[0]) * unit(), dom[2] + (dom[3] - dom[2]) * unit()};
-        const std::vector<int> in = loc.cells_containing(q);
-        if (in.size() != 1) {
-            ++not_one;
-            continue;
-        }
-        if (loc.boundary_distance(in[0], q, 2 * d.eps) < 2 * d.eps)
-            continue;
-        int best = -1;
-        long double vb = INFINITY, second = INFINITY;
-        for (std::size_t i = 0; i < c.size(); ++i) {
-            const long double v =
-                std::hypot((long double)q[0] - c[i].x, (long double)q[1] - c[i].y) - c[i].r;
-            if (v < vb)
-                second = vb, vb = v, best = int(i);
-            else if (v < second)
-                second = v;
-        }
-        if (second - vb < 1e-12L)
-            continue;
-        ++judged;
-        wrong += best != in[0];
-    }
-    INFO("samples in not exactly one cell " << not_one << ", wrong " << wrong << " of "
-                                            << judged);
-    CHECK(not_one == 0);
-    CHECK(wrong == 0);
-    CHECK(judged >= samples * 19 / 20);
-    // The independent verifier agrees (src/io/verify.hpp).
+    pipeline::check_circles(s, d, c, samples, test_seed(900));
     const algvor::VerifyReport r = algvor::verify_diagram(s, d, samples, test_seed(901));
     INFO("verify: " << algvor::summary(r));
     CHECK(r.wrong == 0);

@@ -395,6 +395,64 @@ inline void check_diagram_against_fields(const Scene& s, const Diagram& d, long 
     CHECK(r.ties == 0);
 }
 
+/// A circle site |q - c| - r, in long double: the closed form of its distance, independent
+/// of src/fields (the implicit-site tests' oracle).
+struct Circle {
+    long double x, y, r;
+    long double distance(Point2 q) const {
+        return std::hypot((long double)q[0] - x, (long double)q[1] - y) - r;
+    }
+};
+
+/// For a diagram of circle sites `c`: structure, no unmeshed leaf, the areas summing to the
+/// domain's, and `samples` uniform samples (seeded by `seed`) each in exactly one cell and,
+/// unless within 2 eps of its cell's boundary, in the nearest circle's (samples where two
+/// circles are within 1e-12 are ties, not judged); at least judged_fraction of them
+/// judged.
+inline void check_circles(const Scene& s, const Diagram& d, const std::vector<Circle>& c,
+                          int samples, std::uint64_t seed, double judged_fraction = 0.95) {
+    const std::string problems = structure_problems(d, s.sites.size());
+    INFO(problems);
+    CHECK(problems.empty());
+    CHECK(d.stats.unmeshed_leaves == 0);
+    const double A = domain_area(s.domain);
+    INFO("sum of cell areas " << total_area(d) << ", domain area " << A);
+    CHECK(std::fabs(total_area(d) - A) <= 1e-9 * A);
+    Locator loc(d);
+    std::mt19937_64 rng(seed);
+    auto unit = [&]() { return double(rng() >> 11) * 0x1p-53; };
+    const auto& dom = s.domain;
+    long not_one = 0, wrong = 0, judged = 0;
+    for (int k = 0; k < samples; ++k) {
+        const Point2 q{dom[0] + (dom[1] - dom[0]) * unit(), dom[2] + (dom[3] - dom[2]) * unit()};
+        const std::vector<int> in = loc.cells_containing(q);
+        if (in.size() != 1) {
+            ++not_one;
+            continue;
+        }
+        if (loc.boundary_distance(in[0], q, 2 * d.eps) < 2 * d.eps)
+            continue;
+        int best = -1;
+        long double vb = INFINITY, second = INFINITY;
+        for (std::size_t i = 0; i < c.size(); ++i) {
+            const long double v = c[i].distance(q);
+            if (v < vb)
+                second = vb, vb = v, best = int(i);
+            else if (v < second)
+                second = v;
+        }
+        if (second - vb < 1e-12L)
+            continue;
+        ++judged;
+        wrong += best != in[0];
+    }
+    INFO("samples in not exactly one cell " << not_one << ", wrong " << wrong << " of "
+                                            << judged);
+    CHECK(not_one == 0);
+    CHECK(wrong == 0);
+    CHECK(double(judged) >= judged_fraction * samples);
+}
+
 /// Bitwise equality of doubles (distinguishes -0 and +0, equates identical NaNs).
 inline bool same_bits(double a, double b) {
     return std::memcmp(&a, &b, sizeof a) == 0;

@@ -23,56 +23,11 @@ using namespace pipeline;
 
 namespace {
 
-struct Circle {
-    long double x, y, r;
-};
-
-long double distance(const Circle& c, Point2 q) {
-    return std::hypot((long double)q[0] - c.x, (long double)q[1] - c.y) - c.r;
-}
-
-// Each of `samples` uniform samples in exactly one cell; away (2 eps) from its cell's
-// boundary, in the cell of the nearest circle; the areas sum to the domain's; verify agrees.
-void check_tiling(const Scene& s, const Diagram& d, const std::vector<Circle>& c, int samples) {
-    const std::string problems = structure_problems(d, s.sites.size());
-    INFO(problems);
-    CHECK(problems.empty());
-    CHECK(d.stats.unmeshed_leaves == 0);
-    const double A = domain_area(s.domain);
-    INFO("sum of cell areas " << total_area(d) << ", domain area " << A);
-    CHECK(std::fabs(total_area(d) - A) <= 1e-9 * A);
-    Locator loc(d);
-    std::mt19937_64 rng(test_seed(1300));
-    auto unit = [&]() { return double(rng() >> 11) * 0x1p-53; };
-    const auto& dom = s.domain;
-    long not_one = 0, wrong = 0, judged = 0;
-    for (int k = 0; k < samples; ++k) {
-        const Point2 q{dom[0] + (dom[1] - dom[0]) * unit(), dom[2] + (dom[3] - dom[2]) * unit()};
-        const std::vector<int> in = loc.cells_containing(q);
-        if (in.size() != 1) {
-            ++not_one;
-            continue;
-        }
-        if (loc.boundary_distance(in[0], q, 2 * d.eps) < 2 * d.eps)
-            continue;
-        int best = -1;
-        long double vb = INFINITY, second = INFINITY;
-        for (std::size_t i = 0; i < c.size(); ++i) {
-            const long double v = distance(c[i], q);
-            if (v < vb)
-                second = vb, vb = v, best = int(i);
-            else if (v < second)
-                second = v;
-        }
-        if (second - vb < 1e-12L)
-            continue;
-        ++judged;
-        wrong += best != in[0];
-    }
-    INFO("samples in not exactly one cell " << not_one << ", wrong " << wrong << " of "
-                                            << judged);
-    CHECK(not_one == 0);
-    CHECK(wrong == 0);
+// The shared closed-form check (pipeline_support.hpp), and the verifier agrees. `judged`: the
+// fraction of samples farther than 2 eps from the boundaries (the horn's domain is 1/16 wide).
+void check_tiling(const Scene& s, const Diagram& d, const std::vector<Circle>& c, int samples,
+                  double judged) {
+    check_circles(s, d, c, samples, test_seed(1300), judged);
     const algvor::VerifyReport r = algvor::verify_diagram(s, d, samples, test_seed(1301));
     INFO("verify: " << algvor::summary(r));
     CHECK(r.wrong == 0);
@@ -96,10 +51,10 @@ void check_horn_axis() {
         const long double t = 0.003L * k / 100; // past the neck's leaf (1.3e-3 from c242)
         const Point2 q{double(horn.x + t * dx / l), double(horn.y + t * dy / l)};
         INFO("axis point " << q[0] << ", " << q[1]);
-        CHECK(distance(horn, q) - distance(big, q) < -9e-5L);
+        CHECK(horn.distance(q) - big.distance(q) < -9e-5L);
     }
     INFO("neck point");
-    CHECK(distance(horn, neck) - distance(big, neck) < -9e-5L);
+    CHECK(horn.distance(neck) - big.distance(neck) < -9e-5L);
 }
 
 } // namespace
@@ -126,7 +81,7 @@ TEST_CASE("a horn-shaped Apollonius cell across a fallback leaf stays one polygo
         for (const Polygon& p : c.polygons)
             CHECK(p.holes.empty());
     CHECK(d.vertices.empty());
-    check_tiling(s, d, {big, horn}, 20000);
+    check_tiling(s, d, {big, horn}, 20000, 0.9);
 }
 
 TEST_CASE("QA's random circle scene n = 300 seed 4: cell 242 is one polygon",
@@ -148,5 +103,5 @@ TEST_CASE("QA's random circle scene n = 300 seed 4: cell 242 is one polygon",
     const Diagram d = algvor::compute_diagram(s, {});
     INFO("leaves " << d.stats.leaves << ", unresolved " << d.stats.unresolved);
     CHECK(d.cells[242].polygons.size() == 1);
-    check_tiling(s, d, c, 20000);
+    check_tiling(s, d, c, 20000, 0.95);
 }
