@@ -204,6 +204,19 @@ Patch constant_patch(const Interval& r, int nvars) {
 }
 
 Patch restrict_to_side(const Patch& p, int axis, int side) {
+    if (p.nvars == 2 && (axis == 0 || axis == 1)) {
+        // The common case (a leaf's bisector on its sides), without the generic walk: the
+        // line of coefficients with index 0 (or deg) along axis, in order.
+        const int free = 1 - axis;
+        const std::size_t n = std::size_t(p.deg[std::size_t(free)]);
+        const std::size_t st = p.stride(free);
+        const std::size_t off = side ? std::size_t(p.deg[std::size_t(axis)]) * p.stride(axis) : 0;
+        Patch r(1, {int(n), 0, 0});
+        for (std::size_t i = 0; i <= n; ++i)
+            r.c[i] = p.c[off + i * st];
+        r.rad = p.rad;
+        return r;
+    }
     Grid<double> g = kernel::restrict_to_side<double>(p, axis, side);
     Patch r(g.nvars, g.deg);
     r.c = std::move(g.c);
@@ -218,10 +231,29 @@ Patch derivative(const Patch& p, int axis, double width) {
     // within 4.01 u of (n/width)(c_{i+1} - c_i), and |c_{i+1} - c_i| <= 2M; the radius maps to
     // (n/width) 2 rad.
     Patch r;
-    kernel::derivative(DoubleArith{}, p, axis, r);
     const double inv = 1.0 / width;
-    for (double& v : r.c)
-        v *= inv;
+    if (p.nvars == 2 && (axis == 0 || axis == 1) && p.deg[std::size_t(axis)] > 0) {
+        // The kernel's formula without its generic index walk, in the same operations:
+        // fl(fl(fl(c_{i+1} - c_i) n) / width), the last as a product by fl(1/width).
+        const int n = p.deg[std::size_t(axis)];
+        auto d = p.deg;
+        d[std::size_t(axis)] = n - 1;
+        r.reshape(2, d);
+        const double dn = double(n);
+        const std::size_t si = p.stride(axis);
+        std::size_t k = 0;
+        for (int j = 0; j <= d[1]; ++j)
+            for (int i = 0; i <= d[0]; ++i) {
+                const std::size_t ib = p.index(i, j);
+                double v = p.c[ib + si] - p.c[ib];
+                v = v * dn;
+                r.c[k++] = v * inv;
+            }
+    } else {
+        kernel::derivative(DoubleArith{}, p, axis, r);
+        for (double& v : r.c)
+            v *= inv;
+    }
     const double n = p.deg[std::size_t(axis)];
     const double f = up(n * up(inv)); // >= n / width
     r.rad =
@@ -258,6 +290,17 @@ namespace {
 Patch add_sub(const Patch& a, const Patch& b, bool minus) {
     if (a.nvars != b.nvars)
         throw std::invalid_argument("add: patches differ in variables");
+    if (a.deg == b.deg) { // the common case: the kernel's loop, without elevation copies
+        Patch r(a.nvars, a.deg);
+        double M = 0;
+        for (std::size_t k = 0; k < a.c.size(); ++k) {
+            const double v = minus ? a.c[k] - b.c[k] : a.c[k] + b.c[k];
+            r.c[k] = v;
+            M = std::max(M, std::fabs(v));
+        }
+        r.rad = up(up(a.rad + b.rad) + up(unit_roundoff * M));
+        return r;
+    }
     std::array<int, max_vars> d{0, 0, 0};
     for (int k = 0; k < a.nvars; ++k)
         d[std::size_t(k)] = std::max(a.deg[std::size_t(k)], b.deg[std::size_t(k)]);

@@ -131,6 +131,8 @@ template <class T, std::size_t N> class SmallVector {
     T* ptr() { return heap_ ? heap_ : reinterpret_cast<T*>(raw_); }
     const T* ptr() const { return heap_ ? heap_ : reinterpret_cast<const T*>(raw_); }
     void release() {
+        if (!heap_)
+            return; // the usual case: no call into the allocator
         std::free(heap_);
         heap_ = nullptr;
         cap_ = 0;

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <new>
 #include <stdexcept>
 
 namespace algvor {
@@ -143,20 +144,26 @@ int max_sign_variations(const Patch& p) {
 }
 
 std::vector<RootInterval> isolate_roots(const Patch& p, const IsolateOptions& o) {
+    RootList r;
+    isolate_roots(p, o, r);
+    return std::vector<RootInterval>(r.begin(), r.end());
+}
+
+void isolate_roots(const Patch& p, const IsolateOptions& o, RootList& out) {
     if (p.nvars != 1)
         throw std::invalid_argument("isolate_roots: a 1-variable patch is needed");
-    std::vector<RootInterval> out;
+    out.clear();
     const std::size_t n = std::size_t(p.deg[0]);
     if (p.rad == 0 && std::all_of(p.c.begin(), p.c.end(), [](double v) { return v == 0; })) {
         out.push_back(
             {0, 1, RootInterval::Kind::cluster, int(n) + 1, false}); // the zero polynomial
-        return out;
+        return;
     }
     if (n == 0) {
         // A constant: no root if its sign is certain, else the enclosure admits zero.
         if (coef_sign(p.c[0], p.rad) == 0)
             out.push_back({0, 1, RootInterval::Kind::cluster, 0, false});
-        return out;
+        return;
     }
     // Exact roots at the ends, when rad == 0: f has a root of multiplicity m0 at 0 if its
     // first m0 coefficients are exactly zero (f = t^m0 g), likewise m1 at 1. A simple one is
@@ -177,15 +184,36 @@ std::vector<RootInterval> isolate_roots(const Patch& p, const IsolateOptions& o)
     if (root0)
         out.push_back(end_root(0, m0));
 
-    // Pieces' patches live in a pool, recycled through a free list. It grows only when a
-    // piece is split (most calls of the meshing isolate at once), and growing moves the
-    // patches: they are addressed by slot, and no reference is held across `take`.
-    std::vector<Patch> pool;
+    // Pieces' patches live in a pool, recycled through a free list: the first slots on the
+    // stack, more (rare) in a vector. It grows only when a piece is split (most calls of the
+    // meshing isolate at once), and growing the vector moves its patches: they are addressed
+    // by slot, and no reference is held across `take`.
+    // The stack slots are constructed on first use (most calls split nothing).
+    constexpr std::size_t local_slots = 6;
+    struct LocalPool {
+        alignas(Patch) unsigned char raw[local_slots * sizeof(Patch)];
+        std::size_t made = 0;
+        Patch* at(std::size_t k) { return std::launder(reinterpret_cast<Patch*>(raw)) + k; }
+        ~LocalPool() {
+            for (std::size_t k = 0; k < made; ++k)
+                at(k)->~Patch();
+        }
+    } local_pool;
+    std::vector<Patch> far_pool;
+    std::size_t slots = 0;
+    auto pool = [&](std::size_t slot) -> Patch& {
+        return slot < local_slots ? *local_pool.at(slot) : far_pool[slot - local_slots];
+    };
     SmallVector<std::size_t, 16> free_slots;
     auto take = [&]() {
         if (free_slots.empty()) {
-            pool.emplace_back();
-            return pool.size() - 1;
+            if (slots < local_slots) {
+                new (local_pool.at(slots)) Patch();
+                local_pool.made = slots + 1;
+            } else {
+                far_pool.emplace_back();
+            }
+            return slots++;
         }
         const std::size_t s = free_slots.back();
         free_slots.pop_back();
@@ -205,7 +233,7 @@ std::vector<RootInterval> isolate_roots(const Patch& p, const IsolateOptions& o)
         }
         const Piece piece = stack.back();
         stack.pop_back();
-        const Patch& q = piece.slot == input_slot ? p : pool[piece.slot];
+        const Patch& q = piece.slot == input_slot ? p : pool(piece.slot);
         struct Release {
             SmallVector<std::size_t, 16>& free_slots;
             std::size_t slot;
@@ -252,7 +280,7 @@ std::vector<RootInterval> isolate_roots(const Patch& p, const IsolateOptions& o)
         }
         const double m = 0.5 * (piece.a + piece.b);
         const std::size_t lo = take(), hi = take(); // may move the pool: q is read again
-        split(piece.slot == input_slot ? p : pool[piece.slot], 0, pool[lo], pool[hi]);
+        split(piece.slot == input_slot ? p : pool(piece.slot), 0, pool(lo), pool(hi));
         stack.push_back({m, piece.b, piece.bits + 1, hi});
         stack.push_back({piece.a, m, piece.bits + 1, lo});
     }
@@ -290,7 +318,6 @@ std::vector<RootInterval> isolate_roots(const Patch& p, const IsolateOptions& o)
         }
     }
     out.resize(w);
-    return out;
 }
 
 } // namespace algvor

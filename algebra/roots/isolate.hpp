@@ -20,6 +20,7 @@
 #pragma once
 
 #include "algebra/bernstein/patch.hpp"
+#include "algebra/bernstein/small_vector.hpp"
 
 #include <vector>
 
@@ -41,6 +42,11 @@ struct IsolateOptions {
 };
 
 std::vector<RootInterval> isolate_roots(const Patch& p, const IsolateOptions& options = {});
+
+/// The same roots, into a small buffer (cleared first): no heap block for the usual few roots
+/// (the meshing isolates on every side of every leaf and every side segment).
+using RootList = SmallVector<RootInterval, 4>;
+void isolate_roots(const Patch& p, const IsolateOptions& options, RootList& out);
 
 /// Descartes' bound on the number of roots in (0, 1) of a 1-variable patch, maximised over
 /// the coefficients that the enclosure admits (a coefficient of unknown sign may take either).

@@ -30,6 +30,31 @@ Interval neg_quotient(Interval n, Interval d) {
     return ineg(idiv(n, d));
 }
 
+// A k x k table of one leaf's fields, t[i][j]: inline for up to four fields (the usual leaf;
+// a table of vectors was about a third of the allocations of the whole diagram), on the heap
+// beyond.
+template <class T> class Table {
+  public:
+    Table(std::size_t k, const T& init) : k_(k) {
+        if (k * k > small) {
+            big_.assign(k * k, init);
+        } else {
+            for (std::size_t i = 0; i < k * k; ++i)
+                small_[i] = init;
+        }
+    }
+    T* operator[](std::size_t i) { return (k_ * k_ > small ? big_.data() : small_) + i * k_; }
+    const T* operator[](std::size_t i) const {
+        return (k_ * k_ > small ? big_.data() : small_) + i * k_;
+    }
+
+  private:
+    static constexpr std::size_t small = 16;
+    std::size_t k_;
+    T small_[small];
+    std::vector<T> big_;
+};
+
 struct Krawczyk {
     enum Result { unique, none, undecided } result = undecided;
     double x_lo = 0, x_hi = 0, y_lo = 0, y_hi = 0;
@@ -295,10 +320,12 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields,
     out.box = box;
     const std::size_t k0 = fields.size();
     // Drop dominated fields: f_i - f_j > 0 on the whole box means i is never minimal.
-    std::vector<bool> alive(k0, true);
-    std::vector<std::vector<Patch>> diff(k0, std::vector<Patch>(k0));
-    std::vector<std::vector<BoxEnclosure>> enc(k0, std::vector<BoxEnclosure>(k0));
-    std::vector<std::vector<Sign>> sgn(k0, std::vector<Sign>(k0, Sign::unknown));
+    SmallVector<unsigned char, 8> alive;
+    alive.resize(k0);
+    std::fill(alive.begin(), alive.end(), 1);
+    Table<Patch> diff(k0, Patch{});
+    Table<BoxEnclosure> enc(k0, BoxEnclosure{});
+    Table<Sign> sgn(k0, Sign::unknown);
     DifferencesOnBox dob(fs, box);
     for (std::size_t i = 0; i < k0; ++i)
         for (std::size_t j = i + 1; j < k0; ++j) {
@@ -345,10 +372,11 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields,
                 alive[d] = false;
         }
     }
-    std::vector<std::size_t> keep;
+    SmallVector<std::size_t, 8> keep;
     for (std::size_t i = 0; i < k0; ++i)
         if (alive[i])
             keep.push_back(i);
+    out.fields.reserve(keep.size());
     for (std::size_t i : keep)
         out.fields.push_back(fields[i]);
     const std::size_t k = keep.size();
@@ -358,9 +386,19 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields,
         return false;
 
     const double w[2] = {box.width(0), box.width(1)};
-    std::vector<std::array<std::size_t, 2>> bis; // per pair: its two fields
-    std::vector<Interval> grad[2];              // per pair: enclosures of b_x and b_y over the box
+    SmallVector<std::array<std::size_t, 2>, 3> bis; // per pair: its two fields
+    SmallVector<Interval, 3> grad[2]; // per pair: enclosures of b_x and b_y over the box
     const IsolateOptions iso{0x1p-24, 0x1p-34}; // ordering only; transitions come from segments
+    // The pairs, zeros and arcs are gathered here and stored once, at their size (growing the
+    // leaf's vectors one push at a time cost several allocations per leaf).
+    std::size_t vanishing = 0;
+    for (std::size_t ia = 0; ia < k; ++ia)
+        for (std::size_t ib = ia + 1; ib < k; ++ib)
+            vanishing += sgn[keep[ia]][keep[ib]] == Sign::unknown;
+    out.pairs.reserve(vanishing);
+    SmallVector<LeafZero, 8> zeros;
+    SmallVector<LeafArc, 8> arcs_found;
+    RootList rs;
     for (std::size_t ia = 0; ia < k; ++ia)
         for (std::size_t ib = ia + 1; ib < k; ++ib) {
             const std::size_t i = keep[ia], j = keep[ib];
@@ -418,16 +456,18 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields,
             grad[0].push_back(gx);
             grad[1].push_back(gy);
             // Zeros on the four sides.
-            std::vector<LeafZero> zs;
+            SmallVector<LeafZero, 8> zs;
             for (int side = 0; side < 4; ++side) {
                 const int fa = fixed_axis(side), free = 1 - fa;
-                const std::vector<RootInterval> rs =
-                    generic ? difference_roots(field(i), field(j), fa,
-                                               side_end(side) ? box.hi[std::size_t(fa)]
-                                                              : box.lo[std::size_t(fa)],
-                                               box.lo[std::size_t(free)],
-                                               box.hi[std::size_t(free)], iso)
-                            : isolate_roots(restrict_to_side(b, fa, side_end(side)), iso);
+                if (generic) {
+                    const std::vector<RootInterval> r = difference_roots(
+                        field(i), field(j), fa,
+                        side_end(side) ? box.hi[std::size_t(fa)] : box.lo[std::size_t(fa)],
+                        box.lo[std::size_t(free)], box.hi[std::size_t(free)], iso);
+                    rs.assign(r.data(), r.data() + r.size());
+                } else {
+                    isolate_roots(restrict_to_side(b, fa, side_end(side)), iso, rs);
+                }
                 for (const RootInterval& r : rs) {
                     if (r.kind != RootInterval::Kind::isolated || r.lo == 0 || r.hi == 1 ||
                         r.lo == r.hi)
@@ -459,12 +499,14 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields,
                     return false;
             if (zs.size() % 2)
                 return false;
-            const int base = int(out.zeros.size());
+            const int base = int(zeros.size());
             for (const LeafZero& z : zs)
-                out.zeros.push_back(z);
+                zeros.push_back(z);
             for (std::size_t t = 0; t < zs.size(); t += 2)
-                out.arcs.push_back({pair, base + int(t), base + int(t) + 1});
+                arcs_found.push_back({pair, base + int(t), base + int(t) + 1});
         }
+    out.zeros.assign(zeros.begin(), zeros.end());
+    out.arcs.assign(arcs_found.begin(), arcs_found.end());
 
     // Three fields with three vanishing bisectors: the common zero of b_01, b_02.
     if (k == 3 && out.pairs.size() == 3) {

@@ -232,6 +232,14 @@ std::array<int, 2> tie_across(const Segment& s, const std::vector<LeafMesh>& lea
                               const FieldSet& fs) {
     if (s.leaf_lo < 0 || s.leaf_hi < 0)
         return {-1, -1};
+    // Only a pair with an implicit field can be tied (needs_enclosures below): most segments
+    // have none, and are done before any sorting.
+    bool implicit = false;
+    for (const int li : {s.leaf_lo, s.leaf_hi})
+        for (const int site : leaves[std::size_t(li)].fields)
+            implicit = implicit || !fs.fields[std::size_t(site)]->polynomial_patches();
+    if (!implicit)
+        return {-1, -1};
     const Sites L = sorted(leaves[std::size_t(s.leaf_lo)].fields),
                 R = sorted(leaves[std::size_t(s.leaf_hi)].fields);
     Sites only_l, only_r;
@@ -316,18 +324,20 @@ void envelope_of(Segment& s, const Sites& f, const std::vector<LeafMesh>& leaves
         for (std::size_t i = 0; i < f.size(); ++i)
             p[i] = fs.fields[std::size_t(f[i])]->on_segment(s.fixed_axis, s.c, s.lo, s.hi);
     SmallVector<Root, 8> roots;
+    RootList rs;
     const IsolateOptions iso{0x1p-42, 0x1p-34};
     for (std::size_t i = 0; i < f.size(); ++i)
         for (std::size_t j = i + 1; j < f.size(); ++j) {
-            std::vector<RootInterval> rs;
             if (patches) {
                 const Patch d = sub(p[i], p[j]);
                 if (sign(d) == Sign::positive || sign(d) == Sign::negative)
                     continue;
-                rs = isolate_roots(d, iso);
+                isolate_roots(d, iso, rs);
             } else {
-                rs = difference_roots(*fs.fields[std::size_t(f[i])], *fs.fields[std::size_t(f[j])],
-                                      s.fixed_axis, s.c, s.lo, s.hi, iso);
+                const std::vector<RootInterval> r =
+                    difference_roots(*fs.fields[std::size_t(f[i])], *fs.fields[std::size_t(f[j])],
+                                     s.fixed_axis, s.c, s.lo, s.hi, iso);
+                rs.assign(r.data(), r.data() + r.size());
             }
             for (const RootInterval& r : rs)
                 roots.push_back({r.lo, r.hi, int(i), int(j),
