@@ -173,7 +173,29 @@ Patch from_power(const Polynomial& p, const Box& box, std::array<int, max_vars> 
 void split(const Patch& p, int axis, Patch& lo, Patch& hi) {
     // Per level: fl((a + b) / 2) errs by at most u |result| + eta/2 (the halving of a
     // subnormal); the inherited radius is carried unchanged (convex weights).
-    kernel::split(DoubleArith{}, p, axis, nullptr, nullptr, lo, hi);
+    if (p.nvars == 2 && p.deg[0] == 2 && p.deg[1] == 2 && (axis == 0 || axis == 1)) {
+        // The quadratic fields' patches (most of the subdivision's splits): the kernel's
+        // unrolled midpoint split, the same operations, without its line walk.
+        lo.reshape(2, p.deg);
+        hi.reshape(2, p.deg);
+        const std::size_t st = axis == 0 ? 1 : 3, step = axis == 0 ? 3 : 1;
+        const double* in = p.c.data();
+        double* l = lo.c.data();
+        double* h = hi.c.data();
+        for (std::size_t line = 0; line < 3; ++line) {
+            const std::size_t b = line * step;
+            const double c0 = in[b], c1 = in[b + st], c2 = in[b + 2 * st];
+            const double l1 = (c0 + c1) * 0.5, m = (c1 + c2) * 0.5, l2 = (l1 + m) * 0.5;
+            l[b] = c0;
+            l[b + st] = l1;
+            l[b + 2 * st] = l2;
+            h[b] = l2;
+            h[b + st] = m;
+            h[b + 2 * st] = c2;
+        }
+    } else {
+        kernel::split(DoubleArith{}, p, axis, nullptr, nullptr, lo, hi);
+    }
     const double n = p.deg[std::size_t(axis)];
     const double e = up(up(n * unit_roundoff * max_abs(p.c)) * growth) + n * eta;
     lo.rad = hi.rad = up(p.rad + e);

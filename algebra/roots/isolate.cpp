@@ -57,6 +57,15 @@ constexpr std::size_t input_slot = std::size_t(-1);
 // arithmetic on the stack (this runs in every refinement step).
 Interval value_at(const Patch& p, double x) {
     const std::size_t n = std::size_t(p.deg[0]);
+    if (n == 2) { // the quadratic fields' sides: the loop below, unrolled
+        UpwardRounding guard;
+        Interval w0{-((-p.c[0]) + p.rad), p.c[0] + p.rad},
+            w1{-((-p.c[1]) + p.rad), p.c[1] + p.rad}, w2{-((-p.c[2]) + p.rad), p.c[2] + p.rad};
+        const Interval t = Interval::point(x), s = iops::sub(Interval::point(1.0), t);
+        w0 = iops::combine_nonneg(w0, s, w1, t);
+        w1 = iops::combine_nonneg(w1, s, w2, t);
+        return iops::combine_nonneg(w0, s, w1, t);
+    }
     kernel::LineScratch<Interval> w(n + 1);
     UpwardRounding guard;
     for (std::size_t i = 0; i <= n; ++i)

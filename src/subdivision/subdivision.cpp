@@ -93,11 +93,24 @@ SubdivisionResult subdivide(const FieldSet& fs, const Box& domain, const Subdivi
     // f_a - f_b > 0 on the box: in doubles, then, at eps and below (above, splitting is the
     // cheaper cure: measured, the ladder on every box doubled the time of l_8 scenes) and where
     // only the radius stops them, on the ladder.
+    // The double signs of one box's differences, by position in the box's patches (the sign
+    // of b - a is the opposite of that of a - b: the same roundings, mirrored), so that each
+    // pair is computed once.
+    std::array<Sign, 16> known{};
+    std::size_t known_first = 0, known_count = 0;
     auto dominated = [&](const Box& box, std::size_t a, std::size_t b, DifferencesOnBox& dob) {
         const Field &fa = *fs.fields[std::size_t(ids[a])], &fb = *fs.fields[std::size_t(ids[b])];
         if (needs_enclosures(fa, fb)) // constant patches: the mean-value form is much tighter
             return dob(ids[a], ids[b]).range.lo > 0;
-        const Sign s = sign_of_difference(pool[a], pool[b]);
+        const std::size_t ka = a - known_first, kb = b - known_first;
+        Sign& memo = known[ka * known_count + kb];
+        if (memo == Sign::unknown) { // (unknown also stands for not yet computed)
+            memo = sign_of_difference(pool[a], pool[b]);
+            known[kb * known_count + ka] = memo == Sign::positive   ? Sign::negative
+                                           : memo == Sign::negative ? Sign::positive
+                                                                    : memo;
+        }
+        const Sign s = memo;
         if (s != Sign::unknown || !opt.ladder || std::max(box.width(0), box.width(1)) > opt.eps)
             return s == Sign::positive;
         if (!precision_may_decide_difference(pool[a], pool[b]))
@@ -178,6 +191,9 @@ SubdivisionResult subdivide(const FieldSet& fs, const Box& domain, const Subdivi
         if (!opt.paper && count > 1 && count <= 4) {
             std::vector<bool> dead(count, false);
             DifferencesOnBox dob(fs, it.box);
+            known.fill(Sign::unknown);
+            known_first = it.first;
+            known_count = count;
             for (std::size_t i = 0; i < count; ++i)
                 for (std::size_t j = 0; j < count && !dead[i]; ++j)
                     if (i != j && !dead[j] && dominated(it.box, it.first + i, it.first + j, dob))
