@@ -168,6 +168,16 @@ void isolate_roots(const Patch& p, const IsolateOptions& o, RootList& out) {
             {0, 1, RootInterval::Kind::cluster, int(n) + 1, false}); // the zero polynomial
         return;
     }
+    {
+        // Every coefficient of one certain sign (most sides of most leaves): no root, which
+        // is what the search below finds too (no end root, no sign variation), only sooner.
+        const int s0 = coef_sign(p.c[0], p.rad);
+        bool one_sign = s0 != 0;
+        for (std::size_t k = 1; one_sign && k <= n; ++k)
+            one_sign = coef_sign(p.c[k], p.rad) == s0;
+        if (one_sign)
+            return;
+    }
     if (n == 0) {
         // A constant: no root if its sign is certain, else the enclosure admits zero.
         if (coef_sign(p.c[0], p.rad) == 0)

@@ -96,21 +96,23 @@ SubdivisionResult subdivide(const FieldSet& fs, const Box& domain, const Subdivi
     // The double signs of one box's differences, by position in the box's patches (the sign
     // of b - a is the opposite of that of a - b: the same roundings, mirrored), so that each
     // pair is computed once.
-    std::array<Sign, 16> known{};
+    constexpr unsigned char not_yet = 255; // a pair whose sign is not computed yet
+    std::array<unsigned char, 16> known{};
     std::size_t known_first = 0, known_count = 0;
+    bool known_valid = false; // `known` holds this box's signs at its current positions
     auto dominated = [&](const Box& box, std::size_t a, std::size_t b, DifferencesOnBox& dob) {
         const Field &fa = *fs.fields[std::size_t(ids[a])], &fb = *fs.fields[std::size_t(ids[b])];
         if (needs_enclosures(fa, fb)) // constant patches: the mean-value form is much tighter
             return dob(ids[a], ids[b]).range.lo > 0;
         const std::size_t ka = a - known_first, kb = b - known_first;
-        Sign& memo = known[ka * known_count + kb];
-        if (memo == Sign::unknown) { // (unknown also stands for not yet computed)
-            memo = sign_of_difference(pool[a], pool[b]);
-            known[kb * known_count + ka] = memo == Sign::positive   ? Sign::negative
-                                           : memo == Sign::negative ? Sign::positive
-                                                                    : memo;
+        unsigned char& memo = known[ka * known_count + kb];
+        if (memo == not_yet) {
+            const Sign d = sign_of_difference(pool[a], pool[b]);
+            memo = static_cast<unsigned char>(d);
+            known[kb * known_count + ka] = static_cast<unsigned char>(
+                d == Sign::positive ? Sign::negative : d == Sign::negative ? Sign::positive : d);
         }
-        const Sign s = memo;
+        const Sign s = static_cast<Sign>(memo);
         if (s != Sign::unknown || !opt.ladder || std::max(box.width(0), box.width(1)) > opt.eps)
             return s == Sign::positive;
         if (!precision_may_decide_difference(pool[a], pool[b]))
@@ -120,7 +122,8 @@ SubdivisionResult subdivide(const FieldSet& fs, const Box& domain, const Subdivi
     };
     // Drops the fields marked dead from pool[first, first + count), keeping the order of the
     // others; returns how many are left.
-    auto compact = [&](std::size_t first, std::size_t count, const std::vector<bool>& dead) {
+    using Marks = SmallVector<unsigned char, 8>; // per field of a box: dropped
+    auto compact = [&](std::size_t first, std::size_t count, const Marks& dead) {
         std::size_t w = first;
         for (std::size_t i = 0; i < count; ++i) {
             if (dead[i])
@@ -137,7 +140,8 @@ SubdivisionResult subdivide(const FieldSet& fs, const Box& domain, const Subdivi
     // by the radius (splitting cannot reveal it) has those pairs decided on the ladder, at any
     // size; the fields found dominated are dropped in place. Returns the new count.
     auto separate = [&](const Item& it, std::size_t count) {
-        std::vector<bool> dead(count, false);
+        Marks dead;
+        dead.resize(count);
         for (std::size_t i = 0; i < count; ++i)
             for (std::size_t j = i + 1; j < count; ++j) {
                 const std::size_t a = it.first + i, b = it.first + j;
@@ -167,6 +171,7 @@ SubdivisionResult subdivide(const FieldSet& fs, const Box& domain, const Subdivi
 
         // Algorithm 2: the min/max filter, compacting the survivors in place.
         std::size_t count = it.count;
+        known_valid = false;
         if (count > 1) {
             double U = INFINITY;
             std::size_t best = it.first;
@@ -189,16 +194,32 @@ SubdivisionResult subdivide(const FieldSet& fs, const Box& domain, const Subdivi
         }
         // Default mode: drop dominated fields when few remain.
         if (!opt.paper && count > 1 && count <= 4) {
-            std::vector<bool> dead(count, false);
+            Marks dead;
+            dead.resize(count);
             DifferencesOnBox dob(fs, it.box);
-            known.fill(Sign::unknown);
+            known.fill(not_yet);
             known_first = it.first;
             known_count = count;
             for (std::size_t i = 0; i < count; ++i)
                 for (std::size_t j = 0; j < count && !dead[i]; ++j)
                     if (i != j && !dead[j] && dominated(it.box, it.first + i, it.first + j, dob))
                         dead[i] = true;
+            // The signs known, moved to the survivors' positions (the statistics below read
+            // them).
+            std::array<std::size_t, 4> kept{};
+            std::size_t left = 0;
+            for (std::size_t i = 0; i < count; ++i)
+                if (!dead[i])
+                    kept[left++] = i;
+            std::array<unsigned char, 16> moved;
+            moved.fill(not_yet);
+            for (std::size_t i = 0; i < left; ++i)
+                for (std::size_t j = 0; j < left; ++j)
+                    moved[i * left + j] = known[kept[i] * count + kept[j]];
+            known = moved;
+            known_count = left;
             count = compact(it.first, count, dead);
+            known_valid = true;
         }
 
         const double size = std::max(it.box.width(0), it.box.width(1));
@@ -298,10 +319,14 @@ SubdivisionResult subdivide(const FieldSet& fs, const Box& domain, const Subdivi
             // Bisector boxes: some difference of two active fields may vanish in the box (the
             // boxes that the paper's Algorithm 3 meshes; its Table 1 may count these).
             bool crossed = false;
+            const bool memo = known_valid && known_count == count;
             for (std::size_t i = 0; i < count && !crossed; ++i)
-                for (std::size_t j = i + 1; j < count && !crossed; ++j)
-                    crossed =
-                        sign_of_difference(pool[it.first + i], pool[it.first + j]) == Sign::unknown;
+                for (std::size_t j = i + 1; j < count && !crossed; ++j) {
+                    const unsigned char k = memo ? known[i * count + j] : not_yet;
+                    crossed = (k == not_yet ? sign_of_difference(pool[it.first + i],
+                                                                 pool[it.first + j])
+                                            : static_cast<Sign>(k)) == Sign::unknown;
+                }
             if (crossed)
                 ++res.bisector_boxes;
         }
