@@ -370,6 +370,22 @@ double max_bound(const Patch& p) {
     return step_up(m + p.rad);
 }
 
+void bounds(const Patch& p, double& lo, double& hi) {
+    const double* c = p.c.data();
+    double mn = c[0], mx = c[0];
+    for (std::size_t k = 1; k < p.c.size(); ++k) {
+        mn = c[k] < mn ? c[k] : mn;
+        mx = c[k] > mx ? c[k] : mx;
+    }
+    if (p.rad == 0) {
+        lo = mn;
+        hi = mx;
+        return;
+    }
+    lo = step_down(mn - p.rad);
+    hi = step_up(mx + p.rad);
+}
+
 Sign sign_of_difference(const Patch& a, const Patch& b) {
     if (a.nvars != b.nvars || a.deg != b.deg)
         return sign(sub(a, b));

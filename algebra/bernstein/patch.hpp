@@ -76,6 +76,8 @@ Patch sub(const Patch& a, const Patch& b);
 /// Certain lower and upper bounds of the polynomial over the box (the control-grid bounds).
 double min_bound(const Patch& p);
 double max_bound(const Patch& p);
+/// Both at once, in one pass (the same values as min_bound and max_bound).
+void bounds(const Patch& p, double& lo, double& hi);
 Sign sign(const Patch& p);
 /// sign(sub(a, b)) without building the difference when the degrees agree.
 Sign sign_of_difference(const Patch& a, const Patch& b);

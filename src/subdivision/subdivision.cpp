@@ -162,6 +162,7 @@ SubdivisionResult subdivide(const FieldSet& fs, const Box& domain, const Subdivi
     };
     std::vector<const Patch*> leaf_patches;
     std::vector<int> leaf_fields;
+    std::vector<double> mins; // the filter's least bounds, per field of the box
 
     while (!stack.empty()) {
         const Item it = stack.back();
@@ -173,19 +174,30 @@ SubdivisionResult subdivide(const FieldSet& fs, const Box& domain, const Subdivi
         std::size_t count = it.count;
         known_valid = false;
         if (count > 1) {
+            // Both bounds in one pass; the least ones kept for the second loop.
+            if (mins.size() < it.count)
+                mins.resize(it.count);
             double U = INFINITY;
             std::size_t best = it.first;
             for (std::size_t k = it.first; k < top; ++k) {
-                const double m = max_bound(pool[k]);
-                if (m < U)
-                    U = m, best = k;
+                double lo, hi;
+                bounds(pool[k], lo, hi);
+                mins[k - it.first] = lo;
+                if (hi < U)
+                    U = hi, best = k;
             }
             std::size_t w = it.first;
             for (std::size_t k = it.first; k < top; ++k) {
-                if (k != best && min_bound(pool[k]) >= U)
+                if (k != best && mins[k - it.first] >= U)
                     continue;
                 if (w != k) {
-                    std::swap(pool[w], pool[k]);
+                    // The slots past the survivors are dead (the children go above `top`):
+                    // a small patch is copied down (a swap moved three), a large one swapped
+                    // (its storage stays in the pool).
+                    if (pool[k].c.size() <= 9)
+                        pool[w] = pool[k];
+                    else
+                        std::swap(pool[w], pool[k]);
                     ids[w] = ids[k];
                 }
                 ++w;
