@@ -16,7 +16,8 @@ namespace {
 Grid<Interval> enclose_coefficients(const Grid<Rational>& q) {
     Grid<Interval> g(2, q.deg);
     for (std::size_t k = 0; k < q.c.size(); ++k)
-        g.c[k] = {q.c[k].to_double_down(), q.c[k].to_double_up()};
+        if (q.c[k].sign() != 0) // a zero is {0, 0} already (most of a quadratic's grid)
+            g.c[k] = {q.c[k].to_double_down(), q.c[k].to_double_up()};
     return g;
 }
 
@@ -101,8 +102,8 @@ PolynomialField::PolynomialField(Polynomial f) : f_(std::move(f)) {
         for (int j = 0; j <= deg[1]; ++j)
             for (int i = 0; i <= deg[0]; ++i) {
                 const int si = axis == 0 ? i + 1 : i, sj = axis == 1 ? j + 1 : j;
-                if (si > q.deg[0] || sj > q.deg[1])
-                    continue;
+                if (si > q.deg[0] || sj > q.deg[1] || q.at(si, sj).sign() == 0)
+                    continue; // {0, 0} already
                 const Rational c = q.at(si, sj) * Rational(axis == 0 ? si : sj);
                 d.at(i, j) = {c.to_double_down(), c.to_double_up()};
             }
