@@ -68,7 +68,12 @@ Diagram compute_in_order(const Scene& scene, const DiagramOptions& opt) {
     so.eps = d.eps;
     so.max_box = d.max_box;
     so.paper = opt.paper;
-    so.min_box = d.eps / 256;
+    // The limit past eps for boxes around vertices: eps/4096 (was eps/256, where two true
+    // vertices 3e-7 to 5e-6 apart shared a leaf: random anisotropic n = 10^5 seed 1 left 45
+    // `unresolved`, 2 at eps/4096, measured before the sub-box vertex test of 604cdc9; 10^4:
+    // 1 -> 0, 4 more leaves). Inseparable places (a true degenerate vertex, vertices 1e-9
+    // apart) cost 8 more levels of depth each, a few leaves.
+    so.min_box = d.eps / 4096;
     std::set<std::array<double, 4>> force, force_exact;
     so.force_split = &force;
     LinearForms lf;

@@ -424,7 +424,7 @@ TEST_CASE("curved bisectors meeting at an irrational point", "[pipeline][degener
         check_diagram_against_fields(s, d, 4000, test_seed(82));
     }
     // b moved by 2^-30: the four no longer meet; no exact vertex is claimed. (The two
-    // three-site vertices, about 1e-9 apart, share one fallback leaf of eps / 256: one
+    // three-site vertices, about 1e-9 apart, share one fallback leaf of eps / 4096: one
     // unresolved vertex of the four sites.)
     const Scene s = algvor::parse_scene(
         head + R"({"type": "lp", "p": [1, 0], "exponent": 4}, {"type": "lp", "p": [0, 1], "exponent": 4},
