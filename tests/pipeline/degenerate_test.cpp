@@ -34,6 +34,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <map>
 #include <set>
 #include <sstream>
@@ -334,6 +335,11 @@ TEST_CASE("curved bisectors meeting at an irrational point", "[pipeline][degener
         double lo, hi;         ///< its only root in [lo, hi]
         bool diagonal;         ///< the point is (t, t); else (0, t)
         const char* domain;
+        /// A node of the bisector of sites 0 and 1 on the diagonal (two of its branches cross
+        /// where n(t) = 0, highest degree first; empty: none): cells 0 and 1 meet there in an
+        /// X, which the fallback star draws but cannot prove, so it is `unresolved` (2 sites).
+        std::vector<double> node = {};
+        double node_lo = 0, node_hi = 0;
     };
     const Case cases[] = {
         // l_4, a = (1, 0), a' = (0, 1), b = (-1, -3), b' = (-3, -1): on the diagonal
@@ -348,9 +354,11 @@ TEST_CASE("curved bisectors meeting at an irrational point", "[pipeline][degener
             {"type": "anisotropic", "p": [-3, -1], "M": [[3, 0.5], [0.5, 1]]})",
          {2, 28, 29}, -1.2, -1.1, true, nullptr},
         // polynomial: (t-1)^2 + 2 t^4 = (t+1)^4 + (t+3)^2: t^4 - 4 t^3 - 6 t^2 - 12 t - 9.
+        // f_0 - f_1 = (x - y) ((x + y - 2) - 2 (x + y) (x^2 + y^2)): its second branch crosses
+        // the diagonal where 8 t^3 - 2 t + 2 = 0 (t = -0.7607), and sites 0, 1 are least there.
         {R"({"type": "polynomial", "f": "(x-1)^2 + 2*y^4"}, {"type": "polynomial", "f": "2*x^4 + (y-1)^2"},
             {"type": "polynomial", "f": "(x+1)^4 + (y+3)^2"}, {"type": "polynomial", "f": "(x+3)^2 + (y+1)^4"})",
-         {1, -4, -6, -12, -9}, -1, -0.5, true, nullptr},
+         {1, -4, -6, -12, -9}, -1, -0.5, true, nullptr, {8, 0, -2, 2}, -0.8, -0.7},
         // l_4 mirrored by x <-> -x: at (0, t), 1 + t^4 = 16 + (t+2)^4: 8 t^3 + 24 t^2 + 32 t + 31.
         {R"({"type": "lp", "p": [1, 0], "exponent": 4}, {"type": "lp", "p": [-1, 0], "exponent": 4},
             {"type": "lp", "p": [2, -2], "exponent": 4}, {"type": "lp", "p": [-2, -2], "exponent": 4})",
@@ -367,20 +375,22 @@ TEST_CASE("curved bisectors meeting at an irrational point", "[pipeline][degener
             json = std::string(R"({"domain": )") + c.domain +
                    R"(, "eps": 0.001, "max_box": 0.05, "sites": [)" + c.sites + "]}";
         INFO(json);
-        // The root by bisection on q in long double.
-        auto q = [&](long double t) {
-            long double v = 0;
-            for (double k : c.q)
-                v = v * t + k;
-            return v;
+        // The roots by bisection in long double.
+        auto root = [](const std::vector<double>& poly, long double lo, long double hi) {
+            auto q = [&](long double t) {
+                long double v = 0;
+                for (double k : poly)
+                    v = v * t + k;
+                return v;
+            };
+            REQUIRE(q(lo) * q(hi) < 0);
+            for (int i = 0; i < 100; ++i) {
+                const long double mid = 0.5L * (lo + hi);
+                (q(lo) < 0) == (q(mid) < 0) ? lo = mid : hi = mid;
+            }
+            return double(lo);
         };
-        long double lo = c.lo, hi = c.hi;
-        REQUIRE(q(lo) * q(hi) < 0);
-        for (int i = 0; i < 100; ++i) {
-            const long double mid = 0.5L * (lo + hi);
-            (q(lo) < 0) == (q(mid) < 0) ? lo = mid : hi = mid;
-        }
-        const double t = double(lo);
+        const double t = root(c.q, c.lo, c.hi);
         const Point2 at = c.diagonal ? Point2{t, t} : Point2{0, t};
         const Scene s = algvor::parse_scene(json);
         const Diagram d = algvor::compute_diagram(s, {});
@@ -395,7 +405,15 @@ TEST_CASE("curved bisectors meeting at an irrational point", "[pipeline][degener
             CHECK(std::fabs(v.p[1] - at[1]) <= 1e-14);
         }
         CHECK(exact == 1);
-        CHECK(d.stats.unresolved == 0);
+        // Nothing unresolved but at the bisector's node, if any.
+        long unresolved_elsewhere = 0;
+        const double tn = c.node.empty() ? 0 : root(c.node, c.node_lo, c.node_hi);
+        for (const algvor::Vertex& v : d.vertices)
+            if (v.certificate == algvor::Certificate::unresolved &&
+                (c.node.empty() || v.sites != std::vector<int>{0, 1} ||
+                 std::hypot(v.p[0] - tn, v.p[1] - tn) > d.eps))
+                ++unresolved_elsewhere;
+        CHECK(unresolved_elsewhere == 0);
         CHECK(d.stats.unmeshed_leaves == 0);
         CHECK(d.stats.escalations_exact >= 1);
         check_diagram_against_fields(s, d, 4000, test_seed(80));
