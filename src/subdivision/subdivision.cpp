@@ -281,12 +281,15 @@ SubdivisionResult subdivide(const FieldSet& fs, const Box& domain, const Subdivi
                 // At eps and below, a three-field vertex next to the boundary is retried on
                 // the grown box (leaf.hpp); not for a linear family (its exact rung decides).
                 // At the last size, before the fallback, one that doubles leave undecided is
-                // redone on Arb balls (the separation ladder's counts: escalations.ball).
+                // redone on Arb balls (the separation ladder's counts: escalations.ball), and
+                // a fourth field above the others' envelope is dropped; neither for a linear
+                // family, whose exact rung decides both (the envelope test cost 24% of point
+                // n = 10^4's instructions).
                 if (!exact_forced &&
                     analyze_leaf(it.box, leaf_fields, leaf_patches, fs, mesh,
                                  size <= opt.eps ? opt.ladder : nullptr,
                                  !opt.paper && size <= opt.eps && !linear,
-                                 !opt.paper && at_eps ? opt.separation : nullptr)) {
+                                 !opt.paper && at_eps && !linear ? opt.separation : nullptr)) {
                     is_leaf = true;
                 } else if (linear && (at_eps || exact_forced ||
                                       bisector_on_boundary(*opt.linear, it.box, leaf_fields) ||
