@@ -217,6 +217,24 @@ bool exact_leaf_data(const LeafMesh& leaf, const FieldSet& fs, std::vector<Polyn
     return true;
 }
 
+// The common zeros of f_a - f_b and f_a - f_c in the closed leaf (common_zeros, with its
+// `complete`); none, and not complete, when two of the fields are identical (a curve of
+// ties, no isolated point) or the elimination gives up.
+std::vector<AlgebraicPoint> triple_zeros(const std::vector<Polynomial>& F, std::size_t a,
+                                         std::size_t b, std::size_t c,
+                                         const std::array<Rational, 4>& closed, bool& complete) {
+    complete = false;
+    const Polynomial d1 = F[a] - F[b], d2 = F[a] - F[c];
+    if (d1.is_zero() || d2.is_zero())
+        return {};
+    try {
+        return common_zeros(d1, d2, closed, complete);
+    } catch (const EliminationError&) {
+        complete = false;
+        return {};
+    }
+}
+
 // The exact rung past the simplest rational point (see the header): the degenerate vertex
 // of four or more of the leaf's explicit fields at an algebraic point of the closed leaf.
 bool algebraic_common_point(const LeafMesh& leaf, const FieldSet& fs, ExactIncidence& out) {
@@ -242,16 +260,8 @@ bool algebraic_common_point(const LeafMesh& leaf, const FieldSet& fs, ExactIncid
                 const unsigned triple = 1u << a | 1u << b | 1u << c;
                 if (!needed(triple))
                     continue;
-                const Polynomial d1 = F[a] - F[b], d2 = F[a] - F[c];
-                if (d1.is_zero() || d2.is_zero())
-                    continue; // identical fields: no isolated point from this triple
                 bool complete = false;
-                std::vector<AlgebraicPoint> pts;
-                try {
-                    pts = common_zeros(d1, d2, closed, complete);
-                } catch (const EliminationError&) {
-                    continue;
-                }
+                std::vector<AlgebraicPoint> pts = triple_zeros(F, a, b, c, closed, complete);
                 bool four = false;
                 for (AlgebraicPoint& p : pts) {
                     std::vector<int> equal;
@@ -543,16 +553,8 @@ bool another_vertex_in_leaf(const LeafMesh& leaf, const FieldSet& fs,
     for (std::size_t a = 0; a < k; ++a)
         for (std::size_t b = a + 1; b < k; ++b)
             for (std::size_t c = b + 1; c < k; ++c) {
-                const Polynomial d1 = F[a] - F[b], d2 = F[a] - F[c];
-                if (d1.is_zero() || d2.is_zero())
-                    continue; // identical fields: a curve of ties, no isolated point
                 bool complete = false;
-                std::vector<AlgebraicPoint> pts;
-                try {
-                    pts = common_zeros(d1, d2, closed, complete);
-                } catch (const EliminationError&) {
-                    continue;
-                }
+                std::vector<AlgebraicPoint> pts = triple_zeros(F, a, b, c, closed, complete);
                 for (const AlgebraicPoint& p : pts) {
                     if (std::find(keys.begin(), keys.end(), point_key(p)) != keys.end())
                         continue;

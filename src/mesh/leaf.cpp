@@ -55,6 +55,22 @@ template <class T> class Table {
     std::vector<T> big_;
 };
 
+// Pushes b's four quadrants, split at the midpoints (exact for the subdivision's dyadic
+// boxes; any double between the ends would do: the quadrants cover b). False, pushing
+// nothing, when b is at the resolution of doubles.
+bool push_quadrants(const Box& b, std::vector<Box>& stack) {
+    const double mx = 0.5 * (b.lo[0] + b.hi[0]), my = 0.5 * (b.lo[1] + b.hi[1]);
+    if (!(b.lo[0] < mx && mx < b.hi[0] && b.lo[1] < my && my < b.hi[1]))
+        return false;
+    for (int q = 0; q < 4; ++q) {
+        Box c = b;
+        (q & 1 ? c.lo[0] : c.hi[0]) = mx;
+        (q & 2 ? c.lo[1] : c.hi[1]) = my;
+        stack.push_back(c);
+    }
+    return true;
+}
+
 struct Krawczyk {
     enum Result { unique, none, undecided } result = undecided;
     double x_lo = 0, x_hi = 0, y_lo = 0, y_hi = 0;
@@ -200,15 +216,8 @@ Krawczyk subbox_krawczyk(const Field* const f[3], const Box& box, int budget) {
             found = k;
             continue;
         }
-        const double mx = 0.5 * (b.lo[0] + b.hi[0]), my = 0.5 * (b.lo[1] + b.hi[1]);
-        if (!(b.lo[0] < mx && mx < b.hi[0] && b.lo[1] < my && my < b.hi[1]))
+        if (!push_quadrants(b, stack))
             return {};
-        for (int q = 0; q < 4; ++q) {
-            Box c = b;
-            (q & 1 ? c.lo[0] : c.hi[0]) = mx;
-            (q & 2 ? c.lo[1] : c.hi[1]) = my;
-            stack.push_back(c);
-        }
     }
     return found;
 }
@@ -281,17 +290,8 @@ bool above_envelope(const Field& d, const std::vector<const Field*>& others, con
             continue;
         if (below_all)
             return false;
-        // Quadrants at the midpoints (exact for the subdivision's dyadic boxes; any double
-        // between the ends would do: the quadrants cover b).
-        const double mx = 0.5 * (b.lo[0] + b.hi[0]), my = 0.5 * (b.lo[1] + b.hi[1]);
-        if (!(b.lo[0] < mx && mx < b.hi[0] && b.lo[1] < my && my < b.hi[1]))
-            return false; // at the resolution of doubles
-        for (int q = 0; q < 4; ++q) {
-            Box c = b;
-            (q & 1 ? c.lo[0] : c.hi[0]) = mx;
-            (q & 2 ? c.lo[1] : c.hi[1]) = my;
-            stack.push_back(c);
-        }
+        if (!push_quadrants(b, stack))
+            return false;
     }
     return true;
 }
