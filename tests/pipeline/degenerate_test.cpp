@@ -614,52 +614,14 @@ std::string circle_scene(const std::vector<std::array<std::string, 3>>& circles,
     return j.str();
 }
 
+// The shared circle-scene checks (pipeline_support.hpp), with each site's circle read from
+// the scene.
 void check_circles(const Scene& s, const Diagram& d, long samples, std::uint64_t seed) {
-    const std::string problems = structure_problems(d, s.sites.size());
-    INFO(problems);
-    CHECK(problems.empty());
-    const double A = domain_area(s.domain);
-    INFO("sum of cell areas " << total_area(d) << ", domain area " << A);
-    CHECK(std::fabs(total_area(d) - A) <= 1e-9 * A);
-    struct C {
-        long double x, y, r;
-    };
-    std::vector<C> c;
+    std::vector<pipeline::Circle> c;
     for (const algvor::Site& site : s.sites)
         c.push_back({site.implicit->cx.to_double_down(), site.implicit->cy.to_double_down(),
                      site.implicit->r.to_double_down()});
-    const Locator loc(d);
-    std::mt19937_64 rng(seed);
-    std::uniform_real_distribution<double> ux(s.domain[0], s.domain[1]), uy(s.domain[2], s.domain[3]);
-    long judged = 0, wrong = 0;
-    std::ostringstream msg;
-    for (long k = 0; k < samples; ++k) {
-        const Point2 q{ux(rng), uy(rng)};
-        long double best = INFINITY, second = INFINITY;
-        int arg = -1;
-        for (std::size_t i = 0; i < c.size(); ++i) {
-            const long double v = std::hypot(q[0] - c[i].x, q[1] - c[i].y) - c[i].r;
-            if (v < best) {
-                second = best;
-                best = v;
-                arg = int(i);
-            } else if (v < second) {
-                second = v;
-            }
-        }
-        if (!(second - best > 4 * d.eps))
-            continue;
-        ++judged;
-        const std::vector<int> in = loc.cells_containing(q);
-        if (in.size() != 1 || in[0] != arg) {
-            if (++wrong <= 5)
-                msg << " (" << q[0] << ", " << q[1] << ") nearest " << arg << ", in "
-                    << in.size() << " cells;";
-        }
-    }
-    INFO("samples judged " << judged << ", wrong " << wrong << msg.str());
-    CHECK(judged > samples / 2);
-    CHECK(wrong == 0);
+    pipeline::check_circles(s, d, c, int(samples), seed);
 }
 
 std::vector<std::array<std::string, 3>> circle_grid(int n, const std::string& r) {
