@@ -59,7 +59,13 @@ bool encloses_exact(const Patch& p, const Polynomial& f, const Box& box) {
 }
 
 std::string box_str(const Box& b) {
-    return "[" + fmt("%g, %g", b.lo[0], b.hi[0]) + "] x [" + fmt("%g, %g", b.lo[1], b.hi[1]) + "]";
+    // Appended piece by piece: "literal" + std::string&& trips a false -Wrestrict in gcc 12.
+    std::string s = "[";
+    s += fmt("%g, %g", b.lo[0], b.hi[0]);
+    s += "] x [";
+    s += fmt("%g, %g", b.lo[1], b.hi[1]);
+    s += "]";
+    return s;
 }
 
 } // namespace
