@@ -74,6 +74,9 @@ Diagram compute_in_order(const Scene& scene, const DiagramOptions& opt) {
     // 1 -> 0, 4 more leaves). Inseparable places (a true degenerate vertex, vertices 1e-9
     // apart) cost 8 more levels of depth each, a few leaves.
     so.min_box = d.eps / 4096;
+    // Two-field leaves at eps whose fallback star would pinch are split on in the
+    // subdivision (a rerun of all of it cost random anisotropic n = 10^4 twice the time).
+    so.split_pinching_stars = !opt.paper;
     std::set<std::array<double, 4>> force, force_exact;
     so.force_split = &force;
     LinearForms lf;
@@ -180,7 +183,10 @@ Diagram compute_in_order(const Scene& scene, const DiagramOptions& opt) {
                 // A fallback star of two fields that pinches their cells (faces.cpp: its
                 // junction unresolved; a horn's neck across the leaf) is split past eps, down
                 // to min_box as a leaf of three fields is (subdivision.cpp); at the limit the
-                // junction stays, reported.
+                // junction stays, reported. The subdivision splits such leaves itself where it
+                // sees four certain crossings of the sides (split_pinching_stars: no rerun);
+                // this asks a rerun for the others (crossings at corners, clusters), none on
+                // the scenes measured.
                 if (leaf.fallback && leaf.fields.size() == 2 && !opt.paper && !linear(leaf) &&
                     out[i].vertex && out[i].vertex->certificate == Certificate::unresolved &&
                     std::max(leaf.box.width(0), leaf.box.width(1)) > so.min_box && round < 8)

@@ -582,6 +582,32 @@ bool incidence_near(const ExactIncidence& e, const Box& box) {
     return incidence_in(e, b, true);
 }
 
+bool two_field_star_pinches(const Box& box, const Field& a, const Field& b, const Patch& pa,
+                            const Patch& pb) {
+    const IsolateOptions iso{0x1p-24, 0x1p-34}; // leaf.cpp's
+    const bool enclosures = needs_enclosures(a, b);
+    const Patch d = enclosures ? Patch{} : sub(pa, pb);
+    RootList rs;
+    int crossings = 0;
+    for (int side = 0; side < 4; ++side) {
+        const int fa = side == bottom || side == top ? 1 : 0, free = 1 - fa;
+        const int end = side == right || side == top ? 1 : 0;
+        if (enclosures) {
+            const std::vector<RootInterval> r = difference_roots(
+                a, b, fa, end ? box.hi[std::size_t(fa)] : box.lo[std::size_t(fa)],
+                box.lo[std::size_t(free)], box.hi[std::size_t(free)], iso);
+            rs.assign(r.data(), r.data() + r.size());
+        } else {
+            isolate_roots(restrict_to_side(d, fa, end), iso, rs);
+        }
+        for (const RootInterval& r : rs)
+            crossings += r.kind == RootInterval::Kind::isolated && r.lo > 0 && r.hi < 1;
+        if (crossings >= 4)
+            return true;
+    }
+    return false;
+}
+
 bool mesh_leaf(const LeafMesh& leaf, int li, const SegmentMap& sm, const FieldSet& fs, double tol,
                bool exact_vertices, LeafOutput& out) {
     out = LeafOutput{};

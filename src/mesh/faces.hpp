@@ -114,6 +114,18 @@ struct LeafOutput {
     int exact_searches = 0; ///< fallback leaves: exact vertex searches run (escalations.exact)
 };
 
+/// Whether a fallback star of the two fields a, b on `box` (patches pa, pb over it) would
+/// pinch their cells: their bisector changes sign at four points or more of the box's open
+/// sides, each an isolated simple zero (isolate_roots, or difference_roots for a pair with an
+/// implicit field, at the leaf analysis' options). The side envelopes then make four
+/// transitions or more around the leaf (the fields left on a side are the leaf's, dominated
+/// ones never minimal), and the star joins them at its centre: mesh_leaf reports that
+/// junction `unresolved`. False (not a proof of the contrary) when fewer such zeros are
+/// certain: clusters, zeros at corners. The subdivision asks this of a two-field box at eps
+/// before making it a fallback leaf, and splits it on instead (subdivision.hpp).
+bool two_field_star_pinches(const Box& box, const Field& a, const Field& b, const Patch& pa,
+                            const Patch& pb);
+
 /// `exact_vertices`: whether fallback leaves try their exact rational vertex (the ladder's
 /// exact rung; off with DiagramOptions::escalate).
 bool mesh_leaf(const LeafMesh& leaf, int leaf_index, const SegmentMap& segments,

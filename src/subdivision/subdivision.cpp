@@ -1,6 +1,7 @@
 #include "src/subdivision/subdivision.hpp"
 
 #include "src/fields/difference.hpp"
+#include "src/mesh/faces.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -267,6 +268,11 @@ SubdivisionResult subdivide(const FieldSet& fs, const Box& domain, const Subdivi
             stop = true;
         const bool paper_leaf_here = opt.paper && !it.below_paper_leaf && stop;
         bool is_leaf = false;
+        // A two-field box at eps whose fallback star would pinch its cells (faces.hpp) goes
+        // on down to min_box, as a forced one does, instead of becoming a fallback leaf.
+        const bool pinch_check =
+            opt.split_pinching_stars && !opt.paper && !linear && !deep && opt.min_box > 0;
+        bool pinched = false;
         LeafMesh mesh;
         if (stop) {
             leaf_fields.assign(ids.begin() + long(it.first), ids.begin() + long(it.first + count));
@@ -303,6 +309,11 @@ SubdivisionResult subdivide(const FieldSet& fs, const Box& domain, const Subdivi
                     mesh.exact = true;
                     ++res.exact_leaves;
                     is_leaf = true;
+                } else if (at_eps && pinch_check && count == 2 && size > opt.min_box &&
+                           two_field_star_pinches(it.box, *fs.fields[std::size_t(ids[it.first])],
+                                                  *fs.fields[std::size_t(ids[it.first + 1])],
+                                                  pool[it.first], pool[it.first + 1])) {
+                    pinched = true; // split on, as if forced (below: `deep`)
                 } else if (at_eps) {
                     mesh = LeafMesh{};
                     mesh.box = it.box;
@@ -363,7 +374,7 @@ SubdivisionResult subdivide(const FieldSet& fs, const Box& domain, const Subdivi
         lo.first = top;
         hi.first = top + count;
         lo.below_paper_leaf = hi.below_paper_leaf = it.below_paper_leaf || paper_leaf_here;
-        lo.deep = hi.deep = deep;
+        lo.deep = hi.deep = deep || pinched;
         if (pool.size() < top + 2 * count) {
             pool.resize(top + 2 * count);
             ids.resize(top + 2 * count);

@@ -9,9 +9,12 @@
 // - `paper` = exactly that for the statistics. In both modes a stopped box with two or more
 //   fields must also pass `analyze_leaf` (mesh/leaf.hpp); if it fails it is split further
 //   (in paper mode below the paper's leaf, which the statistics keep counting as the leaf),
-//   down to eps, where it becomes a `fallback` leaf. A box of two fields at eps in
-//   `force_split` (the meshing found its fallback star pinching a cell: compute.cpp) is split
-//   on, and the boxes of two fields below it go down to min_box, as boxes of three do. The
+//   down to eps, where it becomes a `fallback` leaf. A box of two fields at eps whose
+//   fallback star would pinch their cells (with `split_pinching_stars`: four certain
+//   crossings of its sides, two_field_star_pinches in mesh/faces.hpp) or that is in
+//   `force_split` (the meshing found its fallback star pinching a cell where those crossings
+//   were not all certain: compute.cpp) is split on, and the boxes of two fields below it go
+//   down to min_box, as boxes of three do. The
 //   default mode also drops fields dominated by another (pairwise difference of certain
 //   sign) when at most 4 remain.
 // - The exact rung (when `linear` is given): a stopped box whose fields are of one family of
@@ -73,6 +76,10 @@ struct SubdivisionOptions {
     /// The ladder for differences hidden by the radius (nearly coincident sites), at any size;
     /// nullptr: such boxes split down to eps like the others.
     const LeafLadder* separation = nullptr;
+    /// Default mode: a box of two fields at eps that fails the analysis and whose fallback
+    /// star would pinch their cells (two_field_star_pinches, mesh/faces.hpp: four certain
+    /// crossings of the sides) is split on down to min_box, as one in `force_split` is.
+    bool split_pinching_stars = false;
 };
 
 struct SubdivisionResult {
