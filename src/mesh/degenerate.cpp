@@ -323,9 +323,11 @@ bool mesh_linear_leaf(const std::vector<LeafMesh>& leaves, int li, const Segment
                 if (Rational::from_double(s.lo) < free && free < Rational::from_double(s.hi))
                     beyond = s.leaf_lo == li ? s.leaf_hi : s.leaf_lo;
             }
-            if (beyond < 0)
-                continue; // the domain's boundary
-            const bool draw = side == right || side == top || !leaves[std::size_t(beyond)].exact;
+            // On the domain's boundary the piece is drawn by this leaf, the only one: a
+            // bisector along it (the field beyond, minimal only on the boundary line, has no
+            // area in the domain) is a Voronoi edge of positive length in the closed domain.
+            const bool draw = beyond < 0 || side == right || side == top ||
+                              !leaves[std::size_t(beyond)].exact;
             if (!draw)
                 continue;
             for (std::size_t j = 0; j < nf; ++j) {

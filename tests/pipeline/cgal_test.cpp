@@ -80,8 +80,11 @@ Oracle oracle_of(const T& t, std::size_t nsites, const std::array<double, 4>& do
             if (const K::Segment_2* s = boost::get<K::Segment_2>(&*r))
                 clipped = *s;
         };
-        if (CGAL::assign(seg, dual))
+        if (CGAL::assign(seg, dual)) {
+            if (seg.is_degenerate())
+                continue; // cocircular sites: two faces with one centre (CGAL divides by 0)
             take(CGAL::intersection(seg, box));
+        }
         else if (CGAL::assign(ray, dual))
             take(CGAL::intersection(ray, box));
         else if (CGAL::assign(line, dual))
@@ -312,10 +315,7 @@ void compare(const Scene& s, const Diagram& d, const Oracle& o, const std::vecto
     CHECK(std::fabs(total_area(d) - domain_area(s.domain)) <= 1e-9 * domain_area(s.domain));
 }
 
-void run_point(long n, std::uint64_t seed) {
-    INFO("scene: random_scene_json(\"point\", " << n << ", " << seed << ", {-2, 2, -2, 2})");
-    const Scene s =
-        algvor::parse_scene(algvor::random_scene_json("point", n, seed, {-2, 2, -2, 2}));
+void run_point_scene(const Scene& s) {
     const Diagram d = algvor::compute_diagram(s, {});
     INFO("unresolved vertices " << d.stats.unresolved);
     std::vector<std::pair<K::Point_2, int>> pts;
@@ -329,9 +329,13 @@ void run_point(long n, std::uint64_t seed) {
     compare(s, d, o, std::vector<double>(s.sites.size(), 0.0));
 }
 
-void run_power(long n, std::uint64_t seed) {
-    INFO("scene: random_scene_json(\"power\", " << n << ", " << seed << ", {-2, 2, -2, 2})");
-    const std::string json = algvor::random_scene_json("power", n, seed, {-2, 2, -2, 2});
+void run_point(long n, std::uint64_t seed) {
+    INFO("scene: random_scene_json(\"point\", " << n << ", " << seed << ", {-2, 2, -2, 2})");
+    run_point_scene(
+        algvor::parse_scene(algvor::random_scene_json("point", n, seed, {-2, 2, -2, 2})));
+}
+
+void run_power_json(const std::string& json) {
     const Scene s = algvor::parse_scene(json);
     const Diagram d = algvor::compute_diagram(s, {});
     INFO("unresolved vertices " << d.stats.unresolved);
@@ -365,6 +369,11 @@ void run_power(long n, std::uint64_t seed) {
         hidden += h;
     INFO("hidden sites " << hidden);
     compare(s, d, o, W);
+}
+
+void run_power(long n, std::uint64_t seed) {
+    INFO("scene: random_scene_json(\"power\", " << n << ", " << seed << ", {-2, 2, -2, 2})");
+    run_power_json(algvor::random_scene_json("power", n, seed, {-2, 2, -2, 2}));
 }
 
 } // namespace
@@ -427,5 +436,57 @@ TEST_CASE("point scenes with a vertex reported twice or spuriously",
     }
     SECTION("n = 200, seed 13460646608335127660") {
         run_point(200, 13460646608335127660ULL);
+    }
+}
+
+// A bisector lying on the domain's boundary: the bisector of a site inside and its mirror
+// image outside, or of two power sites outside whose radical axis is a side's line. CGAL's
+// Voronoi edge, clipped to the closed domain, is a segment of positive length along the
+// side (the outside cell has no area in the domain, and an empty MultiPolygon); FORMATS.md's
+// edge is "a maximal connected piece of bisector between two cells, of positive length,
+// ending at vertices or at the domain's boundary", so it is one. Until the exact leaves drew
+// the arcs on the domain's boundary (src/mesh/degenerate.cpp), every such edge was missing:
+// 36 of CGAL's 180 in the grid, where each side's line is the bisector of a column or a row
+// of sites outside and the next one inside.
+namespace {
+
+std::string point_scene(const std::string& domain, const std::vector<std::string>& xy) {
+    std::ostringstream j;
+    j << "{\"domain\": " << domain << ", \"sites\": [";
+    for (std::size_t k = 0; k < xy.size(); ++k)
+        j << (k ? ", " : "") << "{\"type\": \"point\", \"p\": " << xy[k] << "}";
+    j << "]}";
+    return j.str();
+}
+
+} // namespace
+
+TEST_CASE("point and power bisectors along the domain's boundary against CGAL",
+          "[pipeline][cgal][boundary]") {
+    SECTION("integer grid 0..10 in [0.5, 9.5]^2: the sides are bisectors of the outer rows") {
+        std::vector<std::string> xy;
+        for (int i = 0; i <= 10; ++i)
+            for (int j = 0; j <= 10; ++j)
+                xy.push_back((std::ostringstream() << "[" << i << ", " << j << "]").str());
+        const std::string json = point_scene("[0.5, 9.5, 0.5, 9.5]", xy);
+        INFO(json);
+        run_point_scene(algvor::parse_scene(json));
+    }
+    SECTION("mirror images about x = 0 and x = 1 in the unit square") {
+        const std::string json = point_scene(
+            "[0, 1, 0, 1]", {"[0.3, 0.2]", "[-0.3, 0.2]", "[0.6, 0.8]", "[0.6, -0.8]",
+                             "[1.5, 0.5]", "[0.5, 0.5]"});
+        INFO(json);
+        run_point_scene(algvor::parse_scene(json));
+    }
+    SECTION("two power sites outside with their radical axis on x = 0") {
+        // f0 - f1 = (x + 1/2)^2 - 1/4 - (x + 1)^2 + 1 = -x: zero on x = 0, f0 below inside.
+        const std::string json =
+            "{\"domain\": [0, 1, 0, 1], \"sites\": [\n" // one site a line: run_power_json reads w
+            "{\"type\": \"power\", \"p\": [-0.5, 0.5], \"w\": 0.5},\n"
+            "{\"type\": \"power\", \"p\": [-1, 0.5], \"w\": 1},\n"
+            "{\"type\": \"power\", \"p\": [0.5, 0.5], \"w\": 0.1}]}";
+        INFO(json);
+        run_power_json(json);
     }
 }
