@@ -3,6 +3,7 @@
 #   table1          the paper's Table 1 beside ours (papers/emm2013/)
 #   figures         the paper's Figures 1 and 5, an Apollonius diagram and one of ellipses
 #   bench_diagram   scaling beyond the paper (fresh processes, peak memory) and CGAL ratios
+#   paper_readings  the readings of Algorithms 1-2 against Table 1's boxes (DISCUSSION.md)
 # scripts/reproduce.sh runs the last three and assembles papers/emm2013/REPRODUCTION.md.
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_kernels.cpp)
@@ -25,7 +26,7 @@ if(TARGET algvor::core)
     # cli_refusal runs the command line: build it first.
     add_dependencies(algvor_experiments algvor)
     algvor_set_warnings(algvor_experiments)
-    foreach(_exp table1 figures)
+    foreach(_exp table1 figures paper_readings)
         if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_exp}.cpp)
             add_executable(${_exp} ${_exp}.cpp)
             target_link_libraries(${_exp} PRIVATE algvor_experiments)
@@ -48,4 +49,12 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_diagram.cpp AND TARGET algvor_experi
     else()
         target_compile_definitions(bench_diagram PRIVATE ALGVOR_BENCH_CGAL=0)
     endif()
+endif()
+
+# `--paper` against an independent run of Algorithms 1-2 (paper_readings --check: its boxes,
+# leaves and graph_boxes must be the literal reading's). Label `experiments`; a few seconds.
+if(TARGET paper_readings AND ALGVOR_BUILD_TESTS)
+    add_test(NAME experiments.paper_readings_check
+        COMMAND paper_readings --types point,anisotropic,lp4 --n 50,100 --seeds 2 --check)
+    set_tests_properties(experiments.paper_readings_check PROPERTIES LABELS experiments TIMEOUT 300)
 endif()
