@@ -29,8 +29,8 @@
 //            4 fields survive: what the default mode adds
 //   pairall  the same pairwise test on every box, whatever the number of survivors
 // Counts per reading, each the median over the seeds: graph (leaves with >= 2 fields: the
-// graph_boxes that table1 reports), two (leaves with exactly 2), leaves, boxes (every box
-// made), and crossed: the graph leaves that the diagram actually crosses (point sites exactly,
+// graph_boxes that table1 reports), two (leaves with exactly 2), four (with 4 or more),
+// leaves, and crossed: the graph leaves that the diagram actually crosses (point sites exactly,
 // from the nearest site at the 4 corners, since cells are convex; other types from a 5 x 5
 // grid of points, a lower bound). Under `area` the crossed leaves are the cells of the
 // max-box grid that the diagram crosses, whatever the filter (every filter keeps every field
@@ -97,7 +97,7 @@ const char* name(Reading r) {
 }
 
 struct Counts {
-    long boxes = 0, leaves = 0, graph = 0, two = 0, crossed = 0;
+    long boxes = 0, leaves = 0, graph = 0, two = 0, four = 0, crossed = 0;
 };
 
 double value(const Field& f, double x, double y) {
@@ -236,6 +236,7 @@ Counts subdivide(const std::vector<Field>& fields, const std::array<double, 4>& 
                 continue;
             ++c.graph;
             c.two += count == 2;
+            c.four += count >= 4;
             // Crossed: the nearest of the box's fields (every field least somewhere in the box
             // survived the filter) is not the same at every sample point.
             const bool convex_cells = !fields[std::size_t(it.f[0])].anisotropic &&
@@ -438,6 +439,9 @@ int main(int argc, char** argv) {
     table("Leaves with two or more fields (graph_boxes)", &Counts::graph, every);
     table("Leaves that the diagram crosses", &Counts::crossed, every);
     table("Leaves with exactly two fields", &Counts::two, every);
+    table("Leaves with four or more fields (they stopped at eps; under `area`, at the max-box "
+          "size)",
+          &Counts::four, every);
     table("Leaves", &Counts::leaves, every);
     if (check)
         std::printf("\n--check: %s\n", failures ? "FAILED (see standard error)"
