@@ -138,6 +138,16 @@ const PaperRow* find_paper_row(const std::vector<PaperRow>& table, const std::st
     return nullptr;
 }
 
+std::vector<std::string> comma_list(const std::string& s) {
+    std::vector<std::string> out;
+    std::stringstream ss(s);
+    std::string x;
+    while (std::getline(ss, x, ','))
+        if (!x.empty())
+            out.push_back(x);
+    return out;
+}
+
 nlohmann::json read_settings(const std::string& path) {
     std::ifstream in(path);
     if (!in)

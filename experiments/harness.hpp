@@ -61,6 +61,9 @@ const PaperRow* find_paper_row(const std::vector<PaperRow>& table, const std::st
 /// is decided.
 std::optional<std::string> cli_refusal(const std::string& scene_text);
 
+/// The non-empty items of a comma-separated list ("a,b,,c": a, b, c), for the options.
+std::vector<std::string> comma_list(const std::string& s);
+
 /// settings.json, parsed (its shape is checked where it is read).
 nlohmann::json read_settings(const std::string& path);
 

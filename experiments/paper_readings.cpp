@@ -54,7 +54,6 @@
 #include <cstdio>
 #include <map>
 #include <optional>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -298,16 +297,6 @@ std::vector<Field> fields_of(const std::string& scene_json) {
     return out;
 }
 
-std::vector<std::string> split(const std::string& s) {
-    std::vector<std::string> out;
-    std::stringstream ss(s);
-    std::string x;
-    while (std::getline(ss, x, ','))
-        if (!x.empty())
-            out.push_back(x);
-    return out;
-}
-
 long median(std::vector<long> v) {
     std::sort(v.begin(), v.end());
     const std::size_t k = v.size() / 2;
@@ -333,10 +322,10 @@ int main(int argc, char** argv) {
             return argv[++k];
         };
         if (a == "--types")
-            types = split(next());
+            types = comma_list(next());
         else if (a == "--n") {
             ns.clear();
-            for (const std::string& s : split(next()))
+            for (const std::string& s : comma_list(next()))
                 ns.push_back(std::stol(s));
         } else if (a == "--seeds")
             seeds = std::stoi(next());
@@ -345,7 +334,7 @@ int main(int argc, char** argv) {
         else if (a == "--paper-dir")
             pdir = next();
         else if (a == "--sites-domain") {
-            const std::vector<std::string> v = split(next());
+            const std::vector<std::string> v = comma_list(next());
             if (v.size() != 4) {
                 std::fprintf(stderr, "paper_readings: --sites-domain needs 4 numbers\n");
                 return 2;

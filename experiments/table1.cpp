@@ -61,16 +61,6 @@ struct Row {
     const PaperRow* paper = nullptr;
 };
 
-std::vector<std::string> split(const std::string& s) {
-    std::vector<std::string> out;
-    std::stringstream ss(s);
-    std::string x;
-    while (std::getline(ss, x, ','))
-        if (!x.empty())
-            out.push_back(x);
-    return out;
-}
-
 std::vector<long> as_ns(const json& j) {
     std::vector<long> ns;
     for (const json& v : j)
@@ -399,9 +389,9 @@ int main(int argc, char** argv) {
             else if (a == "--paper-dir" && has)
                 pdir = argv[++i];
             else if (a == "--types" && has)
-                types_cli = split(argv[++i]);
+                types_cli = comma_list(argv[++i]);
             else if (a == "--n" && has)
-                for (const std::string& s : split(argv[++i]))
+                for (const std::string& s : comma_list(argv[++i]))
                     ns_cli.push_back(std::stol(s));
             else if (a == "--seeds" && has)
                 seeds_cli = std::stoi(argv[++i]);
