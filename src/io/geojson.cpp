@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <memory>
@@ -22,7 +23,8 @@ namespace {
 
 class Writer {
   public:
-    explicit Writer(const GeoJsonSink& sink) : sink_(sink), buf_(new char[capacity]) {}
+    explicit Writer(const GeoJsonSink& sink)
+        : sink_(sink), buf_(new char[capacity]), recent_(new Text[recent_size]) {}
     Writer(const Writer&) = delete;
     Writer& operator=(const Writer&) = delete;
 
@@ -89,18 +91,38 @@ class Writer {
             flush();
         return buf_.get() + pos_;
     }
-    static char* put(char* p, double v, const char* place) {
+    char* put(char* p, double v, const char* place) {
         if (!std::isfinite(v))
             throw std::invalid_argument(std::string("to_geojson: ") + place +
                                         " is not a finite number");
         if (v == 0)
             v = 0; // -0 -> 0
-        return std::to_chars(p, p + 32, v).ptr;
+        std::uint64_t bits;
+        std::memcpy(&bits, &v, sizeof bits);
+        Text& t = recent_[(bits * 0x9E3779B97F4A7C15u) >> (64 - recent_bits)];
+        if (t.bits != bits) {
+            t.bits = bits;
+            t.len = static_cast<unsigned char>(std::to_chars(t.text, t.text + 24, v).ptr - t.text);
+        }
+        std::memcpy(p, t.text, sizeof t.text);
+        return p + t.len;
     }
 
     const GeoJsonSink& sink_;
     std::unique_ptr<char[]> buf_;
     std::size_t pos_ = 0;
+    // The text of recently written numbers, direct-mapped by the bits of the double. A vertex
+    // of a cell's boundary is written two or three times (by each cell around it and by the
+    // edge), and std::to_chars took about 570 instructions a number (8% of random point
+    // n = 800): 78% of the numbers of that diagram, 64% at n = 10^4, are found here.
+    struct Text {
+        std::uint64_t bits = 0x7ff8000000000000u; // a NaN: no finite number written yet
+        unsigned char len = 0;
+        char text[24]; // the longest shortest form: -1.2345678901234567e-308
+    };
+    static constexpr int recent_bits = 17;
+    static constexpr std::size_t recent_size = std::size_t(1) << recent_bits;
+    std::unique_ptr<Text[]> recent_;
 };
 
 std::size_t estimate_size(const Diagram& d) {
