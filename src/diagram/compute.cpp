@@ -158,8 +158,10 @@ Diagram compute_in_order(const Scene& scene, const DiagramOptions& opt) {
             tie_view(sm, int(i));
             const bool ok = mesh_leaf(leaf, int(i), sm, fs, 0.5 * d.eps, exact_vertices, out[i]);
             tie_view(sm, int(i));
-            if (ok)
+            if (ok) {
                 tie_arcs(sm, int(i), out[i].arcs);
+                boundary_tie_arcs(sm, sub.leaves, fs, int(i), out[i].arcs);
+            }
             return ok;
         };
         for (std::size_t i = 0; i < sub.leaves.size(); ++i) {

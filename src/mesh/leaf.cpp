@@ -333,8 +333,11 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields,
                 enc[i][j] = dob(fields[i], fields[j]);
                 const Interval& r = enc[i][j].range;
                 sgn[i][j] = r.lo > 0 ? Sign::positive : r.hi < 0 ? Sign::negative : Sign::unknown;
-                if (sgn[i][j] == Sign::unknown)
+                if (sgn[i][j] == Sign::unknown) {
                     sgn[i][j] = sign_off_tied_side(field(i), field(j), box, enc[i][j]);
+                    if (sgn[i][j] != Sign::unknown && out.side_tie[0] < 0)
+                        out.side_tie = {fields[i], fields[j]};
+                }
                 continue;
             }
             diff[i][j] = sub(*patches[i], *patches[j]);

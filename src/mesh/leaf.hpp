@@ -79,6 +79,11 @@ struct LeafMesh {
     bool exact = false;    ///< meshed exactly in rationals (one family of linear bisectors)
     /// The vertex's uniqueness was proved on Arb balls (certificate `ball`), not in doubles.
     bool ball_vertex = false;
+    /// A pair of fields tied along one of the box's sides that the leaf told apart off that
+    /// side (sign_off_tied_side, leaf.cpp: the larger one is dropped), the first such pair,
+    /// or {-1, -1}. On the domain's boundary no leaf beyond sees the dropped field: this is
+    /// how its edge along the side is found (segments.hpp, boundary_tie_arcs).
+    std::array<int, 2> side_tie{-1, -1};
 };
 
 /// The certification ladder for the signs that the double patches cannot decide because of

@@ -22,6 +22,7 @@
 #pragma once
 
 #include "algebra/bernstein/small_vector.hpp"
+#include "src/fields/difference.hpp"
 #include "src/fields/field.hpp"
 #include "src/mesh/leaf.hpp"
 
@@ -78,6 +79,35 @@ template <class Arcs> void tie_arcs(const SegmentMap& segments, int li, Arcs& ar
             };
             arcs.push_back({{std::min(s.tie[0], s.tie[1]), std::max(s.tie[0], s.tie[1])},
                             {point(s.lo), point(s.hi)}});
+        }
+}
+
+/// The Voronoi edges along the domain's boundary on the sides of leaf `li`: a segment with no
+/// leaf beyond, whose certified envelope is one piece of site a, where the leaf dropped a
+/// field b tied with a along its side (LeafMesh::side_tie) and a, b are proved tied on the
+/// segment's whole line (tied_on_line: mirror images). Then b is least there too: a bisector
+/// of positive length in the closed domain, whose other cell has no area in it. Appended to
+/// `arcs` (faces.hpp's ArcPolyline: sites ascending, two points).
+template <class Arcs>
+void boundary_tie_arcs(const SegmentMap& segments, const std::vector<LeafMesh>& leaves,
+                       const FieldSet& fields, int li, Arcs& arcs) {
+    const std::array<int, 2> t = leaves[std::size_t(li)].side_tie;
+    if (t[0] < 0)
+        return;
+    for (const auto& side : segments.sides[std::size_t(li)])
+        for (int si : side) {
+            const Segment& s = segments.segments[std::size_t(si)];
+            if ((s.leaf_lo >= 0 && s.leaf_hi >= 0) || !s.certified || s.labels.size() != 1 ||
+                (s.labels[0] != t[0] && s.labels[0] != t[1]))
+                continue;
+            if (!tied_on_line(*fields.fields[std::size_t(t[0])],
+                              *fields.fields[std::size_t(t[1])], s.fixed_axis, s.c))
+                continue;
+            auto point = [&](double u) -> Point2 {
+                return s.fixed_axis == 0 ? Point2{s.c, u} : Point2{u, s.c};
+            };
+            arcs.push_back(
+                {{std::min(t[0], t[1]), std::max(t[0], t[1])}, {point(s.lo), point(s.hi)}});
         }
 }
 

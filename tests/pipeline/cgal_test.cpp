@@ -479,6 +479,21 @@ TEST_CASE("point and power bisectors along the domain's boundary against CGAL",
         INFO(json);
         run_point_scene(algvor::parse_scene(json));
     }
+    SECTION("equal circles on the integer grid 0..6 in [0.5, 5.5]^2 (implicit fields)") {
+        // |q - c| - r with one r: the same diagram as the centres' (run_point_scene takes
+        // the locations), each side the bisector of a row of circles outside and one inside
+        // (mirror images, tied_on_line). Until boundary_tie_arcs (segments.hpp) the 20 edges
+        // along the sides were missing: 40 of CGAL's 60.
+        std::ostringstream j;
+        j << "{\"domain\": [0.5, 5.5, 0.5, 5.5], \"sites\": [";
+        for (int x = 0; x <= 6; ++x)
+            for (int y = 0; y <= 6; ++y)
+                j << (x + y ? ", " : "") << "{\"type\": \"circle\", \"c\": [" << x << ", " << y
+                  << "], \"r\": 0.25}";
+        j << "]}";
+        INFO(j.str());
+        run_point_scene(algvor::parse_scene(j.str()));
+    }
     SECTION("two power sites outside with their radical axis on x = 0") {
         // f0 - f1 = (x + 1/2)^2 - 1/4 - (x + 1)^2 + 1 = -x: zero on x = 0, f0 below inside.
         const std::string json =
