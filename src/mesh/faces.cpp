@@ -4,10 +4,13 @@
 #include "algebra/roots/isolate.hpp"
 #include "certify/exact/apollonius.hpp"
 #include "certify/exact/resultant.hpp"
+#include "certify/ladder/ladder.hpp"
+#include "certify/ladder/line_roots.hpp"
 #include "src/fields/difference.hpp"
 #include "src/fields/implicit.hpp"
 
 #include <flint/fmpq.h>
+#include <flint/fmpq_mpoly.h>
 
 #include <algorithm>
 #include <array>
@@ -582,6 +585,111 @@ bool incidence_near(const ExactIncidence& e, const Box& box) {
     return incidence_in(e, b, true);
 }
 
+namespace {
+
+// The zeros of the exact b on the closed boundary of the box, when all are proved to be
+// sign changes of b along the side in its interior (ladder_roots on each side line, then
+// exact signs between the roots' enclosures); -1 when not proved (a zero at a corner,
+// one of even multiplicity, an undecided isolation).
+int exact_side_crossings(const Polynomial& b, const Box& box) {
+    LadderCounts counts; // (the node search counts as one exact escalation)
+    int crossings = 0;
+    for (int side = 0; side < 4; ++side) {
+        const int fa = side == bottom || side == top ? 1 : 0, free = 1 - fa;
+        const double c = side == right || side == top ? box.hi[std::size_t(fa)]
+                                                      : box.lo[std::size_t(fa)];
+        const double lo = box.lo[std::size_t(free)], hi = box.hi[std::size_t(free)];
+        const Polynomial q = restrict_to_line(b, fa, Rational::from_double(c));
+        const LineRoots r = ladder_roots(q, lo, hi, LadderOptions{}, counts);
+        if (!r.decided || r.zero_at_lo || r.zero_at_hi)
+            return -1;
+        const Rational L = Rational::from_double(lo), W = Rational::from_double(hi) - L;
+        auto sign_at = [&](double t) {
+            const Rational u = L + Rational::from_double(t) * W;
+            return q.evaluate(&u).sign();
+        };
+        // Every root lies in one enclosure: q has no zero between them, so its signs at the
+        // ends and between consecutive enclosures are nonzero, and differ across a root of
+        // odd multiplicity (an exact zero at a split point may be even).
+        int before = sign_at(0);
+        for (std::size_t k = 0; k < r.roots.size(); ++k) {
+            const double t = k + 1 < r.roots.size() ? 0.5 * (r.roots[k].hi + r.roots[k + 1].lo)
+                                                    : 1.0;
+            const int after = sign_at(t);
+            if (before == 0 || after == 0 || before == after)
+                return -1;
+            before = after;
+            ++crossings;
+        }
+    }
+    return crossings;
+}
+
+// A true node of the bisector of a two-field fallback leaf, proved: b = f_0 - f_1 changes
+// sign at exactly four zeros of the leaf's sides, none at a corner (exact_side_crossings);
+// det Hess b < 0 on the whole closed leaf (ladder_sign: balls, then exact); and a point p of
+// the open leaf where b = b_x = b_y = 0 exactly (an algebraic point: common_zeros of two of
+// b, b_x, b_y, the third's sign decided exactly). Then {b = 0} in the leaf is an X at p whose
+// four branches end at the four side zeros: b has no extremum in the leaf (det < 0), so no
+// region of one sign misses the boundary and the zero set has no loop; its singular points
+// are nondegenerate saddles, each of four branches; a graph without cycles whose inner
+// nodes have degree 4 and whose four ends are the side zeros has exactly one inner node
+// (edges 2V + 2 = V + 3), which p is. The two cells meet there in an X, as the star from
+// p draws them. Explicit fields only (an implicit field's value is no polynomial value).
+std::optional<AlgebraicPoint> bisector_node(const LeafMesh& leaf, const FieldSet& fs,
+                                            int& searches) {
+    if (leaf.fields.size() != 2)
+        return std::nullopt;
+    const Field &fa = *fs.fields[std::size_t(leaf.fields[0])],
+                &fb = *fs.fields[std::size_t(leaf.fields[1])];
+    if (needs_enclosures(fa, fb) || fa.exact().nvars() != 2 || fb.exact().nvars() != 2)
+        return std::nullopt;
+    ++searches;
+    const Polynomial b = fa.exact() - fb.exact();
+    if (exact_side_crossings(b, leaf.box) != 4)
+        return std::nullopt;
+    auto d = [](const Polynomial& p, int var) {
+        Polynomial r(2);
+        fmpq_mpoly_derivative(r.get(), p.get(), var, p.ctx());
+        return r;
+    };
+    const Polynomial bx = d(b, 0), by = d(b, 1);
+    if (bx.is_zero() || by.is_zero())
+        return std::nullopt;
+    LadderCounts counts; // (the node search counts as one exact escalation)
+    if (ladder_sign(d(bx, 0) * d(by, 1) - d(bx, 1) * d(bx, 1), leaf.box, -1, LadderOptions{},
+                    counts) != Sign::negative)
+        return std::nullopt;
+    std::array<Rational, 4> closed;
+    for (int a = 0; a < 2; ++a) {
+        closed[std::size_t(2 * a)] = Rational::from_double(leaf.box.lo[std::size_t(a)]);
+        closed[std::size_t(2 * a + 1)] = Rational::from_double(leaf.box.hi[std::size_t(a)]);
+    }
+    // (b_x, b_y) first; their elimination can leave the point out (a gcd of degree 2 in both
+    // directions: the mirror-symmetric pair of degenerate_test), then b with either.
+    const Polynomial* const pairs[3][3] = {{&bx, &by, &b}, {&b, &bx, &by}, {&b, &by, &bx}};
+    for (const auto& pq : pairs) {
+        bool complete = false;
+        std::vector<AlgebraicPoint> pts;
+        try {
+            pts = common_zeros(*pq[0], *pq[1], closed, complete);
+        } catch (const EliminationError&) {
+            continue;
+        }
+        for (AlgebraicPoint& p : pts) {
+            bool inside = true;
+            for (int a = 0; a < 2 && inside; ++a)
+                inside = p.compare(a, closed[std::size_t(2 * a)]) == 1 &&
+                         p.compare(a, closed[std::size_t(2 * a + 1)]) == -1;
+            if (inside && p.sign(*pq[2]) == 0)
+                return std::move(p);
+        }
+    }
+    return std::nullopt;
+}
+
+} // namespace
+
 bool two_field_star_pinches(const Box& box, const Field& a, const Field& b, const Patch& pa,
                             const Patch& pb) {
     const IsolateOptions iso{0x1p-24, 0x1p-34}; // leaf.cpp's
@@ -669,6 +777,32 @@ bool mesh_leaf(const LeafMesh& leaf, int li, const SegmentMap& sm, const FieldSe
             if (!nodes[k].transition && before != lab[k]) {
                 nodes[k].transition = true;
                 nodes[k].pair = {std::min(before, lab[k]), std::max(before, lab[k])};
+            }
+        }
+        // Two sites in four transitions (the star would pinch their cells): a true node of
+        // their bisector in the leaf, proved exactly, is the star's centre and a vertex of
+        // the two (certificate `exact`), not an unresolved junction. Not beside an exact
+        // vertex, and only where the leaf's side envelopes are certified (the transitions
+        // are the side zeros that the proof counts).
+        std::optional<AlgebraicPoint> node;
+        if (exact_vertices && !ex && leaf.fields.size() == 2) {
+            int transitions = 0;
+            for (const Node& n : nodes)
+                transitions += n.transition;
+            bool certified = true;
+            for (const auto& side : sm.sides[std::size_t(li)])
+                for (int si : side)
+                    certified = certified && sm.segments[std::size_t(si)].certified;
+            if (transitions == 4 && certified) {
+                node = bisector_node(leaf, fs, out.exact_searches);
+                if (node) {
+                    const std::array<double, 2> q = node->approx();
+                    if (q[0] > box.lo[0] && q[0] < box.hi[0] && q[1] > box.lo[1] &&
+                        q[1] < box.hi[1])
+                        v = Point2{q[0], q[1]};
+                    else
+                        node.reset(); // its double outside the leaf: not drawn from it
+                }
             }
         }
         std::vector<int> sites;
@@ -770,7 +904,9 @@ bool mesh_leaf(const LeafMesh& leaf, int li, const SegmentMap& sm, const FieldSe
         for (std::size_t a = 0; a < out.polygons.size() && !pinched; ++a)
             for (std::size_t b = a + 1; b < out.polygons.size() && !pinched; ++b)
                 pinched = out.polygons[a].site == out.polygons[b].site;
-        if ((sites.size() >= 3 || pinched) && v && (!ex || another()))
+        if (node && pinched && sites.size() == 2 && v)
+            out.vertex = Vertex{*v, sites, Certificate::exact};
+        else if ((sites.size() >= 3 || pinched) && v && (!ex || another()))
             out.vertex = Vertex{*v, sites, Certificate::unresolved};
         return true;
     }

@@ -18,7 +18,11 @@
 // - A fallback leaf (not proved simple at the size limit) is meshed as a star from its centre,
 //   which keeps the tiling; its centre becomes an `unresolved` vertex when three or more
 //   sites meet there, or when the star cuts a cell into two pieces or more (two sites in four
-//   arcs or more: each cell pinched to the centre, unproved). Where its boundary's label changes at a node that is no transition
+//   arcs or more: each cell pinched to the centre, unproved). Two explicit fields in four
+//   transitions whose bisector b has a true node in the leaf, proved (b changes sign at
+//   exactly four zeros of the sides, det Hess b < 0 on the leaf, and b = b_x = b_y = 0 at an
+//   algebraic point of the open leaf: an X of the two cells, see bisector_node in faces.cpp),
+//   are drawn from that node instead, and it is their vertex with certificate `exact`. Where its boundary's label changes at a node that is no transition
 //   (the envelopes of two sides disagree at their common corner: a bisector through the
 //   corner), the star takes that node as a transition of the two sites; its arcs are ordered
 //   around the centre as their nodes are along the boundary (an envelope's cuts next to a

@@ -337,7 +337,9 @@ TEST_CASE("curved bisectors meeting at an irrational point", "[pipeline][degener
         const char* domain;
         /// A node of the bisector of sites 0 and 1 on the diagonal (two of its branches cross
         /// where n(t) = 0, highest degree first; empty: none): cells 0 and 1 meet there in an
-        /// X, which the fallback star draws but cannot prove, so it is `unresolved` (2 sites).
+        /// X, proved exactly in the leaf that holds it (faces.cpp: one `exact` vertex of the
+        /// two sites); a neighbouring leaf at the size limit that both branches cross (no
+        /// node in it) is a star that may stay `unresolved` (2 sites) near it.
         std::vector<double> node = {};
         double node_lo = 0, node_hi = 0;
     };
@@ -414,6 +416,17 @@ TEST_CASE("curved bisectors meeting at an irrational point", "[pipeline][degener
                  std::hypot(v.p[0] - tn, v.p[1] - tn) > d.eps))
                 ++unresolved_elsewhere;
         CHECK(unresolved_elsewhere == 0);
+        if (!c.node.empty()) {
+            int nodes = 0;
+            for (const algvor::Vertex& v : d.vertices)
+                if (v.sites == std::vector<int>{0, 1} &&
+                    v.certificate == algvor::Certificate::exact) {
+                    ++nodes;
+                    CHECK(std::fabs(v.p[0] - tn) <= 1e-12);
+                    CHECK(std::fabs(v.p[1] - tn) <= 1e-12);
+                }
+            CHECK(nodes == 1);
+        }
         CHECK(d.stats.unmeshed_leaves == 0);
         CHECK(d.stats.escalations_exact >= 1);
         check_diagram_against_fields(s, d, 4000, test_seed(80));
