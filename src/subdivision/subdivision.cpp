@@ -75,6 +75,39 @@ bool linear_gradient_hidden(const Box& box, const std::vector<const Patch*>& p) 
     return false;
 }
 
+// How far apart the vertices of these fields of one linear family lie, estimated in doubles:
+// the largest distance (in either coordinate) between the points where the bisectors of
+// three of them meet (circumcentres, for point sites). It decides only where a box goes
+// (split on, or to the exact rung), never what is proved. Infinite when three of them have
+// parallel bisectors or when there are more than six fields (points on one circle: the
+// triples would be many, and splitting does not separate them).
+double vertex_spread(const LinearForms& lf, const int* f, std::size_t count) {
+    if (count > 6)
+        return INFINITY;
+    std::array<std::array<double, 3>, 6> l; // (c, a, b) of each affine part
+    for (std::size_t i = 0; i < count; ++i)
+        for (std::size_t k = 0; k < 3; ++k)
+            l[i][k] = lf.l[std::size_t(f[i])][k].to_double_down();
+    std::array<std::array<double, 2>, 20> p;
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < count; ++i)
+        for (std::size_t j = i + 1; j < count; ++j)
+            for (std::size_t k = j + 1; k < count; ++k) {
+                // l_i = l_j and l_i = l_k: a1 x + b1 y = c1, a2 x + b2 y = c2.
+                const double a1 = l[i][1] - l[j][1], b1 = l[i][2] - l[j][2], c1 = l[j][0] - l[i][0];
+                const double a2 = l[i][1] - l[k][1], b2 = l[i][2] - l[k][2], c2 = l[k][0] - l[i][0];
+                const double det = a1 * b2 - b1 * a2;
+                if (det == 0)
+                    return INFINITY;
+                p[n++] = {(c1 * b2 - b1 * c2) / det, (a1 * c2 - c1 * a2) / det};
+            }
+    double spread = 0;
+    for (std::size_t s = 0; s < n; ++s)
+        for (std::size_t t = s + 1; t < n; ++t)
+            spread = std::max({spread, std::fabs(p[s][0] - p[t][0]), std::fabs(p[s][1] - p[t][1])});
+    return spread;
+}
+
 } // namespace
 
 SubdivisionResult subdivide(const FieldSet& fs, const Box& domain, const SubdivisionOptions& opt) {
@@ -241,7 +274,13 @@ SubdivisionResult subdivide(const FieldSet& fs, const Box& domain, const Subdivi
         // Boxes with three or more fields (around a vertex: local) go on down to min_box in
         // the default mode; boxes with two that fail the analysis stop at eps (a bisector
         // along a split line would otherwise be refined along its whole length).
-        // A family of linear bisectors is decided exactly at eps instead.
+        // A family of linear bisectors is decided exactly at eps instead, unless four or more
+        // fields are left whose vertices lie apart by more than 64 min_box: two vertices
+        // closer than eps (a Voronoi edge shorter than the box), which boxes down to min_box
+        // separate in doubles at a fraction of the exact rung's cost (random point n = 10^4
+        // seed 1: 527 such exact leaves at eps, 22% of the instructions). Vertices closer than
+        // that (cocircular points, a grid perturbed by 1e-9) are not separated, or only by
+        // many levels (+57% of the time of such a 60 x 60 grid): decided exactly at eps.
         const bool linear =
             opt.linear && count > 1 && one_family(*opt.linear, &ids[it.first], count);
         const bool forced =
@@ -252,7 +291,11 @@ SubdivisionResult subdivide(const FieldSet& fs, const Box& domain, const Subdivi
         // three: the piece of cell that crosses it is thinner than the box, not on a line.
         const bool deep = !opt.paper && !linear &&
                           (it.deep || (forced && count <= 2 && size <= opt.eps));
-        const double limit = opt.paper || (count <= 2 && !deep) || linear
+        const bool linear_at_eps =
+            linear && (count <= 3 || (size <= opt.eps &&
+                                      vertex_spread(*opt.linear, &ids[it.first], count) <=
+                                          64 * opt.min_box));
+        const double limit = opt.paper || (count <= 2 && !deep) || linear_at_eps
                                  ? opt.eps
                                  : std::min(opt.eps, opt.min_box > 0 ? opt.min_box : opt.eps);
         const bool at_eps = size <= limit;

@@ -21,8 +21,11 @@
 //   linear bisectors (mesh/degenerate.hpp) and that the double analysis cannot prove simple
 //   becomes an `exact` leaf, meshed in rationals, at eps or at once when an exact test shows
 //   why doubles cannot decide (a bisector on a side line, three bisectors meeting on the
-//   boundary); boxes of such a family with four or more fields stop at eps (not min_box):
-//   whatever meets there is decided exactly. Boxes in `force_exact` become exact leaves.
+//   boundary); boxes of such a family with four or more fields stop at eps (not min_box)
+//   when their vertices, estimated in doubles, lie within 64 min_box of each other (a
+//   degenerate vertex, decided exactly), and otherwise go on down to min_box like the other
+//   families (two vertices closer than eps, which smaller boxes separate; at min_box exact).
+//   Boxes in `force_exact` become exact leaves.
 // - With `ladder`, in boxes of side <= eps (above, splitting is the cure), a pairwise
 //   difference (dominance) or a bisector's derivative that doubles cannot sign because of the
 //   radius alone is redone on balls and in rationals (certify/ladder/ladder.hpp); its counts
