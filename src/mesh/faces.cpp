@@ -688,6 +688,73 @@ std::optional<AlgebraicPoint> bisector_node(const LeafMesh& leaf, const FieldSet
     return std::nullopt;
 }
 
+// The sign of the exact b on the closed segment from p to q when it is certain (no zero on
+// it: ladder_roots of b restricted to it, and exact values at its ends); 0 otherwise.
+int segment_sign(const Polynomial& b, Point2 p, Point2 q) {
+    const Rational px = Rational::from_double(p[0]), py = Rational::from_double(p[1]);
+    const Polynomial s = Polynomial::variable(1, 0);
+    const Polynomial X = Polynomial(1, px) + Polynomial(1, Rational::from_double(q[0]) - px) * s,
+                     Y = Polynomial(1, py) + Polynomial(1, Rational::from_double(q[1]) - py) * s;
+    const Grid<Rational> a = b.dense();
+    Polynomial r(1);
+    for (int j = 0; j <= a.deg[1]; ++j)
+        for (int i = 0; i <= a.deg[0]; ++i)
+            if (a.at(i, j).sign() != 0)
+                r = r + Polynomial(1, a.at(i, j)) * X.pow(unsigned(i)) * Y.pow(unsigned(j));
+    const Rational zero(0), one(1);
+    const int s0 = r.evaluate(&zero).sign(), s1 = r.evaluate(&one).sign();
+    if (s0 == 0 || s0 != s1)
+        return 0;
+    LadderCounts counts;
+    const LineRoots roots = ladder_roots(r, 0, 1, LadderOptions{}, counts);
+    return roots.decided && roots.roots.empty() && !roots.zero_at_lo && !roots.zero_at_hi ? s0
+                                                                                          : 0;
+}
+
+// Two disjoint arcs of b = f_0 - f_1 across a two-field fallback leaf, and which side zeros
+// each joins, proved: b changes sign at exactly four zeros of the sides, T0..T3 in boundary
+// order, none at a corner (exact_side_crossings); b has no critical point in the closed leaf
+// (common_zeros of b_x, b_y: complete, none), so {b = 0} there is smooth and has no loop (a
+// loop would bound an extremum): two arcs, joining T0 T1 and T2 T3 or T1 T2 and T3 T0 (arcs
+// do not cross). b of one certain sign on a segment from the piece of boundary after T1 to
+// the one after T3 (points m[1], m[3]) joins those two in one region: the first pairing
+// (0); from m[0] to m[2]: the second (1). -1 when not proved.
+int bisector_two_arcs(const LeafMesh& leaf, const FieldSet& fs, const std::array<Point2, 4>& m,
+                      int& searches) {
+    if (leaf.fields.size() != 2)
+        return -1;
+    const Field &fa = *fs.fields[std::size_t(leaf.fields[0])],
+                &fb = *fs.fields[std::size_t(leaf.fields[1])];
+    if (needs_enclosures(fa, fb) || fa.exact().nvars() != 2 || fb.exact().nvars() != 2)
+        return -1;
+    ++searches;
+    const Polynomial b = fa.exact() - fb.exact();
+    if (exact_side_crossings(b, leaf.box) != 4)
+        return -1;
+    Polynomial bx(2), by(2);
+    fmpq_mpoly_derivative(bx.get(), b.get(), 0, b.ctx());
+    fmpq_mpoly_derivative(by.get(), b.get(), 1, b.ctx());
+    if (bx.is_zero() || by.is_zero())
+        return -1;
+    std::array<Rational, 4> closed;
+    for (int a = 0; a < 2; ++a) {
+        closed[std::size_t(2 * a)] = Rational::from_double(leaf.box.lo[std::size_t(a)]);
+        closed[std::size_t(2 * a + 1)] = Rational::from_double(leaf.box.hi[std::size_t(a)]);
+    }
+    bool complete = false;
+    try {
+        if (!common_zeros(bx, by, closed, complete).empty() || !complete)
+            return -1;
+    } catch (const EliminationError&) {
+        return -1;
+    }
+    if (segment_sign(b, m[1], m[3]) != 0)
+        return 0;
+    if (segment_sign(b, m[0], m[2]) != 0)
+        return 1;
+    return -1;
+}
+
 } // namespace
 
 bool two_field_star_pinches(const Box& box, const Field& a, const Field& b, const Patch& pa,
@@ -802,6 +869,64 @@ bool mesh_leaf(const LeafMesh& leaf, int li, const SegmentMap& sm, const FieldSe
                         v = Point2{q[0], q[1]};
                     else
                         node.reset(); // its double outside the leaf: not drawn from it
+                }
+            }
+        }
+        // No node: two arcs across the leaf, proved, with the side zeros each joins, are drawn
+        // as chords between their transitions (no vertex), not as a star pinched at its
+        // centre. Chords between two transitions of one side are not drawn (no area).
+        if (exact_vertices && !ex && !node && leaf.fields.size() == 2) {
+            std::vector<std::size_t> T;
+            for (std::size_t k = 0; k < nodes.size(); ++k)
+                if (nodes[k].transition)
+                    T.push_back(k);
+            bool certified = true;
+            for (const auto& side : sm.sides[std::size_t(li)])
+                for (int si : side)
+                    certified = certified && sm.segments[std::size_t(si)].certified;
+            const std::size_t N = nodes.size();
+            if (T.size() == 4 && certified && lab[T[0]] == lab[T[2]] && lab[T[1]] == lab[T[3]] &&
+                lab[T[0]] != lab[T[1]]) {
+                // m[k]: the middle, by length, of the boundary piece from T[k] to T[k + 1].
+                std::array<Point2, 4> m;
+                for (std::size_t k = 0; k < 4; ++k) {
+                    std::vector<std::size_t> path{T[k]};
+                    for (std::size_t j = (T[k] + 1) % N; j != T[(k + 1) % 4]; j = (j + 1) % N)
+                        path.push_back(j);
+                    path.push_back(T[(k + 1) % 4]);
+                    double total = 0;
+                    for (std::size_t j = 0; j + 1 < path.size(); ++j)
+                        total += std::hypot(nodes[path[j + 1]].p[0] - nodes[path[j]].p[0],
+                                            nodes[path[j + 1]].p[1] - nodes[path[j]].p[1]);
+                    double left = 0.5 * total;
+                    m[k] = nodes[path.front()].p;
+                    for (std::size_t j = 0; j + 1 < path.size(); ++j) {
+                        const Point2 &a = nodes[path[j]].p, &c = nodes[path[j + 1]].p;
+                        const double l = std::hypot(c[0] - a[0], c[1] - a[1]);
+                        if (l >= left && l > 0) {
+                            const double t = left / l;
+                            m[k] = {a[0] + t * (c[0] - a[0]), a[1] + t * (c[1] - a[1])};
+                            break;
+                        }
+                        left -= l;
+                    }
+                }
+                const int pairing = bisector_two_arcs(leaf, fs, m, out.exact_searches);
+                const std::size_t first = pairing == 0 ? 0 : 1;
+                const std::array<std::size_t, 2> from{T[first], T[first + 2]},
+                    to{T[first + 1], T[(first + 3) % 4]};
+                if (pairing >= 0 && nodes[from[0]].side != nodes[to[0]].side &&
+                    nodes[from[1]].side != nodes[to[1]].side) {
+                    for (std::size_t c = 0; c < 2; ++c) {
+                        nodes[from[c]].arc = nodes[to[c]].arc = int(arcs.size());
+                        arcs.push_back({int(from[c]), int(to[c]), nodes[from[c]].pair,
+                                        {nodes[from[c]].p, nodes[to[c]].p}});
+                    }
+                    if (!trace(nodes, lab, arcs, std::nullopt, false, out))
+                        return false;
+                    for (const Arc& a : arcs)
+                        out.arcs.push_back({a.sites, a.pts});
+                    return true;
                 }
             }
         }

@@ -22,7 +22,12 @@
 //   transitions whose bisector b has a true node in the leaf, proved (b changes sign at
 //   exactly four zeros of the sides, det Hess b < 0 on the leaf, and b = b_x = b_y = 0 at an
 //   algebraic point of the open leaf: an X of the two cells, see bisector_node in faces.cpp),
-//   are drawn from that node instead, and it is their vertex with certificate `exact`. Where its boundary's label changes at a node that is no transition
+//   are drawn from that node instead, and it is their vertex with certificate `exact`.
+//   Without a critical point of b in the closed leaf (proved exactly), b = 0 there is two
+//   disjoint arcs; a segment on which b has one certain sign, between the boundary pieces
+//   that one pairing of the four side zeros puts in one region, proves that pairing, and the
+//   arcs are drawn as chords between their transitions (no vertex; not when a chord would
+//   run along a side). Where its boundary's label changes at a node that is no transition
 //   (the envelopes of two sides disagree at their common corner: a bisector through the
 //   corner), the star takes that node as a transition of the two sites; its arcs are ordered
 //   around the centre as their nodes are along the boundary (an envelope's cuts next to a

@@ -339,7 +339,7 @@ TEST_CASE("curved bisectors meeting at an irrational point", "[pipeline][degener
         /// where n(t) = 0, highest degree first; empty: none): cells 0 and 1 meet there in an
         /// X, proved exactly in the leaf that holds it (faces.cpp: one `exact` vertex of the
         /// two sites); a neighbouring leaf at the size limit that both branches cross (no
-        /// node in it) is a star that may stay `unresolved` (2 sites) near it.
+        /// node in it) has its two arcs proved too: nothing is `unresolved`.
         std::vector<double> node = {};
         double node_lo = 0, node_hi = 0;
     };
@@ -407,15 +407,12 @@ TEST_CASE("curved bisectors meeting at an irrational point", "[pipeline][degener
             CHECK(std::fabs(v.p[1] - at[1]) <= 1e-14);
         }
         CHECK(exact == 1);
-        // Nothing unresolved but at the bisector's node, if any.
-        long unresolved_elsewhere = 0;
+        // Nothing unresolved.
+        long unresolved = 0;
         const double tn = c.node.empty() ? 0 : root(c.node, c.node_lo, c.node_hi);
         for (const algvor::Vertex& v : d.vertices)
-            if (v.certificate == algvor::Certificate::unresolved &&
-                (c.node.empty() || v.sites != std::vector<int>{0, 1} ||
-                 std::hypot(v.p[0] - tn, v.p[1] - tn) > d.eps))
-                ++unresolved_elsewhere;
-        CHECK(unresolved_elsewhere == 0);
+            unresolved += v.certificate == algvor::Certificate::unresolved;
+        CHECK(unresolved == 0);
         if (!c.node.empty()) {
             int nodes = 0;
             for (const algvor::Vertex& v : d.vertices)
