@@ -266,7 +266,47 @@ bool mesh_linear_leaf(const std::vector<LeafMesh>& leaves, int li, const Segment
                 labels.push_back(it == edge_cell.end() ? -1 : F[std::size_t(it->second)]);
             }
             bool ok = s.certified && labels == s.labels && s.cuts.size() + 2 == chain.size();
-            if (ok)
+            // What the doubles cannot certify (segments.cpp) but the exact cells settle, when
+            // this side is one cell b: a field a of the family tied with b on the whole
+            // segment (a bisector along it; the envelope's one label may be a), or a piece of
+            // a that ends where the cells change exactly at an end of the segment (a, b equal
+            // there; the envelope's cut, next to that end, goes into b's polygon so that both
+            // leaves share it). Refusing made this leaf a fallback star of its own size, and
+            // then its exact neighbours in turn: a saw-tooth of stars up to 2^-5 wide along a
+            // bisector on a split line, cells wrong by half of that (pipeline.tied_line_test).
+            bool insert_cut = false;
+            if (!ok && !s.certified && labels.size() == 1 && labels[0] >= 0 && chain.size() == 2) {
+                const int b = labels[0];
+                auto tied_at = [&](int a, int g) {
+                    return a != b && lf.family[std::size_t(a)] == lf.family[std::size_t(b)] &&
+                           eval(bisector(lf, a, b), G[std::size_t(g)]).sign() == 0;
+                };
+                if (s.cuts.empty() && s.labels.size() == 1)
+                    ok = tied_at(s.labels[0], chain.front()) && tied_at(s.labels[0], chain.back());
+                else if (s.cuts.size() == 1 && s.labels.size() == 2 &&
+                         ((s.labels[1] == b && tied_at(s.labels[0], chain.front())) ||
+                          (s.labels[0] == b && tied_at(s.labels[1], chain.back()))))
+                    ok = insert_cut = true;
+            }
+            if (insert_cut) {
+                auto it = edge_cell.find({chain[0], chain[1]});
+                if (it == edge_cell.end())
+                    it = edge_cell.find({chain[1], chain[0]});
+                std::vector<int>& pc = poly[std::size_t(it->second)];
+                const Rational u = Rational::from_double(s.cuts[0]);
+                const int g = index_of(s.fixed_axis == 0 ? QPoint{c, u} : QPoint{u, c});
+                if (std::size_t(g) == dbl.size())
+                    dbl.push_back(s.fixed_axis == 0 ? Point2{s.c, s.cuts[0]}
+                                                    : Point2{s.cuts[0], s.c});
+                for (std::size_t k = 0; k < pc.size(); ++k) {
+                    const int p0 = pc[k], p1 = pc[(k + 1) % pc.size()];
+                    if ((p0 == chain[0] && p1 == chain[1]) || (p0 == chain[1] && p1 == chain[0])) {
+                        pc.insert(pc.begin() + std::ptrdiff_t(k + 1), g);
+                        break;
+                    }
+                }
+            }
+            if (ok && !insert_cut)
                 for (std::size_t k = 0; k < s.cuts.size(); ++k)
                     dbl[std::size_t(chain[k + 1])] =
                         s.fixed_axis == 0 ? Point2{s.c, s.cuts[k]} : Point2{s.cuts[k], s.c};
