@@ -61,10 +61,17 @@ Machine machine() {
     m.compiler = std::string("gcc ") + __VERSION__;
 #endif
     m.flags = ALGVOR_BENCH_FLAGS;
-    m.revision =
-        command_output("git -C '" ALGVOR_SOURCE_DIR "' describe --always --dirty 2>/dev/null");
+    // -dirty only for changes to what is measured: the harness's own outputs (results/,
+    // figures/, the report) change while a full run goes on, and would mark its later parts.
+    m.revision = command_output("git -C '" ALGVOR_SOURCE_DIR "' rev-parse --short HEAD 2>/dev/null");
     if (m.revision.empty())
         m.revision = "unknown";
+    else if (!command_output("git -C '" ALGVOR_SOURCE_DIR "' status --porcelain --untracked-files=no"
+                             " -- . ':(exclude)papers/emm2013/results'"
+                             " ':(exclude)papers/emm2013/figures'"
+                             " ':(exclude)papers/emm2013/REPRODUCTION.md' 2>/dev/null")
+                  .empty())
+        m.revision += "-dirty";
     const std::time_t now = std::time(nullptr);
     char buf[64];
     std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));

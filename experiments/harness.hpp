@@ -4,7 +4,8 @@
 // Contract
 // - `machine()` describes where and how the numbers were made: CPU model, core count, total
 //   memory, compiler and flags of this build, git revision of the source tree (with -dirty
-//   when it has uncommitted changes), UTC date. Every CSV row and every JSON output carries it.
+//   when it has uncommitted changes outside the harness's own outputs in papers/emm2013:
+//   results/, figures/, REPRODUCTION.md), UTC date. Every CSV row and every JSON output carries it.
 // - `read_paper_table` and `read_settings` read papers/emm2013/table1.csv and settings.json;
 //   a file that cannot be read or does not have the documented shape throws std::runtime_error
 //   naming the file and the place.
