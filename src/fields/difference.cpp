@@ -1,6 +1,7 @@
 #include "src/fields/difference.hpp"
 
 #include "algebra/numeric/rounding.hpp"
+#include "certify/ladder/line_roots.hpp"
 #include "src/fields/implicit.hpp"
 
 #include <algorithm>
@@ -68,6 +69,16 @@ BoxEnclosure DifferencesOnBox::operator()(int site_a, int site_b) {
 }
 
 bool tied_on_line(const Field& a, const Field& b, int fixed_axis, double c) {
+    if (a.polynomial_patches() && b.polynomial_patches()) {
+        // Explicit fields: the exact difference restricted to the line (c is a double, so
+        // exactly rational) is the zero polynomial.
+        const Polynomial &pa = a.exact(), &pb = b.exact();
+        if (pa.nvars() != 2 || pb.nvars() != 2)
+            return false;
+        const Rational rc = Rational::from_double(c);
+        return (restrict_to_line(pa, fixed_axis, rc) - restrict_to_line(pb, fixed_axis, rc))
+            .is_zero();
+    }
     const auto* ia = dynamic_cast<const ImplicitField*>(&a);
     const auto* ib = dynamic_cast<const ImplicitField*>(&b);
     return ia && ib && ia->mirror_of(*ib, fixed_axis, c);

@@ -16,8 +16,9 @@
 //   A segment on which D vanishes identically (tied_on_line) is one cluster [0, 1], found
 //   without bisection.
 // - `tied_on_line(a, b, fixed_axis, c)`: D = 0 on the whole line {x_fixed = c}, proved
-//   exactly (two implicit fields, mirror images about it: ImplicitField::mirror_of). False
-//   when not proved (explicit fields: their exact bisector decides that elsewhere).
+//   exactly: two implicit fields, mirror images about it (ImplicitField::mirror_of), or two
+//   explicit fields whose exact difference restricted to the line is the zero polynomial
+//   (over Q: c is a double). False when not proved.
 //   `tied_at(a, b, x, y)`: D = 0 at the point, proved the same way (a zero exactly at a
 //   segment's end: difference_roots reports it as one cluster at once).
 // - `difference_value(a, b, x, y)`: an enclosure of D at a point.

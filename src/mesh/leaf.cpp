@@ -262,6 +262,41 @@ Sign sign_off_tied_side(const Field& a, const Field& b, const Box& box, const Bo
     return Sign::unknown;
 }
 
+// The same for two explicit fields, from their patch difference d over the box: a side on
+// which every Bernstein coefficient of d encloses 0 (the restriction to a side is that row of
+// the grid, so D may vanish on the whole side), D proved to vanish identically on the side's
+// line (tied_on_line: the exact polynomials restricted to it), and the partial derivative
+// across the side of certain sign over the box. Curved explicit fields mirrored about a split
+// line or the domain's boundary (l_4 sites, polynomial fields): without it every box along
+// the line failed its side's root isolation (a zero on the whole side) down to eps.
+Sign sign_off_tied_side(const Field& a, const Field& b, const Box& box, const Patch& d) {
+    for (int fa = 0; fa < 2; ++fa)
+        for (int end = 0; end < 2; ++end) {
+            // That row in place (no patch built: this runs on every leaf's explicit pairs),
+            // corners first (most sides of most boxes are far from any zero of D).
+            const int n_fixed = d.deg[std::size_t(fa)], n_free = d.deg[std::size_t(1 - fa)];
+            const int i_fixed = end ? n_fixed : 0;
+            auto coef = [&](int t) {
+                return fa == 0 ? d.at(i_fixed, t) : d.at(t, i_fixed);
+            };
+            bool vanishes = std::fabs(coef(0)) <= d.rad && std::fabs(coef(n_free)) <= d.rad;
+            for (int t = 1; t < n_free && vanishes; ++t)
+                vanishes = std::fabs(coef(t)) <= d.rad;
+            if (!vanishes)
+                continue;
+            const Interval g = bounds(derivative(d, fa, box.width(fa)));
+            if (!(g.lo > 0 || g.hi < 0))
+                continue;
+            const double c = end ? box.hi[std::size_t(fa)] : box.lo[std::size_t(fa)];
+            if (!tied_on_line(a, b, fa, c))
+                continue;
+            const int gs = g.lo > 0 ? 1 : -1;
+            const int s = end ? -gs : gs;
+            return s > 0 ? Sign::positive : Sign::negative;
+        }
+    return Sign::unknown;
+}
+
 // Whether field d lies above the lower envelope of `others` on the whole closed box, shown
 // on sub-boxes that each have one field certainly below d (their double patches' difference
 // of certain sign). That is the dominance test by the envelope, not by one field: a field
@@ -342,6 +377,11 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields,
             }
             diff[i][j] = sub(*patches[i], *patches[j]);
             sgn[i][j] = sign(diff[i][j]);
+            if (sgn[i][j] == Sign::unknown) {
+                sgn[i][j] = sign_off_tied_side(field(i), field(j), box, diff[i][j]);
+                if (sgn[i][j] != Sign::unknown && out.side_tie[0] < 0)
+                    out.side_tie = {fields[i], fields[j]};
+            }
             if (sgn[i][j] == Sign::unknown && on_ladder(i, j) && precision_may_decide(diff[i][j]))
                 sgn[i][j] =
                     ladder_sign(exact_bisector(i, j), box, -1, ladder->options, *ladder->counts);

@@ -232,13 +232,15 @@ std::array<int, 2> tie_across(const Segment& s, const std::vector<LeafMesh>& lea
                               const FieldSet& fs) {
     if (s.leaf_lo < 0 || s.leaf_hi < 0)
         return {-1, -1};
-    // Only a pair with an implicit field can be tied (needs_enclosures below): most segments
-    // have none, and are done before any sorting.
-    bool implicit = false;
+    // A pair with an implicit field, or one that a leaf told apart off a tied side
+    // (LeafMesh::side_tie: explicit fields, whose leaves drop the larger field there too):
+    // most segments have neither, and are done before any sorting.
+    bool candidate = leaves[std::size_t(s.leaf_lo)].side_tie[0] >= 0 ||
+                     leaves[std::size_t(s.leaf_hi)].side_tie[0] >= 0;
     for (const int li : {s.leaf_lo, s.leaf_hi})
         for (const int site : leaves[std::size_t(li)].fields)
-            implicit = implicit || !fs.fields[std::size_t(site)]->polynomial_patches();
-    if (!implicit)
+            candidate = candidate || !fs.fields[std::size_t(site)]->polynomial_patches();
+    if (!candidate)
         return {-1, -1};
     const Sites L = sorted(leaves[std::size_t(s.leaf_lo)].fields),
                 R = sorted(leaves[std::size_t(s.leaf_hi)].fields);
@@ -248,8 +250,6 @@ std::array<int, 2> tie_across(const Segment& s, const std::vector<LeafMesh>& lea
     if (only_l.size() != 1 || only_r.size() != 1)
         return {-1, -1};
     const Field &a = *fs.fields[std::size_t(only_l[0])], &b = *fs.fields[std::size_t(only_r[0])];
-    if (!needs_enclosures(a, b))
-        return {-1, -1};
     const double u = 0.5 * (s.lo + s.hi);
     const Interval v = s.fixed_axis == 0 ? difference_value(a, b, s.c, u)
                                          : difference_value(a, b, u, s.c);

@@ -43,7 +43,7 @@ struct Segment {
     SmallVector<int, 2> labels;               ///< site of each piece: cuts.size() + 1
     bool certified = true;
     bool on_ladder = false; ///< certified by the ladder after the doubles failed
-    /// A bisector along the segment (two implicit fields tied on its whole line, proved:
+    /// A bisector along the segment (two fields tied on its whole line, proved:
     /// tied_on_line): tie[0] is minimal in the low leaf, tie[1] in the high one, and each
     /// leaf dropped the other as dominated off the side (leaf.cpp). `labels` are the low
     /// leaf's view; the high leaf reads tie[1] for tie[0] (tie_view). Set only when the tie
