@@ -1119,6 +1119,28 @@ bool mesh_leaf(const LeafMesh& leaf, int li, const SegmentMap& sm, const FieldSe
         out.vertex =
             Vertex{*v, sites, leaf.ball_vertex ? Certificate::ball : Certificate::interval};
     }
+    // A cut of a tied segment of which this is the low leaf (segments.hpp, Segment::tie: its
+    // low view here) between tie[0] and a third field c is a vertex of tie[0], tie[1] and c:
+    // on the line f_tie[0] = f_tie[1] exactly, and the cut encloses the one zero of
+    // f_tie[0] - f_c there (isolated, certified envelope). Reported once, from this leaf; a
+    // leaf holds one vertex, so a second one (or one besides the leaf's own) fails the leaf.
+    for (const auto& side : sm.sides[std::size_t(li)])
+        for (int si : side) {
+            const Segment& s = sm.segments[std::size_t(si)];
+            if (s.tie[0] < 0 || s.leaf_lo != li)
+                continue;
+            for (std::size_t k = 0; k < s.cuts.size(); ++k) {
+                const std::array<int, 2>& p = s.pairs[k];
+                if (p[0] != s.tie[0] && p[1] != s.tie[0])
+                    continue;
+                if (out.vertex)
+                    return false;
+                std::vector<int> sites{s.tie[0], s.tie[1], p[0] == s.tie[0] ? p[1] : p[0]};
+                std::sort(sites.begin(), sites.end());
+                const Point2 q = s.fixed_axis == 0 ? Point2{s.c, s.cuts[k]} : Point2{s.cuts[k], s.c};
+                out.vertex = Vertex{q, sites, Certificate::interval};
+            }
+        }
     return true;
 }
 

@@ -266,8 +266,14 @@ void tie_view(SegmentMap& sm, int li) {
             Segment& s = sm.segments[std::size_t(si)];
             if (s.tie[0] < 0 || s.leaf_hi != li)
                 continue;
+            auto swap = [&](int l) { return l == s.tie[0] ? s.tie[1] : l == s.tie[1] ? s.tie[0] : l; };
             for (int& l : s.labels)
-                l = l == s.tie[0] ? s.tie[1] : l == s.tie[1] ? s.tie[0] : l;
+                l = swap(l);
+            for (std::array<int, 2>& p : s.pairs) {
+                p = {swap(p[0]), swap(p[1])};
+                if (p[0] > p[1])
+                    std::swap(p[0], p[1]);
+            }
         }
 }
 
@@ -286,7 +292,11 @@ void compute_envelope(Segment& s, const std::vector<LeafMesh>& leaves, const Fie
     envelope_of(s, f, leaves, fs, ladder);
     if (tie[0] < 0 || std::find(s.labels.begin(), s.labels.end(), tie[0]) == s.labels.end())
         return; // no tie, or a common field lower on the whole segment: one view for both
-    if (s.certified && s.labels.size() == 1)
+    // With cuts: vertices of a, b and a third field on the line (mesh_leaf reports them),
+    // for explicit pairs; implicit ones are left to their leaves' Apollonius rung.
+    const bool explicit_pair = fs.fields[std::size_t(tie[0])]->polynomial_patches() &&
+                               fs.fields[std::size_t(tie[1])]->polynomial_patches();
+    if (s.certified && (s.labels.size() == 1 || explicit_pair))
         s.tie = tie;
     else
         s.certified = false; // a vertex of a, b and a third field on the line: not here

@@ -45,9 +45,12 @@ struct Segment {
     bool on_ladder = false; ///< certified by the ladder after the doubles failed
     /// A bisector along the segment (two fields tied on its whole line, proved:
     /// tied_on_line): tie[0] is minimal in the low leaf, tie[1] in the high one, and each
-    /// leaf dropped the other as dominated off the side (leaf.cpp). `labels` are the low
-    /// leaf's view; the high leaf reads tie[1] for tie[0] (tie_view). Set only when the tie
-    /// is the whole envelope (one piece, certified); {-1, -1} otherwise.
+    /// leaf dropped the other as dominated off the side (leaf.cpp). `labels` and `pairs` are
+    /// the low leaf's view; the high leaf reads tie[1] for tie[0] (tie_view). The pieces
+    /// labelled tie[0] are the edge of the pair (tie_arcs); a cut of tie[0] and a third field
+    /// c is a vertex of the three (their zero on the line: that of f_tie[0] - f_c, isolated;
+    /// mesh_leaf reports it from the low leaf). Set only for a certified envelope; {-1, -1}
+    /// otherwise.
     std::array<int, 2> tie{-1, -1};
 };
 
@@ -67,7 +70,7 @@ void compute_envelope(Segment& s, const std::vector<LeafMesh>& leaves, const Fie
 void tie_view(SegmentMap& segments, int li);
 
 /// The Voronoi edges along the tied segments of which leaf `li` is the low leaf (once per
-/// segment), appended to `arcs` (faces.hpp's ArcPolyline: sites ascending, two points).
+/// segment: its pieces labelled tie[0]), appended to `arcs` (faces.hpp's ArcPolyline: sites ascending, two points).
 template <class Arcs> void tie_arcs(const SegmentMap& segments, int li, Arcs& arcs) {
     for (const auto& side : segments.sides[std::size_t(li)])
         for (int si : side) {
@@ -77,8 +80,12 @@ template <class Arcs> void tie_arcs(const SegmentMap& segments, int li, Arcs& ar
             auto point = [&](double u) -> Point2 {
                 return s.fixed_axis == 0 ? Point2{s.c, u} : Point2{u, s.c};
             };
-            arcs.push_back({{std::min(s.tie[0], s.tie[1]), std::max(s.tie[0], s.tie[1])},
-                            {point(s.lo), point(s.hi)}});
+            for (std::size_t k = 0; k < s.labels.size(); ++k)
+                if (s.labels[k] == s.tie[0])
+                    arcs.push_back(
+                        {{std::min(s.tie[0], s.tie[1]), std::max(s.tie[0], s.tie[1])},
+                         {point(k == 0 ? s.lo : s.cuts[k - 1]),
+                          point(k + 1 == s.labels.size() ? s.hi : s.cuts[k])}});
         }
 }
 
