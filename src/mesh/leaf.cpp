@@ -268,7 +268,8 @@ Sign sign_off_tied_side(const Field& a, const Field& b, const Box& box, const Bo
 // line (tied_on_line: the exact polynomials restricted to it), and the partial derivative
 // across the side of certain sign over the box. Curved explicit fields mirrored about a split
 // line or the domain's boundary (l_4 sites, polynomial fields): without it every box along
-// the line failed its side's root isolation (a zero on the whole side) down to eps.
+// the line failed its side's root isolation (a zero on the whole side) down to eps. Curved
+// bisectors only (an exact difference of total degree 2 or more).
 Sign sign_off_tied_side(const Field& a, const Field& b, const Box& box, const Patch& d) {
     for (int fa = 0; fa < 2; ++fa)
         for (int end = 0; end < 2; ++end) {
@@ -286,6 +287,11 @@ Sign sign_off_tied_side(const Field& a, const Field& b, const Box& box, const Pa
                 continue;
             const Interval g = bounds(derivative(d, fa, box.width(fa)));
             if (!(g.lo > 0 || g.hi < 0))
+                continue;
+            // A linear bisector (one linear family: points, power sites, ...) is left to the
+            // exact leaves, which mesh ties along their sides themselves (degenerate.cpp).
+            const Polynomial e = a.exact() - b.exact();
+            if (fmpq_mpoly_total_degree_si(e.get(), e.ctx()) <= 1)
                 continue;
             const double c = end ? box.hi[std::size_t(fa)] : box.lo[std::size_t(fa)];
             if (!tied_on_line(a, b, fa, c))
@@ -362,6 +368,7 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields,
     Table<BoxEnclosure> enc(k0, BoxEnclosure{});
     Table<Sign> sgn(k0, Sign::unknown);
     DifferencesOnBox dob(fs, box);
+    SmallVector<std::array<std::size_t, 3>, 2> explicit_ties; // i, j, the Sign off the side
     for (std::size_t i = 0; i < k0; ++i)
         for (std::size_t j = i + 1; j < k0; ++j) {
             if (by_enclosures(i, j)) {
@@ -378,14 +385,26 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields,
             diff[i][j] = sub(*patches[i], *patches[j]);
             sgn[i][j] = sign(diff[i][j]);
             if (sgn[i][j] == Sign::unknown) {
-                sgn[i][j] = sign_off_tied_side(field(i), field(j), box, diff[i][j]);
-                if (sgn[i][j] != Sign::unknown && out.side_tie[0] < 0)
-                    out.side_tie = {fields[i], fields[j]};
+                const Sign t = sign_off_tied_side(field(i), field(j), box, diff[i][j]);
+                if (t != Sign::unknown) {
+                    explicit_ties.push_back({i, j, std::size_t(t)});
+                    continue; // D = 0 on a side: no strict sign for the ladder to find
+                }
             }
             if (sgn[i][j] == Sign::unknown && on_ladder(i, j) && precision_may_decide(diff[i][j]))
                 sgn[i][j] =
                     ladder_sign(exact_bisector(i, j), box, -1, ladder->options, *ladder->counts);
         }
+    // One pair of explicit fields tied along a side is told apart off it. Two or more (two
+    // pairs mirrored about one line, their four fields equal at a point of it) are left as
+    // they were: the segment's envelope takes one tie only, and the leaves at the size limit
+    // search the degenerate vertex exactly (faces.cpp).
+    if (explicit_ties.size() == 1) {
+        const auto [i, j, t] = explicit_ties[0];
+        sgn[i][j] = Sign(t);
+        if (out.side_tie[0] < 0)
+            out.side_tie = {fields[i], fields[j]};
+    }
     for (std::size_t i = 0; i < k0; ++i)
         for (std::size_t j = 0; j < k0; ++j) {
             if (i == j || !alive[i] || !alive[j])
