@@ -336,6 +336,24 @@ void envelope_of(Segment& s, const Sites& f, const std::vector<LeafMesh>& leaves
     SmallVector<Root, 8> roots;
     RootList rs;
     const IsolateOptions iso{0x1p-42, 0x1p-34};
+    // A curved bisector through an end of the segment (a leaf's corner: a degenerate conic's
+    // line through dyadic corners at every scale) gives a root enclosure touching that end,
+    // which no cut inside the segment describes: a cut there labels a piece of width ~1e-12
+    // by the wrong field, the leaf's star pinches, and boxes split on to min_box along the
+    // whole curve. Where the exact difference vanishes at the end, an isolated root touching
+    // it is that end itself: the cells change exactly there (the star takes the corner as a
+    // transition), and the segment's labels stand. Linear pairs are left as they are: the
+    // exact leaves decide their corners themselves (degenerate.cpp).
+    auto root_is_end = [&](std::size_t i, std::size_t j, double t) {
+        const Polynomial e =
+            fs.fields[std::size_t(f[i])]->exact() - fs.fields[std::size_t(f[j])]->exact();
+        if (e.nvars() != 2 || fmpq_mpoly_total_degree_si(e.get(), e.ctx()) <= 1)
+            return false;
+        const Rational c = Rational::from_double(s.c),
+                       u = Rational::from_double(t == 0 ? s.lo : s.hi);
+        const Rational at[2] = {s.fixed_axis == 0 ? c : u, s.fixed_axis == 0 ? u : c};
+        return e.evaluate(at) == Rational(0);
+    };
     for (std::size_t i = 0; i < f.size(); ++i)
         for (std::size_t j = i + 1; j < f.size(); ++j) {
             if (patches) {
@@ -343,6 +361,25 @@ void envelope_of(Segment& s, const Sites& f, const std::vector<LeafMesh>& leaves
                 if (sign(d) == Sign::positive || sign(d) == Sign::negative)
                     continue;
                 isolate_roots(d, iso, rs);
+                // The enclosure holds no root but the end where the difference is monotone
+                // on it (the isolation calls a root at an end a cluster: no sign change
+                // certifies it there).
+                auto only_the_end = [&](const RootInterval& r) {
+                    if (!(r.lo == 0 || r.hi == 1) || (r.lo == 0 && r.hi == 1))
+                        return false;
+                    const double t = r.lo == 0 ? 0.0 : 1.0;
+                    if (!root_is_end(i, j, t))
+                        return false;
+                    Patch lo, hi;
+                    split(derivative(d, 0, s.hi - s.lo), 0, t == 0 ? r.hi : r.lo, lo, hi);
+                    const Sign g = sign(t == 0 ? lo : hi);
+                    return g == Sign::positive || g == Sign::negative;
+                };
+                std::size_t kept = 0;
+                for (const RootInterval& r : rs)
+                    if (!only_the_end(r))
+                        rs[kept++] = r;
+                rs.resize(kept);
             } else {
                 const std::vector<RootInterval> r =
                     difference_roots(*fs.fields[std::size_t(f[i])], *fs.fields[std::size_t(f[j])],
