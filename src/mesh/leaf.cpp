@@ -290,8 +290,7 @@ Sign sign_off_tied_side(const Field& a, const Field& b, const Box& box, const Pa
                 continue;
             // A linear bisector (one linear family: points, power sites, ...) is left to the
             // exact leaves, which mesh ties along their sides themselves (degenerate.cpp).
-            const Polynomial e = a.exact() - b.exact();
-            if (fmpq_mpoly_total_degree_si(e.get(), e.ctx()) <= 1)
+            if (!curved_bisector(a, b))
                 continue;
             const double c = end ? box.hi[std::size_t(fa)] : box.lo[std::size_t(fa)];
             if (!tied_on_line(a, b, fa, c))

@@ -345,14 +345,13 @@ void envelope_of(Segment& s, const Sites& f, const std::vector<LeafMesh>& leaves
     // transition), and the segment's labels stand. Linear pairs are left as they are: the
     // exact leaves decide their corners themselves (degenerate.cpp).
     auto root_is_end = [&](std::size_t i, std::size_t j, double t) {
-        const Polynomial e =
-            fs.fields[std::size_t(f[i])]->exact() - fs.fields[std::size_t(f[j])]->exact();
-        if (e.nvars() != 2 || fmpq_mpoly_total_degree_si(e.get(), e.ctx()) <= 1)
+        const Field &a = *fs.fields[std::size_t(f[i])], &b = *fs.fields[std::size_t(f[j])];
+        if (!curved_bisector(a, b))
             return false;
         const Rational c = Rational::from_double(s.c),
                        u = Rational::from_double(t == 0 ? s.lo : s.hi);
         const Rational at[2] = {s.fixed_axis == 0 ? c : u, s.fixed_axis == 0 ? u : c};
-        return e.evaluate(at) == Rational(0);
+        return a.exact().evaluate(at) == b.exact().evaluate(at);
     };
     for (std::size_t i = 0; i < f.size(); ++i)
         for (std::size_t j = i + 1; j < f.size(); ++j) {

@@ -86,6 +86,19 @@ int sampled_sign_changes(const std::function<long double(long double, long doubl
     return changes + (first != 0 && last != first);
 }
 
+// two_field_star_pinches of the scene's two fields on box b; where it says so, the sampled
+// difference D must change sign at least four times around b (checked).
+bool said_to_pinch(const algvor::FieldSet& fs, const algvor::Box& b,
+                   const std::function<long double(long double, long double)>& D) {
+    const bool p = algvor::two_field_star_pinches(b, *fs.fields[0], *fs.fields[1],
+                                                  fs.fields[0]->on_box(b), fs.fields[1]->on_box(b));
+    if (p) {
+        INFO("box " << b.lo[0] << " " << b.lo[1]);
+        CHECK(sampled_sign_changes(D, b.lo[0], b.hi[0], b.lo[1], b.hi[1]) >= 4);
+    }
+    return p;
+}
+
 } // namespace
 
 // The subdivision splits a two-field box at eps whose fallback star would pinch (faces.hpp:
@@ -116,14 +129,9 @@ TEST_CASE("two_field_star_pinches: four certain side crossings, against sampled 
             for (int j = 0; j < 64; ++j) {
                 const algvor::Box b{2, {-1.125 + i * h, -1.53125 + j * h, 0},
                                     {-1.125 + (i + 1) * h, -1.53125 + (j + 1) * h, 0}};
-                const bool p = algvor::two_field_star_pinches(
-                    b, *fs.fields[0], *fs.fields[1], fs.fields[0]->on_box(b),
-                    fs.fields[1]->on_box(b));
-                if (!p)
+                if (!said_to_pinch(fs, b, D))
                     continue;
                 ++said;
-                INFO("box " << b.lo[0] << " " << b.lo[1]);
-                CHECK(sampled_sign_changes(D, b.lo[0], b.hi[0], b.lo[1], b.hi[1]) >= 4);
                 neck_said = neck_said || (b.lo[0] < neck[0] && neck[0] < b.hi[0] &&
                                           b.lo[1] < neck[1] && neck[1] < b.hi[1]);
             }
@@ -156,14 +164,9 @@ TEST_CASE("two_field_star_pinches: four certain side crossings, against sampled 
                 // Shifted by a third of a box in x: the diagonal crosses open sides.
                 const double x0 = t + (i - 0.5 + 1.0 / 3) * h, y0 = t + (j - 0.5) * h;
                 const algvor::Box b{2, {x0, y0, 0}, {x0 + h, y0 + h, 0}};
-                const bool p = algvor::two_field_star_pinches(
-                    b, *fs.fields[0], *fs.fields[1], fs.fields[0]->on_box(b),
-                    fs.fields[1]->on_box(b));
-                if (!p)
+                if (!said_to_pinch(fs, b, D))
                     continue;
                 ++said;
-                INFO("box " << b.lo[0] << " " << b.lo[1]);
-                CHECK(sampled_sign_changes(D, b.lo[0], b.hi[0], b.lo[1], b.hi[1]) >= 4);
                 node_said = node_said || (i == 0 && j == 0);
             }
         INFO("boxes said to pinch: " << said);
