@@ -1,7 +1,7 @@
 // The `algvor` command line (FORMATS.md, "Command line").
 //
 //   algvor diagram SCENE.json [-o OUT.geojson] [--svg OUT.svg] [--svg-boxes] [--eps E]
-//                  [--max-box S] [--threads N] [--paper] [--quiet]
+//                  [--max-box S] [--threads N] [--paper] [--no-escalation] [--quiet]
 //   algvor random --type T --n N --seed S [--domain XMIN XMAX YMIN YMAX] [-o OUT.json]
 //   algvor verify SCENE.json DIAGRAM.geojson [--samples K] [--seed S]
 //   algvor demo | --version | --help
@@ -40,7 +40,8 @@ namespace {
 
 const char* const usage_text =
     "usage: algvor diagram SCENE.json [-o OUT.geojson] [--svg OUT.svg] [--svg-boxes]\n"
-    "                      [--eps E] [--max-box S] [--threads N] [--paper] [--quiet]\n"
+    "                      [--eps E] [--max-box S] [--threads N] [--paper]\n"
+    "                      [--no-escalation] [--quiet]\n"
     "       algvor random --type T --n N --seed S [--domain XMIN XMAX YMIN YMAX] [-o OUT]\n"
     "       algvor verify SCENE.json DIAGRAM.geojson [--samples K] [--seed S]\n"
     "       algvor demo        certified bounds, splits and root isolation on a box\n"
@@ -184,6 +185,8 @@ int run_diagram(Args& a) {
             opt.threads = int(std::min(integer_at_least(s, a.value(s), 1), 4096L));
         else if (s == "--paper")
             opt.paper = true;
+        else if (s == "--no-escalation") // doubles only: for measuring what the ladder costs
+            opt.escalate = false;
         else if (s == "--quiet")
             quiet = true;
         else if (s.size() > 1 && s[0] == '-')
