@@ -32,8 +32,13 @@ double seconds_since(std::chrono::steady_clock::time_point t) {
 // sites (exact leaves find those too, where doubles could not separate nearby vertices) is
 // an ordinary vertex, whose certificate FORMATS.md takes from interval or ball arithmetic:
 // its two bisectors with the first site are lines (one linear family), and their unique
-// intersection is proved on Arb balls (certify/ladder/ball_vertex.hpp).
-Certificate incidence_certificate(const FieldSet& fs, const std::vector<int>& sites) {
+// intersection is proved on Arb balls (certify/ladder/ball_vertex.hpp; *on_balls set).
+// Three sites of curved bisectors come from fallback leaves only, proved simple there in
+// exact rationals (faces.cpp, exact_common_point: a nonzero Jacobian), a proof stronger than
+// the balls': `ball` too, the certificate of a three-site vertex above the double level.
+Certificate incidence_certificate(const FieldSet& fs, const std::vector<int>& sites,
+                                  bool* on_balls) {
+    *on_balls = false;
     if (sites.size() >= 4)
         return Certificate::exact;
     std::array<Rational, 3> line[2];
@@ -46,10 +51,11 @@ Certificate incidence_certificate(const FieldSet& fs, const std::vector<int>& si
         for (int j = 0; j <= q.deg[1]; ++j)
             for (int i = 0; i <= q.deg[0]; ++i)
                 if (i + j >= 2 && q.at(i, j).sign() != 0)
-                    return Certificate::exact; // not a line: no ball proof here
+                    return Certificate::ball; // not a line: proved simple exactly (above)
         line[k] = {q.at(1, 0), q.at(0, 1), q.at(0, 0)};
     }
-    return ball_line_intersection(line[0], line[1]) ? Certificate::ball : Certificate::exact;
+    *on_balls = ball_line_intersection(line[0], line[1]).has_value();
+    return *on_balls ? Certificate::ball : Certificate::exact;
 }
 // The diagram of a scene whose sites are in canonical order (compute_diagram below); its
 // site indices are those of that order.
@@ -254,8 +260,9 @@ Diagram compute_in_order(const Scene& scene, const DiagramOptions& opt) {
             std::sort(m.sites.begin(), m.sites.end());
             m.sites.erase(std::unique(m.sites.begin(), m.sites.end()), m.sites.end());
             if (m.inside && m.sites.size() >= 3) {
-                const Certificate c = incidence_certificate(fs, m.sites);
-                ball_vertices += c == Certificate::ball;
+                bool on_balls = false;
+                const Certificate c = incidence_certificate(fs, m.sites, &on_balls);
+                ball_vertices += on_balls;
                 d.vertices.push_back({m.p, m.sites, c});
                 degenerate_keys.push_back(k);
                 if (m.sites.size() >= 4)

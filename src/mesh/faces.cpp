@@ -171,37 +171,80 @@ void refine(const FieldSet& fs, int a, int b, const LeafPair& lp, BisectorDeriva
 
 // A fallback leaf's candidate degenerate vertex: the simplest rational point of the closed
 // box (in each coordinate the fraction of least denominator in [lo, hi]), which is where a
-// symmetric configuration, or one built from rational inputs, has its vertex. It is proved
+// symmetric configuration, or one built from rational inputs, has its vertex, then the box's
+// four corners (dyadic: a vertex on the split lines, where the leaf analysis refuses the
+// bisectors' zeros at the corner and the box goes down to the size limit). It is proved
 // when, evaluated exactly, four or more of the leaf's fields take there the least value of
 // all of them (fields outside the leaf's are dominated on the box, hence larger there).
-// Explicit fields only: an implicit field's value is a root, not a polynomial value.
-std::optional<ExactIncidence> exact_common_point(const LeafMesh& leaf, const FieldSet& fs) {
-    if (leaf.fields.size() < 4)
+// Three least fields make a simple vertex when the Jacobian of (f_a - f_b, f_a - f_c) is
+// nonzero there, exactly: the map is then a local diffeomorphism at the point, so each of
+// the three cells reaches it and it is the only common zero nearby (`simple` set; an
+// ordinary vertex, whose certificate compute.cpp takes as `ball`, FORMATS reserving `exact`
+// for four or more sites). Explicit fields only: an implicit field's value is a root, not a
+// polynomial value. `three`: whether three least fields are asked for too (after the
+// searches for four, below: a leaf of four or more fields tries those first).
+bool nonzero_jacobian(const Polynomial& d1, const Polynomial& d2, const Rational* q) {
+    Polynomial p[2][2];
+    const Polynomial* d[2] = {&d1, &d2};
+    for (int i = 0; i < 2; ++i)
+        for (int v = 0; v < 2; ++v)
+            fmpq_mpoly_derivative(p[i][v].get(), d[i]->get(), v, d[i]->ctx());
+    const Rational det = p[0][0].evaluate(q) * p[1][1].evaluate(q) -
+                         p[0][1].evaluate(q) * p[1][0].evaluate(q);
+    return det.sign() != 0;
+}
+
+std::optional<ExactIncidence> exact_common_point(const LeafMesh& leaf, const FieldSet& fs,
+                                                 bool three, bool& simple) {
+    simple = false;
+    if (leaf.fields.size() < (three ? 3u : 4u))
         return std::nullopt;
     for (int site : leaf.fields)
         if (fs.fields[std::size_t(site)]->exact().nvars() != 2)
             return std::nullopt;
-    Rational q[2];
+    Rational lo[2], hi[2], simplest[2];
     for (int k = 0; k < 2; ++k) {
-        const Rational lo = Rational::from_double(leaf.box.lo[std::size_t(k)]),
-                       hi = Rational::from_double(leaf.box.hi[std::size_t(k)]);
-        fmpq_simplest_between(q[k].get(), lo.get(), hi.get());
+        lo[k] = Rational::from_double(leaf.box.lo[std::size_t(k)]);
+        hi[k] = Rational::from_double(leaf.box.hi[std::size_t(k)]);
+        fmpq_simplest_between(simplest[k].get(), lo[k].get(), hi[k].get());
     }
+    const std::array<std::array<const Rational*, 2>, 5> candidates{{{&simplest[0], &simplest[1]},
+                                                                     {&lo[0], &lo[1]},
+                                                                     {&hi[0], &lo[1]},
+                                                                     {&lo[0], &hi[1]},
+                                                                     {&hi[0], &hi[1]}}};
     std::vector<Rational> v;
-    for (int site : leaf.fields)
-        v.push_back(fs.fields[std::size_t(site)]->exact().evaluate(q));
-    const Rational least = *std::min_element(v.begin(), v.end());
-    ExactIncidence e{q[0], q[1], {0, 0}, {}};
-    for (std::size_t i = 0; i < v.size(); ++i)
-        if (v[i] == least)
-            e.sites.push_back(leaf.fields[i]);
-    if (e.sites.size() < 4) // three sites: an ordinary vertex, not proved simple here
-        return std::nullopt;
-    std::sort(e.sites.begin(), e.sites.end());
-    // The double the star and the output use: exact for dyadic points (symmetric scenes about
-    // dyadic centres), else the one just below (within an ulp).
-    e.p = {q[0].to_double_down(), q[1].to_double_down()};
-    return e;
+    for (std::size_t c = 0; c < candidates.size(); ++c) {
+        const Rational q[2] = {*candidates[c][0], *candidates[c][1]};
+        if (c > 0 && q[0] == simplest[0] && q[1] == simplest[1])
+            continue; // the simplest point was a corner
+        v.clear();
+        for (int site : leaf.fields)
+            v.push_back(fs.fields[std::size_t(site)]->exact().evaluate(q));
+        const Rational least = *std::min_element(v.begin(), v.end());
+        ExactIncidence e{q[0], q[1], {0, 0}, {}};
+        std::vector<std::size_t> at;
+        for (std::size_t i = 0; i < v.size(); ++i)
+            if (v[i] == least) {
+                e.sites.push_back(leaf.fields[i]);
+                at.push_back(i);
+            }
+        if (e.sites.size() < (three ? 3u : 4u))
+            continue;
+        if (e.sites.size() == 3) {
+            const Polynomial& fa = fs.fields[std::size_t(e.sites[0])]->exact();
+            if (!nonzero_jacobian(fa - fs.fields[std::size_t(e.sites[1])]->exact(),
+                                  fa - fs.fields[std::size_t(e.sites[2])]->exact(), q))
+                continue; // not proved simple here
+            simple = true;
+        }
+        std::sort(e.sites.begin(), e.sites.end());
+        // The double the star and the output use: exact for dyadic points (symmetric scenes
+        // about dyadic centres, corners), else the one just below (within an ulp).
+        e.p = {q[0].to_double_down(), q[1].to_double_down()};
+        return e;
+    }
+    return std::nullopt;
 }
 
 // The exact polynomials of the leaf's fields and its closed box in rationals, for the
@@ -796,14 +839,21 @@ bool mesh_leaf(const LeafMesh& leaf, int li, const SegmentMap& sm, const FieldSe
     if (leaf.fallback) {
         // Star from the centre, or from the exact vertex where one is proved inside the leaf:
         // tiles the leaf whatever its boundary says.
+        bool simple = false;
         std::optional<ExactIncidence> ex =
-            exact_vertices ? exact_common_point(leaf, fs) : std::nullopt;
+            exact_vertices ? exact_common_point(leaf, fs, false, simple) : std::nullopt;
         if (exact_vertices && leaf.fields.size() >= 4)
             ++out.exact_searches;
         if (!ex && exact_vertices && leaf.fields.size() >= 4) {
             ExactIncidence a;
             if (algebraic_common_point(leaf, fs, a))
                 ex = std::move(a);
+        }
+        // No degenerate vertex: a simple one of three fields at the simplest point or a corner.
+        if (!ex && exact_vertices) {
+            ex = exact_common_point(leaf, fs, true, simple);
+            if (simple && leaf.fields.size() < 4)
+                ++out.exact_searches; // (counted above for four or more)
         }
         // Circle sites: every Apollonius vertex of four or more proved in the closed leaf
         // (the star is drawn from the first); the others are incidences too.
