@@ -355,6 +355,54 @@ TEST_CASE("cli: verify checks diagrams of implicit scenes", "[cli][pipeline]") {
     CHECK(m.out.empty());
 }
 
+TEST_CASE("cli: --no-escalation leaves to doubles what they cannot prove; listed on stderr",
+          "[cli][pipeline]") {
+    // A 4 x 4 grid of points: its 9 vertices are four-site ones on the split lines, which the
+    // double level cannot prove (the exact rung does: pipeline.degenerate_test). Without the
+    // ladder they are `unresolved`, each listed on standard error and counted in the stats.
+    TempDir dir;
+    std::string sites;
+    for (int i = 0; i < 4; ++i)
+        for (int j = 0; j < 4; ++j)
+            sites += std::string(sites.empty() ? "" : ", ") + R"({"type": "point", "p": [)" +
+                     std::to_string(i) + ", " + std::to_string(j) + "]}";
+    const std::string scene = dir.file(
+        "grid.json",
+        R"({"domain": [-0.5, 3.5, -0.5, 3.5], "eps": 0.01, "max_box": 0.5, "sites": [)" + sites +
+            "]}");
+    auto listed = [](const Run& r) {
+        long n = 0;
+        for (const std::string& l : r.err_lines())
+            n += l.rfind("algvor: unresolved vertex at (", 0) == 0;
+        return n;
+    };
+    auto unresolved = [](const nlohmann::json& j) {
+        long n = 0;
+        for (const auto& f : j["features"])
+            n += f["properties"]["kind"] == "vertex" &&
+                 f["properties"]["certificate"] == "unresolved";
+        return n;
+    };
+    const std::string on = dir.at("on.geojson"), off = dir.at("off.geojson");
+    const Run a = algvor(dir, {"diagram", scene, "-o", on});
+    const Run b = algvor(dir, {"diagram", scene, "-o", off, "--no-escalation"});
+    INFO("stderr: " << a.err << "\n--no-escalation stderr: " << b.err);
+    REQUIRE(a.status == 0);
+    REQUIRE(b.status == 0);
+    const auto ja = nlohmann::json::parse(slurp(on)), jb = nlohmann::json::parse(slurp(off));
+    CHECK(ja["algvor"]["stats"]["unresolved"] == 0);
+    CHECK(listed(a) == 0);
+    CHECK(ja["algvor"]["stats"]["escalations"]["exact"].get<long>() > 0);
+    const long n = unresolved(jb);
+    CHECK(n > 0);
+    CHECK(jb["algvor"]["stats"]["unresolved"] == n);
+    CHECK(listed(b) == n);
+    CHECK(jb["algvor"]["stats"]["escalations"]["ball"] == 0);
+    CHECK(jb["algvor"]["stats"]["escalations"]["exact"] == 0);
+    // No cell is lost either way.
+    CHECK(algvor(dir, {"verify", scene, off, "--samples", "3000"}).status == 0);
+}
+
 TEST_CASE("cli: duplicate sites are warned about", "[cli][pipeline]") {
     TempDir dir;
     const std::string scene = dir.file("scene.json", R"({"domain": [-2, 2, -2, 2], "sites": [
