@@ -175,7 +175,8 @@ void refine(const FieldSet& fs, int a, int b, const LeafPair& lp, BisectorDeriva
 // four corners (dyadic: a vertex on the split lines, where the leaf analysis refuses the
 // bisectors' zeros at the corner and the box goes down to the size limit). It is proved
 // when, evaluated exactly, four or more of the leaf's fields take there the least value of
-// all of them (fields outside the leaf's are dominated on the box, hence larger there).
+// all of them (fields outside the leaf's are dominated on the box, hence larger there) and
+// their cells reach it (`reach`, below: a field tangent to another there is no site).
 // Three least fields make a simple vertex when the Jacobian of (f_a - f_b, f_a - f_c) is
 // nonzero there, exactly: the map is then a local diffeomorphism at the point, so each of
 // the three cells reaches it and it is the only common zero nearby (`simple` set; an
@@ -192,6 +193,110 @@ bool nonzero_jacobian(const Polynomial& d1, const Polynomial& d2, const Rational
     const Rational det = p[0][0].evaluate(q) * p[1][1].evaluate(q) -
                          p[0][1].evaluate(q) * p[1][0].evaluate(q);
     return det.sign() != 0;
+}
+
+// Which of the fields equal and least at q have cells that reach q, from their exact
+// gradients there (first order): the cell of d is {f_d < f_e for all e} near q, which holds
+// on an open cone of directions h when g_d lies outside the convex hull H of the other
+// gradients (a line separates them: (g_e - g_d) . h > 0 for all e, Gordan), and on none when
+// g_d lies inside H's interior (some e has (g_e - g_d) . h < 0 in every direction, uniformly).
+// On H's boundary (g_d equal to another gradient: a field tangent to another at q; or on an
+// edge of H) the first order does not tell: `reach` returns false, no claim (a field
+// f_a + |q - c|^2 at c, whose cell is empty, was listed as a site of the exact vertex).
+// The signs at the point come from `sgn` (-1, 0, 1; anything else: undecided, no claim):
+// exact values at a rational point, or AlgebraicPoint::sign.
+using PVec = std::array<Polynomial, 2>;
+
+Polynomial orient(const PVec& a, const PVec& b, const PVec& c) {
+    return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
+}
+
+template <class SignAt>
+bool reach(const std::vector<const Polynomial*>& F, const SignAt& sgn, std::vector<int>& out) {
+    bool decided = true;
+    auto sign = [&](const Polynomial& p) {
+        const int s = sgn(p);
+        if (s < -1 || s > 1)
+            decided = false;
+        return s;
+    };
+    auto same = [&](const PVec& a, const PVec& b) {
+        return sign(a[0] - b[0]) == 0 && sign(a[1] - b[1]) == 0;
+    };
+    auto before = [&](const PVec& a, const PVec& b) { // lexicographic order at the point
+        const int s = sign(a[0] - b[0]);
+        return s < 0 || (s == 0 && sign(a[1] - b[1]) < 0);
+    };
+    // The convex hull of `p` at the point: vertices counter-clockwise, no three collinear
+    // (Andrew's monotone chain; insertion sort, as a comparator must not fail midway).
+    auto hull = [&](std::vector<PVec> p) {
+        for (std::size_t i = 1; i < p.size(); ++i)
+            for (std::size_t j = i; j > 0 && before(p[j], p[j - 1]); --j)
+                std::swap(p[j], p[j - 1]);
+        std::vector<PVec> u;
+        for (PVec& x : p)
+            if (u.empty() || !same(u.back(), x))
+                u.push_back(std::move(x));
+        if (u.size() < 3)
+            return u;
+        std::vector<PVec> h(2 * u.size());
+        std::size_t k = 0;
+        for (std::size_t i = 0; i < u.size(); ++i) {
+            while (k >= 2 && sign(orient(h[k - 2], h[k - 1], u[i])) <= 0)
+                --k;
+            h[k++] = u[i];
+        }
+        for (std::size_t i = u.size() - 1, t = k + 1; i-- > 0;) {
+            while (k >= t && sign(orient(h[k - 2], h[k - 1], u[i])) <= 0)
+                --k;
+            h[k++] = u[i];
+        }
+        h.resize(k - 1);
+        return h;
+    };
+    std::vector<PVec> g(F.size());
+    for (std::size_t i = 0; i < F.size(); ++i)
+        for (int v = 0; v < 2; ++v)
+            fmpq_mpoly_derivative(g[i][std::size_t(v)].get(), F[i]->get(), v, F[i]->ctx());
+    out.assign(F.size(), 0);
+    for (std::size_t d = 0; d < F.size() && decided; ++d) {
+        std::vector<PVec> others;
+        for (std::size_t e = 0; e < F.size(); ++e)
+            if (e != d)
+                others.push_back(g[e]);
+        const std::vector<PVec> h = hull(std::move(others));
+        if (!decided)
+            break;
+        if (h.size() >= 3) {
+            int pos = 0, neg = 0;
+            for (std::size_t i = 0; i < h.size(); ++i) {
+                const int s = sign(orient(h[i], h[(i + 1) % h.size()], g[d]));
+                pos += s == 1;
+                neg += s == -1;
+            }
+            if (neg > 0)
+                out[d] = 1; // outside H
+            else if (pos == int(h.size()))
+                out[d] = 0; // inside H's interior
+            else
+                return false; // on its boundary
+        } else if (h.size() == 2) {
+            // On the closed segment: collinear, and between its ends in both coordinates.
+            auto between = [&](int c) {
+                const int s0 = sign(g[d][std::size_t(c)] - h[0][std::size_t(c)]),
+                          s1 = sign(g[d][std::size_t(c)] - h[1][std::size_t(c)]);
+                return s0 * s1 <= 0;
+            };
+            if (sign(orient(h[0], h[1], g[d])) == 0 && between(0) && between(1))
+                return false;
+            out[d] = 1;
+        } else {
+            if (!h.empty() && same(h[0], g[d]))
+                return false;
+            out[d] = 1;
+        }
+    }
+    return decided;
 }
 
 std::optional<ExactIncidence> exact_common_point(const LeafMesh& leaf, const FieldSet& fs,
@@ -222,13 +327,24 @@ std::optional<ExactIncidence> exact_common_point(const LeafMesh& leaf, const Fie
         for (int site : leaf.fields)
             v.push_back(fs.fields[std::size_t(site)]->exact().evaluate(q));
         const Rational least = *std::min_element(v.begin(), v.end());
-        ExactIncidence e{q[0], q[1], {0, 0}, {}};
-        std::vector<std::size_t> at;
+        std::vector<int> equal;
+        std::vector<const Polynomial*> F;
         for (std::size_t i = 0; i < v.size(); ++i)
             if (v[i] == least) {
-                e.sites.push_back(leaf.fields[i]);
-                at.push_back(i);
+                equal.push_back(leaf.fields[i]);
+                F.push_back(&fs.fields[std::size_t(leaf.fields[i])]->exact());
             }
+        if (equal.size() < 3)
+            continue;
+        // Only the fields whose cells reach the point are its sites.
+        std::vector<int> reaches;
+        auto at_q = [&](const Polynomial& P) { return P.evaluate(q).sign(); };
+        if (!reach(F, at_q, reaches))
+            continue; // a tangency there: not proved here
+        ExactIncidence e{q[0], q[1], {0, 0}, {}};
+        for (std::size_t i = 0; i < equal.size(); ++i)
+            if (reaches[i])
+                e.sites.push_back(equal[i]);
         if (e.sites.size() < (three ? 3u : 4u))
             continue;
         if (e.sites.size() == 3) {
@@ -324,9 +440,25 @@ bool algebraic_common_point(const LeafMesh& leaf, const FieldSet& fs, ExactIncid
                     four = true;
                     if (!least)
                         continue;
-                    std::sort(equal.begin(), equal.end());
+                    // Only the fields whose cells reach the point are its sites (above).
+                    std::vector<const Polynomial*> G;
+                    for (std::size_t j = 0; j < k; ++j)
+                        if (std::find(equal.begin(), equal.end(), leaf.fields[j]) != equal.end())
+                            G.push_back(&F[j]);
+                    std::vector<int> reaches;
+                    auto at_p = [&](const Polynomial& P) { return p.sign(P); };
+                    if (!reach(G, at_p, reaches))
+                        continue; // undecided at first order: no claim
+                    std::vector<int> sites;
+                    for (std::size_t j = 0, i = 0; j < k; ++j)
+                        if (std::find(equal.begin(), equal.end(), leaf.fields[j]) != equal.end())
+                            if (reaches[i++])
+                                sites.push_back(leaf.fields[j]);
+                    if (sites.size() < 4)
+                        continue; // a simple vertex of three: not this search's
+                    std::sort(sites.begin(), sites.end());
                     ExactIncidence e;
-                    e.sites = std::move(equal);
+                    e.sites = std::move(sites);
                     const std::array<double, 2> q = p.approx();
                     e.p = {q[0], q[1]};
                     if (p.c[0].m.degree() == 1 && p.c[1].m.degree() == 1) {

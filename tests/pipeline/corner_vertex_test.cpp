@@ -16,6 +16,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <string>
@@ -110,4 +111,48 @@ TEST_CASE("a three-site vertex of curved fields at a dyadic point off the centre
 TEST_CASE("the same vertex inside a leaf (control)", "[pipeline][degenerate][corner]") {
     check_corner_vertex(lp4_general, 0, 0, "[-2.1, 1.9, -1.7, 2.3]");
     check_corner_vertex(mixed, 0, 0, "[-2.1, 1.9, -1.7, 2.3]");
+}
+
+// A fourth field equal to the least at the point but tangent to one of them there: f_3 =
+// f_0 + |q - c|^2 >= f_0 everywhere (equal at c only), so its cell is empty and it is no site
+// of the vertex at c, though four fields are equal and least there. It was listed as one,
+// certificate `exact` (four equal fields at the simplest rational point, and at the
+// algebraic search's point). Now only fields whose cells reach the point are its sites
+// (exact gradients there, faces.cpp); the tangency leaves it undecided: no exact claim.
+TEST_CASE("a field tangent to the least at a degenerate point is no site of it",
+          "[pipeline][degenerate][corner]") {
+    struct Case {
+        const char* json;
+    };
+    const Case cases[] = {
+        // l_4 sites at (1, 0), (0, 1), (-1, 0): all 1 at 0; f_3 = f_0 + x^2 + y^2.
+        {R"~({"domain": [-2.1, 1.9, -1.7, 2.3], "sites": [
+            {"type": "lp", "exponent": 4, "p": [1, 0]}, {"type": "lp", "exponent": 4, "p": [0, 1]},
+            {"type": "lp", "exponent": 4, "p": [-1, 0]},
+            {"type": "polynomial", "f": "(x-1)^4 + y^4 + x^2 + y^2"}]})~"},
+        {R"~({"domain": [-2, 2, -2, 2], "sites": [
+            {"type": "lp", "exponent": 4, "p": [1, 0]}, {"type": "lp", "exponent": 4, "p": [0, 1]},
+            {"type": "lp", "exponent": 4, "p": [-1, 0]},
+            {"type": "polynomial", "f": "(x-1)^4 + y^4 + x^2 + y^2"}]})~"},
+        // Points at distance 5 from 0; f_3 = f_0 + 0.01 |q|^2.
+        {R"~({"domain": [-6.3, 5.7, -5.1, 6.9], "sites": [
+            {"type": "point", "p": [3, 4]}, {"type": "point", "p": [-3, 4]},
+            {"type": "point", "p": [0, -5]},
+            {"type": "polynomial", "f": "(x-3)^2 + (y-4)^2 + 0.01*(x^2 + y^2)"}]})~"},
+    };
+    for (const Case& c : cases) {
+        INFO(c.json);
+        const Scene s = algvor::parse_scene(c.json);
+        const Diagram d = algvor::compute_diagram(s, {});
+        CHECK(d.cells[3].area == 0);
+        for (const algvor::Vertex& v : d.vertices) {
+            INFO("vertex (" << v.p[0] << ", " << v.p[1] << "), " << v.sites.size() << " sites");
+            CHECK(std::find(v.sites.begin(), v.sites.end(), 3) == v.sites.end());
+            CHECK(v.certificate != algvor::Certificate::exact);
+            // The true vertex is 0, of sites 0, 1, 2.
+            CHECK(std::hypot(v.p[0], v.p[1]) <= d.eps);
+            CHECK(v.sites == std::vector<int>{0, 1, 2});
+        }
+        check_diagram_against_fields(s, d, 20000, test_seed(92));
+    }
 }
