@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <stdexcept>
 
 namespace algvor {
@@ -74,7 +75,46 @@ void set_from_intervals(Patch& out, const Interval* v) {
 PolynomialField::PolynomialField(Polynomial f) : f_(std::move(f)) {
     if (f_.nvars() != 2)
         throw std::invalid_argument("PolynomialField: a polynomial in x, y is needed");
-    const Grid<Rational> q = f_.dense(); // once: each conversion from FLINT costs
+    init(f_.dense(), nullptr); // once: each conversion from FLINT costs
+}
+
+PolynomialField::PolynomialField(Polynomial f, std::vector<double>& family_key)
+    : f_(std::move(f)) {
+    if (f_.nvars() != 2)
+        throw std::invalid_argument("PolynomialField: a polynomial in x, y is needed");
+    init(f_.dense(), &family_key);
+}
+
+void PolynomialField::init(const Grid<Rational>& q, std::vector<double>* family_key) {
+    {
+        // The affine part (its family is make_fields' to set), and the family's key.
+        AffinePart ap;
+        auto enclose = [&](int i, int j) -> Interval {
+            if (i > q.deg[0] || j > q.deg[1] || q.at(i, j).sign() == 0)
+                return {0, 0};
+            return {q.at(i, j).to_double_down(), q.at(i, j).to_double_up()};
+        };
+        ap.a = enclose(1, 0);
+        ap.b = enclose(0, 1);
+        ap.c = enclose(0, 0);
+        set_affine(ap);
+        if (family_key) {
+            family_key->clear();
+            for (int j = 0; j <= q.deg[1]; ++j)
+                for (int i = 0; i <= q.deg[0]; ++i) {
+                    const Rational& v = q.at(i, j);
+                    if (i + j < 2 || v.sign() == 0)
+                        continue;
+                    const double d = v.to_double_down();
+                    if (d != v.to_double_up()) {
+                        family_key->assign(1, std::numeric_limits<double>::quiet_NaN());
+                        i = q.deg[0], j = q.deg[1]; // done: no family
+                        continue;
+                    }
+                    family_key->insert(family_key->end(), {double(i), double(j), d});
+                }
+        }
+    }
     power_ = enclose_coefficients(q);
     // An l_p field (x - a)^p + (y - b)^p, p > 2: a and b from the coefficients of x^(p-1) and
     // y^(p-1), the form confirmed exactly. (p = 2, points, keeps the interval route.)
@@ -239,13 +279,23 @@ FieldSet make_fields(const Scene& scene, bool subtract_common) {
             common = Polynomial(2);
     }
     out.fields.reserve(scene.sites.size());
+    // Linear families: fields with the same terms of degree >= 2 (exact doubles), numbered
+    // in order of first appearance.
+    std::map<std::vector<double>, int> families;
+    std::vector<double> key;
     for (const Site& s : scene.sites) {
         if (is_implicit(s.type)) {
             out.fields.push_back(std::make_unique<ImplicitField>(s));
             continue;
         }
-        out.fields.push_back(
-            std::make_unique<PolynomialField>(out.subtracted_common ? s.field - common : s.field));
+        auto f = std::make_unique<PolynomialField>(
+            out.subtracted_common ? s.field - common : s.field, key);
+        if (key.size() != 1) { // {NaN}: a coefficient that is not a double
+            AffinePart ap = f->affine();
+            ap.family = families.emplace(key, int(families.size())).first->second;
+            f->set_affine(ap);
+        }
+        out.fields.push_back(std::move(f));
     }
     return out;
 }

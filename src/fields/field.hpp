@@ -27,6 +27,12 @@
 //   on_box instead of splitting its parent's (cheaper than a de Casteljau split, too).
 // - `make_fields` may subtract a polynomial that all fields share (for point sites |q|^2,
 //   leaving linear fields): the minimisation diagram is unchanged, the patches get cheaper.
+// - `Field::affine` (explicit fields from make_fields): f = Q + a x + b y + c, where Q, the
+//   terms of total degree >= 2, is shared exactly by every field of the same `family` (point,
+//   power and Moebius sites of equal v: their bisectors are lines), and a, b, c enclose the
+//   exact coefficients. Within a family f_i - f_j is the affine function of the enclosed
+//   differences, which the segment envelopes use in closed form (mesh/segments.cpp). Family
+//   -1: none known (implicit fields; Q with a coefficient that is not a double).
 #pragma once
 
 #include "algebra/bernstein/patch.hpp"
@@ -38,6 +44,12 @@
 #include <vector>
 
 namespace algvor {
+
+/// The affine part of an explicit field and its linear family (see the contract above).
+struct AffinePart {
+    int family = -1;
+    Interval a{0, 0}, b{0, 0}, c{0, 0}; ///< of x, of y, constant
+};
 
 struct BoxEnclosure {
     Interval range;
@@ -74,11 +86,21 @@ class Field {
     /// Whether on_box is cheap and its radius relative to the field's size on the box (so
     /// that a box's patch is better taken from on_box than split from its parent's).
     virtual bool fresh_patches() const { return false; }
+    /// The affine part and linear family (family -1 unless make_fields set one).
+    const AffinePart& affine() const { return affine_; }
+    void set_affine(const AffinePart& a) { affine_ = a; }
+
+  private:
+    AffinePart affine_;
 };
 
 class PolynomialField final : public Field {
   public:
     explicit PolynomialField(Polynomial f);
+    /// The same, and the key of its linear family into `family_key`: the terms of total
+    /// degree >= 2 as (i, j, coefficient) triples in grid order, or {NaN} when a coefficient
+    /// is not a double (make_fields).
+    PolynomialField(Polynomial f, std::vector<double>& family_key);
     int degree(int axis) const override { return power_.deg[std::size_t(axis)]; }
     Patch on_box(const Box& box) const override;
     void on_box_into(const Box& box, Patch& out) const override;
@@ -89,6 +111,7 @@ class PolynomialField final : public Field {
     bool fresh_patches() const override { return lp_ > 2; }
 
   private:
+    void init(const Grid<Rational>& q, std::vector<double>* family_key);
     Polynomial f_;
     /// f_ = (x - a)^lp_ + (y - b)^lp_ with a in lp_a_, b in lp_b_; 0 when it is not.
     int lp_ = 0;

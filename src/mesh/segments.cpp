@@ -2,6 +2,7 @@
 
 #include "src/fields/difference.hpp"
 
+#include "algebra/numeric/rounding.hpp"
 #include "algebra/roots/isolate.hpp"
 #include "certify/ladder/line_roots.hpp"
 
@@ -304,6 +305,106 @@ void compute_envelope(Segment& s, const std::vector<LeafMesh>& leaves, const Fie
 
 namespace {
 
+// The envelope in closed form for fields of one linear family (Field::affine): f_i - f_j is
+// exactly the affine function with coefficients in the enclosed differences of a, b, c, so
+// on the segment, in the unit parameter u (the point lo + u (hi - lo) of the free axis), it
+// is d(u) = P + S u, P its value at the segment's start and S the free axis' coefficient
+// times the length, both enclosed in interval arithmetic; its one root, when S excludes 0,
+// lies in -P / S. Filled in `s` (as envelope_of does, certified) only where that is clean:
+// every pair with a root enclosure inside (0, 1) and narrow (2^-33 of the segment) or with
+// no root on [0, 1], the roots of different pairs disjoint, the least field certain
+// between them (by the differences' signs) and changing only at its own pair's roots.
+// Anything else (a root at or near an end, a bisector along the line, a tie) returns false,
+// and the root isolation below decides as before. The labels are then those that it would
+// certify; the cuts (midpoints of the enclosures) may differ from its in the last bits.
+bool envelope_closed_form(Segment& s, const Sites& f, const FieldSet& fs) {
+    const std::size_t k = f.size();
+    if (k > 6)
+        return false;
+    const int family = fs.fields[std::size_t(f[0])]->affine().family;
+    if (family < 0)
+        return false;
+    for (int site : f)
+        if (fs.fields[std::size_t(site)]->affine().family != family)
+            return false;
+    const double x0 = s.fixed_axis == 0 ? s.c : s.lo, y0 = s.fixed_axis == 0 ? s.lo : s.c;
+    const double len = s.hi - s.lo; // exact: dyadic box sides
+    Interval P[6][6], S[6][6];      // d_ij for i < j
+    SmallVector<Root, 8> roots;
+    SmallVector<std::size_t, 8> gap_label;
+    {
+        UpwardRounding guard;
+        const Interval X = Interval::point(x0), Y = Interval::point(y0),
+                       L = Interval::point(len);
+        for (std::size_t i = 0; i < k; ++i)
+            for (std::size_t j = i + 1; j < k; ++j) {
+                const AffinePart &fi = fs.fields[std::size_t(f[i])]->affine(),
+                                 &fj = fs.fields[std::size_t(f[j])]->affine();
+                const Interval da = isub(fi.a, fj.a), db = isub(fi.b, fj.b),
+                               dc = isub(fi.c, fj.c);
+                const Interval p = iadd(iadd(imul(da, X), imul(db, Y)), dc);
+                const Interval sl = imul(s.fixed_axis == 0 ? db : da, L);
+                P[i][j] = p;
+                S[i][j] = sl;
+                if (sl.lo > 0 || sl.hi < 0) {
+                    const Interval u = ineg(idiv(p, sl));
+                    if (u.hi < 0 || u.lo > 1)
+                        continue; // the one root is off the segment
+                    // Narrow enough that its midpoint, the cut, is within the slack by which
+                    // the leaves match cuts with their own zeros (1e-9 of their size:
+                    // faces.cpp); the isolation's wider ones are left to it.
+                    if (!(u.lo > 0 && u.hi < 1) || !(u.width_up() <= 0x1p-33))
+                        return false;
+                    roots.push_back({u.lo, u.hi, int(i), int(j), false});
+                } else {
+                    const Interval end = iadd(p, sl); // d(1); d is monotone or constant
+                    if (!((p.lo > 0 && end.lo > 0) || (p.hi < 0 && end.hi < 0)))
+                        return false;
+                }
+            }
+        std::sort(roots.begin(), roots.end(),
+                  [](const Root& x, const Root& y) { return x.lo < y.lo; });
+        for (std::size_t r = 1; r < roots.size(); ++r)
+            if (!(roots[r - 1].hi < roots[r].lo))
+                return false;
+        // d_ij(u) for any i != j.
+        auto diff_at = [&](std::size_t i, std::size_t j, const Interval& u) {
+            const Interval v = iadd(P[std::min(i, j)][std::max(i, j)],
+                                    imul(S[std::min(i, j)][std::max(i, j)], u));
+            return i < j ? v : ineg(v);
+        };
+        for (std::size_t g = 0; g <= roots.size(); ++g) {
+            const double a = g == 0 ? 0.0 : roots[g - 1].hi,
+                         b = g == roots.size() ? 1.0 : roots[g].lo;
+            const Interval u = Interval::point(0.5 * a + 0.5 * b); // any point between
+            std::size_t best = 0;
+            for (std::size_t i = 1; i < k; ++i)
+                if (diff_at(i, best, u).mid() < 0)
+                    best = i;
+            for (std::size_t i = 0; i < k; ++i)
+                if (i != best && !(diff_at(best, i, u).hi < 0))
+                    return false;
+            gap_label.push_back(best);
+        }
+    }
+    for (std::size_t r = 0; r < roots.size(); ++r) {
+        const std::size_t A = gap_label[r], B = gap_label[r + 1];
+        if (A != B && !((std::size_t(roots[r].a) == A && std::size_t(roots[r].b) == B) ||
+                        (std::size_t(roots[r].a) == B && std::size_t(roots[r].b) == A)))
+            return false; // the label changes at a root of another pair
+    }
+    s.labels.push_back(f[gap_label[0]]);
+    for (std::size_t r = 0; r < roots.size(); ++r) {
+        const std::size_t A = gap_label[r], B = gap_label[r + 1];
+        if (A == B)
+            continue; // a hidden crossing: a third field is lower there
+        s.cuts.push_back(s.lo + 0.5 * (roots[r].lo + roots[r].hi) * len);
+        s.pairs.push_back({std::min(f[A], f[B]), std::max(f[A], f[B])});
+        s.labels.push_back(f[B]);
+    }
+    return true;
+}
+
 void envelope_of(Segment& s, const Sites& f, const std::vector<LeafMesh>& leaves,
                  const FieldSet& fs, const LeafLadder* ladder) {
     s.cuts.clear();
@@ -327,6 +428,8 @@ void envelope_of(Segment& s, const Sites& f, const std::vector<LeafMesh>& leaves
     bool patches = true;
     for (int site : f)
         patches = patches && fs.fields[std::size_t(site)]->polynomial_patches();
+    if (patches && envelope_closed_form(s, f, fs))
+        return;
     Patch p_small[4];
     std::vector<Patch> p_big(patches && f.size() > 4 ? f.size() : 0);
     Patch* p = f.size() > 4 ? p_big.data() : p_small;
