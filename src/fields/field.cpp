@@ -100,16 +100,17 @@ void PolynomialField::init(const Grid<Rational>& q, std::vector<double>* family_
         set_affine(ap);
         if (family_key) {
             family_key->clear();
-            for (int j = 0; j <= q.deg[1]; ++j)
+            bool key_done = false;
+            for (int j = 0; j <= q.deg[1] && !key_done; ++j)
                 for (int i = 0; i <= q.deg[0]; ++i) {
                     const Rational& v = q.at(i, j);
                     if (i + j < 2 || v.sign() == 0)
                         continue;
                     const double d = v.to_double_down();
-                    if (d != v.to_double_up()) {
+                    if (d != v.to_double_up()) { // no family
                         family_key->assign(1, std::numeric_limits<double>::quiet_NaN());
-                        i = q.deg[0], j = q.deg[1]; // done: no family
-                        continue;
+                        key_done = true;
+                        break;
                     }
                     family_key->insert(family_key->end(), {double(i), double(j), d});
                 }
@@ -292,7 +293,10 @@ FieldSet make_fields(const Scene& scene, bool subtract_common) {
             out.subtracted_common ? s.field - common : s.field, key);
         if (key.size() != 1) { // {NaN}: a coefficient that is not a double
             AffinePart ap = f->affine();
-            ap.family = families.emplace(key, int(families.size())).first->second;
+            auto it = families.find(key); // (emplace would copy the key for every site)
+            if (it == families.end())
+                it = families.emplace(key, int(families.size())).first;
+            ap.family = it->second;
             f->set_affine(ap);
         }
         out.fields.push_back(std::move(f));

@@ -155,6 +155,40 @@ Krawczyk krawczyk_on(const Field* const f[3], const Box& b) {
     return krawczyk(F, b, J);
 }
 
+// The zero on one side of the box of two fields of one linear family (Field::affine), in
+// closed form: on the side x_fixed = c, in the unit parameter u of [lo, hi], f_a - f_b is
+// exactly P + S u for coefficients in the enclosed differences of the affine parts (as on
+// side segments, segments.cpp), so its one zero lies in -P / S. Fills `rs` as isolate_roots
+// would (one isolated root, or none) and returns true where that is clean: S of certain sign
+// and -P / S inside (0, 1) or off [0, 1], or S enclosing 0 with P + S [0, 1] of certain sign.
+// (A zero's enclosure as wide as the isolation's target, about 2^-24 of the side, made pairs
+// of zeros near a corner and vertices near a zero undecidable: a grid of points perturbed by
+// 1e-9 took 8 times the boxes.) False otherwise: the isolation decides.
+bool side_zero_closed_form(const AffinePart& A, const AffinePart& B, int fixed, double c,
+                           double lo, double hi, double target, RootList& rs) {
+    rs.clear();
+    Interval u;
+    {
+        UpwardRounding guard;
+        const Interval da = isub(A.a, B.a), db = isub(A.b, B.b), dc = isub(A.c, B.c);
+        const Interval X = Interval::point(fixed == 0 ? c : lo),
+                       Y = Interval::point(fixed == 0 ? lo : c);
+        const Interval P = iadd(iadd(imul(da, X), imul(db, Y)), dc);
+        const Interval S = imul(fixed == 0 ? db : da, Interval::point(hi - lo)); // exact width
+        if (!(S.lo > 0 || S.hi < 0)) {
+            const Interval end = iadd(P, S);
+            return (P.lo > 0 && end.lo > 0) || (P.hi < 0 && end.hi < 0);
+        }
+        u = ineg(idiv(P, S));
+    }
+    if (u.hi < 0 || u.lo > 1)
+        return true; // the one zero of the line is off the side
+    if (!(u.lo > 0 && u.hi < 1))
+        return false;
+    rs.push_back({u.lo, u.hi, RootInterval::Kind::isolated, 1, u.width_up() <= target});
+    return true;
+}
+
 Box grown_box(const Box& box) {
     Box big = box;
     for (std::size_t a = 0; a < 2; ++a) {
@@ -516,7 +550,10 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields,
             bis.push_back({i, j});
             grad[0].push_back(gx);
             grad[1].push_back(gy);
-            // Zeros on the four sides.
+            // Zeros on the four sides: in closed form for a pair of one linear family (where
+            // that is clean), else by root isolation on the difference's side patches.
+            const bool linear = !generic && field(i).affine().family >= 0 &&
+                                field(i).affine().family == field(j).affine().family;
             SmallVector<LeafZero, 8> zs;
             for (int side = 0; side < 4; ++side) {
                 const int fa = fixed_axis(side), free = 1 - fa;
@@ -526,7 +563,12 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields,
                         side_end(side) ? box.hi[std::size_t(fa)] : box.lo[std::size_t(fa)],
                         box.lo[std::size_t(free)], box.hi[std::size_t(free)], iso);
                     rs.assign(r.data(), r.data() + r.size());
-                } else {
+                } else if (!linear ||
+                           !side_zero_closed_form(
+                               field(i).affine(), field(j).affine(), fa,
+                               side_end(side) ? box.hi[std::size_t(fa)] : box.lo[std::size_t(fa)],
+                               box.lo[std::size_t(free)], box.hi[std::size_t(free)], iso.width,
+                               rs)) {
                     isolate_roots(restrict_to_side(b, fa, side_end(side)), iso, rs);
                 }
                 for (const RootInterval& r : rs) {
