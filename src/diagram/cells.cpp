@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <iterator>
 #include <tuple>
 #include <unordered_map>
 
@@ -65,22 +66,45 @@ double ring_area(const Ring& r) {
     return 0.5 * s;
 }
 
-std::vector<Cell> assemble_cells(const std::vector<LeafOutput>& leaves, std::size_t sites) {
+PointRuns::Run PointRuns::add(const std::vector<Point2>& pts) {
+    if (blocks_.empty() || blocks_.back().capacity() - blocks_.back().size() < pts.size()) {
+        blocks_.emplace_back();
+        blocks_.back().reserve(std::max(block_points, pts.size()));
+    }
+    std::vector<Point2>& b = blocks_.back();
+    const Run r{std::uint32_t(blocks_.size() - 1), std::uint32_t(b.size()),
+                std::uint32_t(pts.size())};
+    b.insert(b.end(), pts.begin(), pts.end());
+    return r;
+}
+
+void MeshedLeaves::add(std::size_t leaf, LeafOutput& o) {
+    for (const LabelledPolygon& p : o.polygons)
+        polygons.push_back({p.site, polygon_points.add(p.pts)});
+    for (const ArcPolyline& a : o.arcs)
+        arcs.push_back({a.sites, arc_points.add(a.pts)});
+    if (o.vertex)
+        vertices.emplace_back(leaf, std::move(*o.vertex));
+    for (ExactIncidence& e : o.incidences)
+        incidences.push_back(std::move(e));
+    exact_searches += o.exact_searches;
+    o = LeafOutput{};
+}
+
+std::vector<Cell> assemble_cells(const MeshedLeaves& leaves, std::size_t sites) {
     // The polygons of each site (a counting sort by site), so that each cell is assembled
     // from its own edges: a few hundred, sorted, instead of one hash table over all edges of
     // the diagram (whose nodes were a tenth of the run time).
     std::vector<std::size_t> first(sites + 1, 0);
-    for (const LeafOutput& lo : leaves)
-        for (const LabelledPolygon& poly : lo.polygons)
-            ++first[std::size_t(poly.site) + 1];
+    for (const MeshedLeaves::Polygon& poly : leaves.polygons)
+        ++first[std::size_t(poly.site) + 1];
     for (std::size_t s = 0; s < sites; ++s)
         first[s + 1] += first[s];
-    std::vector<const LabelledPolygon*> by_site(first[sites]);
+    std::vector<const MeshedLeaves::Polygon*> by_site(first[sites]);
     {
         std::vector<std::size_t> next(first.begin(), first.end() - 1);
-        for (const LeafOutput& lo : leaves)
-            for (const LabelledPolygon& poly : lo.polygons)
-                by_site[next[std::size_t(poly.site)]++] = &poly;
+        for (const MeshedLeaves::Polygon& poly : leaves.polygons)
+            by_site[next[std::size_t(poly.site)]++] = &poly;
     }
     auto lt = [](const PointKey& a, const PointKey& b) {
         return a.x != b.x ? a.x < b.x : a.y < b.y;
@@ -99,10 +123,11 @@ std::vector<Cell> assemble_cells(const std::vector<LeafOutput>& leaves, std::siz
         // each segment is its net count, in the direction of its sign.
         und.clear();
         for (std::size_t k = first[s]; k < first[s + 1]; ++k) {
-            const LabelledPolygon& poly = *by_site[k];
-            const std::size_t n = poly.pts.size();
+            const MeshedLeaves::Polygon& poly = *by_site[k];
+            const Point2* pts = leaves.polygon_points.data(poly.pts);
+            const std::size_t n = poly.pts.count;
             for (std::size_t i = 0; i < n; ++i) {
-                const Point2 a = poly.pts[i], b = poly.pts[(i + 1) % n];
+                const Point2 a = pts[i], b = pts[(i + 1) % n];
                 if (a == b)
                     continue;
                 const PointKey ka = key(a), kb = key(b);
@@ -222,31 +247,51 @@ std::vector<Cell> assemble_cells(const std::vector<LeafOutput>& leaves, std::siz
     return cells;
 }
 
-std::vector<Edge> assemble_edges(const std::vector<LeafOutput>& leaves,
-                                 const std::vector<Vertex>& vertices) {
+namespace {
+// A stored arc's points, read like the vector they were.
+struct PointSpan {
+    const Point2* p;
+    std::size_t n;
+    std::size_t size() const { return n; }
+    const Point2& operator[](std::size_t i) const { return p[i]; }
+    const Point2& front() const { return p[0]; }
+    const Point2& back() const { return p[n - 1]; }
+    const Point2* begin() const { return p; }
+    const Point2* end() const { return p + n; }
+    std::reverse_iterator<const Point2*> rbegin() const {
+        return std::reverse_iterator<const Point2*>(p + n);
+    }
+    std::reverse_iterator<const Point2*> rend() const {
+        return std::reverse_iterator<const Point2*>(p);
+    }
+};
+} // namespace
+
+std::vector<Edge> assemble_edges(const MeshedLeaves& leaves, const std::vector<Vertex>& vertices) {
     struct A {
         std::array<int, 2> sites;
-        const std::vector<Point2>* pts;
+        PointSpan pts;
     };
     std::vector<A> arcs;
-    for (const LeafOutput& lo : leaves)
-        for (const ArcPolyline& a : lo.arcs)
-            if (a.pts.size() >= 2 && a.pts.front() != a.pts.back())
-                arcs.push_back({a.sites, &a.pts});
+    for (const MeshedLeaves::Arc& a : leaves.arcs) {
+        const PointSpan sp{leaves.arc_points.data(a.pts), a.pts.count};
+        if (sp.size() >= 2 && sp.front() != sp.back())
+            arcs.push_back({a.sites, sp});
+    }
     // The same arc twice (a fallback star whose boundary holds one point as two nodes, both
     // taken as transitions) is one piece of bisector: kept once, so that the pieces meeting at
     // its ends still chain into one edge.
     {
-        auto forward = [](const A& a) { return a.pts->front() < a.pts->back(); };
+        auto forward = [](const A& a) { return a.pts.front() < a.pts.back(); };
         auto less = [&](const A& x, const A& y) {
             if (x.sites != y.sites)
                 return x.sites < y.sites;
-            if (x.pts->size() != y.pts->size())
-                return x.pts->size() < y.pts->size();
+            if (x.pts.size() != y.pts.size())
+                return x.pts.size() < y.pts.size();
             const bool fx = forward(x), fy = forward(y);
-            for (std::size_t k = 0; k < x.pts->size(); ++k) {
-                const Point2 p = fx ? (*x.pts)[k] : (*x.pts)[x.pts->size() - 1 - k],
-                             q = fy ? (*y.pts)[k] : (*y.pts)[y.pts->size() - 1 - k];
+            for (std::size_t k = 0; k < x.pts.size(); ++k) {
+                const Point2 p = fx ? x.pts[k] : x.pts[x.pts.size() - 1 - k],
+                             q = fy ? y.pts[k] : y.pts[y.pts.size() - 1 - k];
                 if (p != q)
                     return p < q;
             }
@@ -279,8 +324,8 @@ std::vector<Edge> assemble_edges(const std::vector<LeafOutput>& leaves,
     std::vector<std::pair<EndKey, std::size_t>> ends;
     ends.reserve(2 * arcs.size());
     for (std::size_t i = 0; i < arcs.size(); ++i) {
-        ends.push_back({end_key(i, arcs[i].pts->front()), i});
-        ends.push_back({end_key(i, arcs[i].pts->back()), i});
+        ends.push_back({end_key(i, arcs[i].pts.front()), i});
+        ends.push_back({end_key(i, arcs[i].pts.back()), i});
     }
     std::sort(ends.begin(), ends.end());
     std::vector<bool> used(arcs.size(), false);
@@ -308,7 +353,7 @@ std::vector<Edge> assemble_edges(const std::vector<LeafOutput>& leaves,
         if (used[i0])
             continue;
         used[i0] = true;
-        std::vector<Point2> pts(*arcs[i0].pts);
+        std::vector<Point2> pts(arcs[i0].pts.begin(), arcs[i0].pts.end());
         // Extend forward from the last point, then backward from the first; the backward
         // pieces are gathered in reverse and put in front once.
         while (true) {
@@ -317,7 +362,7 @@ std::vector<Edge> assemble_edges(const std::vector<LeafOutput>& leaves,
             if (j < 0)
                 break;
             used[std::size_t(j)] = true;
-            const std::vector<Point2>& q = *arcs[std::size_t(j)].pts;
+            const PointSpan& q = arcs[std::size_t(j)].pts;
             if (q.front() == p)
                 pts.insert(pts.end(), q.begin() + 1, q.end());
             else
@@ -330,7 +375,7 @@ std::vector<Edge> assemble_edges(const std::vector<LeafOutput>& leaves,
             if (j < 0)
                 break;
             used[std::size_t(j)] = true;
-            const std::vector<Point2>& q = *arcs[std::size_t(j)].pts;
+            const PointSpan& q = arcs[std::size_t(j)].pts;
             if (q.back() == first)
                 before.insert(before.end(), q.rbegin() + 1, q.rend());
             else

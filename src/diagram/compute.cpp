@@ -111,7 +111,8 @@ Diagram compute_in_order(const Scene& scene, const DiagramOptions& opt) {
     const bool exact_vertices = opt.escalate && !opt.paper;
     SubdivisionResult sub;
     SegmentMap sm;
-    std::vector<LeafOutput> out;
+    MeshedLeaves out; // the leaves' output, compacted leaf by leaf (cells.hpp)
+    LeafOutput scratch; // one leaf's, before it goes into `out`
     std::vector<bool> unmeshed; // per leaf: the fallback star failed too
     double t_sub = 0;
     for (int round = 0;; ++round) {
@@ -155,27 +156,28 @@ Diagram compute_in_order(const Scene& scene, const DiagramOptions& opt) {
                     force.insert(key(l));
             }
         }
-        out.assign(sub.leaves.size(), LeafOutput{});
+        out.clear();
         unmeshed.assign(sub.leaves.size(), false);
         std::vector<int> want_exact;
         // A leaf reads the segments tied along its sides in its own view (segments.hpp), and
         // the low leaf of each draws that edge.
         auto mesh = [&](const LeafMesh& leaf, std::size_t i) {
             tie_view(sm, int(i));
-            const bool ok = mesh_leaf(leaf, int(i), sm, fs, 0.5 * d.eps, exact_vertices, out[i]);
+            const bool ok = mesh_leaf(leaf, int(i), sm, fs, 0.5 * d.eps, exact_vertices, scratch);
             tie_view(sm, int(i));
             if (ok) {
-                tie_arcs(sm, int(i), out[i].arcs);
-                boundary_tie_arcs(sm, sub.leaves, fs, int(i), out[i].arcs);
+                tie_arcs(sm, int(i), scratch.arcs);
+                boundary_tie_arcs(sm, sub.leaves, fs, int(i), scratch.arcs);
             }
             return ok;
         };
-        for (std::size_t i = 0; i < sub.leaves.size(); ++i) {
+        // One leaf, its output left in `scratch`.
+        auto mesh_one = [&](std::size_t i) {
             LeafMesh& leaf = sub.leaves[i];
             if (leaf.exact) {
                 want_exact.clear();
-                if (mesh_linear_leaf(sub.leaves, int(i), sm, lf, out[i], want_exact))
-                    continue;
+                if (mesh_linear_leaf(sub.leaves, int(i), sm, lf, scratch, want_exact))
+                    return;
                 // Only a neighbour not yet asked for makes a rerun worth it: one asked for
                 // already (or exact already) would leave this leaf skipped, and the rerun
                 // loop ends when nothing new is asked, so its area went missing silently.
@@ -185,7 +187,7 @@ Diagram compute_in_order(const Scene& scene, const DiagramOptions& opt) {
                         force_exact.insert(key(sub.leaves[std::size_t(w)])).second)
                         asked = true;
                 if (asked)
-                    continue; // rerun with the neighbour exact
+                    return; // rerun with the neighbour exact
                 leaf.exact = false;
             } else if (mesh(leaf, i)) {
                 // A fallback star of two fields that pinches their cells (faces.cpp: its
@@ -196,10 +198,10 @@ Diagram compute_in_order(const Scene& scene, const DiagramOptions& opt) {
                 // this asks a rerun for the others (crossings at corners, clusters), none on
                 // the scenes measured.
                 if (leaf.fallback && leaf.fields.size() == 2 && !opt.paper && !linear(leaf) &&
-                    out[i].vertex && out[i].vertex->certificate == Certificate::unresolved &&
+                    scratch.vertex && scratch.vertex->certificate == Certificate::unresolved &&
                     std::max(leaf.box.width(0), leaf.box.width(1)) > so.min_box && round < 8)
                     force.insert(key(leaf));
-                continue;
+                return;
             }
             if (big(leaf) && round < 8 && !linear(leaf)) {
                 force.insert(key(leaf));
@@ -210,29 +212,34 @@ Diagram compute_in_order(const Scene& scene, const DiagramOptions& opt) {
                 leaf.exact = false;
                 ++sub.fallback_leaves;
                 if (!mesh(leaf, i)) {
-                    out[i] = LeafOutput{}; // nothing half-traced goes into the cells
+                    scratch = LeafOutput{}; // nothing half-traced goes into the cells
                     unmeshed[i] = true;
                 }
             }
+        };
+        for (std::size_t i = 0; i < sub.leaves.size(); ++i) {
+            mesh_one(i);
+            out.add(i, scratch);
+            // Its bisector data had no other reader (the neighbours' meshing reads a leaf's
+            // box, fields, exact and side_tie; a rerun subdivides afresh): freed at once, so
+            // that they and the output do not peak together.
+            LeafMesh& leaf = sub.leaves[i];
+            leaf.pairs = {};
+            leaf.zeros = {};
+            leaf.arcs = {};
         }
         if (force.size() + force_exact.size() == before || round >= 8)
             break;
     }
     const auto tr = std::chrono::steady_clock::now();
-    // What only the meshing needed goes before the assembly, which is where the peak of memory
-    // was: the side segments and the leaves' bisector data (their boxes and fields stay, for
-    // the statistics).
+    // What only the meshing needed goes before the assembly: the side segments (the leaves'
+    // bisector data went leaf by leaf; their boxes and fields stay, for the statistics).
     {
         long certified_by_ladder = 0;
         for (const Segment& s : sm.segments)
             certified_by_ladder += s.on_ladder;
         d.stats.ladder_envelopes = certified_by_ladder;
         sm = SegmentMap{};
-        for (LeafMesh& l : sub.leaves) {
-            l.pairs = {};
-            l.zeros = {};
-            l.arcs = {};
-        }
     }
     // Exact incidences of all exact leaves, merged by exact point: three or more sites meet
     // there (inside the domain) make one vertex.
@@ -247,13 +254,12 @@ Diagram compute_in_order(const Scene& scene, const DiagramOptions& opt) {
         // Keyed by the exact point: rational coordinates, or an algebraic point's canonical
         // description (faces.hpp).
         std::map<std::string, Merged> at;
-        for (const LeafOutput& lo : out)
-            for (const ExactIncidence& e : lo.incidences) {
-                auto [it, fresh] = at.try_emplace(incidence_key(e));
-                if (fresh)
-                    it->second = {e.p, {}, incidence_inside(e, scene.domain), &e};
-                it->second.sites.insert(it->second.sites.end(), e.sites.begin(), e.sites.end());
-            }
+        for (const ExactIncidence& e : out.incidences) {
+            auto [it, fresh] = at.try_emplace(incidence_key(e));
+            if (fresh)
+                it->second = {e.p, {}, incidence_inside(e, scene.domain), &e};
+            it->second.sites.insert(it->second.sites.end(), e.sites.begin(), e.sites.end());
+        }
         std::vector<const Merged*> degenerate; // exact vertices of four or more sites
         std::vector<std::string> degenerate_keys; // the keys of all exact vertices reported
         for (auto& [k, m] : at) {
@@ -273,10 +279,8 @@ Diagram compute_in_order(const Scene& scene, const DiagramOptions& opt) {
         // is that vertex drawn within the leaf's size (faces.hpp): not a vertex of its own,
         // unless another vertex is found in the leaf (another_vertex_in_leaf; searched last,
         // as the costliest test).
-        for (std::size_t i = 0; i < out.size(); ++i) {
-            const std::optional<Vertex>& v = out[i].vertex;
-            if (!v)
-                continue;
+        for (const auto& [i, vertex] : out.vertices) {
+            const Vertex* v = &vertex;
             const Box& b = sub.leaves[i].box;
             const double reach = 2 * std::max(b.width(0), b.width(1));
             const bool absorbed =
@@ -296,9 +300,9 @@ Diagram compute_in_order(const Scene& scene, const DiagramOptions& opt) {
     std::sort(d.vertices.begin(), d.vertices.end(),
               [](const Vertex& a, const Vertex& b) { return a.p < b.p; });
     d.cells = assemble_cells(out, scene.sites.size());
-    for (LeafOutput& lo : out)
-        lo.polygons = {}; // in the cells now
+    out.release_polygons(); // in the cells now
     d.edges = assemble_edges(out, d.vertices);
+    out.release_arcs();
     d.stats.boxes = sub.boxes;
     d.stats.leaves = sub.leaf_count;
     d.stats.graph_boxes = sub.graph_boxes;
@@ -311,8 +315,7 @@ Diagram compute_in_order(const Scene& scene, const DiagramOptions& opt) {
     for (const LeafMesh& l : sub.leaves)
         d.stats.exact_leaves += l.exact;
     d.stats.escalations_exact += d.stats.exact_leaves;
-    for (const LeafOutput& lo : out) // fallback leaves' exact vertex searches
-        d.stats.escalations_exact += lo.exact_searches;
+    d.stats.escalations_exact += out.exact_searches; // fallback leaves' exact vertex searches
     d.stats.ladder_undecided = counts.undecided;
     // Root isolations on balls for side envelopes (over all reruns), and the segments of the
     // final subdivision that they certified.
