@@ -39,7 +39,11 @@ class PointRuns {
     void clear() { blocks_.clear(); }
 
   private:
-    static constexpr std::size_t block_points = std::size_t(1) << 16; // 1 MiB
+    // Blocks of 1 KiB, small enough to reuse the holes that the leaves' bisector data leave
+    // in the heap as they are freed during the meshing (random anisotropic n = 10^4, peak
+    // RSS: 1 MiB blocks 321 MB, 4 KiB 319, 2 KiB 320, 1 KiB 306, 512 B 311, 256 B 304 and
+    // slower).
+    static constexpr std::size_t block_points = std::size_t(1) << 6;
     std::vector<std::vector<Point2>> blocks_;
 };
 
@@ -64,11 +68,11 @@ struct MeshedLeaves {
     void add(std::size_t leaf, LeafOutput& o);
     void clear() { *this = MeshedLeaves{}; }
     void release_polygons() {
-        polygons = {};
+        polygons = std::deque<Polygon>(); // (not `= {}`: that keeps the storage)
         polygon_points.clear();
     }
     void release_arcs() {
-        arcs = {};
+        arcs = std::deque<Arc>();
         arc_points.clear();
     }
 };

@@ -83,6 +83,7 @@ Diagram compute_in_order(const Scene& scene, const DiagramOptions& opt) {
     // Two-field leaves at eps whose fallback star would pinch are split on in the
     // subdivision (a rerun of all of it cost random anisotropic n = 10^4 twice the time).
     so.split_pinching_stars = !opt.paper;
+    so.mesh_tol = 0.5 * d.eps; // mesh_leaf's, below
     std::set<std::array<double, 4>> force, force_exact;
     so.force_split = &force;
     LinearForms lf;
@@ -163,7 +164,7 @@ Diagram compute_in_order(const Scene& scene, const DiagramOptions& opt) {
         // the low leaf of each draws that edge.
         auto mesh = [&](const LeafMesh& leaf, std::size_t i) {
             tie_view(sm, int(i));
-            const bool ok = mesh_leaf(leaf, int(i), sm, fs, 0.5 * d.eps, exact_vertices, scratch);
+            const bool ok = mesh_leaf(leaf, int(i), sm, fs, so.mesh_tol, exact_vertices, scratch);
             tie_view(sm, int(i));
             if (ok) {
                 tie_arcs(sm, int(i), scratch.arcs);
@@ -222,11 +223,13 @@ Diagram compute_in_order(const Scene& scene, const DiagramOptions& opt) {
             out.add(i, scratch);
             // Its bisector data had no other reader (the neighbours' meshing reads a leaf's
             // box, fields, exact and side_tie; a rerun subdivides afresh): freed at once, so
-            // that they and the output do not peak together.
+            // that they and the output do not peak together. (Assigned from new vectors:
+            // `v = {}` is the initializer-list assignment, which keeps the storage, and kept
+            // these until the end.)
             LeafMesh& leaf = sub.leaves[i];
-            leaf.pairs = {};
-            leaf.zeros = {};
-            leaf.arcs = {};
+            leaf.pairs = std::vector<LeafPair>();
+            leaf.zeros = std::vector<LeafZero>();
+            leaf.arcs = std::vector<LeafArc>();
         }
         if (force.size() + force_exact.size() == before || round >= 8)
             break;

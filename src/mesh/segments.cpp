@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <iterator>
 #include <map>
 
@@ -15,10 +16,12 @@ namespace algvor {
 
 namespace {
 
+// 24 bytes (the side's end `hi` is read from the leaf's box): four per leaf, alive with all
+// the leaves' data and the segments, at the peak of the memory.
 struct SideRecord {
-    int fixed_axis;
-    double c, lo, hi;
-    int leaf;
+    double c, lo;
+    std::uint32_t leaf;
+    std::uint8_t fixed_axis;
     bool high_side; ///< the leaf lies on the high side of the line (the side is its lo side)
 };
 
@@ -29,12 +32,16 @@ SegmentMap build_segments(const std::vector<LeafMesh>& leaves) {
     rec.reserve(leaves.size() * 4);
     for (std::size_t i = 0; i < leaves.size(); ++i) {
         const Box& b = leaves[i].box;
-        const int li = int(i);
-        rec.push_back({1, b.lo[1], b.lo[0], b.hi[0], li, true});  // bottom
-        rec.push_back({0, b.hi[0], b.lo[1], b.hi[1], li, false}); // right
-        rec.push_back({1, b.hi[1], b.lo[0], b.hi[0], li, false}); // top
-        rec.push_back({0, b.lo[0], b.lo[1], b.hi[1], li, true});  // left
+        const std::uint32_t li = std::uint32_t(i);
+        rec.push_back({b.lo[1], b.lo[0], li, 1, true});  // bottom
+        rec.push_back({b.hi[0], b.lo[1], li, 0, false}); // right
+        rec.push_back({b.hi[1], b.lo[0], li, 1, false}); // top
+        rec.push_back({b.lo[0], b.lo[1], li, 0, true});  // left
     }
+    // The end of a side along its line: the leaf box's upper bound in the free axis.
+    auto hi_of = [&](const SideRecord& r) {
+        return leaves[r.leaf].box.hi[std::size_t(1 - r.fixed_axis)];
+    };
     std::sort(rec.begin(), rec.end(), [](const SideRecord& a, const SideRecord& b) {
         if (a.fixed_axis != b.fixed_axis)
             return a.fixed_axis < b.fixed_axis;
@@ -91,18 +98,18 @@ SegmentMap build_segments(const std::vector<LeafMesh>& leaves) {
             const double c = rec[g].c;
             if (m == g || m == e) {
                 for (std::size_t k = g; k < e; ++k)
-                    emit(axis, c, rec[k].lo, rec[k].hi, m == e ? rec[k].leaf : -1,
-                         m == e ? -1 : rec[k].leaf);
+                    emit(axis, c, rec[k].lo, hi_of(rec[k]), m == e ? int(rec[k].leaf) : -1,
+                         m == e ? -1 : int(rec[k].leaf));
             } else {
                 std::size_t a = g, b = m;
                 while (a < m && b < e) {
-                    const double lo = std::max(rec[a].lo, rec[b].lo),
-                                 hi = std::min(rec[a].hi, rec[b].hi);
+                    const double ha = hi_of(rec[a]), hb = hi_of(rec[b]);
+                    const double lo = std::max(rec[a].lo, rec[b].lo), hi = std::min(ha, hb);
                     if (lo < hi)
-                        emit(axis, c, lo, hi, rec[a].leaf, rec[b].leaf);
-                    if (rec[a].hi < rec[b].hi)
+                        emit(axis, c, lo, hi, int(rec[a].leaf), int(rec[b].leaf));
+                    if (ha < hb)
                         ++a;
-                    else if (rec[b].hi < rec[a].hi)
+                    else if (hb < ha)
                         ++b;
                     else
                         ++a, ++b;

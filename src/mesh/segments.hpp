@@ -38,9 +38,6 @@ struct Segment {
     int leaf_lo = -1;            ///< the leaf on the low side of the line (left / below), or -1
     int leaf_hi = -1;            ///< the leaf on the high side (right / above), or -1
     int fixed_axis = 0;          ///< 0: vertical segment x = c; 1: horizontal segment y = c
-    SmallVector<double, 1> cuts; ///< transition coordinates, increasing
-    SmallVector<std::array<int, 2>, 1> pairs; ///< sites meeting at each cut, ascending
-    SmallVector<int, 2> labels;               ///< site of each piece: cuts.size() + 1
     bool certified = true;
     bool on_ladder = false; ///< certified by the ladder after the doubles failed
     /// A bisector along the segment (two fields tied on its whole line, proved:
@@ -52,6 +49,10 @@ struct Segment {
     /// mesh_leaf reports it from the low leaf). Set only for a certified envelope; {-1, -1}
     /// otherwise.
     std::array<int, 2> tie{-1, -1};
+    // (The small members above, before these: 120 bytes a segment, not 128.)
+    SmallVector<double, 1> cuts; ///< transition coordinates, increasing
+    SmallVector<std::array<int, 2>, 1> pairs; ///< sites meeting at each cut, ascending
+    SmallVector<int, 2> labels;               ///< site of each piece: cuts.size() + 1
 };
 
 struct SegmentMap {

@@ -83,6 +83,10 @@ struct SubdivisionOptions {
     /// star would pinch their cells (two_field_star_pinches, mesh/faces.hpp: four certain
     /// crossings of the sides) is split on down to min_box, as one in `force_split` is.
     bool split_pinching_stars = false;
+    /// The meshing's tolerance (mesh_leaf's `tol`), or 0: a leaf keeps the derivative
+    /// patches of a pair (LeafPair::derivatives) only where the meshing may read them at it
+    /// (see subdivision.cpp); they were the largest part of the leaves' memory.
+    double mesh_tol = 0;
 };
 
 struct SubdivisionResult {
