@@ -340,4 +340,46 @@ std::vector<ApolloniusPoint> apollonius_points(const std::vector<ExactCircle>& C
     return out;
 }
 
+bool circles_reaching(const std::vector<ExactCircle>& C, const ApolloniusPoint& ap,
+                      std::vector<int>& reaches) {
+    const Polynomial X = Polynomial::variable(2, 0), Y = Polynomial::variable(2, 1);
+    // The sign of P at the point: exact at a rational point, else AlgebraicPoint::sign.
+    auto sign = [&](const Polynomial& P) {
+        if (ap.rational) {
+            const Rational q[2] = {ap.x, ap.y};
+            return P.evaluate(q).sign();
+        }
+        return ap.point.sign(P);
+    };
+    const std::size_t k = ap.equal.size();
+    std::vector<std::array<Polynomial, 2>> v(k); // q - c_i
+    for (std::size_t a = 0; a < k; ++a) {
+        const ExactCircle& c = C[std::size_t(ap.equal[a])];
+        v[a] = {X - Polynomial(2, c.cx), Y - Polynomial(2, c.cy)};
+        const int s = sign(v[a][0] * v[a][0] + v[a][1] * v[a][1]);
+        if (s != 1)
+            return false; // a centre (or undecided)
+    }
+    reaches.assign(k, 1);
+    for (std::size_t a = 0; a < k; ++a)
+        for (std::size_t b = a + 1; b < k; ++b) {
+            const int cross = sign(v[a][0] * v[b][1] - v[a][1] * v[b][0]);
+            const int dot = sign(v[a][0] * v[b][0] + v[a][1] * v[b][1]);
+            if (cross < -1 || cross > 1 || dot < -1 || dot > 1)
+                return false;
+            if (cross != 0 || dot != 1)
+                continue;
+            // One direction: the nearer centre's cell is empty.
+            const int farther = sign(v[a][0] * v[a][0] + v[a][1] * v[a][1] - v[b][0] * v[b][0] -
+                                     v[b][1] * v[b][1]);
+            if (farther == 1)
+                reaches[b] = 0;
+            else if (farther == -1)
+                reaches[a] = 0;
+            else
+                return false; // one centre and radius: identical sites (excluded upstream)
+        }
+    return true;
+}
+
 } // namespace algvor

@@ -66,4 +66,15 @@ std::vector<ApolloniusPoint> apollonius_points(const std::vector<ExactCircle>& c
                                                const std::array<Rational, 4>& box,
                                                bool& complete);
 
+/// Which of the circles equal at `ap` (ap.equal) have cells that reach the point: two of them
+/// seen from the point in one direction (q - c_i, q - c_j positively parallel: their
+/// gradients, unit vectors, coincide) are nested, the nearer centre's field >= the farther's
+/// everywhere (d(a) = |a u + h| - a does not increase with a, Cauchy-Schwarz), so the nearer
+/// one's cell is empty: it does not reach. The others' gradients are distinct points of the
+/// unit circle, each outside the hull of the rest: their cells reach it (first order,
+/// Gordan). `reaches[k]` for ap.equal[k]; false when a sign is undecided or the point is a
+/// centre (q = c_i, t + r_i = 0: no gradient), nothing claimed then.
+bool circles_reaching(const std::vector<ExactCircle>& circles, const ApolloniusPoint& ap,
+                      std::vector<int>& reaches);
+
 } // namespace algvor

@@ -561,6 +561,17 @@ std::vector<ExactIncidence> circle_common_points(const LeafMesh& leaf, const Fie
     searched = true;
     bool complete = false;
     for (ApolloniusPoint& ap : apollonius_points(C, closed, complete)) {
+        // Only the circles whose cells reach the point are its sites (a circle nested in
+        // another, seen from the point in one direction, is not); undecided: no claim.
+        std::vector<int> reaches, equal;
+        if (!circles_reaching(C, ap, reaches)) {
+            three = true; // a point of three or more: the junction stays unresolved
+            continue;
+        }
+        for (std::size_t i = 0; i < ap.equal.size(); ++i)
+            if (reaches[i])
+                equal.push_back(ap.equal[i]);
+        ap.equal = std::move(equal);
         if (ap.equal.size() >= 4)
             out.push_back(circle_incidence(sites, std::move(ap)));
         else

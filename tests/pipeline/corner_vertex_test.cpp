@@ -156,3 +156,28 @@ TEST_CASE("a field tangent to the least at a degenerate point is no site of it",
         check_diagram_against_fields(s, d, 20000, test_seed(92));
     }
 }
+
+// The same with circle sites (the Apollonius rung): points at (1, 0), (0, 1), (-1, 0) and the
+// circle of centre (2, 0) and radius 1, all at distance 1 from 0. The circle passes through
+// (1, 0) and is seen from 0 in that point's direction: |q - (2, 0)| - 1 <= |q - (1, 0)|
+// everywhere (triangle inequality), so site 0's cell is empty; it was listed as a site of an
+// `exact` vertex of four. Now no exact claim lists it.
+TEST_CASE("a circle nested in another at an Apollonius point is no site of it",
+          "[pipeline][degenerate][corner][circle]") {
+    for (const char* domain : {"[-2.1, 1.9, -1.7, 2.3]", "[-2, 2, -2, 2]"}) {
+        // eps 0.01: the tie of the nested pair along y = 0 makes thin boxes (60 s at 0.001).
+        const std::string json = std::string(R"({"domain": )") + domain + R"(, "eps": 0.01, "sites": [
+            {"type": "circle", "c": [1, 0], "r": 0}, {"type": "circle", "c": [0, 1], "r": 0},
+            {"type": "circle", "c": [-1, 0], "r": 0}, {"type": "circle", "c": [2, 0], "r": 1}]})";
+        INFO(json);
+        const Scene s = algvor::parse_scene(json);
+        const Diagram d = algvor::compute_diagram(s, {});
+        CHECK(d.cells[0].area <= d.eps); // empty, up to a sliver along the tie y = 0
+        for (const algvor::Vertex& v : d.vertices) {
+            INFO("vertex (" << v.p[0] << ", " << v.p[1] << "), " << v.sites.size() << " sites");
+            CHECK(std::hypot(v.p[0], v.p[1]) <= d.eps);
+            if (v.certificate == algvor::Certificate::exact)
+                CHECK(std::find(v.sites.begin(), v.sites.end(), 0) == v.sites.end());
+        }
+    }
+}
