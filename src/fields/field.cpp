@@ -86,37 +86,35 @@ PolynomialField::PolynomialField(Polynomial f, std::vector<double>& family_key)
 }
 
 void PolynomialField::init(const Grid<Rational>& q, std::vector<double>* family_key) {
+    power_ = enclose_coefficients(q);
     {
-        // The affine part (its family is make_fields' to set), and the family's key.
-        AffinePart ap;
-        auto enclose = [&](int i, int j) -> Interval {
-            if (i > q.deg[0] || j > q.deg[1] || q.at(i, j).sign() == 0)
-                return {0, 0};
-            return {q.at(i, j).to_double_down(), q.at(i, j).to_double_up()};
+        // The affine part (its family is make_fields' to set), and the family's key, from
+        // the coefficients' enclosures (a point interval: the coefficient is that double).
+        auto at = [&](int i, int j) -> Interval {
+            return i > q.deg[0] || j > q.deg[1] ? Interval{0, 0} : power_.at(i, j);
         };
-        ap.a = enclose(1, 0);
-        ap.b = enclose(0, 1);
-        ap.c = enclose(0, 0);
+        AffinePart ap;
+        ap.a = at(1, 0);
+        ap.b = at(0, 1);
+        ap.c = at(0, 0);
         set_affine(ap);
         if (family_key) {
             family_key->clear();
             bool key_done = false;
             for (int j = 0; j <= q.deg[1] && !key_done; ++j)
                 for (int i = 0; i <= q.deg[0]; ++i) {
-                    const Rational& v = q.at(i, j);
-                    if (i + j < 2 || v.sign() == 0)
+                    const Interval& v = power_.at(i, j);
+                    if (i + j < 2 || q.at(i, j).sign() == 0)
                         continue;
-                    const double d = v.to_double_down();
-                    if (d != v.to_double_up()) { // no family
+                    if (v.lo != v.hi) { // no family
                         family_key->assign(1, std::numeric_limits<double>::quiet_NaN());
                         key_done = true;
                         break;
                     }
-                    family_key->insert(family_key->end(), {double(i), double(j), d});
+                    family_key->insert(family_key->end(), {double(i), double(j), v.lo});
                 }
         }
     }
-    power_ = enclose_coefficients(q);
     // An l_p field (x - a)^p + (y - b)^p, p > 2: a and b from the coefficients of x^(p-1) and
     // y^(p-1), the form confirmed exactly. (p = 2, points, keeps the interval route.)
     {

@@ -155,38 +155,19 @@ Krawczyk krawczyk_on(const Field* const f[3], const Box& b) {
     return krawczyk(F, b, J);
 }
 
-// The zero on one side of the box of two fields of one linear family (Field::affine), in
-// closed form: on the side x_fixed = c, in the unit parameter u of [lo, hi], f_a - f_b is
-// exactly P + S u for coefficients in the enclosed differences of the affine parts (as on
-// side segments, segments.cpp), so its one zero lies in -P / S. Fills `rs` as isolate_roots
-// would (one isolated root, or none) and returns true where that is clean: S of certain sign
-// and -P / S inside (0, 1) or off [0, 1], or S enclosing 0 with P + S [0, 1] of certain sign.
-// (A zero's enclosure as wide as the isolation's target, about 2^-24 of the side, made pairs
-// of zeros near a corner and vertices near a zero undecidable: a grid of points perturbed by
-// 1e-9 took 8 times the boxes.) False otherwise: the isolation decides.
-bool side_zero_closed_form(const AffinePart& A, const AffinePart& B, int fixed, double c,
-                           double lo, double hi, double target, RootList& rs) {
-    rs.clear();
-    Interval u;
-    {
-        UpwardRounding guard;
-        const Interval da = isub(A.a, B.a), db = isub(A.b, B.b), dc = isub(A.c, B.c);
-        const Interval X = Interval::point(fixed == 0 ? c : lo),
-                       Y = Interval::point(fixed == 0 ? lo : c);
-        const Interval P = iadd(iadd(imul(da, X), imul(db, Y)), dc);
-        const Interval S = imul(fixed == 0 ? db : da, Interval::point(hi - lo)); // exact width
-        if (!(S.lo > 0 || S.hi < 0)) {
-            const Interval end = iadd(P, S);
-            return (P.lo > 0 && end.lo > 0) || (P.hi < 0 && end.hi < 0);
-        }
-        u = ineg(idiv(P, S));
-    }
-    if (u.hi < 0 || u.lo > 1)
-        return true; // the one zero of the line is off the side
-    if (!(u.lo > 0 && u.hi < 1))
-        return false;
-    rs.push_back({u.lo, u.hi, RootInterval::Kind::isolated, 1, u.width_up() <= target});
-    return true;
+// f_a - f_b for two fields of one linear family (Field::affine): exactly da x + db y + dc,
+// the enclosed differences of their affine parts. Its gradient is (da, db) everywhere, its
+// value at a point is enclosed in closed form (no patch evaluation).
+struct AffineDifference {
+    Interval da, db, dc;
+};
+AffineDifference affine_difference(const AffinePart& A, const AffinePart& B) {
+    UpwardRounding guard;
+    return {isub(A.a, B.a), isub(A.b, B.b), isub(A.c, B.c)};
+}
+Interval affine_value(const AffineDifference& d, double x, double y) {
+    UpwardRounding guard;
+    return iadd(iadd(imul(d.da, Interval::point(x)), imul(d.db, Interval::point(y))), d.dc);
 }
 
 Box grown_box(const Box& box) {
@@ -483,6 +464,11 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields,
     const double w[2] = {box.width(0), box.width(1)};
     SmallVector<std::array<std::size_t, 2>, 3> bis; // per pair: its two fields
     SmallVector<Interval, 3> grad[2]; // per pair: enclosures of b_x and b_y over the box
+    struct PairAffine {
+        bool linear;
+        AffineDifference d;
+    };
+    SmallVector<PairAffine, 3> affine; // per pair: of one linear family, and its difference
     const IsolateOptions iso{0x1p-24, 0x1p-34}; // ordering only; transitions come from segments
     // The pairs, zeros and arcs are gathered here and stored once, at their size (growing the
     // leaf's vectors one push at a time cost several allocations per leaf).
@@ -501,11 +487,24 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields,
             if (sgn[i][j] != Sign::unknown)
                 continue; // no zero in the box (zero: identical fields, excluded upstream)
             const bool generic = by_enclosures(i, j);
+            // A pair of one linear family: its gradient is (da, db) exactly, its zeros on the
+            // sides and its values in closed form (below, and F_at); a gradient of no certain
+            // sign (nearly identical sites) is left to the patches.
+            bool linear = !generic && field(i).affine().family >= 0 &&
+                          field(i).affine().family == field(j).affine().family;
+            AffineDifference ad;
+            if (linear) {
+                ad = affine_difference(field(i).affine(), field(j).affine());
+                linear = ad.da.lo > 0 || ad.da.hi < 0 || ad.db.lo > 0 || ad.db.hi < 0;
+            }
             Patch dx, dy;
             Interval gx, gy;
             if (generic) {
                 gx = enc[i][j].gradient[0];
                 gy = enc[i][j].gradient[1];
+            } else if (linear) {
+                gx = ad.da;
+                gy = ad.db;
             } else {
                 dx = derivative(b, 0, w[0]);
                 dy = derivative(b, 1, w[1]);
@@ -542,18 +541,24 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields,
             // than a linear one's, whose width is rounding and radius only (about 1e-12 of
             // the slope on eps-boxes). The threshold decides cost, not results (see
             // LeafPair::derivatives).
-            if (!generic && lp.slope_width > 0x1p-20 * std::max(1.0, std::fabs(slope.mid())))
+            if (!generic && lp.slope_width > 0x1p-20 * std::max(1.0, std::fabs(slope.mid()))) {
+                if (linear) { // not made above
+                    dx = derivative(b, 0, w[0]);
+                    dy = derivative(b, 1, w[1]);
+                }
                 lp.derivatives = std::make_shared<const std::array<Patch, 2>>(
                     std::array<Patch, 2>{std::move(dx), std::move(dy)});
+            }
             const int pair = int(out.pairs.size());
             out.pairs.push_back(lp);
             bis.push_back({i, j});
             grad[0].push_back(gx);
             grad[1].push_back(gy);
-            // Zeros on the four sides: in closed form for a pair of one linear family (where
-            // that is clean), else by root isolation on the difference's side patches.
-            const bool linear = !generic && field(i).affine().family >= 0 &&
-                                field(i).affine().family == field(j).affine().family;
+            affine.push_back({linear, ad});
+            // Zeros on the four sides. (In closed form for a pair of one linear family, as on
+            // the side segments, they were tighter than the isolation's; at random point
+            // n = 10^5 a few linear leaves then failed to match a segment's transition, and
+            // the reruns of the subdivision for their exact rung cost half the time again.)
             SmallVector<LeafZero, 8> zs;
             for (int side = 0; side < 4; ++side) {
                 const int fa = fixed_axis(side), free = 1 - fa;
@@ -563,12 +568,7 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields,
                         side_end(side) ? box.hi[std::size_t(fa)] : box.lo[std::size_t(fa)],
                         box.lo[std::size_t(free)], box.hi[std::size_t(free)], iso);
                     rs.assign(r.data(), r.data() + r.size());
-                } else if (!linear ||
-                           !side_zero_closed_form(
-                               field(i).affine(), field(j).affine(), fa,
-                               side_end(side) ? box.hi[std::size_t(fa)] : box.lo[std::size_t(fa)],
-                               box.lo[std::size_t(free)], box.hi[std::size_t(free)], iso.width,
-                               rs)) {
+                } else {
                     isolate_roots(restrict_to_side(b, fa, side_end(side)), iso, rs);
                 }
                 for (const RootInterval& r : rs) {
@@ -618,7 +618,9 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields,
         auto F_at = [&](const double* m, Interval F[2]) {
             for (int c = 0; c < 2; ++c) {
                 const auto [i, j] = bis[std::size_t(c)];
+                const PairAffine& pa = affine[std::size_t(c)];
                 F[c] = by_enclosures(i, j) ? difference_value(field(i), field(j), m[0], m[1])
+                       : pa.linear         ? affine_value(pa.d, m[0], m[1])
                                            : evaluate(diff[i][j], box, m);
             }
         };

@@ -145,8 +145,15 @@ Sites sorted(const std::vector<int>& a) {
 }
 
 Sites intersect_sorted(const std::vector<int>& a, const std::vector<int>& b) {
-    const Sites sa = sorted(a), sb = sorted(b);
     Sites r;
+    if (a.size() * b.size() <= 64) { // the usual few fields: no sorting of both lists
+        for (int x : a)
+            if (std::find(b.begin(), b.end(), x) != b.end())
+                r.push_back(x);
+        std::sort(r.begin(), r.end());
+        return r;
+    }
+    const Sites sa = sorted(a), sb = sorted(b);
     std::set_intersection(sa.begin(), sa.end(), sb.begin(), sb.end(), std::back_inserter(r));
     return r;
 }
