@@ -171,12 +171,25 @@ void isolate_roots(const Patch& p, const IsolateOptions& o, RootList& out) {
     {
         // Every coefficient of one certain sign (most sides of most leaves): no root, which
         // is what the search below finds too (no end root, no sign variation), only sooner.
+        // Every coefficient of certain sign and one sign change (a bisector crossing the
+        // side): the search below takes the whole interval as its first piece and refines it
+        // at once (no end root: no coefficient is zero; one variation, all certain), so the
+        // same call is made here, without the search's pool and stack.
         const int s0 = coef_sign(p.c[0], p.rad);
-        bool one_sign = s0 != 0;
-        for (std::size_t k = 1; one_sign && k <= n; ++k)
-            one_sign = coef_sign(p.c[k], p.rad) == s0;
-        if (one_sign)
+        bool all_certain = s0 != 0;
+        int changes = 0, last = s0;
+        for (std::size_t k = 1; all_certain && k <= n; ++k) {
+            const int sk = coef_sign(p.c[k], p.rad);
+            all_certain = sk != 0;
+            changes += sk != last;
+            last = sk;
+        }
+        if (all_certain && changes == 0)
             return;
+        if (all_certain && changes == 1 && o.max_pieces >= 1) {
+            out.push_back(refine(p, p, 0.0, 1.0, s0, o));
+            return;
+        }
     }
     if (n == 0) {
         // A constant: no root if its sign is certain, else the enclosure admits zero.
