@@ -225,6 +225,7 @@ class Checker {
             // FLINT's parser takes no sign after an operator: write it as a product by -1.
             const bool minus = s_[pos_++] == '-';
             out_ += minus ? "(-1)*(" : "(";
+            const Nest nest(*this);
             const Deg d = factor();
             out_ += ')';
             return d;
@@ -264,6 +265,7 @@ class Checker {
         if (c == '(') {
             ++pos_;
             out_ += '(';
+            const Nest nest(*this);
             const Deg d = expr();
             if (!peek(')'))
                 fail("missing ')'");
@@ -316,9 +318,24 @@ class Checker {
         out_ += "(" + q.str() + ")";
     }
 
+    // Parentheses and signs nest by recursion (here and in FLINT's parser): a text nested
+    // deeper than max_nesting is refused, as a stack overflow would end the process.
+    static constexpr int max_nesting = 256;
+    struct Nest {
+        explicit Nest(Checker& c) : c_(c) {
+            if (++c_.depth_ > max_nesting)
+                c_.fail("nested deeper than " + std::to_string(max_nesting) + " levels");
+        }
+        ~Nest() { --c_.depth_; }
+        Nest(const Nest&) = delete;
+        Nest& operator=(const Nest&) = delete;
+        Checker& c_;
+    };
+
     const std::string& s_;
     int nvars_;
     std::size_t pos_ = 0;
+    int depth_ = 0;
     std::string out_;
 };
 

@@ -208,6 +208,11 @@ int run_diagram(Args& a) {
 
     const auto t0 = std::chrono::steady_clock::now();
     const algvor::Scene scene = algvor::load_scene(*scene_path);
+    try {
+        algvor::check_double_range(scene, opt.eps);
+    } catch (const algvor::SceneError& e) {
+        throw algvor::SceneError(*scene_path + ": " + e.what());
+    }
     warn_duplicates(scene);
     const algvor::Diagram d = algvor::compute_diagram(scene, opt);
 

@@ -15,6 +15,7 @@
 #include <flint/fmpq_mpoly.h>
 
 #include <algorithm>
+#include <charconv>
 #include <bit>
 #include <cfloat>
 #include <cmath>
@@ -797,7 +798,89 @@ void find_duplicates(Scene& scene) {
     std::sort(scene.duplicates.begin(), scene.duplicates.end());
 }
 
+/// log2 |q| within 1, for q != 0 (from the bit lengths: no overflow).
+double log2_abs(const fmpq_t q) {
+    return double(fmpz_bits(fmpq_numref(q))) - double(fmpz_bits(fmpq_denref(q)));
+}
+
+/// The double computations on a field (Bernstein patches, interval bounds) must neither
+/// overflow nor lose its variation on the domain to underflow. Past these, four points gave
+/// an internal error on [-5e153, 5e153]^2 and wrong cells on [-1e-160, 1e-160]^2 (verify 612
+/// of 20000 wrong), four l_8 sites ran without end on [-1e-40, 1e-40]^2. Both limits keep a
+/// margin of 2^20 or more from the failures measured.
+constexpr double max_log2_field = 1004;  ///< sum |c| B^k, B the largest |coordinate|
+constexpr double min_log2_field = -1004; ///< max |c| L^d over the terms of top degree d
+
+/// Refuses a field whose size on the domain the double computations cannot carry (the limits
+/// above). Explicit fields f(x, y), or an implicit g(x, y, z) (z bounded like x and y).
+void check_field_range(const Polynomial& f, const std::array<double, 4>& dom,
+                       const std::string& place) {
+    const int nvars = f.nvars();
+    const double longer = std::max(dom[1] - dom[0], dom[3] - dom[2]);
+    const double big = std::max({std::fabs(dom[0]), std::fabs(dom[1]), std::fabs(dom[2]),
+                                 std::fabs(dom[3]), longer});
+    const double log2_big = std::log2(big), log2_longer = std::log2(longer);
+    const slong n = fmpq_mpoly_length(f.get(), f.ctx());
+    if (n == 0)
+        return;
+    fmpq_t c;
+    fmpq_init(c);
+    double hi = -HUGE_VAL, top = -HUGE_VAL;
+    long top_degree = -1;
+    for (slong i = 0; i < n; ++i) {
+        ulong e[3] = {0, 0, 0};
+        fmpq_mpoly_get_term_coeff_fmpq(c, f.get(), i, f.ctx());
+        fmpq_mpoly_get_term_exp_ui(e, f.get(), i, f.ctx());
+        long d = 0;
+        for (int v = 0; v < nvars; ++v)
+            d += long(e[v]);
+        const double l = log2_abs(c);
+        hi = std::max(hi, l + double(d) * log2_big);
+        if (d > top_degree) {
+            top_degree = d;
+            top = -HUGE_VAL;
+        }
+        if (d == top_degree)
+            top = std::max(top, l + double(d) * log2_longer);
+    }
+    fmpq_clear(c);
+    hi += std::log2(double(n));
+    char buf[200];
+    if (hi > max_log2_field) {
+        std::snprintf(buf, sizeof buf,
+                      " is too large for double computations on the domain (its values reach "
+                      "about 2^%.0f; at most 2^%.0f)",
+                      hi, max_log2_field);
+        throw SceneError(place + buf);
+    }
+    if (top_degree > 0 && top < min_log2_field) {
+        std::snprintf(buf, sizeof buf,
+                      " is too small for double computations on the domain (it varies by about "
+                      "2^%.0f across it; at least 2^%.0f)",
+                      top, min_log2_field);
+        throw SceneError(place + buf);
+    }
+}
+
 } // namespace
+
+void check_eps(const std::array<double, 4>& domain, double eps, const std::string& what) {
+    const double big = std::max({std::fabs(domain[0]), std::fabs(domain[1]),
+                                 std::fabs(domain[2]), std::fabs(domain[3])});
+    // Boxes are split at midpoints in doubles: below about 2^-52 |x| a split makes no
+    // progress, and eps 1e-18 on [-2, 2]^2 ran without end. 2^-48 keeps a margin of 16.
+    const double least = std::ldexp(big, -48);
+    if (!(eps > 0) || !(eps >= least)) {
+        char shortest[32];
+        const auto end = std::to_chars(shortest, shortest + sizeof shortest, eps).ptr;
+        char buf[200];
+        std::snprintf(buf, sizeof buf,
+                      " is below the resolution of doubles on the domain (at least %.3g, 2^-48 "
+                      "of its largest |coordinate|)",
+                      least);
+        throw SceneError(what + " " + std::string(shortest, end) + buf);
+    }
+}
 
 const char* to_string(SiteType t) {
     switch (t) {
@@ -833,6 +916,22 @@ bool is_implicit(SiteType t) {
 bool has_implicit_sites(const Scene& scene) {
     return std::any_of(scene.sites.begin(), scene.sites.end(),
                        [](const Site& s) { return is_implicit(s.type); });
+}
+
+void check_double_range(const Scene& scene, std::optional<double> eps_flag) {
+    for (std::size_t i = 0; i < scene.sites.size(); ++i) {
+        const Site& site = scene.sites[i];
+        const std::string place = "sites[" + std::to_string(i) + "]";
+        if (site.implicit)
+            check_field_range(site.implicit->g, scene.domain, place + ": its implicit equation");
+        else
+            check_field_range(site.field, scene.domain, place + ": its distance field");
+    }
+    if (eps_flag)
+        check_eps(scene.domain, *eps_flag, "--eps");
+    else
+        check_eps(scene.domain, scene.eps,
+                  scene.eps_given ? "eps" : "eps (by default L/4000, L the domain's longer side)");
 }
 
 Scene parse_scene(const std::string& json_text) {
@@ -876,6 +975,7 @@ Scene parse_scene(const std::string& json_text) {
     scene.max_box = longer / 80;
     if (const Node* e = t.member(top, "eps")) {
         scene.eps = read_number(t, *e).nearest;
+        scene.eps_given = true;
         if (!(scene.eps > 0))
             throw SceneError("eps is not positive");
     }

@@ -99,6 +99,7 @@ struct Site {
 struct Scene {
     std::array<double, 4> domain{0, 0, 0, 0}; ///< xmin, xmax, ymin, ymax (exact doubles)
     double eps = 0;                           ///< given or L/4000
+    bool eps_given = false;                   ///< eps was in the scene
     double max_box = 0;                       ///< given or L/80
     std::vector<Site> sites;
     /// (duplicate index, owner index) for sites whose field equals an earlier site's.
@@ -107,6 +108,18 @@ struct Scene {
 
 /// Whether any site of the scene is implicit.
 bool has_implicit_sites(const Scene& scene);
+
+/// Refuses (SceneError "WHAT E is below the resolution ...") an eps below what midpoint
+/// splits in doubles can reach on the domain: 2^-48 of its largest |coordinate|.
+void check_eps(const std::array<double, 4>& domain, double eps, const std::string& what);
+
+/// Refuses (SceneError "PLACE: what") a scene whose diagram the double computations cannot
+/// carry: a field too large on the domain (overflow: internal errors) or varying too little
+/// across it (underflow: wrong cells, or no end), or eps below the resolution (check_eps;
+/// `eps_flag`, the command line's --eps, replaces the scene's).
+/// `algvor diagram` calls it after parse_scene, which accepts such scenes (their exact
+/// fields are well defined, and `verify` works in Arb).
+void check_double_range(const Scene& scene, std::optional<double> eps_flag = std::nullopt);
 
 /// Parses and validates; throws SceneError.
 Scene parse_scene(const std::string& json_text);

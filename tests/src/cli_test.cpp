@@ -416,4 +416,100 @@ TEST_CASE("cli: duplicate sites are warned about", "[cli][pipeline]") {
                                       "sites[0] owns the cell"));
 }
 
+/// Four points (0.1, 0.2), (0.7, -0.3), (-0.5, 0.6), (0.2, -0.8) scaled by s, in [-s, s]^2.
+std::string scaled_points(const std::string& s, const std::string& extra = "") {
+    std::string sites;
+    for (const char* p : {"0.1, 0.2", "0.7, -0.3", "-0.5, 0.6", "0.2, -0.8"}) {
+        std::string xy = p;
+        const auto comma = xy.find(',');
+        sites += std::string(sites.empty() ? "" : ", ") + R"({"type": "point", "p": [)" +
+                 xy.substr(0, comma) + "e" + s + "," + xy.substr(comma + 1) + "e" + s + "]}";
+    }
+    return R"({"domain": [-1e)" + s + ", 1e" + s + ", -1e" + s + ", 1e" + s + "]" + extra +
+           R"(, "sites": [)" + sites + "]}";
+}
+
+TEST_CASE("cli: scenes beyond the range of doubles are refused, not wrong, hung or crashed",
+          "[cli][pipeline]") {
+    // Found by QA (2026-12-18, third sweep), each through the real binary: before, the scene
+    // in [-1e-160, 1e-160]^2 gave a diagram with 612 of 20000 samples in the wrong cell, the
+    // one in [-1e160, 1e160]^2 and the 1e999 coefficient exit 1 (internal error), the l_8
+    // scene, eps 1e-300 and the denormal domain ran without end, the nested polynomial
+    // crashed (stack overflow). A scene accepted must be right: verify finds no wrong sample.
+    struct Case {
+        const char* name;
+        std::string text;
+        const char* says;
+    };
+    const std::string lp8_tiny = R"({"domain": [-1e-40, 1e-40, -1e-40, 1e-40], "sites": [
+      {"type": "lp", "p": [1e-41, 2e-41], "exponent": 8},
+      {"type": "lp", "p": [7e-41, -3e-41], "exponent": 8},
+      {"type": "lp", "p": [-5e-41, 6e-41], "exponent": 8}]})";
+    const std::string three = R"({"type": "point", "p": [0, 0]}, {"type": "point", "p": [0.3, 0.1]},
+      {"type": "point", "p": [-0.5, 0.7]})";
+    const std::vector<Case> cases = {
+        {"points in [-1e-160, 1e-160]^2", scaled_points("-160"),
+         "sites[0]: its distance field is too small for double computations"},
+        {"points in [-1e160, 1e160]^2", scaled_points("160"),
+         "sites[0]: its distance field is too large for double computations"},
+        {"l_8 in [-1e-40, 1e-40]^2", lp8_tiny, "sites[0]: its distance field is too small"},
+        {"a point at 1e160", R"({"domain": [-2, 2, -2, 2], "sites": [)" + three +
+             R"(, {"type": "point", "p": [1e160, 0]}]})",
+         "sites[3]: its distance field is too large"},
+        {"a polynomial coefficient 1e999",
+         scene_with_site(R"({"type": "polynomial", "f": "x^2 + y^2 + 1e999"})"),
+         "sites[1]: its distance field is too large"},
+        {"a denormal domain", R"({"domain": [0, 5e-324, 0, 5e-324], "sites": [
+           {"type": "point", "p": [0, 0]}, {"type": "point", "p": [5e-324, 5e-324]}]})",
+         "sites[0]: its distance field is too small"},
+        {"eps 1e-300", R"({"domain": [-2, 2, -2, 2], "eps": 1e-300, "sites": [)" + three + "]}",
+         "eps 1e-300 is below the resolution of doubles on the domain"},
+        {"parentheses nested 20000 deep",
+         scene_with_site(R"({"type": "polynomial", "f": ")" + std::string(20000, '(') + "x" +
+                         std::string(20000, ')') + "\"}"),
+         "sites[1].f: nested deeper than 256 levels"},
+    };
+    for (const Case& c : cases) {
+        TempDir dir;
+        INFO(c.name);
+        const std::string scene = dir.file("scene.json", c.text);
+        const std::string out = dir.at("out.geojson");
+        const Run r = algvor(dir, {"diagram", scene, "-o", out, "--quiet"});
+        INFO("stderr: " << r.err);
+        if (r.status == 0) { // accepted: then it must be right
+            const Run v = algvor(dir, {"verify", scene, out, "--samples", "4000"});
+            CHECK_THAT(v.out, Catch::StartsWith("wrong 0, "));
+        }
+        CHECK(r.status == 2);
+        const auto lines = r.err_lines();
+        REQUIRE(lines.size() == 1);
+        CHECK_THAT(lines[0], Catch::StartsWith("algvor: error: " + scene + ": "));
+        CHECK_THAT(lines[0], Catch::Contains(c.says));
+        CHECK_FALSE(fs::exists(out));
+    }
+
+    // --eps below the resolution, on a good scene
+    TempDir dir;
+    const std::string good = dir.file("good.json", good_scene);
+    const Run e = algvor(dir, {"diagram", good, "--eps", "1e-20", "-o", dir.at("o.geojson")});
+    CHECK(e.status == 2);
+    REQUIRE(e.err_lines().size() == 1);
+    CHECK_THAT(e.err_lines()[0],
+               Catch::StartsWith("algvor: error: " + good + ": --eps 1e-20 is below the resolution"));
+    CHECK_FALSE(fs::exists(dir.at("o.geojson")));
+
+    // just inside the limits: computed, and right
+    for (const char* s : {"-150", "150"}) {
+        INFO("points in [-1e" << s << ", 1e" << s << "]^2");
+        const std::string scene = dir.file(std::string("in") + s + ".json", scaled_points(s));
+        const std::string out = dir.at(std::string("in") + s + ".geojson");
+        const Run r = algvor(dir, {"diagram", scene, "-o", out, "--quiet"});
+        INFO("stderr: " << r.err);
+        REQUIRE(r.status == 0);
+        const Run v = algvor(dir, {"verify", scene, out, "--samples", "4000"});
+        CHECK(v.status == 0);
+        CHECK_THAT(v.out, Catch::StartsWith("wrong 0, "));
+    }
+}
+
 #endif
