@@ -66,6 +66,25 @@ double ring_area(const Ring& r) {
     return 0.5 * s;
 }
 
+namespace {
+
+/// ring_area about the ring's first point, for the cells' `area`: the products of absolute
+/// coordinates cancel badly far from the origin (60 points in [1, 1 + 1e-5]^2: the areas
+/// summed to the domain's within 8e-8 only); the differences are exact there. (The rings'
+/// classification as outer or hole keeps ring_area.)
+double ring_area_about_first(const Ring& r) {
+    if (r.pts.empty())
+        return 0;
+    const double x0 = r.pts[0][0], y0 = r.pts[0][1];
+    double s = 0;
+    for (std::size_t i = 0; i + 1 < r.pts.size(); ++i)
+        s += (r.pts[i][0] - x0) * (r.pts[i + 1][1] - y0) -
+             (r.pts[i + 1][0] - x0) * (r.pts[i][1] - y0);
+    return 0.5 * s;
+}
+
+} // namespace
+
 PointRuns::Run PointRuns::add(const std::vector<Point2>& pts) {
     if (blocks_.empty() || blocks_.back().capacity() - blocks_.back().size() < pts.size()) {
         blocks_.emplace_back();
@@ -237,9 +256,9 @@ std::vector<Cell> assemble_cells(const MeshedLeaves& leaves, std::size_t sites) 
         }
         double area = 0;
         for (const Polygon& p : polys) {
-            area += ring_area(p.outer);
+            area += ring_area_about_first(p.outer);
             for (const Ring& h : p.holes)
-                area += ring_area(h);
+                area += ring_area_about_first(h);
         }
         cells[s].polygons = std::move(polys);
         cells[s].area = area;

@@ -203,3 +203,41 @@ TEST_CASE("a leaf waiting for an exact neighbour is never left out of the cells"
     CHECK(std::fabs(total_area(d) - 16) <= 1e-12);
     check_diagram_against_fields(s, d, 20000, 91);
 }
+
+TEST_CASE("tiling: cell areas are precise on a small domain far from the origin",
+          "[tiling][area]") {
+    // QA (2026-12-18, third sweep): 60 points in [1, 1 + 1e-5]^2. The rings tile the domain
+    // exactly (their exact shoelace areas sum to its area), but the `area` of the cells, a
+    // shoelace of absolute coordinates in doubles, summed to the domain's within 8.3e-8 only.
+    // Independent answer: each ring's shoelace in exact rationals from the output's doubles.
+    const std::array<double, 4> dom{1, 1.00001, 1, 1.00001};
+    const Scene s = algvor::parse_scene(algvor::random_scene_json("point", 60, 5, dom));
+    const Diagram d = algvor::compute_diagram(s, {});
+    using algvor::Rational;
+    const auto exact_ring = [](const Ring& r) {
+        Rational a(0);
+        for (std::size_t i = 0; i + 1 < r.pts.size(); ++i)
+            a = a + Rational::from_double(r.pts[i][0]) * Rational::from_double(r.pts[i + 1][1]) -
+                Rational::from_double(r.pts[i + 1][0]) * Rational::from_double(r.pts[i][1]);
+        return a * Rational(1, 2);
+    };
+    const Rational exact_domain = (Rational::from_double(dom[1]) - Rational::from_double(dom[0])) *
+                                  (Rational::from_double(dom[3]) - Rational::from_double(dom[2]));
+    const double domain = exact_domain.to_double_down();
+    Rational exact_total(0);
+    double total = 0;
+    for (const algvor::Cell& c : d.cells) {
+        Rational a(0);
+        for (const algvor::Polygon& p : c.polygons) {
+            a = a + exact_ring(p.outer);
+            for (const Ring& h : p.holes)
+                a = a + exact_ring(h);
+        }
+        INFO("cell " << c.site);
+        CHECK(std::fabs(c.area - a.to_double_down()) <= 1e-12 * domain);
+        exact_total = exact_total + a;
+        total += c.area;
+    }
+    CHECK(std::fabs((exact_total - exact_domain).to_double_down()) <= 1e-14 * domain);
+    CHECK(std::fabs(total - domain) <= 1e-12 * domain);
+}
