@@ -259,6 +259,24 @@ SubdivisionResult subdivide(const FieldSet& fs, const Box& domain, const Subdivi
             }
             count = w - it.first;
         }
+        // Default mode, one linear family with more than four fields left: drop those that
+        // another dominates on the whole box (a linear difference, signed in doubles), as
+        // below without the memo. Thin parallel cells need it: five points on a line 0.02
+        // apart left five fields on boxes of eps far from the line (their min/max bounds
+        // overlap) and those went on to min_box: 951011 leaves (50 such points: past 300 s
+        // and 16 GB).
+        if (!opt.paper && count > 4 && count <= 64 && opt.linear &&
+            one_family(*opt.linear, &ids[it.first], count)) {
+            Marks dead;
+            dead.resize(count);
+            for (std::size_t i = 0; i < count; ++i)
+                for (std::size_t j = 0; j < count && !dead[i]; ++j)
+                    if (i != j && !dead[j] &&
+                        sign_of_difference(pool[it.first + i], pool[it.first + j]) ==
+                            Sign::positive)
+                        dead[i] = true;
+            count = compact(it.first, count, dead);
+        }
         // Default mode: drop dominated fields when few remain.
         if (!opt.paper && count > 1 && count <= 4) {
             Marks dead;

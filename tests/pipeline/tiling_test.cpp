@@ -241,3 +241,49 @@ TEST_CASE("tiling: cell areas are precise on a small domain far from the origin"
     CHECK(std::fabs((exact_total - exact_domain).to_double_down()) <= 1e-14 * domain);
     CHECK(std::fabs(total - domain) <= 1e-12 * domain);
 }
+
+TEST_CASE("tiling: thin parallel cells of points on a line are not split to min_box",
+          "[tiling][linear]") {
+    // QA (2026-12-18, third sweep): points 0.02 apart on the line y = -1 have strips 20 eps
+    // wide for cells; far from the line, the min/max bounds of several neighbours overlap on
+    // boxes of eps, and boxes of five or more fields of the family went on to min_box: five
+    // such points took 951011 leaves (800 MB), ten 3.1 million (2.6 GB), fifty ran past 300 s
+    // and 16 GB. Independent answer: the strips, bounded by x = the midpoints, of area 4 * width.
+    for (const int n : {5, 10}) {
+        INFO(n << " points");
+        const double x0 = -0.1;
+        std::string sites;
+        std::vector<double> x;
+        for (int i = 0; i < n; ++i) {
+            x.push_back(x0 + 0.02 * i);
+            char buf[96];
+            std::snprintf(buf, sizeof buf, "%s{\"type\": \"point\", \"p\": [%.17g, -1]}",
+                          i ? ", " : "", x.back());
+            sites += buf;
+        }
+        const Scene s =
+            algvor::parse_scene(R"({"domain": [-2, 2, -2, 2], "sites": [)" + sites + "]}");
+        const Diagram d = algvor::compute_diagram(s, {});
+        CHECK(d.stats.leaves < 20000);
+        CHECK(d.vertices.empty());
+        REQUIRE(d.edges.size() == std::size_t(n - 1));
+        for (const algvor::Edge& e : d.edges) {
+            REQUIRE(e.sites[1] == e.sites[0] + 1);
+            const double mid = (x[std::size_t(e.sites[0])] + x[std::size_t(e.sites[1])]) / 2;
+            double ylo = INFINITY, yhi = -INFINITY;
+            for (const Point2& p : e.pts) {
+                CHECK(std::fabs(p[0] - mid) <= d.eps);
+                ylo = std::min(ylo, p[1]);
+                yhi = std::max(yhi, p[1]);
+            }
+            CHECK(ylo == -2);
+            CHECK(yhi == 2);
+        }
+        for (int i = 0; i < n; ++i) {
+            const double lo = i == 0 ? -2 : (x[std::size_t(i - 1)] + x[std::size_t(i)]) / 2;
+            const double hi = i == n - 1 ? 2 : (x[std::size_t(i)] + x[std::size_t(i + 1)]) / 2;
+            INFO("cell " << i);
+            CHECK(d.cells[std::size_t(i)].area == Approx(4 * (hi - lo)).epsilon(1e-9));
+        }
+    }
+}
