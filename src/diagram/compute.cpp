@@ -117,6 +117,12 @@ Diagram compute_in_order(const Scene& scene, const DiagramOptions& opt) {
     std::vector<bool> unmeshed; // per leaf: the fallback star failed too
     double t_sub = 0;
     for (int round = 0;; ++round) {
+        // A rerun's subdivision is made after the last round's data are gone (assigned over
+        // them, they were all alive beside it: random point n = 10^5, which reruns once, peaked
+        // there).
+        sub = SubdivisionResult{};
+        sm = SegmentMap{};
+        out.clear();
         const auto ts = std::chrono::steady_clock::now();
         sub = subdivide(fs, domain, so);
         t_sub += seconds_since(ts);
