@@ -72,24 +72,32 @@ void set_from_intervals(Patch& out, const Interval* v) {
 
 } // namespace
 
+std::string linear_family_key(const Grid<Rational>& q) {
+    std::string key;
+    for (int j = 0; j <= q.deg[1]; ++j)
+        for (int i = 0; i <= q.deg[0]; ++i)
+            if (i + j >= 2 && q.at(i, j).sign() != 0)
+                key += std::to_string(i) + "," + std::to_string(j) + ":" + q.at(i, j).str() + ";";
+    return key;
+}
+
 PolynomialField::PolynomialField(Polynomial f) : f_(std::move(f)) {
     if (f_.nvars() != 2)
         throw std::invalid_argument("PolynomialField: a polynomial in x, y is needed");
     init(f_.dense(), nullptr); // once: each conversion from FLINT costs
 }
 
-PolynomialField::PolynomialField(Polynomial f, std::vector<double>& family_key)
-    : f_(std::move(f)) {
+PolynomialField::PolynomialField(Polynomial f, std::string& family_key) : f_(std::move(f)) {
     if (f_.nvars() != 2)
         throw std::invalid_argument("PolynomialField: a polynomial in x, y is needed");
     init(f_.dense(), &family_key);
 }
 
-void PolynomialField::init(const Grid<Rational>& q, std::vector<double>* family_key) {
+void PolynomialField::init(const Grid<Rational>& q, std::string* family_key) {
     power_ = enclose_coefficients(q);
     {
-        // The affine part (its family is make_fields' to set), and the family's key, from
-        // the coefficients' enclosures (a point interval: the coefficient is that double).
+        // The affine part from the coefficients' enclosures (its family is make_fields' to
+        // set, from the key).
         auto at = [&](int i, int j) -> Interval {
             return i > q.deg[0] || j > q.deg[1] ? Interval{0, 0} : power_.at(i, j);
         };
@@ -98,22 +106,8 @@ void PolynomialField::init(const Grid<Rational>& q, std::vector<double>* family_
         ap.b = at(0, 1);
         ap.c = at(0, 0);
         set_affine(ap);
-        if (family_key) {
-            family_key->clear();
-            bool key_done = false;
-            for (int j = 0; j <= q.deg[1] && !key_done; ++j)
-                for (int i = 0; i <= q.deg[0]; ++i) {
-                    const Interval& v = power_.at(i, j);
-                    if (i + j < 2 || q.at(i, j).sign() == 0)
-                        continue;
-                    if (v.lo != v.hi) { // no family
-                        family_key->assign(1, std::numeric_limits<double>::quiet_NaN());
-                        key_done = true;
-                        break;
-                    }
-                    family_key->insert(family_key->end(), {double(i), double(j), v.lo});
-                }
-        }
+        if (family_key)
+            *family_key = linear_family_key(q);
     }
     // An l_p field (x - a)^p + (y - b)^p, p > 2: a and b from the coefficients of x^(p-1) and
     // y^(p-1), the form confirmed exactly. (p = 2, points, keeps the interval route.)
@@ -278,10 +272,10 @@ FieldSet make_fields(const Scene& scene, bool subtract_common) {
             common = Polynomial(2);
     }
     out.fields.reserve(scene.sites.size());
-    // Linear families: fields with the same terms of degree >= 2 (exact doubles), numbered
-    // in order of first appearance.
-    std::map<std::vector<double>, int> families;
-    std::vector<double> key;
+    // Linear families: fields with the same terms of degree >= 2, numbered in order of first
+    // appearance.
+    std::map<std::string, int> families;
+    std::string key;
     for (const Site& s : scene.sites) {
         if (is_implicit(s.type)) {
             out.fields.push_back(std::make_unique<ImplicitField>(s));
@@ -289,14 +283,9 @@ FieldSet make_fields(const Scene& scene, bool subtract_common) {
         }
         auto f = std::make_unique<PolynomialField>(
             out.subtracted_common ? s.field - common : s.field, key);
-        if (key.size() != 1) { // {NaN}: a coefficient that is not a double
-            AffinePart ap = f->affine();
-            auto it = families.find(key); // (emplace would copy the key for every site)
-            if (it == families.end())
-                it = families.emplace(key, int(families.size())).first;
-            ap.family = it->second;
-            f->set_affine(ap);
-        }
+        AffinePart ap = f->affine();
+        ap.family = families.emplace(key, int(families.size())).first->second;
+        f->set_affine(ap);
         out.fields.push_back(std::move(f));
     }
     return out;

@@ -32,8 +32,11 @@
 //   power and Moebius sites of equal v: their bisectors are lines), and a, b, c enclose the
 //   exact coefficients. Within a family f_i - f_j is the affine function of the enclosed
 //   differences, which the segment envelopes use in closed form (mesh/segments.cpp). Family
-//   -1: none known (implicit fields; Q with a coefficient that is not a double).
+//   -1: none known (implicit fields, explicit ones not made by make_fields). Families are told
+//   by `linear_family_key`, which mesh/degenerate.hpp's exact linear forms use too.
 #pragma once
+
+#include <string>
 
 #include "algebra/bernstein/patch.hpp"
 #include "algebra/poly/polynomial.hpp"
@@ -44,6 +47,10 @@
 #include <vector>
 
 namespace algvor {
+
+/// The key of a polynomial's linear family: its terms of total degree >= 2 with their exact
+/// coefficients, in grid order. Two fields of equal keys differ by an affine function.
+std::string linear_family_key(const Grid<Rational>& q);
 
 /// The affine part of an explicit field and its linear family (see the contract above).
 struct AffinePart {
@@ -97,10 +104,8 @@ class Field {
 class PolynomialField final : public Field {
   public:
     explicit PolynomialField(Polynomial f);
-    /// The same, and the key of its linear family into `family_key`: the terms of total
-    /// degree >= 2 as (i, j, coefficient) triples in grid order, or {NaN} when a coefficient
-    /// is not a double (make_fields).
-    PolynomialField(Polynomial f, std::vector<double>& family_key);
+    /// The same, and the key of its linear family into `family_key` (make_fields).
+    PolynomialField(Polynomial f, std::string& family_key);
     int degree(int axis) const override { return power_.deg[std::size_t(axis)]; }
     Patch on_box(const Box& box) const override;
     void on_box_into(const Box& box, Patch& out) const override;
@@ -111,7 +116,7 @@ class PolynomialField final : public Field {
     bool fresh_patches() const override { return lp_ > 2; }
 
   private:
-    void init(const Grid<Rational>& q, std::vector<double>* family_key);
+    void init(const Grid<Rational>& q, std::string* family_key);
     Polynomial f_;
     /// f_ = (x - a)^lp_ + (y - b)^lp_ with a in lp_a_, b in lp_b_; 0 when it is not.
     int lp_ = 0;

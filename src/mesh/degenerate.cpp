@@ -105,13 +105,7 @@ LinearForms linear_forms(const FieldSet& fs) {
             continue;
         }
         const Grid<Rational> q = f.dense({1, 1, 0});
-        std::string key;
-        for (int j = 0; j <= q.deg[1]; ++j)
-            for (int i = 0; i <= q.deg[0]; ++i)
-                if (i + j >= 2 && q.at(i, j).sign() != 0)
-                    key +=
-                        std::to_string(i) + "," + std::to_string(j) + ":" + q.at(i, j).str() + ";";
-        const auto it = ids.emplace(key, int(ids.size())).first;
+        const auto it = ids.emplace(linear_family_key(q), int(ids.size())).first;
         lf.family[s] = it->second;
         lf.l[s] = {q.at(0, 0), q.at(1, 0), q.at(0, 1)};
     }
