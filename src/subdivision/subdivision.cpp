@@ -18,6 +18,9 @@ struct Item {
     bool below_paper_leaf = false; ///< paper mode: refinement inside a paper leaf
     bool separated = false;        ///< the box's hidden differences went to the ladder already
     bool deep = false; ///< in a two-field box forced past eps: boxes of two go on to min_box
+    /// Consecutive boxes of max_box or less down to this one on which the min/max filter
+    /// left five or more fields (see the pairwise test for curved fields below).
+    int stalled = 0;
 };
 
 // How far below the radius a difference must stay, on every control coefficient, to count as
@@ -265,8 +268,42 @@ SubdivisionResult subdivide(const FieldSet& fs, const Box& domain, const Subdivi
         // apart left five fields on boxes of eps far from the line (their min/max bounds
         // overlap) and those went on to min_box: 951011 leaves (50 such points: past 300 s
         // and 16 GB).
-        if (!opt.paper && count > 4 && count <= 64 && opt.linear &&
-            one_family(*opt.linear, &ids[it.first], count)) {
+        // The same for explicit fields of any kind on boxes of max_box or less that still
+        // have five or more fields three levels down from max_box: fields that share their
+        // largest terms (l_p sites on a line, whose bisectors are the lines between them)
+        // overlap in their min/max bounds on every box far from the line, and went on down to
+        // min_box there: 5 l_4 sites 0.1 apart on y = 0 ran past 60 s and gigabytes. Beyond 64
+        // fields, first against the one of least upper bound only. (Not from max_box on:
+        // random curved scenes have a few boxes of five there, which then kept more of their
+        // subdivision.)
+        const int stalled =
+            count > 4 && std::max(it.box.width(0), it.box.width(1)) <= opt.max_box
+                ? it.stalled + 1
+                : 0;
+        const bool curved_many =
+            !opt.paper && stalled >= 3 &&
+            std::all_of(&ids[it.first], &ids[it.first] + count, [&](int id) {
+                return fs.fields[std::size_t(id)]->polynomial_patches();
+            });
+        if (curved_many && count > 64) {
+            std::size_t best = it.first;
+            double U = INFINITY;
+            for (std::size_t k = it.first; k < it.first + count; ++k) {
+                double lo, hi;
+                bounds(pool[k], lo, hi);
+                if (hi < U)
+                    U = hi, best = k;
+            }
+            Marks dead;
+            dead.resize(count);
+            for (std::size_t i = 0; i < count; ++i)
+                dead[i] = it.first + i != best &&
+                          sign_of_difference(pool[it.first + i], pool[best]) == Sign::positive;
+            count = compact(it.first, count, dead);
+        }
+        if ((curved_many && count > 4 && count <= 64) ||
+            (!opt.paper && count > 4 && count <= 64 && opt.linear &&
+             one_family(*opt.linear, &ids[it.first], count))) {
             Marks dead;
             dead.resize(count);
             for (std::size_t i = 0; i < count; ++i)
@@ -459,6 +496,7 @@ SubdivisionResult subdivide(const FieldSet& fs, const Box& domain, const Subdivi
         hi.first = top + count;
         lo.below_paper_leaf = hi.below_paper_leaf = it.below_paper_leaf || paper_leaf_here;
         lo.deep = hi.deep = deep || pinched;
+        lo.stalled = hi.stalled = stalled;
         if (pool.size() < top + 2 * count) {
             pool.resize(top + 2 * count);
             ids.resize(top + 2 * count);
