@@ -969,6 +969,21 @@ bool two_field_star_pinches(const Box& box, const Field& a, const Field& b, cons
     return false;
 }
 
+bool two_field_star_hides_cell(const Patch& pa, const Patch& pb) {
+    const Patch d = sub(pa, pb);
+    if (sign(d) != Sign::unknown)
+        return false; // one field below the other on the whole box: nothing hidden
+    Sign all = Sign::zero;
+    for (int side = 0; side < 4; ++side) {
+        const int fa = side == bottom || side == top ? 1 : 0;
+        const Sign g = sign(restrict_to_side(d, fa, side == right || side == top ? 1 : 0));
+        if ((g != Sign::positive && g != Sign::negative) || (all != Sign::zero && g != all))
+            return false;
+        all = g;
+    }
+    return true;
+}
+
 bool mesh_leaf(const LeafMesh& leaf, int li, const SegmentMap& sm, const FieldSet& fs, double tol,
                bool exact_vertices, LeafOutput& out) {
     out = LeafOutput{};

@@ -135,6 +135,15 @@ struct LeafOutput {
 bool two_field_star_pinches(const Box& box, const Field& a, const Field& b, const Patch& pa,
                             const Patch& pb);
 
+/// Whether a fallback star of two explicit fields (patches pa, pb over the box) may hide a
+/// cell: their difference has one certain sign on each of the four closed sides, the same on
+/// all, while its sign on the box is not certain. The star would give the whole box to one
+/// field, and the other's cell may be an island inside: an anisotropic site with a cell of
+/// radius 2e-4 inside an l_10 site's (where the l_10 field is nearly constant) was lost at
+/// eps 0.01, two such specks of random mixed n = 200 seed 1 at the default eps. The
+/// subdivision splits such a box at eps on down to min_box, as a pinching one.
+bool two_field_star_hides_cell(const Patch& pa, const Patch& pb);
+
 /// `exact_vertices`: whether fallback leaves try their exact rational vertex (the ladder's
 /// exact rung; off with DiagramOptions::escalate).
 bool mesh_leaf(const LeafMesh& leaf, int leaf_index, const SegmentMap& segments,

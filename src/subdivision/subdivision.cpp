@@ -431,10 +431,14 @@ SubdivisionResult subdivide(const FieldSet& fs, const Box& domain, const Subdivi
                     ++res.exact_leaves;
                     is_leaf = true;
                 } else if (at_eps && pinch_check && count == 2 && size > opt.min_box &&
-                           two_field_star_pinches(it.box, *fs.fields[std::size_t(ids[it.first])],
-                                                  *fs.fields[std::size_t(ids[it.first + 1])],
-                                                  pool[it.first], pool[it.first + 1])) {
-                    pinched = true; // split on, as if forced (below: `deep`)
+                           (two_field_star_pinches(it.box, *fs.fields[std::size_t(ids[it.first])],
+                                                   *fs.fields[std::size_t(ids[it.first + 1])],
+                                                   pool[it.first], pool[it.first + 1]) ||
+                            (fs.fields[std::size_t(ids[it.first])]->polynomial_patches() &&
+                             fs.fields[std::size_t(ids[it.first + 1])]->polynomial_patches() &&
+                             two_field_star_hides_cell(pool[it.first], pool[it.first + 1])))) {
+                    pinched = true; // split on, as if forced (below: `deep`); or an island
+                                    // cell may hide in the box (two_field_star_hides_cell)
                 } else if (at_eps) {
                     mesh = LeafMesh{};
                     mesh.box = it.box;

@@ -81,7 +81,8 @@ struct SubdivisionOptions {
     const LeafLadder* separation = nullptr;
     /// Default mode: a box of two fields at eps that fails the analysis and whose fallback
     /// star would pinch their cells (two_field_star_pinches, mesh/faces.hpp: four certain
-    /// crossings of the sides) is split on down to min_box, as one in `force_split` is.
+    /// crossings of the sides), or whose star may hide an island cell inside
+    /// (two_field_star_hides_cell), is split on down to min_box, as one in `force_split` is.
     bool split_pinching_stars = false;
     /// The meshing's tolerance (mesh_leaf's `tol`), or 0: a leaf keeps the derivative
     /// patches of a pair (LeafPair::derivatives) only where the meshing may read them at it

@@ -8,6 +8,13 @@
 //   than the sites' differences, so the min/max filter keeps them all. With five or more
 //   (the pairwise test took four at most, or one linear family) the boxes went on down to
 //   min_box over the whole domain: 5 l_4 sites 0.1 apart ran past 60 s and gigabytes.
+// - A cell that is an island inside one leaf: an anisotropic site with M = 150 I at
+//   c = (0.3, 0.01) beside an l_10 site at 0, whose field is nearly constant (5.9e-6) there,
+//   owns a disc of radius about 2e-4. At eps 0.01 the leaf that holds it was a two-field box
+//   at eps that failed the analysis (the difference's sign is uncertain, no zero on its
+//   sides): a fallback star, every side labelled with the l_10 site, and the cell was lost
+//   (area 0, no `unresolved` vertex; QA's eps 0.1 scene lost one too and verify found a wrong
+//   sample). Such a box now goes on down to min_box like a pinching one.
 #include "pipeline_support.hpp"
 #include "src/fields/field.hpp"
 #include "src/io/verify.hpp"
@@ -15,6 +22,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <cmath>
+#include <array>
 #include <cstdio>
 #include <string>
 
@@ -79,3 +88,49 @@ TEST_CASE("collinear curved sites: the whole diagram", "[qa4]") {
         CHECK(v.wrong == 0);
     }
 }
+
+TEST_CASE("a cell that is an island inside a leaf at eps is not lost", "[qa4]") {
+    const char* json = R"({"domain": [-2, 2, -2, 2], "eps": 0.01, "sites": [
+        {"type": "lp", "p": [0, 0], "exponent": 10},
+        {"type": "anisotropic", "p": [0.3, 0.01], "M": [[150, 0], [0, 150]]},
+        {"type": "point", "p": [1.5, 1.5]}, {"type": "power", "p": [-0.4, 0.2], "w": 0}]})";
+    const Scene s = algvor::parse_scene(json);
+    const Diagram d = algvor::compute_diagram(s, {});
+    // Independent answer: the island {150 |q - c|^2 < x^10 + y^10}, with x^10 + y^10 within
+    // 1% of 0.3^10 on it (|q - c| < 2.1e-4), is a disc of r^2 = 0.3^10 / 150 within 1%.
+    const double r2 = std::pow(0.3, 10) / 150, area = M_PI * r2;
+    INFO("cell 1: area " << d.cells[1].area << ", " << d.cells[1].polygons.size()
+                         << " polygons; the disc's " << area);
+    REQUIRE(d.cells[1].polygons.size() == 1);
+    CHECK(d.cells[1].area > 0.25 * area); // chords within tol of the circle: inside it
+    CHECK(d.cells[1].area < 1.01 * area);
+    CHECK(in_polygon(d.cells[1].polygons[0], {0.3, 0.01}));
+    CHECK(d.stats.unresolved == 0);
+    check_diagram_against_fields(s, d, 20000, test_seed(403));
+}
+
+TEST_CASE("random mixed n = 200 seed 1: two island cells were lost", "[qa4]") {
+    // `algvor random --type mixed --n 200 --seed 1`: anisotropic sites 64 and 84 each own a
+    // speck of about 3e-8 to 6e-8 about their centre, inside the cells of sites 138 and 198
+    // (at the site's own centre its field is 0, the next field's about 2e-8 there: checked
+    // below from the scene's exact polynomials). Both came out empty, silently.
+    const Scene s = algvor::parse_scene(algvor::random_scene_json("mixed", 200, 1, {-2, 2, -2, 2}));
+    const Diagram d = algvor::compute_diagram(s, {});
+    for (int site : {64, 84}) {
+        const std::array<double, 2> c = *s.sites[std::size_t(site)].location;
+        const Rational q[2] = {Rational::from_double(c[0]), Rational::from_double(c[1])};
+        const Rational own = s.sites[std::size_t(site)].field.evaluate(q);
+        for (std::size_t j = 0; j < s.sites.size(); ++j)
+            if (int(j) != site)
+                REQUIRE(own < s.sites[j].field.evaluate(q)); // the site's own cell is there
+        const algvor::Cell& cell = d.cells[std::size_t(site)];
+        INFO("site " << site << ": area " << cell.area << ", " << cell.polygons.size()
+                     << " polygons");
+        REQUIRE(cell.polygons.size() == 1);
+        CHECK(cell.area > 1e-8);
+        CHECK(in_polygon(cell.polygons[0], {c[0], c[1]}));
+    }
+    CHECK(d.stats.unresolved == 0);
+    check_diagram_against_fields(s, d, 20000, test_seed(404));
+}
+
