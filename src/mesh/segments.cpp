@@ -6,6 +6,8 @@
 #include "algebra/roots/isolate.hpp"
 #include "certify/ladder/line_roots.hpp"
 
+#include <flint/fmpq_mpoly.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -489,7 +491,32 @@ void envelope_of(Segment& s, const Sites& f, const std::vector<LeafMesh>& leaves
                     Patch lo, hi;
                     split(derivative(d, 0, s.hi - s.lo), 0, t == 0 ? r.hi : r.lo, lo, hi);
                     const Sign g = sign(t == 0 ? lo : hi);
-                    return g == Sign::positive || g == Sign::negative;
+                    if (g == Sign::positive || g == Sign::negative)
+                        return true;
+                    // Or a root of order m >= 2 at the end (x^4 + y^4 against x^2 + y^2,
+                    // tied at the origin only: its cut 1.8e-11 from the corner gave the other
+                    // field a speck there, which the leaves' stars made an island of side
+                    // 2^-10): the exact difference's derivatives along the segment vanish at
+                    // the end up to order m - 1 and the m-th has one certain sign on the
+                    // enclosure, so by Taylor's theorem d != 0 there but at the end.
+                    const Field &fi = *fs.fields[std::size_t(f[i])],
+                                &fj = *fs.fields[std::size_t(f[j])];
+                    Polynomial D = fi.exact() - fj.exact();
+                    const Rational c = Rational::from_double(s.c),
+                                   u = Rational::from_double(t == 0 ? s.lo : s.hi);
+                    const Rational at[2] = {s.fixed_axis == 0 ? c : u, s.fixed_axis == 0 ? u : c};
+                    Patch dm = derivative(d, 0, s.hi - s.lo);
+                    for (int m = 2; m <= 8 && dm.c.size() > 1; ++m) {
+                        fmpq_mpoly_derivative(D.get(), D.get(), 1 - s.fixed_axis, D.ctx());
+                        if (!(D.evaluate(at) == Rational{}))
+                            return false; // the root's order is m - 1, whose test failed
+                        dm = derivative(dm, 0, s.hi - s.lo);
+                        split(dm, 0, t == 0 ? r.hi : r.lo, lo, hi);
+                        const Sign gm = sign(t == 0 ? lo : hi);
+                        if (gm == Sign::positive || gm == Sign::negative)
+                            return true;
+                    }
+                    return false;
                 };
                 std::size_t kept = 0;
                 for (const RootInterval& r : rs)

@@ -15,6 +15,11 @@
 //   sides): a fallback star, every side labelled with the l_10 site, and the cell was lost
 //   (area 0, no `unresolved` vertex; QA's eps 0.1 scene lost one too and verify found a wrong
 //   sample). Such a box now goes on down to min_box like a pinching one.
+// - Two explicit fields tied at one point only, on a corner of the subdivision: x^2 + y^2 and
+//   x^4 + y^4 at the origin (the third sweep's scene). Their difference on each side segment
+//   from the origin has a root of order 2 at that end, which the side envelope kept as a cut
+//   1.8e-11 from the corner (no monotone piece there); the four leaves' stars then gave cell
+//   0 a square island of side 2^-10 about the origin, where x^4 + y^4 is smaller.
 #include "pipeline_support.hpp"
 #include "src/fields/field.hpp"
 #include "src/io/verify.hpp"
@@ -134,3 +139,23 @@ TEST_CASE("random mixed n = 200 seed 1: two island cells were lost", "[qa4]") {
     check_diagram_against_fields(s, d, 20000, test_seed(404));
 }
 
+TEST_CASE("fields tied at one corner point only: no island", "[qa4]") {
+    const Scene s = algvor::parse_scene(R"({"domain": [-2, 2, -2, 2], "sites": [
+        {"type": "polynomial", "f": "x^2 + y^2"}, {"type": "polynomial", "f": "x^4 + y^4"}]})");
+    const Diagram d = algvor::compute_diagram(s, {});
+    // Independent answer: x^4 + y^4 - x^2 - y^2 = x^2 (x^2 - 1) + y^2 (y^2 - 1) < 0 for
+    // 0 < |x|, |y| < 1 but at the origin: cell 1 holds the origin's neighbourhood, cell 0 is
+    // the outside of the curve, one polygon with one hole (the curve) and no island.
+    INFO("cell 0: " << d.cells[0].polygons.size() << " polygons, cell 1: "
+                    << d.cells[1].polygons.size());
+    REQUIRE(d.cells[0].polygons.size() == 1);
+    REQUIRE(d.cells[1].polygons.size() == 1);
+    CHECK(d.cells[0].polygons[0].holes.size() == 1);
+    for (const Point2 q : {Point2{1e-4, 1e-4}, Point2{-3e-4, 2e-4}, Point2{4e-4, -1e-4}}) {
+        CHECK(in_polygon(d.cells[1].polygons[0], q));
+        CHECK(!in_polygon(d.cells[0].polygons[0], q));
+    }
+    CHECK(d.vertices.empty());
+    CHECK(d.edges.size() == 1);
+    check_diagram_against_fields(s, d, 20000, test_seed(405));
+}
