@@ -973,6 +973,16 @@ bool two_field_star_hides_cell(const Patch& pa, const Patch& pb) {
     const Patch d = sub(pa, pb);
     if (sign(d) != Sign::unknown)
         return false; // one field below the other on the whole box: nothing hidden
+    // Both partial derivatives with coefficients of both signs beyond the radius (not merely
+    // hidden by it, as for nearly coincident sites, whose bisector would then be split to
+    // min_box along its whole length): no graph, d may have an extremum inside, a speck of
+    // cell around it.
+    auto both_signs = [](const Patch& p) {
+        const auto [lo, hi] = std::minmax_element(p.c.begin(), p.c.end());
+        return *hi - p.rad > 0 && *lo + p.rad < 0;
+    };
+    if (both_signs(derivative(d, 0, 1.0)) && both_signs(derivative(d, 1, 1.0)))
+        return true;
     Sign all = Sign::zero;
     for (int side = 0; side < 4; ++side) {
         const int fa = side == bottom || side == top ? 1 : 0;

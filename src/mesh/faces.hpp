@@ -136,12 +136,14 @@ bool two_field_star_pinches(const Box& box, const Field& a, const Field& b, cons
                             const Patch& pb);
 
 /// Whether a fallback star of two explicit fields (patches pa, pb over the box) may hide a
-/// cell: their difference has one certain sign on each of the four closed sides, the same on
-/// all, while its sign on the box is not certain. The star would give the whole box to one
-/// field, and the other's cell may be an island inside: an anisotropic site with a cell of
-/// radius 2e-4 inside an l_10 site's (where the l_10 field is nearly constant) was lost at
-/// eps 0.01, two such specks of random mixed n = 200 seed 1 at the default eps. The
-/// subdivision splits such a box at eps on down to min_box, as a pinching one.
+/// cell: their difference d has no certain sign on the box, and either neither partial
+/// derivative of d has a certain sign (no graph: d may have an extremum inside, and a speck
+/// of cell around it) or d has one certain sign on all four closed sides (the star would
+/// give the whole box to one field). The star gives the box to the fields on its sides: an
+/// anisotropic site with a cell of radius 2e-4 inside an l_10 site's (where that field is
+/// nearly constant) was lost at eps 0.01; random mixed n = 200 seed 1 lost five specks of
+/// radius 1e-5 to 2e-4 at the default eps, seed 7 eight. The subdivision splits such a box
+/// at eps on down to min_box, as a pinching one (cells smaller than that are still lost).
 bool two_field_star_hides_cell(const Patch& pa, const Patch& pb);
 
 /// `exact_vertices`: whether fallback leaves try their exact rational vertex (the ladder's

@@ -8,8 +8,8 @@
 //   than the sites' differences, so the min/max filter keeps them all. With five or more
 //   (the pairwise test took four at most, or one linear family) the boxes went on down to
 //   min_box over the whole domain: 5 l_4 sites 0.1 apart ran past 60 s and gigabytes.
-// - A cell that is an island inside one leaf: an anisotropic site with M = 150 I at
-//   c = (0.3, 0.01) beside an l_10 site at 0, whose field is nearly constant (5.9e-6) there,
+// - A cell that is an island inside one leaf (also in random mixed scenes, below): an
+//   anisotropic site with M = 150 I at c = (0.3, 0.01) beside an l_10 site at 0, whose field is nearly constant (5.9e-6) there,
 //   owns a disc of radius about 2e-4. At eps 0.01 the leaf that holds it was a two-field box
 //   at eps that failed the analysis (the difference's sign is uncertain, no zero on its
 //   sides): a fallback star, every side labelled with the l_10 site, and the cell was lost
@@ -114,29 +114,48 @@ TEST_CASE("a cell that is an island inside a leaf at eps is not lost", "[qa4]") 
     check_diagram_against_fields(s, d, 20000, test_seed(403));
 }
 
-TEST_CASE("random mixed n = 200 seed 1: two island cells were lost", "[qa4]") {
-    // `algvor random --type mixed --n 200 --seed 1`: anisotropic sites 64 and 84 each own a
-    // speck of about 3e-8 to 6e-8 about their centre, inside the cells of sites 138 and 198
-    // (at the site's own centre its field is 0, the next field's about 2e-8 there: checked
-    // below from the scene's exact polynomials). Both came out empty, silently.
-    const Scene s = algvor::parse_scene(algvor::random_scene_json("mixed", 200, 1, {-2, 2, -2, 2}));
-    const Diagram d = algvor::compute_diagram(s, {});
-    for (int site : {64, 84}) {
-        const std::array<double, 2> c = *s.sites[std::size_t(site)].location;
-        const Rational q[2] = {Rational::from_double(c[0]), Rational::from_double(c[1])};
-        const Rational own = s.sites[std::size_t(site)].field.evaluate(q);
-        for (std::size_t j = 0; j < s.sites.size(); ++j)
-            if (int(j) != site)
-                REQUIRE(own < s.sites[j].field.evaluate(q)); // the site's own cell is there
-        const algvor::Cell& cell = d.cells[std::size_t(site)];
-        INFO("site " << site << ": area " << cell.area << ", " << cell.polygons.size()
-                     << " polygons");
-        REQUIRE(cell.polygons.size() == 1);
-        CHECK(cell.area > 1e-8);
-        CHECK(in_polygon(cell.polygons[0], {c[0], c[1]}));
+TEST_CASE("random mixed scenes: no site's speck of a cell is lost", "[qa4]") {
+    // `algvor random --type mixed --n 200 --seed 1` (and 7): sites in the flat middle of an
+    // l_4 or l_6 site's field own specks of radius 1e-5 to 2e-4 about their centres (at its
+    // centre a site's field is its least value, the l_p field there only 6e-11 to 2e-8
+    // above). Seed 1 lost five of them (sites 4, 12, 64, 84, 117), seed 7 eight, silently:
+    // two-field boxes at eps that failed the analysis became fallback stars, which give the
+    // box to the fields on its sides. Such a box whose bisector is a graph of neither axis (an
+    // extremum of the difference, a speck around it, may lie inside) now goes on down to
+    // min_box. Independent answer: every site with a location in the domain at which its
+    // field is below every other field there (exact, the scene's polynomials) has a cell
+    // holding that point; the samples check the rest.
+    for (std::uint64_t seed : {1, 7}) {
+        const Scene s =
+            algvor::parse_scene(algvor::random_scene_json("mixed", 200, seed, {-2, 2, -2, 2}));
+        const Diagram d = algvor::compute_diagram(s, {});
+        int owners = 0;
+        for (std::size_t site = 0; site < s.sites.size(); ++site) {
+            if (!s.sites[site].location || s.sites[site].field.nvars() != 2)
+                continue;
+            const std::array<double, 2> c = *s.sites[site].location;
+            if (!(c[0] > -2 && c[0] < 2 && c[1] > -2 && c[1] < 2))
+                continue;
+            const Rational q[2] = {Rational::from_double(c[0]), Rational::from_double(c[1])};
+            const Rational own = s.sites[site].field.evaluate(q);
+            bool least = true;
+            for (std::size_t j = 0; j < s.sites.size() && least; ++j)
+                least = j == site || own < s.sites[j].field.evaluate(q);
+            if (!least)
+                continue;
+            ++owners;
+            const algvor::Cell& cell = d.cells[site];
+            bool in = false;
+            for (const Polygon& p : cell.polygons)
+                in = in || in_polygon(p, {c[0], c[1]});
+            INFO("seed " << seed << ", site " << site << ": area " << cell.area);
+            CHECK(in);
+        }
+        INFO("seed " << seed);
+        CHECK(owners > 150);
+        CHECK(d.stats.unresolved == 0);
+        check_diagram_against_fields(s, d, 20000, test_seed(404 + seed));
     }
-    CHECK(d.stats.unresolved == 0);
-    check_diagram_against_fields(s, d, 20000, test_seed(404));
 }
 
 TEST_CASE("fields tied at one corner point only: no island", "[qa4]") {
