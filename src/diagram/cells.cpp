@@ -34,6 +34,10 @@ Point2 point(const PointKey& k) {
     return {x, y};
 }
 
+bool lt(const PointKey& a, const PointKey& b) {
+    return a.x != b.x ? a.x < b.x : a.y < b.y;
+}
+
 struct Hash {
     static std::uint64_t mix(std::uint64_t h) {
         h ^= h >> 33;
@@ -85,21 +89,79 @@ double ring_area_about_first(const Ring& r) {
 
 } // namespace
 
-PointRuns::Run PointRuns::add(const std::vector<Point2>& pts) {
-    if (blocks_.empty() || blocks_.back().capacity() - blocks_.back().size() < pts.size()) {
+PointRuns::Run PointRuns::add(const Point2* pts, std::size_t n) {
+    if (blocks_.empty() || blocks_.back().capacity() - blocks_.back().size() < n) {
         blocks_.emplace_back();
-        blocks_.back().reserve(std::max(block_points, pts.size()));
+        blocks_.back().reserve(std::max(block_points, n));
     }
     std::vector<Point2>& b = blocks_.back();
-    const Run r{std::uint32_t(blocks_.size() - 1), std::uint32_t(b.size()),
-                std::uint32_t(pts.size())};
-    b.insert(b.end(), pts.begin(), pts.end());
+    const Run r{std::uint32_t(blocks_.size() - 1), std::uint32_t(b.size()), std::uint32_t(n)};
+    b.insert(b.end(), pts, pts + n);
     return r;
 }
 
-void MeshedLeaves::add(std::size_t leaf, LeafOutput& o) {
-    for (const LabelledPolygon& p : o.polygons)
-        polygons.push_back({p.site, polygon_points.add(p.pts)});
+std::size_t MeshedLeaves::SideEdgeHash::operator()(const SideEdge& e) const {
+    return std::size_t(Hash::mix(Hash::mix(Hash::mix(Hash::mix(e.lo[0] * 31 + e.lo[1]) ^ e.hi[0]) ^
+                                           e.hi[1]) ^
+                                 std::uint64_t(std::uint32_t(e.site))));
+}
+
+void MeshedLeaves::add(std::size_t leaf, const Box& box, LeafOutput& o) {
+    // The side lines of the box inside the domain: x = lo, x = hi, y = lo, y = hi.
+    const double line[4] = {box.lo[0], box.hi[0], box.lo[1], box.hi[1]};
+    const bool inner[4] = {box.lo[0] > domain[0], box.hi[0] < domain[1], box.lo[1] > domain[2],
+                           box.hi[1] < domain[3]};
+    auto on_inner_side = [&](Point2 a, Point2 b) {
+        for (std::size_t k = 0; k < 4; ++k) {
+            const std::size_t axis = k / 2;
+            if (inner[k] && a[axis] == line[k] && b[axis] == line[k])
+                return true;
+        }
+        return false;
+    };
+    std::vector<char>& keep = keep_scratch_;
+    for (const LabelledPolygon& p : o.polygons) {
+        const std::size_t n = p.pts.size();
+        keep.assign(n, 1); // keep[k]: the edge pts[k] -> pts[k + 1 mod n] is stored
+        bool all = true;
+        for (std::size_t k = 0; k < n; ++k) {
+            const Point2 a = p.pts[k], b = p.pts[(k + 1) % n];
+            const PointKey ka = key(a), kb = key(b);
+            if (ka == kb) { // no edge (assemble_cells skips it)
+                keep[k] = 0, all = false;
+                continue;
+            }
+            if (!on_inner_side(a, b))
+                continue;
+            keep[k] = 0, all = false;
+            const bool forward = lt(ka, kb);
+            const PointKey& lo = forward ? ka : kb;
+            const PointKey& hi = forward ? kb : ka;
+            const SideEdge e{p.site, {lo.x, lo.y}, {hi.x, hi.y}};
+            const int dir = forward ? 1 : -1;
+            const auto [it, fresh] = pending.try_emplace(e, dir);
+            if (!fresh && (it->second += dir) == 0)
+                pending.erase(it);
+        }
+        if (all) {
+            polygons.push_back({p.site, polygon_points.add(p.pts), true});
+            continue;
+        }
+        // The chains of consecutive stored edges, each from an edge after one not stored.
+        for (std::size_t k = 0; k < n; ++k) {
+            if (!keep[k] || keep[(k + n - 1) % n])
+                continue;
+            std::size_t e = k;
+            while (keep[(e + 1) % n])
+                e = (e + 1) % n;
+            // Edges k .. e (cyclically): points k .. e + 1.
+            const std::size_t count = (e + n - k) % n + 2;
+            chain_scratch_.clear();
+            for (std::size_t j = 0; j < count; ++j)
+                chain_scratch_.push_back(p.pts[(k + j) % n]);
+            polygons.push_back({p.site, polygon_points.add(chain_scratch_), false});
+        }
+    }
     for (const ArcPolyline& a : o.arcs)
         arcs.push_back({a.sites, arc_points.add(a.pts)});
     if (o.vertex)
@@ -108,6 +170,23 @@ void MeshedLeaves::add(std::size_t leaf, LeafOutput& o) {
         incidences.push_back(std::move(e));
     exact_searches += o.exact_searches;
     o = LeafOutput{};
+}
+
+void MeshedLeaves::finish() {
+    // In a fixed order (the hash table's depends on its history).
+    std::vector<std::pair<SideEdge, int>> left(pending.begin(), pending.end());
+    pending = decltype(pending)();
+    std::sort(left.begin(), left.end(), [](const auto& x, const auto& y) {
+        return std::tie(x.first.site, x.first.lo[0], x.first.lo[1], x.first.hi[0],
+                        x.first.hi[1]) < std::tie(y.first.site, y.first.lo[0], y.first.lo[1],
+                                                  y.first.hi[0], y.first.hi[1]);
+    });
+    for (const auto& [e, net] : left) {
+        const Point2 lo = point({e.lo[0], e.lo[1]}), hi = point({e.hi[0], e.hi[1]});
+        const Point2 ab[2] = {net > 0 ? lo : hi, net > 0 ? hi : lo};
+        for (int c = 0; c < std::abs(net); ++c)
+            polygons.push_back({e.site, polygon_points.add(ab, 2), false});
+    }
 }
 
 std::vector<Cell> assemble_cells(const MeshedLeaves& leaves, std::size_t sites) {
@@ -125,9 +204,6 @@ std::vector<Cell> assemble_cells(const MeshedLeaves& leaves, std::size_t sites) 
         for (const MeshedLeaves::Polygon& poly : leaves.polygons)
             by_site[next[std::size_t(poly.site)]++] = &poly;
     }
-    auto lt = [](const PointKey& a, const PointKey& b) {
-        return a.x != b.x ? a.x < b.x : a.y < b.y;
-    };
     // A directed edge a -> b, stored as its end points in key order and a direction.
     struct Undirected {
         PointKey lo, hi;
@@ -145,7 +221,7 @@ std::vector<Cell> assemble_cells(const MeshedLeaves& leaves, std::size_t sites) 
             const MeshedLeaves::Polygon& poly = *by_site[k];
             const Point2* pts = leaves.polygon_points.data(poly.pts);
             const std::size_t n = poly.pts.count;
-            for (std::size_t i = 0; i < n; ++i) {
+            for (std::size_t i = 0; i + (poly.closed ? 0 : 1) < n; ++i) {
                 const Point2 a = pts[i], b = pts[(i + 1) % n];
                 if (a == b)
                     continue;

@@ -21,6 +21,7 @@
 
 #include <cstdint>
 #include <deque>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -34,7 +35,8 @@ class PointRuns {
     struct Run {
         std::uint32_t block = 0, offset = 0, count = 0;
     };
-    Run add(const std::vector<Point2>& pts);
+    Run add(const std::vector<Point2>& pts) { return add(pts.data(), pts.size()); }
+    Run add(const Point2* pts, std::size_t n);
     const Point2* data(Run r) const { return blocks_[r.block].data() + r.offset; }
     void clear() { blocks_.clear(); }
 
@@ -48,10 +50,21 @@ class PointRuns {
 };
 
 /// The output of all meshed leaves, in leaf order (deques: no reallocation of the records).
+///
+/// The polygons' edges along a leaf's side inside the domain are met again, reversed, in the
+/// polygon of the same site in the leaf beyond (both read the side's envelope: segments.hpp),
+/// and cancel in assemble_cells. They are cancelled here instead, as the leaves come in: such
+/// an edge waits in `pending` until its reverse arrives (leaves come in depth-first order, so
+/// most neighbours follow soon), and only the edges that do not cancel are stored, as chains
+/// of the polygons' points. A one-field leaf inside its cell stores nothing (random
+/// anisotropic n = 10^4: the polygons were 71 of the 306 MB at the peak). assemble_cells
+/// cancels what is left as before: only pairs of opposite edges of one site with the same
+/// end points go here, so every edge's net count, and so every ring, is the same.
 struct MeshedLeaves {
     struct Polygon {
         int site = 0;
-        PointRuns::Run pts; ///< counter-clockwise, not closed
+        PointRuns::Run pts; ///< counter-clockwise
+        bool closed = true; ///< the last point joins the first (a whole polygon), or a chain
     };
     struct Arc {
         std::array<int, 2> sites{0, 0}; ///< ascending
@@ -63,10 +76,20 @@ struct MeshedLeaves {
     std::vector<std::pair<std::size_t, Vertex>> vertices; ///< (leaf, the leaf's vertex)
     std::vector<ExactIncidence> incidences;
     long exact_searches = 0;
+    /// The domain (xmin, xmax, ymin, ymax): edges on its boundary have nothing beyond.
+    std::array<double, 4> domain{0, 0, 0, 0};
 
-    /// Appends leaf `leaf`'s output (leaves are added in order); `o` is left empty.
-    void add(std::size_t leaf, LeafOutput& o);
-    void clear() { *this = MeshedLeaves{}; }
+    /// Appends leaf `leaf`'s output (leaves are added in order); `o` is left empty. `box`:
+    /// the leaf's box, whose sides inside the domain are shared with the leaves beyond.
+    void add(std::size_t leaf, const Box& box, LeafOutput& o);
+    /// After the last leaf: the side edges whose reverse never came (ties along a side, an
+    /// unmeshed neighbour) go into `polygons` as chains of two points.
+    void finish();
+    void clear() {
+        const std::array<double, 4> d = domain;
+        *this = MeshedLeaves{};
+        domain = d;
+    }
     void release_polygons() {
         polygons = std::deque<Polygon>(); // (not `= {}`: that keeps the storage)
         polygon_points.clear();
@@ -75,6 +98,26 @@ struct MeshedLeaves {
         arcs = std::deque<Arc>();
         arc_points.clear();
     }
+
+    /// A directed edge of a site's polygon, its ends by their bits (-0 as +0), lo < hi.
+    struct SideEdge {
+        int site;
+        std::uint64_t lo[2], hi[2];
+        bool operator==(const SideEdge& o) const {
+            return site == o.site && lo[0] == o.lo[0] && lo[1] == o.lo[1] && hi[0] == o.hi[0] &&
+                   hi[1] == o.hi[1];
+        }
+    };
+    struct SideEdgeHash {
+        std::size_t operator()(const SideEdge& e) const;
+    };
+    /// Side edges waiting for their reverse: net count (+1 per lo -> hi, -1 per hi -> lo).
+    std::unordered_map<SideEdge, int, SideEdgeHash> pending;
+
+
+  private:
+    std::vector<char> keep_scratch_;
+    std::vector<Point2> chain_scratch_;
 };
 
 std::vector<Cell> assemble_cells(const MeshedLeaves& leaves, std::size_t sites);

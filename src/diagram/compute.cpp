@@ -113,8 +113,11 @@ Diagram compute_in_order(const Scene& scene, const DiagramOptions& opt) {
     SubdivisionResult sub;
     SegmentMap sm;
     MeshedLeaves out; // the leaves' output, compacted leaf by leaf (cells.hpp)
+    out.domain = scene.domain;
     LeafOutput scratch; // one leaf's, before it goes into `out`
     std::vector<bool> unmeshed; // per leaf: the fallback star failed too
+    std::map<std::size_t, std::vector<int>> kept_fields; // of leaves with unresolved vertices
+    std::vector<std::size_t> field_count;                // per leaf, for keep_leaves
     double t_sub = 0;
     for (int round = 0;; ++round) {
         // A rerun's subdivision is made after the last round's data are gone (assigned over
@@ -127,8 +130,11 @@ Diagram compute_in_order(const Scene& scene, const DiagramOptions& opt) {
         sub = subdivide(fs, domain, so);
         t_sub += seconds_since(ts);
         sm = build_segments(sub.leaves);
-        for (Segment& s : sm.segments)
+        for (std::size_t i = 0; i < sm.segments.size(); ++i) {
+            Segment s = sm.segments[i];
             compute_envelope(s, sub.leaves, fs, opt.escalate ? &envelope_ladder : nullptr);
+            sm.segments.set(i, s);
+        }
         // The same limits as the subdivision's: leaves around a vertex (three or more fields)
         // may be split down to min_box, leaves with two fields down to eps.
         const std::size_t before = force.size() + force_exact.size();
@@ -139,16 +145,23 @@ Diagram compute_in_order(const Scene& scene, const DiagramOptions& opt) {
         auto key = [](const LeafMesh& l) {
             return std::array<double, 4>{l.box.lo[0], l.box.hi[0], l.box.lo[1], l.box.hi[1]};
         };
-        // A leaf of one family of linear bisectors can go to the exact rung.
-        auto linear = [&](const LeafMesh& l) {
+        // A leaf of one family of linear bisectors can go to the exact rung. (Decided for all
+        // leaves before the meshing: a meshed leaf's fields are freed, below, and an exact
+        // leaf asks this of its neighbours.)
+        auto linear_fields = [&](const LeafMesh& l) {
             return so.linear && l.fields.size() > 1 &&
                    one_family(lf, l.fields.data(), l.fields.size());
         };
+        std::vector<char> is_linear(sub.leaves.size());
+        for (std::size_t i = 0; i < sub.leaves.size(); ++i)
+            is_linear[i] = linear_fields(sub.leaves[i]);
+        auto linear = [&](std::size_t i) { return is_linear[i] != 0; };
         // Envelopes that could not be certified: split their leaves while they are big; next
         // to an exact leaf (whose degenerate data the doubles cannot certify) go exact.
-        for (const Segment& s : sm.segments) {
-            if (s.certified)
+        for (std::size_t si = 0; si < sm.segments.size(); ++si) {
+            if (sm.segments.certified(si))
                 continue;
+            const Segment s = sm.segments[si];
             const bool by_exact = (s.leaf_lo >= 0 && sub.leaves[std::size_t(s.leaf_lo)].exact) ||
                                   (s.leaf_hi >= 0 && sub.leaves[std::size_t(s.leaf_hi)].exact);
             for (int li : {s.leaf_lo, s.leaf_hi}) {
@@ -157,7 +170,7 @@ Diagram compute_in_order(const Scene& scene, const DiagramOptions& opt) {
                 const LeafMesh& l = sub.leaves[std::size_t(li)];
                 if (l.exact || l.fields.size() <= 1)
                     continue;
-                if (by_exact && linear(l))
+                if (by_exact && linear(std::size_t(li)))
                     force_exact.insert(key(l));
                 else if (big(l))
                     force.insert(key(l));
@@ -190,7 +203,7 @@ Diagram compute_in_order(const Scene& scene, const DiagramOptions& opt) {
                 // loop ends when nothing new is asked, so its area went missing silently.
                 bool asked = false;
                 for (int w : want_exact)
-                    if (linear(sub.leaves[std::size_t(w)]) && round < 8 &&
+                    if (linear(std::size_t(w)) && round < 8 &&
                         force_exact.insert(key(sub.leaves[std::size_t(w)])).second)
                         asked = true;
                 if (asked)
@@ -204,15 +217,15 @@ Diagram compute_in_order(const Scene& scene, const DiagramOptions& opt) {
                 // sees four certain crossings of the sides (split_pinching_stars: no rerun);
                 // this asks a rerun for the others (crossings at corners, clusters), none on
                 // the scenes measured.
-                if (leaf.fallback && leaf.fields.size() == 2 && !opt.paper && !linear(leaf) &&
+                if (leaf.fallback && leaf.fields.size() == 2 && !opt.paper && !linear(i) &&
                     scratch.vertex && scratch.vertex->certificate == Certificate::unresolved &&
                     std::max(leaf.box.width(0), leaf.box.width(1)) > so.min_box && round < 8)
                     force.insert(key(leaf));
                 return;
             }
-            if (big(leaf) && round < 8 && !linear(leaf)) {
+            if (big(leaf) && round < 8 && !linear(i)) {
                 force.insert(key(leaf));
-            } else if (linear(leaf) && round < 8 && !force_exact.count(key(leaf))) {
+            } else if (linear(i) && round < 8 && !force_exact.count(key(leaf))) {
                 force_exact.insert(key(leaf));
             } else {
                 leaf.fallback = true;
@@ -224,11 +237,15 @@ Diagram compute_in_order(const Scene& scene, const DiagramOptions& opt) {
                 }
             }
         };
+        kept_fields.clear();
+        field_count.assign(opt.keep_leaves ? sub.leaves.size() : 0, 0);
         for (std::size_t i = 0; i < sub.leaves.size(); ++i) {
             mesh_one(i);
-            out.add(i, scratch);
+            const bool vertex_leaf =
+                scratch.vertex && scratch.vertex->certificate == Certificate::unresolved;
+            out.add(i, sub.leaves[i].box, scratch);
             // Its bisector data had no other reader (the neighbours' meshing reads a leaf's
-            // box, fields, exact and side_tie; a rerun subdivides afresh): freed at once, so
+            // box, exact and side_tie; a rerun subdivides afresh): freed at once, so
             // that they and the output do not peak together. (Assigned from new vectors:
             // `v = {}` is the initializer-list assignment, which keeps the storage, and kept
             // these until the end.)
@@ -236,17 +253,30 @@ Diagram compute_in_order(const Scene& scene, const DiagramOptions& opt) {
             leaf.pairs = std::vector<LeafPair>();
             leaf.zeros = std::vector<LeafZero>();
             leaf.arcs = std::vector<LeafArc>();
+            // Its fields too, which no later leaf reads (the envelopes are made, `linear` is
+            // decided above): each leaf's small block of fields, alive between the freed
+            // bisector data of the leaves made around it in the subdivision, kept those holes
+            // from joining, and the output, cells and edges went to fresh memory beside them
+            // (random anisotropic n = 10^4: 100 MB in use at the end, 250 MB resident). Kept
+            // only where an unresolved vertex may need them (another_vertex_in_leaf, below),
+            // and their count for --svg-boxes.
+            if (opt.keep_leaves)
+                field_count[i] = leaf.fields.size();
+            if (vertex_leaf)
+                kept_fields.emplace(i, std::move(leaf.fields));
+            leaf.fields = std::vector<int>();
         }
         if (force.size() + force_exact.size() == before || round >= 8)
             break;
     }
+    out.finish();
     const auto tr = std::chrono::steady_clock::now();
     // What only the meshing needed goes before the assembly: the side segments (the leaves'
-    // bisector data went leaf by leaf; their boxes and fields stay, for the statistics).
+    // bisector data and fields went leaf by leaf; their boxes stay, for the statistics).
     {
         long certified_by_ladder = 0;
-        for (const Segment& s : sm.segments)
-            certified_by_ladder += s.on_ladder;
+        for (std::size_t si = 0; si < sm.segments.size(); ++si)
+            certified_by_ladder += sm.segments.on_ladder(si);
         d.stats.ladder_envelopes = certified_by_ladder;
         sm = SegmentMap{};
     }
@@ -301,7 +331,13 @@ Diagram compute_in_order(const Scene& scene, const DiagramOptions& opt) {
                                          v->sites.end()) &&
                            incidence_near(*m->first, b);
                 }) &&
-                !another_vertex_in_leaf(sub.leaves[i], fs, degenerate_keys);
+                [&] {
+                    LeafMesh& l = sub.leaves[i]; // its fields back for the search (freed above)
+                    l.fields = kept_fields.at(i);
+                    const bool another = another_vertex_in_leaf(l, fs, degenerate_keys);
+                    l.fields = std::vector<int>();
+                    return another;
+                }() == false;
             if (!absorbed)
                 d.vertices.push_back(*v);
         }
@@ -339,9 +375,10 @@ Diagram compute_in_order(const Scene& scene, const DiagramOptions& opt) {
             d.stats.unmeshed_area += b.width(0) * b.width(1);
         }
     if (opt.keep_leaves)
-        for (const LeafMesh& l : sub.leaves)
-            d.leaves.push_back(
-                {l.box.lo[0], l.box.hi[0], l.box.lo[1], l.box.hi[1], int(l.fields.size())});
+        for (std::size_t i = 0; i < sub.leaves.size(); ++i) {
+            const Box& b = sub.leaves[i].box;
+            d.leaves.push_back({b.lo[0], b.hi[0], b.lo[1], b.hi[1], int(field_count[i])});
+        }
     d.stats.time_subdivision = t_sub;
     d.stats.time_reconstruction = seconds_since(tr);
     return d;

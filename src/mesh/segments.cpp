@@ -13,81 +13,149 @@
 #include <cstdint>
 #include <iterator>
 #include <map>
+#include <stdexcept>
 
 namespace algvor {
 
 namespace {
 
-// 24 bytes (the side's end `hi` is read from the leaf's box): four per leaf, alive with all
-// the leaves' data and the segments, at the peak of the memory.
+// 24 bytes (the side's end `hi` is read from the leaf's box): two per leaf for the lines of
+// one axis at a time (the other axis' are made after: their four together beside the
+// segments were the peak of the memory, random anisotropic n = 10^4).
 struct SideRecord {
     double c, lo;
     std::uint32_t leaf;
-    std::uint8_t fixed_axis;
     bool high_side; ///< the leaf lies on the high side of the line (the side is its lo side)
 };
 
 } // namespace
 
-SegmentMap build_segments(const std::vector<LeafMesh>& leaves) {
-    std::vector<SideRecord> rec;
-    rec.reserve(leaves.size() * 4);
-    for (std::size_t i = 0; i < leaves.size(); ++i) {
-        const Box& b = leaves[i].box;
-        const std::uint32_t li = std::uint32_t(i);
-        rec.push_back({b.lo[1], b.lo[0], li, 1, true});  // bottom
-        rec.push_back({b.hi[0], b.lo[1], li, 0, false}); // right
-        rec.push_back({b.hi[1], b.lo[0], li, 1, false}); // top
-        rec.push_back({b.lo[0], b.lo[1], li, 0, true});  // left
+Segment SegmentStore::operator[](std::size_t i) const {
+    const Rec& r = rec(i);
+    Segment s;
+    s.c = r.c;
+    s.lo = r.lo;
+    s.hi = r.hi;
+    s.leaf_lo = r.leaf_lo;
+    s.leaf_hi = r.leaf_hi;
+    s.fixed_axis = r.fixed_axis;
+    s.certified = (r.flags & certified_bit) != 0;
+    s.on_ladder = (r.flags & ladder_bit) != 0;
+    if (r.flags & tie_bit)
+        s.tie = ties_.at(std::uint32_t(i));
+    if (r.ncuts == 0) {
+        if (r.env >= 0)
+            s.labels.push_back(r.env);
+        return s;
     }
-    // The end of a side along its line: the leaf box's upper bound in the free axis.
-    auto hi_of = [&](const SideRecord& r) {
-        return leaves[r.leaf].box.hi[std::size_t(1 - r.fixed_axis)];
-    };
-    std::sort(rec.begin(), rec.end(), [](const SideRecord& a, const SideRecord& b) {
-        if (a.fixed_axis != b.fixed_axis)
-            return a.fixed_axis < b.fixed_axis;
-        if (a.c != b.c)
-            return a.c < b.c;
-        if (a.high_side != b.high_side)
-            return a.high_side < b.high_side;
-        return a.lo < b.lo;
-    });
+    const std::size_t m = std::size_t(r.env), f = first_[m], n = r.ncuts;
+    s.cuts.assign(cuts_.data() + f, cuts_.data() + f + n);
+    s.pairs.assign(pairs_.data() + f, pairs_.data() + f + n);
+    s.labels.assign(labels_.data() + f + m, labels_.data() + f + m + n + 1);
+    return s;
+}
+
+void SegmentStore::push_back(const Segment& s) {
+    if (size_ % chunk == 0) {
+        chunks_.emplace_back();
+        chunks_.back().reserve(chunk);
+    }
+    Rec r{};
+    r.c = s.c;
+    r.lo = s.lo;
+    r.hi = s.hi;
+    r.leaf_lo = s.leaf_lo;
+    r.leaf_hi = s.leaf_hi;
+    r.fixed_axis = std::uint8_t(s.fixed_axis);
+    r.env = -1;
+    chunks_.back().push_back(r);
+    ++size_;
+    store_envelope(size_ - 1, s);
+}
+
+void SegmentStore::set(std::size_t i, const Segment& s) {
+    store_envelope(i, s);
+}
+
+void SegmentStore::store_envelope(std::size_t i, const Segment& s) {
+    Rec& r = rec(i);
+    const std::size_t n = s.cuts.size();
+    if (s.pairs.size() != n || (s.labels.size() != n + 1 && !(n == 0 && s.labels.empty())))
+        throw std::logic_error("SegmentStore: labels, cuts and pairs do not match");
+    if (n > UINT16_MAX)
+        throw std::length_error("SegmentStore: too many cuts on a segment");
+    r.flags = std::uint8_t((s.certified ? certified_bit : 0) | (s.on_ladder ? ladder_bit : 0) |
+                           (s.tie[0] >= 0 ? tie_bit : 0));
+    if (s.tie[0] >= 0)
+        ties_[std::uint32_t(i)] = s.tie;
+    else if (!ties_.empty())
+        ties_.erase(std::uint32_t(i));
+    if (n == 0) {
+        r.ncuts = 0;
+        r.env = s.labels.empty() ? -1 : s.labels[0];
+        return;
+    }
+    std::size_t m;
+    if (r.ncuts == n) { // the same shape again (tie_view): in place
+        m = std::size_t(r.env);
+    } else {
+        m = first_.size();
+        if (m > std::size_t(INT32_MAX) || cuts_.size() + n > UINT32_MAX)
+            throw std::length_error("SegmentStore: too many cuts");
+        first_.push_back(std::uint32_t(cuts_.size()));
+        cuts_.resize(cuts_.size() + n);
+        pairs_.resize(pairs_.size() + n);
+        labels_.resize(labels_.size() + n + 1);
+    }
+    const std::size_t f = first_[m];
+    std::copy(s.cuts.begin(), s.cuts.end(), cuts_.begin() + long(f));
+    std::copy(s.pairs.begin(), s.pairs.end(), pairs_.begin() + long(f));
+    std::copy(s.labels.begin(), s.labels.end(), labels_.begin() + long(f + m));
+    r.ncuts = std::uint16_t(n);
+    r.env = std::int32_t(m);
+}
+
+SegmentMap build_segments(const std::vector<LeafMesh>& leaves) {
     SegmentMap out;
-    out.sides.resize(leaves.size());
-    // Two passes over the lines: the first counts the segments, so that the vector is
-    // allocated once at its size (growing by doubling left up to half of it unused, at the
-    // peak of the memory use).
-    bool counting = true;
-    std::size_t total = 0;
-    auto emit = [&](int axis, double c, double lo, double hi, int low_leaf, int high_leaf) {
-        if (counting) {
-            ++total;
-            return;
+    std::vector<SideRecord> rec;
+    std::size_t first_horizontal = 0;
+    for (int axis = 0; axis < 2; ++axis) {
+        if (axis == 1)
+            first_horizontal = out.segments.size();
+        // Sides on the lines x = c (axis 0: the leaves' left and right sides) or y = c.
+        rec.clear();
+        rec.reserve(leaves.size() * 2);
+        for (std::size_t i = 0; i < leaves.size(); ++i) {
+            const Box& b = leaves[i].box;
+            const std::uint32_t li = std::uint32_t(i);
+            const std::size_t a = std::size_t(axis), o = std::size_t(1 - axis);
+            rec.push_back({b.hi[a], b.lo[o], li, false}); // right (axis 0) or top
+            rec.push_back({b.lo[a], b.lo[o], li, true});  // left or bottom
         }
-        const int id = int(out.segments.size());
-        Segment s;
-        s.fixed_axis = axis;
-        s.c = c;
-        s.lo = lo;
-        s.hi = hi;
-        s.leaf_lo = low_leaf;
-        s.leaf_hi = high_leaf;
-        out.segments.push_back(std::move(s));
-        // Sides of the low leaf on this line: its right (axis 0) or top (axis 1) side; of the
-        // high leaf: its left or bottom side.
-        if (low_leaf >= 0)
-            out.sides[std::size_t(low_leaf)][axis == 0 ? right : top].push_back(id);
-        if (high_leaf >= 0)
-            out.sides[std::size_t(high_leaf)][axis == 0 ? left : bottom].push_back(id);
-    };
-    for (int pass = 0; pass < 2; ++pass) {
-        counting = pass == 0;
-        if (!counting)
-            out.segments.reserve(total);
+        // The end of a side along its line: the leaf box's upper bound in the free axis.
+        auto hi_of = [&](const SideRecord& r) {
+            return leaves[r.leaf].box.hi[std::size_t(1 - axis)];
+        };
+        std::sort(rec.begin(), rec.end(), [](const SideRecord& a, const SideRecord& b) {
+            if (a.c != b.c)
+                return a.c < b.c;
+            if (a.high_side != b.high_side)
+                return a.high_side < b.high_side;
+            return a.lo < b.lo;
+        });
+        auto emit = [&](double c, double lo, double hi, int low_leaf, int high_leaf) {
+            Segment s;
+            s.fixed_axis = axis;
+            s.c = c;
+            s.lo = lo;
+            s.hi = hi;
+            s.leaf_lo = low_leaf;
+            s.leaf_hi = high_leaf;
+            out.segments.push_back(s);
+        };
         for (std::size_t g = 0; g < rec.size();) {
             std::size_t e = g;
-            while (e < rec.size() && rec[e].fixed_axis == rec[g].fixed_axis && rec[e].c == rec[g].c)
+            while (e < rec.size() && rec[e].c == rec[g].c)
                 ++e;
             std::size_t m = g;
             while (m < e && !rec[m].high_side)
@@ -96,11 +164,10 @@ SegmentMap build_segments(const std::vector<LeafMesh>& leaves) {
             // pairwise disjoint. Inside the domain both cover the same stretch of the line (a
             // point just left of it and one just right lie in leaves that end and start there);
             // on the domain's boundary only one list is there.
-            const int axis = rec[g].fixed_axis;
             const double c = rec[g].c;
             if (m == g || m == e) {
                 for (std::size_t k = g; k < e; ++k)
-                    emit(axis, c, rec[k].lo, hi_of(rec[k]), m == e ? int(rec[k].leaf) : -1,
+                    emit(c, rec[k].lo, hi_of(rec[k]), m == e ? int(rec[k].leaf) : -1,
                          m == e ? -1 : int(rec[k].leaf));
             } else {
                 std::size_t a = g, b = m;
@@ -108,7 +175,7 @@ SegmentMap build_segments(const std::vector<LeafMesh>& leaves) {
                     const double ha = hi_of(rec[a]), hb = hi_of(rec[b]);
                     const double lo = std::max(rec[a].lo, rec[b].lo), hi = std::min(ha, hb);
                     if (lo < hi)
-                        emit(axis, c, lo, hi, int(rec[a].leaf), int(rec[b].leaf));
+                        emit(c, lo, hi, int(rec[a].leaf), int(rec[b].leaf));
                     if (ha < hb)
                         ++a;
                     else if (hb < ha)
@@ -120,18 +187,49 @@ SegmentMap build_segments(const std::vector<LeafMesh>& leaves) {
             g = e;
         }
     }
-    // Counter-clockwise order: bottom and right sides by increasing coordinate (as emitted,
-    // lines sorted by lo within each line), top and left by decreasing.
-    for (auto& s4 : out.sides) {
+    rec = std::vector<SideRecord>();
+    // The side lists: sides of the low leaf on a segment's line are its right (axis 0) or
+    // top (axis 1) side; of the high leaf, its left or bottom side. Counted, then filled in
+    // the order of the segments (by line, then lo).
+    const SegmentStore& segs = out.segments;
+    std::vector<std::uint32_t>& first = out.sides.first_;
+    first.assign(4 * leaves.size() + 1, 0);
+    // (Segments are made axis by axis: the vertical ones first.)
+    auto slot_of = [&](std::size_t i, bool low) {
+        const int li = low ? segs.leaf_lo(i) : segs.leaf_hi(i);
+        if (li < 0)
+            return std::size_t(-1);
+        const bool vertical = i < first_horizontal;
+        const int side = low ? (vertical ? right : top) : (vertical ? left : bottom);
+        return 4 * std::size_t(li) + std::size_t(side);
+    };
+    for (std::size_t i = 0; i < segs.size(); ++i)
+        for (bool low : {true, false})
+            if (const std::size_t k = slot_of(i, low); k != std::size_t(-1))
+                ++first[k + 1];
+    for (std::size_t k = 0; k + 1 < first.size(); ++k)
+        first[k + 1] += first[k];
+    if (first.back() > std::uint32_t(INT32_MAX))
+        throw std::length_error("build_segments: too many sides");
+    out.sides.ids_.resize(first.back());
+    {
+        std::vector<std::uint32_t> next(first.begin(), first.end() - 1);
+        for (std::size_t i = 0; i < segs.size(); ++i)
+            for (bool low : {true, false})
+                if (const std::size_t k = slot_of(i, low); k != std::size_t(-1))
+                    out.sides.ids_[next[k]++] = int(i);
+    }
+    // Counter-clockwise order: bottom and right sides by increasing coordinate, top and left
+    // by decreasing.
+    for (std::size_t li = 0; li < leaves.size(); ++li)
         for (int side = 0; side < 4; ++side) {
-            auto& v = s4[std::size_t(side)];
-            std::sort(v.begin(), v.end(), [&](int x, int y) {
-                const double ax = out.segments[std::size_t(x)].lo,
-                             ay = out.segments[std::size_t(y)].lo;
+            int* b = out.sides.ids_.data() + first[4 * li + std::size_t(side)];
+            int* e = out.sides.ids_.data() + first[4 * li + std::size_t(side) + 1];
+            std::sort(b, e, [&](int x, int y) {
+                const double ax = segs.lo(std::size_t(x)), ay = segs.lo(std::size_t(y));
                 return side == bottom || side == right ? ax < ay : ax > ay;
             });
         }
-    }
     return out;
 }
 
@@ -280,9 +378,10 @@ std::array<int, 2> tie_across(const Segment& s, const std::vector<LeafMesh>& lea
 void tie_view(SegmentMap& sm, int li) {
     for (const auto& side : sm.sides[std::size_t(li)])
         for (int si : side) {
-            Segment& s = sm.segments[std::size_t(si)];
-            if (s.tie[0] < 0 || s.leaf_hi != li)
+            if (!sm.segments.tied(std::size_t(si)) ||
+                sm.segments.leaf_hi(std::size_t(si)) != li)
                 continue;
+            Segment s = sm.segments[std::size_t(si)];
             auto swap = [&](int l) { return l == s.tie[0] ? s.tie[1] : l == s.tie[1] ? s.tie[0] : l; };
             for (int& l : s.labels)
                 l = swap(l);
@@ -291,6 +390,7 @@ void tie_view(SegmentMap& sm, int li) {
                 if (p[0] > p[1])
                     std::swap(p[0], p[1]);
             }
+            sm.segments.set(std::size_t(si), s);
         }
 }
 

@@ -16,9 +16,10 @@
 //   next to an end, roots hidden by the radius; certify/ladder/line_roots.hpp) and the argmin
 //   between them is decided by exact values; `on_ladder` says it succeeded (the ladder's
 //   counts say how often each precision decided a pair).
-// - The per-segment and per-side lists are small vectors (most segments have no transition
-//   and most sides one or two segments): a diagram has about 4.5 segments per leaf, and one
-//   heap block per list was a large part of the time and of the memory per site.
+// - Storage (SegmentStore, SideLists below): a diagram has about 2.5 segments per leaf, most
+//   without a transition, and they are all alive with the leaves' bisector data before the
+//   meshing, the peak of the memory: 40 bytes a segment, the cuts in pools beside them, and
+//   the side lists in one array.
 #pragma once
 
 #include "algebra/bernstein/small_vector.hpp"
@@ -28,10 +29,16 @@
 
 #include <algorithm>
 #include <array>
+#include <cstdint>
+#include <unordered_map>
 #include <vector>
 
 namespace algvor {
 
+struct SegmentMap;
+SegmentMap build_segments(const std::vector<LeafMesh>& leaves);
+
+/// One elementary segment, as the meshing reads it (made from SegmentStore's records).
 struct Segment {
     double c = 0;
     double lo = 0, hi = 0;       ///< range of the free coordinate
@@ -55,10 +62,98 @@ struct Segment {
     SmallVector<int, 2> labels;               ///< site of each piece: cuts.size() + 1
 };
 
+/// The segments, stored compactly: 40 bytes each, the cuts of the few segments that have any
+/// in pools beside them, ties in a map (rare). Read by value: `sm.segments[i]` makes the
+/// Segment (the meshing reads a few per leaf); written back with `set`. A Segment of 120
+/// bytes each and its side lists were 96 of the 266 MB of heap at the peak (random anisotropic
+/// n = 10^4, after build_segments, before the meshing; about 2.5 segments a leaf).
+class SegmentStore {
+  public:
+    std::size_t size() const { return size_; }
+    bool empty() const { return size_ == 0; }
+    Segment operator[](std::size_t i) const;
+    /// Appends a segment (its geometry and envelope).
+    void push_back(const Segment& s);
+    /// Stores the envelope of segment i (labels, cuts, pairs, tie, certified, on_ladder).
+    void set(std::size_t i, const Segment& s);
+    // Without making the Segment:
+    bool certified(std::size_t i) const { return (rec(i).flags & certified_bit) != 0; }
+    bool on_ladder(std::size_t i) const { return (rec(i).flags & ladder_bit) != 0; }
+    bool tied(std::size_t i) const { return (rec(i).flags & tie_bit) != 0; }
+    double lo(std::size_t i) const { return rec(i).lo; }
+    int leaf_lo(std::size_t i) const { return rec(i).leaf_lo; }
+    int leaf_hi(std::size_t i) const { return rec(i).leaf_hi; }
+
+  private:
+    struct Rec {
+        double c, lo, hi;
+        std::int32_t leaf_lo, leaf_hi;
+        /// No cuts: the one label; else the index into first_ of the segment's pool entries.
+        std::int32_t env;
+        std::uint16_t ncuts;
+        std::uint8_t fixed_axis, flags;
+    };
+    static constexpr std::uint8_t certified_bit = 1, ladder_bit = 2, tie_bit = 4;
+    // Records in chunks of a fixed size: no reallocation (and no copy beside the old block)
+    // as they are added.
+    static constexpr std::size_t chunk_bits = 14, chunk = std::size_t(1) << chunk_bits;
+    const Rec& rec(std::size_t i) const { return chunks_[i >> chunk_bits][i & (chunk - 1)]; }
+    Rec& rec(std::size_t i) { return chunks_[i >> chunk_bits][i & (chunk - 1)]; }
+    void store_envelope(std::size_t i, const Segment& s);
+
+    std::vector<std::vector<Rec>> chunks_;
+    std::size_t size_ = 0;
+    /// Segments with cuts: m-th one's cuts and pairs from first_[m], labels from first_[m] + m.
+    std::vector<std::uint32_t> first_;
+    std::vector<double> cuts_;
+    std::vector<std::array<int, 2>> pairs_;
+    std::vector<int> labels_;
+    std::unordered_map<std::uint32_t, std::array<int, 2>> ties_;
+};
+
+/// Per leaf and side (bottom, right, top, left) the segment indices along it, in
+/// counter-clockwise order, in one array (CSR). `sides[leaf][side]` is a range of ints, and
+/// `sides[leaf]` a range of its four sides.
+class SideLists {
+  public:
+    struct Span {
+        const int *b, *e;
+        const int* begin() const { return b; }
+        const int* end() const { return e; }
+        std::size_t size() const { return std::size_t(e - b); }
+        bool empty() const { return b == e; }
+        int operator[](std::size_t k) const { return b[k]; }
+    };
+    struct Leaf {
+        const int* ids;
+        const std::uint32_t* first; ///< the leaf's 5 offsets into ids
+        Span operator[](std::size_t side) const { return {ids + first[side], ids + first[side + 1]}; }
+        struct Iterator {
+            const Leaf* l;
+            std::size_t side;
+            Span operator*() const { return (*l)[side]; }
+            Iterator& operator++() {
+                ++side;
+                return *this;
+            }
+            bool operator!=(const Iterator& o) const { return side != o.side; }
+        };
+        Iterator begin() const { return {this, 0}; }
+        Iterator end() const { return {this, 4}; }
+    };
+    Leaf operator[](std::size_t leaf) const { return {ids_.data(), first_.data() + 4 * leaf}; }
+    std::size_t size() const { return first_.empty() ? 0 : (first_.size() - 1) / 4; }
+
+  private:
+    friend SegmentMap build_segments(const std::vector<LeafMesh>& leaves);
+    std::vector<std::uint32_t> first_; ///< 4 per leaf and one at the end
+    std::vector<int> ids_;
+};
+
 struct SegmentMap {
-    std::vector<Segment> segments;
+    SegmentStore segments;
     /// sides[leaf][side]: segment indices along that side in counter-clockwise order.
-    std::vector<std::array<SmallVector<int, 2>, 4>> sides;
+    SideLists sides;
 };
 
 SegmentMap build_segments(const std::vector<LeafMesh>& leaves);
@@ -75,9 +170,10 @@ void tie_view(SegmentMap& segments, int li);
 template <class Arcs> void tie_arcs(const SegmentMap& segments, int li, Arcs& arcs) {
     for (const auto& side : segments.sides[std::size_t(li)])
         for (int si : side) {
-            const Segment& s = segments.segments[std::size_t(si)];
-            if (s.tie[0] < 0 || s.leaf_lo != li)
+            if (!segments.segments.tied(std::size_t(si)) ||
+                segments.segments.leaf_lo(std::size_t(si)) != li)
                 continue;
+            const Segment s = segments.segments[std::size_t(si)];
             auto point = [&](double u) -> Point2 {
                 return s.fixed_axis == 0 ? Point2{s.c, u} : Point2{u, s.c};
             };
@@ -104,7 +200,7 @@ void boundary_tie_arcs(const SegmentMap& segments, const std::vector<LeafMesh>& 
         return;
     for (const auto& side : segments.sides[std::size_t(li)])
         for (int si : side) {
-            const Segment& s = segments.segments[std::size_t(si)];
+            const Segment s = segments.segments[std::size_t(si)];
             if ((s.leaf_lo >= 0 && s.leaf_hi >= 0) || !s.certified || s.labels.size() != 1 ||
                 (s.labels[0] != t[0] && s.labels[0] != t[1]))
                 continue;
