@@ -100,10 +100,76 @@ PointRuns::Run PointRuns::add(const Point2* pts, std::size_t n) {
     return r;
 }
 
-std::size_t MeshedLeaves::SideEdgeHash::operator()(const SideEdge& e) const {
-    return std::size_t(Hash::mix(Hash::mix(Hash::mix(Hash::mix(e.lo[0] * 31 + e.lo[1]) ^ e.hi[0]) ^
-                                           e.hi[1]) ^
-                                 std::uint64_t(std::uint32_t(e.site))));
+namespace {
+std::size_t slot_hash(int site, const std::uint64_t lo[2], const std::uint64_t hi[2]) {
+    return std::size_t(Hash::mix(Hash::mix(Hash::mix(Hash::mix(lo[0] * 31 + lo[1]) ^ hi[0]) ^
+                                           hi[1]) ^
+                                 std::uint64_t(std::uint32_t(site))));
+}
+} // namespace
+
+void MeshedLeaves::SideEdges::add(int site, const std::uint64_t lo[2], const std::uint64_t hi[2],
+                                  int dir) {
+    if (2 * (count_ + 1) > slots_.size())
+        grow();
+    const std::size_t mask = slots_.size() - 1;
+    std::size_t i = slot_hash(site, lo, hi) & mask;
+    while (true) {
+        Slot& s = slots_[i];
+        if (s.site < 0) {
+            s = {{lo[0], lo[1]}, {hi[0], hi[1]}, site, dir};
+            ++count_;
+            return;
+        }
+        if (s.site == site && s.lo[0] == lo[0] && s.lo[1] == lo[1] && s.hi[0] == hi[0] &&
+            s.hi[1] == hi[1])
+            break;
+        i = (i + 1) & mask;
+    }
+    if ((slots_[i].net += dir) != 0)
+        return;
+    // Removal by backward shift: each entry after the hole that may fill it moves up.
+    --count_;
+    std::size_t hole = i;
+    for (std::size_t j = (i + 1) & mask; slots_[j].site >= 0; j = (j + 1) & mask) {
+        const std::size_t home = slot_hash(slots_[j].site, slots_[j].lo, slots_[j].hi) & mask;
+        // j may move to the hole when its home is not in (hole, j] cyclically.
+        const bool stays = hole <= j ? (hole < home && home <= j) : (hole < home || home <= j);
+        if (!stays) {
+            slots_[hole] = slots_[j];
+            hole = j;
+        }
+    }
+    slots_[hole].site = -1;
+}
+
+void MeshedLeaves::SideEdges::grow() {
+    std::vector<Slot> old = std::move(slots_);
+    slots_.assign(std::max<std::size_t>(1024, 2 * old.size()), Slot{{0, 0}, {0, 0}, -1, 0});
+    count_ = 0;
+    for (const Slot& s : old)
+        if (s.site >= 0) {
+            const std::size_t mask = slots_.size() - 1;
+            std::size_t i = slot_hash(s.site, s.lo, s.hi) & mask;
+            while (slots_[i].site >= 0)
+                i = (i + 1) & mask;
+            slots_[i] = s;
+            ++count_;
+        }
+}
+
+std::vector<MeshedLeaves::SideEdges::Slot> MeshedLeaves::SideEdges::take() {
+    std::vector<Slot> left;
+    for (const Slot& s : slots_)
+        if (s.site >= 0)
+            left.push_back(s);
+    slots_ = std::vector<Slot>();
+    count_ = 0;
+    std::sort(left.begin(), left.end(), [](const Slot& x, const Slot& y) {
+        return std::tie(x.site, x.lo[0], x.lo[1], x.hi[0], x.hi[1]) <
+               std::tie(y.site, y.lo[0], y.lo[1], y.hi[0], y.hi[1]);
+    });
+    return left;
 }
 
 void MeshedLeaves::add(std::size_t leaf, const Box& box, LeafOutput& o) {
@@ -111,37 +177,40 @@ void MeshedLeaves::add(std::size_t leaf, const Box& box, LeafOutput& o) {
     const double line[4] = {box.lo[0], box.hi[0], box.lo[1], box.hi[1]};
     const bool inner[4] = {box.lo[0] > domain[0], box.hi[0] < domain[1], box.lo[1] > domain[2],
                            box.hi[1] < domain[3]};
-    auto on_inner_side = [&](Point2 a, Point2 b) {
-        for (std::size_t k = 0; k < 4; ++k) {
-            const std::size_t axis = k / 2;
-            if (inner[k] && a[axis] == line[k] && b[axis] == line[k])
-                return true;
-        }
-        return false;
+    // Which inner side lines a point lies on (bits 0-3).
+    auto on_lines = [&](const Point2& p) {
+        return unsigned(inner[0] && p[0] == line[0]) | unsigned(inner[1] && p[0] == line[1]) << 1 |
+               unsigned(inner[2] && p[1] == line[2]) << 2 | unsigned(inner[3] && p[1] == line[3]) << 3;
     };
     std::vector<char>& keep = keep_scratch_;
+    std::vector<std::array<std::uint64_t, 2>>& keys = key_scratch_;
+    std::vector<unsigned>& lines = line_scratch_;
     for (const LabelledPolygon& p : o.polygons) {
         const std::size_t n = p.pts.size();
+        keys.resize(n);
+        lines.resize(n);
+        for (std::size_t k = 0; k < n; ++k) {
+            const PointKey pk = key(p.pts[k]);
+            keys[k] = {pk.x, pk.y};
+            lines[k] = on_lines(p.pts[k]);
+        }
         keep.assign(n, 1); // keep[k]: the edge pts[k] -> pts[k + 1 mod n] is stored
         bool all = true;
         for (std::size_t k = 0; k < n; ++k) {
-            const Point2 a = p.pts[k], b = p.pts[(k + 1) % n];
-            const PointKey ka = key(a), kb = key(b);
+            const std::size_t k1 = k + 1 == n ? 0 : k + 1;
+            const PointKey ka{keys[k][0], keys[k][1]}, kb{keys[k1][0], keys[k1][1]};
             if (ka == kb) { // no edge (assemble_cells skips it)
                 keep[k] = 0, all = false;
                 continue;
             }
-            if (!on_inner_side(a, b))
-                continue;
+            if ((lines[k] & lines[k1]) == 0)
+                continue; // not along an inner side
             keep[k] = 0, all = false;
             const bool forward = lt(ka, kb);
             const PointKey& lo = forward ? ka : kb;
             const PointKey& hi = forward ? kb : ka;
-            const SideEdge e{p.site, {lo.x, lo.y}, {hi.x, hi.y}};
-            const int dir = forward ? 1 : -1;
-            const auto [it, fresh] = pending.try_emplace(e, dir);
-            if (!fresh && (it->second += dir) == 0)
-                pending.erase(it);
+            const std::uint64_t l[2] = {lo.x, lo.y}, h[2] = {hi.x, hi.y};
+            pending.add(p.site, l, h, forward ? 1 : -1);
         }
         if (all) {
             polygons.push_back({p.site, polygon_points.add(p.pts), true});
@@ -149,16 +218,15 @@ void MeshedLeaves::add(std::size_t leaf, const Box& box, LeafOutput& o) {
         }
         // The chains of consecutive stored edges, each from an edge after one not stored.
         for (std::size_t k = 0; k < n; ++k) {
-            if (!keep[k] || keep[(k + n - 1) % n])
+            if (!keep[k] || keep[k == 0 ? n - 1 : k - 1])
                 continue;
-            std::size_t e = k;
-            while (keep[(e + 1) % n])
-                e = (e + 1) % n;
-            // Edges k .. e (cyclically): points k .. e + 1.
-            const std::size_t count = (e + n - k) % n + 2;
             chain_scratch_.clear();
-            for (std::size_t j = 0; j < count; ++j)
-                chain_scratch_.push_back(p.pts[(k + j) % n]);
+            std::size_t e = k;
+            chain_scratch_.push_back(p.pts[e]);
+            while (keep[e]) {
+                e = e + 1 == n ? 0 : e + 1;
+                chain_scratch_.push_back(p.pts[e]);
+            }
             polygons.push_back({p.site, polygon_points.add(chain_scratch_), false});
         }
     }
@@ -173,18 +241,10 @@ void MeshedLeaves::add(std::size_t leaf, const Box& box, LeafOutput& o) {
 }
 
 void MeshedLeaves::finish() {
-    // In a fixed order (the hash table's depends on its history).
-    std::vector<std::pair<SideEdge, int>> left(pending.begin(), pending.end());
-    pending = decltype(pending)();
-    std::sort(left.begin(), left.end(), [](const auto& x, const auto& y) {
-        return std::tie(x.first.site, x.first.lo[0], x.first.lo[1], x.first.hi[0],
-                        x.first.hi[1]) < std::tie(y.first.site, y.first.lo[0], y.first.lo[1],
-                                                  y.first.hi[0], y.first.hi[1]);
-    });
-    for (const auto& [e, net] : left) {
+    for (const SideEdges::Slot& e : pending.take()) {
         const Point2 lo = point({e.lo[0], e.lo[1]}), hi = point({e.hi[0], e.hi[1]});
-        const Point2 ab[2] = {net > 0 ? lo : hi, net > 0 ? hi : lo};
-        for (int c = 0; c < std::abs(net); ++c)
+        const Point2 ab[2] = {e.net > 0 ? lo : hi, e.net > 0 ? hi : lo};
+        for (int c = 0; c < std::abs(e.net); ++c)
             polygons.push_back({e.site, polygon_points.add(ab, 2), false});
     }
 }

@@ -21,7 +21,6 @@
 
 #include <cstdint>
 #include <deque>
-#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -99,24 +98,32 @@ struct MeshedLeaves {
         arc_points.clear();
     }
 
-    /// A directed edge of a site's polygon, its ends by their bits (-0 as +0), lo < hi.
-    struct SideEdge {
-        int site;
-        std::uint64_t lo[2], hi[2];
-        bool operator==(const SideEdge& o) const {
-            return site == o.site && lo[0] == o.lo[0] && lo[1] == o.lo[1] && hi[0] == o.hi[0] &&
-                   hi[1] == o.hi[1];
-        }
-    };
-    struct SideEdgeHash {
-        std::size_t operator()(const SideEdge& e) const;
-    };
-    /// Side edges waiting for their reverse: net count (+1 per lo -> hi, -1 per hi -> lo).
-    std::unordered_map<SideEdge, int, SideEdgeHash> pending;
+    /// Side edges waiting for their reverse: an open-addressing table (linear probing) of
+    /// (site, lo, hi) -> net count (+1 per lo -> hi, -1 per hi -> lo), ends by their bits
+    /// (-0 as +0), lo < hi. (std::unordered_map's node per edge cost 2% of the run time.)
+    class SideEdges {
+      public:
+        struct Slot {
+            std::uint64_t lo[2], hi[2];
+            int site; ///< -1: empty
+            int net;
+        };
+        /// Adds `dir` to the edge's count; an edge whose count comes to 0 is removed.
+        void add(int site, const std::uint64_t lo[2], const std::uint64_t hi[2], int dir);
+        /// The edges left with a nonzero count, sorted by (site, lo, hi); empties the table.
+        std::vector<Slot> take();
 
+      private:
+        void grow();
+        std::vector<Slot> slots_;
+        std::size_t count_ = 0;
+    };
+    SideEdges pending;
 
   private:
     std::vector<char> keep_scratch_;
+    std::vector<std::array<std::uint64_t, 2>> key_scratch_;
+    std::vector<unsigned> line_scratch_;
     std::vector<Point2> chain_scratch_;
 };
 

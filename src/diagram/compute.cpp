@@ -58,8 +58,10 @@ Certificate incidence_certificate(const FieldSet& fs, const std::vector<int>& si
     return *on_balls ? Certificate::ball : Certificate::exact;
 }
 // The diagram of a scene whose sites are in canonical order (compute_diagram below); its
-// site indices are those of that order.
-Diagram compute_in_order(const Scene& scene, const DiagramOptions& opt) {
+// site indices are those of that order. `copy`: the scene, when it is compute_diagram's own
+// copy in canonical order; its sites are freed once the fields are made (random anisotropic
+// n = 10^5: 57 MB, alive through the subdivision).
+Diagram compute_in_order(const Scene& scene, const DiagramOptions& opt, Scene* copy) {
     Diagram d;
     d.domain = scene.domain;
     d.eps = opt.eps.value_or(scene.eps);
@@ -69,6 +71,9 @@ Diagram compute_in_order(const Scene& scene, const DiagramOptions& opt) {
     // No shared part is subtracted: it would leave linear fields, whose min/max bounds
     // filter far worse than those of squared distances (measured: 100x more boxes at n = 800).
     const FieldSet fs = make_fields(scene, false);
+    const std::size_t site_count = scene.sites.size();
+    if (copy) // (the fields hold their own polynomials, or share the implicit sites' data)
+        copy->sites = std::vector<Site>();
 
     SubdivisionOptions so;
     so.eps = d.eps;
@@ -246,13 +251,11 @@ Diagram compute_in_order(const Scene& scene, const DiagramOptions& opt) {
             out.add(i, sub.leaves[i].box, scratch);
             // Its bisector data had no other reader (the neighbours' meshing reads a leaf's
             // box, exact and side_tie; a rerun subdivides afresh): freed at once, so
-            // that they and the output do not peak together. (Assigned from new vectors:
-            // `v = {}` is the initializer-list assignment, which keeps the storage, and kept
-            // these until the end.)
+            // that they and the output do not peak together.
             LeafMesh& leaf = sub.leaves[i];
-            leaf.pairs = std::vector<LeafPair>();
-            leaf.zeros = std::vector<LeafZero>();
-            leaf.arcs = std::vector<LeafArc>();
+            leaf.pairs = LeafList<LeafPair>();
+            leaf.zeros = LeafList<LeafZero>();
+            leaf.arcs = LeafList<LeafArc>();
             // Its fields too, which no later leaf reads (the envelopes are made, `linear` is
             // decided above): each leaf's small block of fields, alive between the freed
             // bisector data of the leaves made around it in the subdivision, kept those holes
@@ -344,10 +347,6 @@ Diagram compute_in_order(const Scene& scene, const DiagramOptions& opt) {
     }
     std::sort(d.vertices.begin(), d.vertices.end(),
               [](const Vertex& a, const Vertex& b) { return a.p < b.p; });
-    d.cells = assemble_cells(out, scene.sites.size());
-    out.release_polygons(); // in the cells now
-    d.edges = assemble_edges(out, d.vertices);
-    out.release_arcs();
     d.stats.boxes = sub.boxes;
     d.stats.leaves = sub.leaf_count;
     d.stats.graph_boxes = sub.graph_boxes;
@@ -379,6 +378,16 @@ Diagram compute_in_order(const Scene& scene, const DiagramOptions& opt) {
             const Box& b = sub.leaves[i].box;
             d.leaves.push_back({b.lo[0], b.hi[0], b.lo[1], b.hi[1], int(field_count[i])});
         }
+    // The leaves go before the assembly (random anisotropic n = 10^5: 375 MB, beside the
+    // assembly's own arrays and the cells: the peak of the memory was there).
+    sub = SubdivisionResult{};
+    unmeshed = std::vector<bool>();
+    kept_fields.clear();
+    field_count = std::vector<std::size_t>();
+    d.cells = assemble_cells(out, site_count);
+    out.release_polygons(); // in the cells now
+    d.edges = assemble_edges(out, d.vertices);
+    out.release_arcs();
     d.stats.time_subdivision = t_sub;
     d.stats.time_reconstruction = seconds_since(tr);
     return d;
@@ -514,8 +523,9 @@ void relabel(Diagram& d, const std::vector<int>& to_out) {
 // and the same for every order of the input, bit for bit; only the labels are the input's.
 Diagram compute_diagram(const Scene& scene, const DiagramOptions& opt) {
     const auto t0 = std::chrono::steady_clock::now();
-    const CanonicalScene c = canonical_scene(scene);
-    Diagram d = compute_in_order(c.identity ? scene : c.scene, opt);
+    CanonicalScene c = canonical_scene(scene);
+    Diagram d = c.identity ? compute_in_order(scene, opt, nullptr)
+                           : compute_in_order(c.scene, opt, &c.scene);
     relabel(d, c.to_out);
     // Listed in an order of the output alone: edges by sites, then first point; vertices by
     // point, then sites; ties keep the canonical computation's order.

@@ -32,10 +32,115 @@
 #include "src/fields/field.hpp"
 
 #include <array>
+#include <cstdint>
+#include <iterator>
 #include <memory>
+#include <new>
+#include <stdexcept>
 #include <vector>
 
 namespace algvor {
+
+/// The leaves' lists of bisector data: the parts of std::vector's interface that the
+/// analysis and the meshing use, in 16 bytes (a pointer and two 32-bit counts) instead of 24.
+/// A diagram holds millions of leaves, all alive between the subdivision and the meshing,
+/// with three of these each (random anisotropic n = 10^5: 2.3M leaves).
+template <class T> class LeafList {
+  public:
+    using value_type = T;
+    LeafList() = default;
+    LeafList(const LeafList& o) { assign(o.begin(), o.end()); }
+    LeafList(LeafList&& o) noexcept : p_(o.p_), n_(o.n_), cap_(o.cap_) {
+        o.p_ = nullptr;
+        o.n_ = o.cap_ = 0;
+    }
+    ~LeafList() { release(); }
+    LeafList& operator=(const LeafList& o) {
+        if (this != &o)
+            assign(o.begin(), o.end());
+        return *this;
+    }
+    LeafList& operator=(LeafList&& o) noexcept {
+        if (this != &o) {
+            release();
+            p_ = o.p_, n_ = o.n_, cap_ = o.cap_;
+            o.p_ = nullptr;
+            o.n_ = o.cap_ = 0;
+        }
+        return *this;
+    }
+    LeafList& operator=(const std::vector<T>& v) {
+        assign(v.begin(), v.end());
+        return *this;
+    }
+
+    std::size_t size() const { return n_; }
+    std::size_t capacity() const { return cap_; }
+    bool empty() const { return n_ == 0; }
+    T* data() { return p_; }
+    const T* data() const { return p_; }
+    T* begin() { return p_; }
+    T* end() { return p_ + n_; }
+    const T* begin() const { return p_; }
+    const T* end() const { return p_ + n_; }
+    T& operator[](std::size_t i) { return p_[i]; }
+    const T& operator[](std::size_t i) const { return p_[i]; }
+    T& front() { return p_[0]; }
+    const T& front() const { return p_[0]; }
+    T& back() { return p_[n_ - 1]; }
+    const T& back() const { return p_[n_ - 1]; }
+
+    void reserve(std::size_t n) {
+        if (n <= cap_)
+            return;
+        if (n > UINT32_MAX)
+            throw std::length_error("LeafList: too many elements");
+        T* q = static_cast<T*>(::operator new(n * sizeof(T)));
+        for (std::uint32_t i = 0; i < n_; ++i) {
+            new (q + i) T(std::move(p_[i]));
+            p_[i].~T();
+        }
+        ::operator delete(p_);
+        p_ = q;
+        cap_ = std::uint32_t(n);
+    }
+    void push_back(const T& v) {
+        if (n_ == cap_) {
+            const T copy = v; // v may live in this list
+            reserve(cap_ ? 2 * std::size_t(cap_) : 1);
+            new (p_ + n_) T(copy);
+        } else {
+            new (p_ + n_) T(v);
+        }
+        ++n_;
+    }
+    void clear() {
+        for (std::uint32_t i = 0; i < n_; ++i)
+            p_[i].~T();
+        n_ = 0;
+    }
+    /// Replaces the contents (exact size: no spare room).
+    template <class It> void assign(It first, It last) {
+        clear();
+        const std::size_t n = std::size_t(std::distance(first, last));
+        if (n > cap_) {
+            release();
+            reserve(n);
+        }
+        for (; first != last; ++first)
+            new (p_ + n_++) T(*first);
+    }
+
+  private:
+    void release() {
+        clear();
+        ::operator delete(p_);
+        p_ = nullptr;
+        cap_ = 0;
+    }
+    T* p_ = nullptr;
+    std::uint32_t n_ = 0, cap_ = 0;
+};
 
 /// Sides of a box in counter-clockwise order.
 enum Side : int { bottom = 0, right = 1, top = 2, left = 3 };
@@ -43,11 +148,12 @@ enum Side : int { bottom = 0, right = 1, top = 2, left = 3 };
 struct LeafPair {
     int a = 0, b = 0;       ///< indices into LeafMesh::fields, a < b
     int axis = 0;           ///< the bisector is a graph over this axis (0: y = g(x))
-    double slope_width = 0; ///< width of the enclosure of g' over the box
     /// Tracked through range and gradient enclosures (an implicit field takes part): finer
     /// slopes come from enclose_difference on sub-boxes (fields/difference.hpp); otherwise
-    /// from the partial derivative patches of the bisector over the box.
+    /// from the partial derivative patches of the bisector over the box. (Here, not after
+    /// slope_width: 40 bytes a pair, not 48.)
     bool enclosures = false;
+    double slope_width = 0; ///< width of the enclosure of g' over the box
     /// Those patches (d/dx, d/dy), kept only for a curved bisector, whose arcs the meshing
     /// refines: a linear one's slope is known to rounding (two patches per pair were a fifth
     /// of the peak memory on point scenes). Where they are not kept and still needed, the
@@ -67,14 +173,16 @@ struct LeafArc {
     int z1 = -1; ///< another zero, or -1: the vertex
 };
 
+/// 160 bytes (192 with std::vector lists and the flags apart): all leaves are alive at once,
+/// and the vector of them is copied as it grows in the subdivision.
 struct LeafMesh {
     Box box;
-    std::vector<int> fields;     ///< site indices of the fields that may be minimal here
-    std::vector<LeafPair> pairs; ///< bisectors that vanish somewhere in the box
-    std::vector<LeafZero> zeros;
-    std::vector<LeafArc> arcs; ///< candidate arcs; halves at the vertex are listed apart
-    bool has_vertex = false;
+    std::vector<int> fields;   ///< site indices of the fields that may be minimal here
+    LeafList<LeafPair> pairs;  ///< bisectors that vanish somewhere in the box
+    LeafList<LeafZero> zeros;
+    LeafList<LeafArc> arcs; ///< candidate arcs; halves at the vertex are listed apart
     Point2 vertex{0, 0};
+    bool has_vertex = false;
     bool fallback = false; ///< not proved simple at the size limit (see mesh_leaf)
     bool exact = false;    ///< meshed exactly in rationals (one family of linear bisectors)
     /// The vertex's uniqueness was proved on Arb balls (certificate `ball`), not in doubles.

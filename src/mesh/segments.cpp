@@ -30,12 +30,25 @@ struct SideRecord {
 
 } // namespace
 
+std::array<double, 3> SegmentStore::geometry(const Rec& r) const {
+    const std::size_t fixed = r.fixed_axis, free = 1 - fixed;
+    if (r.leaf_lo >= 0 && r.leaf_hi >= 0) {
+        const Box &a = (*leaves_)[std::size_t(r.leaf_lo)].box,
+                  &b = (*leaves_)[std::size_t(r.leaf_hi)].box;
+        return {a.hi[fixed], std::max(a.lo[free], b.lo[free]), std::min(a.hi[free], b.hi[free])};
+    }
+    const bool low = r.leaf_lo >= 0; // the leaf is below / left of the line
+    const Box& a = (*leaves_)[std::size_t(low ? r.leaf_lo : r.leaf_hi)].box;
+    return {low ? a.hi[fixed] : a.lo[fixed], a.lo[free], a.hi[free]};
+}
+
 Segment SegmentStore::operator[](std::size_t i) const {
     const Rec& r = rec(i);
     Segment s;
-    s.c = r.c;
-    s.lo = r.lo;
-    s.hi = r.hi;
+    const std::array<double, 3> g = geometry(r);
+    s.c = g[0];
+    s.lo = g[1];
+    s.hi = g[2];
     s.leaf_lo = r.leaf_lo;
     s.leaf_hi = r.leaf_hi;
     s.fixed_axis = r.fixed_axis;
@@ -61,13 +74,12 @@ void SegmentStore::push_back(const Segment& s) {
         chunks_.back().reserve(chunk);
     }
     Rec r{};
-    r.c = s.c;
-    r.lo = s.lo;
-    r.hi = s.hi;
     r.leaf_lo = s.leaf_lo;
     r.leaf_hi = s.leaf_hi;
     r.fixed_axis = std::uint8_t(s.fixed_axis);
     r.env = -1;
+    if (geometry(r) != std::array<double, 3>{s.c, s.lo, s.hi})
+        throw std::logic_error("SegmentStore: a segment that its leaves' boxes do not give");
     chunks_.back().push_back(r);
     ++size_;
     store_envelope(size_ - 1, s);
@@ -117,6 +129,7 @@ void SegmentStore::store_envelope(std::size_t i, const Segment& s) {
 
 SegmentMap build_segments(const std::vector<LeafMesh>& leaves) {
     SegmentMap out;
+    out.segments = SegmentStore(&leaves);
     std::vector<SideRecord> rec;
     std::size_t first_horizontal = 0;
     for (int axis = 0; axis < 2; ++axis) {

@@ -62,17 +62,22 @@ struct Segment {
     SmallVector<int, 2> labels;               ///< site of each piece: cuts.size() + 1
 };
 
-/// The segments, stored compactly: 40 bytes each, the cuts of the few segments that have any
-/// in pools beside them, ties in a map (rare). Read by value: `sm.segments[i]` makes the
-/// Segment (the meshing reads a few per leaf); written back with `set`. A Segment of 120
-/// bytes each and its side lists were 96 of the 266 MB of heap at the peak (random anisotropic
-/// n = 10^4, after build_segments, before the meshing; about 2.5 segments a leaf).
+/// The segments, stored compactly: 16 bytes each (the two leaves, one label or an index of
+/// the cuts, the axis and flags: the line and the ends are read from the leaves' boxes), the
+/// cuts of the few segments that have any in pools beside them, ties in a map (rare). Read by
+/// value: `sm.segments[i]` makes the Segment (the meshing reads a few per leaf); written back
+/// with `set`. A Segment of 120 bytes each and its side lists were 96 of the 266 MB of heap at
+/// the peak (random anisotropic n = 10^4, after build_segments, before the meshing; about 2.5
+/// segments a leaf). The leaves must outlive the store and keep their boxes.
 class SegmentStore {
   public:
     std::size_t size() const { return size_; }
     bool empty() const { return size_ == 0; }
     Segment operator[](std::size_t i) const;
-    /// Appends a segment (its geometry and envelope).
+    SegmentStore() = default;
+    explicit SegmentStore(const std::vector<LeafMesh>* leaves) : leaves_(leaves) {}
+    /// Appends a segment (its geometry and envelope): c, lo and hi must be those that its
+    /// leaves' boxes give (the side's line; the overlap of their sides, or the one leaf's).
     void push_back(const Segment& s);
     /// Stores the envelope of segment i (labels, cuts, pairs, tie, certified, on_ladder).
     void set(std::size_t i, const Segment& s);
@@ -80,13 +85,12 @@ class SegmentStore {
     bool certified(std::size_t i) const { return (rec(i).flags & certified_bit) != 0; }
     bool on_ladder(std::size_t i) const { return (rec(i).flags & ladder_bit) != 0; }
     bool tied(std::size_t i) const { return (rec(i).flags & tie_bit) != 0; }
-    double lo(std::size_t i) const { return rec(i).lo; }
+    double lo(std::size_t i) const { return geometry(rec(i))[1]; }
     int leaf_lo(std::size_t i) const { return rec(i).leaf_lo; }
     int leaf_hi(std::size_t i) const { return rec(i).leaf_hi; }
 
   private:
     struct Rec {
-        double c, lo, hi;
         std::int32_t leaf_lo, leaf_hi;
         /// No cuts: the one label; else the index into first_ of the segment's pool entries.
         std::int32_t env;
@@ -100,7 +104,10 @@ class SegmentStore {
     const Rec& rec(std::size_t i) const { return chunks_[i >> chunk_bits][i & (chunk - 1)]; }
     Rec& rec(std::size_t i) { return chunks_[i >> chunk_bits][i & (chunk - 1)]; }
     void store_envelope(std::size_t i, const Segment& s);
+    /// c, lo, hi from the leaves' boxes.
+    std::array<double, 3> geometry(const Rec& r) const;
 
+    const std::vector<LeafMesh>* leaves_ = nullptr;
     std::vector<std::vector<Rec>> chunks_;
     std::size_t size_ = 0;
     /// Segments with cuts: m-th one's cuts and pairs from first_[m], labels from first_[m] + m.
