@@ -11,7 +11,8 @@
 //     parent's; it also reports its resident set with the scene alone. The time is that of the
 //     first (cold) run; for n <= 20000 a second (warm) run follows. The child runs under a
 //     wall-clock limit (S, default 600 s; killed past it) and an address-space limit
-//     (RLIMIT_AS, G GB, default 8). Before a run, the peak memory and time are extrapolated
+//     (RLIMIT_AS, 1.5 G GB, G default 8: reserved pages that are never touched count there,
+//     see child_main). Before a run, the peak memory (resident) and time are extrapolated
 //     from the largest n measured so far (memory linear in n; time with the log-log slope
 //     measured so far, at least 1); an n whose extrapolation exceeds a limit is not run, and
 //     the table says so with the numbers it was judged on. The log-log slope of the cold time
@@ -237,12 +238,19 @@ DiagramOptions options() {
 
 // One measurement in this fresh process; prints one RESULT line for the parent.
 int child_main(const std::string& type, long n, bool cgal, double memory_gb) {
-    const rlim_t bytes = rlim_t(memory_gb * 1073741824.0);
+    // The limit is on the address space, which runs ahead of the resident set that the
+    // parent's extrapolation and G are about: a vector reserves up to twice what it fills
+    // (the leaves' vector, copied as it grows, has both blocks mapped then) and those pages
+    // are never touched. Random anisotropic n = 10^5: VmPeak 1.94 GB at VmHWM 1.56 GB; under
+    // an address-space limit equal to G the 10^6 run that fits in G would have been stopped.
+    const rlim_t bytes = rlim_t(1.5 * memory_gb * 1073741824.0);
     const rlimit lim{bytes, bytes};
     setrlimit(RLIMIT_AS, &lim);
     try {
-        const std::string text = random_scene_json(type, n, 1, domain);
+        std::string text = random_scene_json(type, n, 1, domain);
         const Scene s = parse_scene(text);
+        if (!cgal || (type != "point" && type != "power" && type != "circle"))
+            text = std::string(); // only CGAL reads it again (170 MB at 10^6 sites)
         const long rss_scene = rss_kb();
         const Run r = run_diagram(s, options(), 1);
         long hwm = 0;

@@ -11,6 +11,9 @@
 #include "src/subdivision/subdivision.hpp"
 
 #include <flint/fmpq_mpoly.h>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 
 #include <algorithm>
 #include <chrono>
@@ -24,6 +27,17 @@
 namespace algvor {
 
 namespace {
+// The heap's free pages back to the system (glibc's malloc_trim: whole pages inside free
+// chunks, not only at the top). The meshing frees each leaf's bisector data as it goes, in
+// the order they were made, while its output is smaller and partly goes elsewhere (blocks
+// that the holes do not fit): without this the resident set grew through the meshing
+// (random anisotropic n = 10^5: 1.49 -> 1.54 GB) although the memory in use fell by 245 MB.
+void release_free_pages() {
+#ifdef __GLIBC__
+    malloc_trim(0);
+#endif
+}
+
 double seconds_since(std::chrono::steady_clock::time_point t) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
@@ -268,6 +282,8 @@ Diagram compute_in_order(const Scene& scene, const DiagramOptions& opt, Scene* c
             if (vertex_leaf)
                 kept_fields.emplace(i, std::move(leaf.fields));
             leaf.fields = std::vector<int>();
+            if ((i + 1) % (std::size_t(1) << 18) == 0)
+                release_free_pages();
         }
         if (force.size() + force_exact.size() == before || round >= 8)
             break;
