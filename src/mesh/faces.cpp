@@ -4,6 +4,7 @@
 #include "algebra/roots/isolate.hpp"
 #include "certify/exact/apollonius.hpp"
 #include "certify/exact/resultant.hpp"
+#include "certify/ladder/ball_krawczyk.hpp"
 #include "certify/ladder/ladder.hpp"
 #include "certify/ladder/line_roots.hpp"
 #include "src/fields/difference.hpp"
@@ -1148,6 +1149,73 @@ bool mesh_leaf(const LeafMesh& leaf, int li, const SegmentMap& sm, const FieldSe
                 }
             }
         }
+        // Three explicit fields in exactly three transitions, one of each pair, around a
+        // vertex proved unique in the closed leaf: the star from that vertex is the leaf's
+        // topology, and the vertex an ordinary one (`ball`), not an unresolved junction.
+        // (The leaf analysis refused the leaf for a bisector's zero at a corner: a linear
+        // bisector of rational slope passes through corners at every scale.) Proof: each
+        // bisector is a graph over an axis on the leaf (a partial derivative of certain
+        // sign), so its zeros there are arcs with both ends on the boundary, no loops; the
+        // three bisectors meet only at v (the zeros of any two are the zeros of all three),
+        // where the Jacobian is regular (the Krawczyk test's), so on the arc of f_i = f_j
+        // through v the third field is lower on exactly one side of v, and on any other arc
+        // of f_i = f_j it is lower all along or nowhere. The half-arcs from v end at three
+        // boundary points where the labels change; a visible arc not through v would add two
+        // more. Three changes of the boundary's labels (certified envelopes) therefore leave
+        // exactly the three half-arcs from v: the star.
+        bool proved_vertex = false;
+        if (exact_vertices && !ex && !node && leaf.fields.size() == 3) {
+            std::vector<std::array<int, 2>> pairs;
+            for (const Node& n : nodes)
+                if (n.transition)
+                    pairs.push_back(n.pair);
+            std::sort(pairs.begin(), pairs.end());
+            bool certified = true;
+            for (const auto& side : sm.sides[std::size_t(li)])
+                for (int si : side)
+                    certified = certified && sm.segments[std::size_t(si)].certified;
+            std::array<int, 3> f{leaf.fields[0], leaf.fields[1], leaf.fields[2]};
+            std::sort(f.begin(), f.end());
+            const std::vector<std::array<int, 2>> want{{f[0], f[1]}, {f[0], f[2]}, {f[1], f[2]}};
+            bool explicit_fields = true;
+            for (int site : f) {
+                const Field& g = *fs.fields[std::size_t(site)];
+                explicit_fields = explicit_fields && g.polynomial_patches() && g.exact().nvars() == 2;
+            }
+            if (certified && pairs == want && explicit_fields) {
+                std::array<Patch, 3> P;
+                for (std::size_t k = 0; k < 3; ++k)
+                    P[k] = fs.fields[std::size_t(f[k])]->on_box(box);
+                bool graphs = true;
+                for (std::size_t a = 0; a < 3 && graphs; ++a)
+                    for (std::size_t b = a + 1; b < 3 && graphs; ++b) {
+                        const Patch d = sub(P[a], P[b]);
+                        bool one = false;
+                        for (int axis = 0; axis < 2 && !one; ++axis) {
+                            const Sign g = sign(derivative(d, axis, box.width(axis)));
+                            one = g == Sign::positive || g == Sign::negative;
+                        }
+                        graphs = one;
+                    }
+                if (graphs) {
+                    const Field &f0 = *fs.fields[std::size_t(f[0])],
+                                &f1 = *fs.fields[std::size_t(f[1])],
+                                &f2 = *fs.fields[std::size_t(f[2])];
+                    LadderCounts counts;
+                    const BallKrawczyk kb = ball_krawczyk(f0.exact() - f1.exact(),
+                                                          f0.exact() - f2.exact(), box,
+                                                          LadderOptions{}, counts);
+                    if (kb.result == BallKrawczyk::unique) {
+                        const Point2 q{0.5 * (kb.lo[0] + kb.hi[0]), 0.5 * (kb.lo[1] + kb.hi[1])};
+                        if (q[0] > box.lo[0] && q[0] < box.hi[0] && q[1] > box.lo[1] &&
+                            q[1] < box.hi[1]) {
+                            v = q;
+                            proved_vertex = true;
+                        }
+                    }
+                }
+            }
+        }
         std::vector<int> sites;
         for (std::size_t k = 0; k < nodes.size(); ++k) {
             sites.push_back(lab[k]);
@@ -1249,6 +1317,8 @@ bool mesh_leaf(const LeafMesh& leaf, int li, const SegmentMap& sm, const FieldSe
                 pinched = out.polygons[a].site == out.polygons[b].site;
         if (node && pinched && sites.size() == 2 && v)
             out.vertex = Vertex{*v, sites, Certificate::exact};
+        else if (proved_vertex && !pinched && sites.size() == 3 && v)
+            out.vertex = Vertex{*v, sites, Certificate::ball};
         else if ((sites.size() >= 3 || pinched) && v && (!ex || another()))
             out.vertex = Vertex{*v, sites, Certificate::unresolved};
         return true;

@@ -20,6 +20,14 @@
 //   from the origin has a root of order 2 at that end, which the side envelope kept as a cut
 //   1.8e-11 from the corner (no monotone piece there); the four leaves' stars then gave cell
 //   0 a square island of side 2^-10 about the origin, where x^4 + y^4 is smaller.
+// - Known defect (b): (x^2 + y^2 - 1)^2 with points (0, 1/4), (1, 1), (-1, 1) had its three
+//   true vertices `unresolved`: the bisector of two points, y = 4x/3 + 31/24, passes through
+//   a dyadic corner in every third column of boxes at every scale, which the leaf analysis
+//   refuses, so the boxes about each vertex went to min_box and ended as fallback stars. A
+//   fallback leaf of three explicit fields with exactly three transitions, one of each pair,
+//   graphs of all three bisectors and a unique common zero in the closed leaf (Krawczyk on
+//   balls) is now that vertex (`ball`), its star drawn from it (faces.cpp). The vertex on
+//   x = 0 (the bisector of (1, 1) and (-1, 1) lies on the split line) stays `unresolved`.
 #include "pipeline_support.hpp"
 #include "src/fields/field.hpp"
 #include "src/io/verify.hpp"
@@ -177,4 +185,35 @@ TEST_CASE("fields tied at one corner point only: no island", "[qa4]") {
     CHECK(d.vertices.empty());
     CHECK(d.edges.size() == 1);
     check_diagram_against_fields(s, d, 20000, test_seed(405));
+}
+
+TEST_CASE("a linear bisector through corners beside a curved field: vertices proved", "[qa4]") {
+    const Scene s = algvor::parse_scene(R"({"domain": [-2, 2, -2, 2], "sites": [
+        {"type": "polynomial", "f": "(x^2 + y^2 - 1)^2"}, {"type": "point", "p": [0, 0.25]},
+        {"type": "point", "p": [1, 1]}, {"type": "point", "p": [-1, 1]}]})");
+    const Diagram d = algvor::compute_diagram(s, {});
+    INFO(d.vertices.size() << " vertices, " << d.stats.unresolved << " unresolved");
+    REQUIRE(d.vertices.size() == 3);
+    int proved = 0;
+    for (const algvor::Vertex& v : d.vertices) {
+        if (v.sites == std::vector<int>{0, 2, 3}) { // on x = 0, a split line
+            CHECK(std::fabs(v.p[0]) < 1e-6);
+            continue;
+        }
+        // Independent answer: the vertex of sites 0, 1, 3 (0, 1, 2: its mirror image about
+        // x = 0) lies on the points' bisector y = 4x/3 + 31/24 (y = -4x/3 + 31/24), where
+        // (x^2 + y^2 - 1)^2 = x^2 + (y - 1/4)^2; the reported point must satisfy both within
+        // a few ulps (long double, from the closed forms).
+        const long double x = v.p[0], y = v.p[1], sx = v.sites == std::vector<int>{0, 1, 3} ? 1 : -1;
+        INFO("vertex " << x << ", " << y << ", certificate " << int(v.certificate));
+        CHECK((v.sites == std::vector<int>{0, 1, 3} || v.sites == std::vector<int>{0, 1, 2}));
+        CHECK(v.certificate == algvor::Certificate::ball);
+        CHECK(std::fabs(double(y - (sx * 4 * x / 3 + 31.0L / 24))) < 1e-14);
+        const long double r = x * x + y * y - 1;
+        CHECK(std::fabs(double(r * r - (x * x + (y - 0.25L) * (y - 0.25L)))) < 1e-13);
+        ++proved;
+    }
+    CHECK(proved == 2);
+    CHECK(d.stats.unresolved == 1);
+    check_diagram_against_fields(s, d, 20000, test_seed(406));
 }
