@@ -182,9 +182,13 @@ void split(const Patch& p, int axis, Patch& lo, Patch& hi) {
         const double* in = p.c.data();
         double* l = lo.c.data();
         double* h = hi.c.data();
+        double M = 0; // max_abs(p.c), in the same pass
         for (std::size_t line = 0; line < 3; ++line) {
             const std::size_t b = line * step;
             const double c0 = in[b], c1 = in[b + st], c2 = in[b + 2 * st];
+            M = std::max(M, std::fabs(c0));
+            M = std::max(M, std::fabs(c1));
+            M = std::max(M, std::fabs(c2));
             const double l1 = (c0 + c1) * 0.5, m = (c1 + c2) * 0.5, l2 = (l1 + m) * 0.5;
             l[b] = c0;
             l[b + st] = l1;
@@ -193,6 +197,9 @@ void split(const Patch& p, int axis, Patch& lo, Patch& hi) {
             h[b + st] = m;
             h[b + 2 * st] = c2;
         }
+        const double e = up(up(2.0 * unit_roundoff * M) * growth) + 2.0 * eta;
+        lo.rad = hi.rad = up(p.rad + e);
+        return;
     } else {
         kernel::split(DoubleArith{}, p, axis, nullptr, nullptr, lo, hi);
     }
@@ -408,6 +415,12 @@ Sign sign_of_difference(const Patch& a, const Patch& b) {
     if (all_zero && a.rad == 0 && b.rad == 0)
         return Sign::zero;
     return Sign::unknown;
+}
+
+Sign sign_of_affine_difference(const Patch& a, const Patch& b) {
+    if (a.nvars != 2 || b.nvars != 2)
+        return sign_of_difference(a, b);
+    return sign_of_affine_difference(corners(a), corners(b));
 }
 
 Sign sign(const Patch& p) {

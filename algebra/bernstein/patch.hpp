@@ -17,7 +17,11 @@
 
 #include "algebra/bernstein/grid.hpp"
 #include "algebra/numeric/interval.hpp"
+#include "algebra/numeric/rounding.hpp"
 #include "algebra/poly/polynomial.hpp"
+
+#include <algorithm>
+#include <cmath>
 
 namespace algvor {
 
@@ -81,6 +85,50 @@ void bounds(const Patch& p, double& lo, double& hi);
 Sign sign(const Patch& p);
 /// sign(sub(a, b)) without building the difference when the degrees agree.
 Sign sign_of_difference(const Patch& a, const Patch& b);
+/// The same for two 2-variable patches whose exact polynomials the caller knows to differ by
+/// an affine function (two fields of one linear family): an affine function's range over the
+/// box is the hull of its values at the four corners, which are the corner coefficients
+/// (within each patch's radius), so the four corner differences decide. Certain as
+/// sign_of_difference, and positive or negative wherever it is (its corners are among all the
+/// coefficients, its rounding bound no larger), at a third of the cost. Patches in other than
+/// 2 variables: sign_of_difference.
+Sign sign_of_affine_difference(const Patch& a, const Patch& b);
+/// What sign_of_affine_difference reads of a 2-variable patch: its corner coefficients
+/// (its values at the corners (lo, lo), (hi, lo), (lo, hi), (hi, hi), within rad) and rad.
+/// A box's fields are read once and their pairs compared many times (the subdivision's
+/// dominance test).
+struct Corners {
+    double v[4];
+    double rad;
+};
+inline Corners corners(const Patch& p) {
+    const std::size_t r = std::size_t(p.deg[0]) + 1;
+    const double* c = p.c.data();
+    return {{c[0], c[r - 1], c[r * std::size_t(p.deg[1])], c[p.c.size() - 1]}, p.rad};
+}
+/// sign_of_affine_difference(a, b) from corners(a) and corners(b) (2-variable patches).
+[[gnu::always_inline]] inline Sign sign_of_affine_difference(const Corners& a, const Corners& b) {
+    const double d0 = a.v[0] - b.v[0], d1 = a.v[1] - b.v[1], d2 = a.v[2] - b.v[2],
+                 d3 = a.v[3] - b.v[3];
+    const double lo = std::min(std::min(d0, d1), std::min(d2, d3));
+    const double hi = std::max(std::max(d0, d1), std::max(d2, d3));
+    if (!(lo > 0) && !(hi < 0)) { // undecided, zero, or not finite: the careful path
+        if (d0 == 0 && d1 == 0 && d2 == 0 && d3 == 0 && a.rad == 0 && b.rad == 0)
+            return Sign::zero; // zero at the four corners, exactly: the affine function is 0
+        return Sign::unknown;
+    }
+    if (!std::isfinite(d0 + d1 + d2 + d3))
+        return Sign::unknown;
+    // Each difference rounded (error <= u |d|, |d| <= M); the result a step outward.
+    const double M = std::max(std::fabs(lo), std::fabs(hi));
+    const double rad = up(up(a.rad + b.rad) + up(unit_roundoff * M));
+    if (lo > 0) {
+        const double t = lo - rad;
+        return t - (std::fabs(t) * 0x1p-51 + eta) > 0 ? Sign::positive : Sign::unknown;
+    }
+    const double t = hi + rad;
+    return t + (std::fabs(t) * 0x1p-51 + eta) < 0 ? Sign::negative : Sign::unknown;
+}
 inline bool certainly_positive(const Patch& p) {
     return sign(p) == Sign::positive;
 }

@@ -117,7 +117,9 @@ template <class T, std::size_t N> class SmallVector {
             size_ = 0;
             reserve(n);
         }
-        if (n)
+        if (n == N) // a full inline-sized block (a quadratic patch): a fixed-size copy
+            std::memmove(static_cast<void*>(ptr()), first, N * sizeof(T));
+        else if (n)
             std::memmove(static_cast<void*>(ptr()), first, n * sizeof(T));
         size_ = std::uint32_t(n);
     }

@@ -170,6 +170,28 @@ Interval affine_value(const AffineDifference& d, double x, double y) {
     return iadd(iadd(imul(d.da, Interval::point(x)), imul(d.db, Interval::point(y))), d.dc);
 }
 
+// Whether every coefficient of the 2-variable patch p on a side (the row that
+// restrict_to_side(p, axis, side) takes) is of one certain sign, |c| > rad: isolate_roots
+// finds no zero there then (its first test), and the side's patch need not be made (most
+// sides of most leaves).
+bool one_sign_on_side(const Patch& p, int axis, int side) {
+    const int free = 1 - axis;
+    const std::size_t n = std::size_t(p.deg[std::size_t(free)]);
+    const std::size_t st = p.stride(free);
+    const std::size_t off = side ? std::size_t(p.deg[std::size_t(axis)]) * p.stride(axis) : 0;
+    const double* c = p.c.data();
+    const double r = p.rad;
+    const bool pos = c[off] > r;
+    if (!pos && !(-c[off] > r))
+        return false;
+    for (std::size_t i = 1; i <= n; ++i) {
+        const double v = c[off + i * st];
+        if (pos ? !(v > r) : !(-v > r))
+            return false;
+    }
+    return true;
+}
+
 Box grown_box(const Box& box) {
     Box big = box;
     for (std::size_t a = 0; a < 2; ++a) {
@@ -396,8 +418,18 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields,
                 }
                 continue;
             }
+            // Two fields of one linear family: an affine difference, signed by its corners
+            // (the same answers as its patch's or better); its patch only where that fails.
+            const int fam = field(i).affine().family;
+            const bool affine_pair = fam >= 0 && fam == field(j).affine().family;
+            if (affine_pair) {
+                sgn[i][j] = sign_of_affine_difference(*patches[i], *patches[j]);
+                if (sgn[i][j] != Sign::unknown)
+                    continue;
+            }
             diff[i][j] = sub(*patches[i], *patches[j]);
-            sgn[i][j] = sign(diff[i][j]);
+            if (!affine_pair)
+                sgn[i][j] = sign(diff[i][j]);
             if (sgn[i][j] == Sign::unknown) {
                 const Sign t = sign_off_tied_side(field(i), field(j), box, diff[i][j]);
                 if (t != Sign::unknown) {
@@ -568,6 +600,8 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields,
                         side_end(side) ? box.hi[std::size_t(fa)] : box.lo[std::size_t(fa)],
                         box.lo[std::size_t(free)], box.hi[std::size_t(free)], iso);
                     rs.assign(r.data(), r.data() + r.size());
+                } else if (b.nvars == 2 && one_sign_on_side(b, fa, side_end(side))) {
+                    rs.clear(); // no zero: isolate_roots' first test, without the side's patch
                 } else {
                     isolate_roots(restrict_to_side(b, fa, side_end(side)), iso, rs);
                 }

@@ -145,6 +145,11 @@ SubdivisionResult subdivide(const FieldSet& fs, const Box& domain, const Subdivi
         ids[k] = fs.participants[k];
         pool[k] = fs.fields[std::size_t(ids[k])]->on_box(domain);
     }
+    // Per field: whether a child's patch is split from its parent's (polynomial patches,
+    // not fresh_patches), asked once (virtual calls, on every split).
+    std::vector<unsigned char> split_patch(fs.fields.size());
+    for (std::size_t k = 0; k < fs.fields.size(); ++k)
+        split_patch[k] = fs.fields[k]->polynomial_patches() && !fs.fields[k]->fresh_patches();
     std::vector<Item> stack;
     stack.push_back({domain, 0, 0, n, false});
     res.boxes = 1;
@@ -158,6 +163,15 @@ SubdivisionResult subdivide(const FieldSet& fs, const Box& domain, const Subdivi
     std::array<unsigned char, 16> known{};
     std::size_t known_first = 0, known_count = 0;
     bool known_valid = false; // `known` holds this box's signs at its current positions
+    // The double sign of f_a - f_b from their patches: for two fields of one linear family
+    // (Field::affine) an affine function, decided by the four corners
+    // (sign_of_affine_difference: the same answers or better, a third of the cost).
+    auto pair_sign = [&](std::size_t a, std::size_t b) {
+        const int fam = fs.fields[std::size_t(ids[a])]->affine().family;
+        if (fam >= 0 && fam == fs.fields[std::size_t(ids[b])]->affine().family)
+            return sign_of_affine_difference(pool[a], pool[b]);
+        return sign_of_difference(pool[a], pool[b]);
+    };
     auto dominated = [&](const Box& box, std::size_t a, std::size_t b, DifferencesOnBox& dob) {
         const Field &fa = *fs.fields[std::size_t(ids[a])], &fb = *fs.fields[std::size_t(ids[b])];
         if (needs_enclosures(fa, fb)) // constant patches: the mean-value form is much tighter
@@ -165,7 +179,7 @@ SubdivisionResult subdivide(const FieldSet& fs, const Box& domain, const Subdivi
         const std::size_t ka = a - known_first, kb = b - known_first;
         unsigned char& memo = known[ka * known_count + kb];
         if (memo == not_yet) {
-            const Sign d = sign_of_difference(pool[a], pool[b]);
+            const Sign d = pair_sign(a, b);
             memo = static_cast<unsigned char>(d);
             known[kb * known_count + ka] = static_cast<unsigned char>(
                 d == Sign::positive ? Sign::negative : d == Sign::negative ? Sign::positive : d);
@@ -221,6 +235,7 @@ SubdivisionResult subdivide(const FieldSet& fs, const Box& domain, const Subdivi
     std::vector<const Patch*> leaf_patches;
     std::vector<int> leaf_fields;
     std::vector<double> mins; // the filter's least bounds, per field of the box
+    std::vector<Corners> cv;  // the corners of a box's patches (one linear family)
 
     while (!stack.empty()) {
         const Item it = stack.back();
@@ -301,17 +316,31 @@ SubdivisionResult subdivide(const FieldSet& fs, const Box& domain, const Subdivi
                           sign_of_difference(pool[it.first + i], pool[best]) == Sign::positive;
             count = compact(it.first, count, dead);
         }
-        if ((curved_many && count > 4 && count <= 64) ||
-            (!opt.paper && count > 4 && count <= 64 && opt.linear &&
-             one_family(*opt.linear, &ids[it.first], count))) {
+        const bool linear_many = !opt.paper && count > 4 && count <= 64 && opt.linear &&
+                                 one_family(*opt.linear, &ids[it.first], count);
+        if ((curved_many && count > 4 && count <= 64) || linear_many) {
             Marks dead;
             dead.resize(count);
-            for (std::size_t i = 0; i < count; ++i)
-                for (std::size_t j = 0; j < count && !dead[i]; ++j)
-                    if (i != j && !dead[j] &&
-                        sign_of_difference(pool[it.first + i], pool[it.first + j]) ==
-                            Sign::positive)
-                        dead[i] = true;
+            if (linear_many) {
+                // Affine differences: each field's corners read once
+                // (sign_of_affine_difference).
+                if (cv.size() < count)
+                    cv.resize(count);
+                for (std::size_t i = 0; i < count; ++i)
+                    cv[i] = corners(pool[it.first + i]);
+                for (std::size_t i = 0; i < count; ++i)
+                    for (std::size_t j = 0; j < count && !dead[i]; ++j)
+                        if (i != j && !dead[j] &&
+                            sign_of_affine_difference(cv[i], cv[j]) == Sign::positive)
+                            dead[i] = true;
+            } else {
+                for (std::size_t i = 0; i < count; ++i)
+                    for (std::size_t j = 0; j < count && !dead[i]; ++j)
+                        if (i != j && !dead[j] &&
+                            sign_of_difference(pool[it.first + i], pool[it.first + j]) ==
+                                Sign::positive)
+                            dead[i] = true;
+            }
             count = compact(it.first, count, dead);
         }
         // Default mode: drop dominated fields when few remain.
@@ -474,8 +503,7 @@ SubdivisionResult subdivide(const FieldSet& fs, const Box& domain, const Subdivi
             for (std::size_t i = 0; i < count && !crossed; ++i)
                 for (std::size_t j = i + 1; j < count && !crossed; ++j) {
                     const unsigned char k = memo ? known[i * count + j] : not_yet;
-                    crossed = (k == not_yet ? sign_of_difference(pool[it.first + i],
-                                                                 pool[it.first + j])
+                    crossed = (k == not_yet ? pair_sign(it.first + i, it.first + j)
                                             : static_cast<Sign>(k)) == Sign::unknown;
                 }
             if (crossed)
@@ -507,7 +535,7 @@ SubdivisionResult subdivide(const FieldSet& fs, const Box& domain, const Subdivi
         }
         for (std::size_t k = 0; k < count; ++k) {
             const Field& f = *fs.fields[std::size_t(ids[it.first + k])];
-            if (f.polynomial_patches() && !f.fresh_patches()) {
+            if (split_patch[std::size_t(ids[it.first + k])]) {
                 split(pool[it.first + k], axis, pool[lo.first + k], pool[hi.first + k]);
             } else { // a constant enclosure does not narrow by splitting, and a fresh patch
                      // (l_p: closed form) is as cheap and its radius the box's own: recompute

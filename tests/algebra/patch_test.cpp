@@ -455,6 +455,83 @@ TEST_CASE("sign_of_difference is never wrong and decides clear differences", "[p
     CHECK(decided >= cases / 4);
 }
 
+TEST_CASE("sign_of_affine_difference: never wrong, decides whenever sign_of_difference does",
+          "[patch][bounds]") {
+    // b = a + an affine function L (what two fields of one linear family are): L clear of 0
+    // on the box, small, zero, or crossing it; the patches of a and b at their own degrees.
+    Rng rng = make_rng(0xaff1);
+    int decided = 0, more = 0;
+    for (int i = 0; i < cases; ++i) {
+        RandomPolyOptions opt;
+        opt.min_vars = opt.max_vars = 2;
+        Grid<Rational> pa = random_power(rng, opt);
+        pa = pad(pa, {std::max(pa.deg[0], 1), std::max(pa.deg[1], 1), 0});
+        const Box box = random_box(rng, 2);
+        const ExactBox eb(box);
+        Grid<Rational> pb = pa;
+        const long kind = uniform_int(rng, 0, 3);
+        if (kind != 2) {
+            const int scale = kind == 0 ? 0 : kind == 1 ? -45 : -10;
+            for (auto [x, y] : {std::pair{0, 0}, std::pair{1, 0}, std::pair{0, 1}})
+                pb.at(x, y) = pb.at(x, y) +
+                              Rational::from_double(std::ldexp(random_scaled_double(rng, -3, 3), scale));
+        }
+        std::array<int, max_vars> db = pb.deg;
+        if (coin(rng, 30))
+            db[0] = std::min(db[0] + 1, 8); // b at higher degrees than a
+        const Patch a = from_power(polynomial_from_dense(pa), box, pa.deg);
+        const Patch b = from_power(polynomial_from_dense(pb), box, db);
+        const Sign s = sign_of_affine_difference(a, b);
+        const Sign t = sign_of_difference(a, b);
+        Grid<Rational> diff = pa;
+        for (std::size_t k = 0; k < diff.c.size(); ++k)
+            diff.c[k] = diff.c[k] - pb.c[k];
+        const Grid<Rational> exact = exact_bernstein(diff, eb);
+        auto all = [&](auto pred) {
+            for (const auto& v : exact.c)
+                if (!pred(v.sign()))
+                    return false;
+            return true;
+        };
+        std::string msg;
+        if (s == Sign::positive && !all([](int g) { return g > 0; }))
+            msg = "positive is wrong";
+        if (s == Sign::negative && !all([](int g) { return g < 0; }))
+            msg = "negative is wrong";
+        if (s == Sign::zero && !all([](int g) { return g == 0; }))
+            msg = "zero is wrong";
+        if (t != Sign::unknown && s != t)
+            msg = std::string("sign_of_difference decides ") + to_string(t) + ", affine " +
+                  to_string(s);
+        decided += s != Sign::unknown;
+        more += s != Sign::unknown && t == Sign::unknown;
+        if (!msg.empty())
+            msg += describe(pa, box, i) + "\nsecond polynomial " + polynomial_from_dense(pb).str();
+        CHECK(msg == "");
+    }
+    CHECK(decided >= cases / 4);
+    // Patches in one variable: sign_of_difference's answer.
+    const Box line{1, {0, 0, 0}, {1, 0, 0}};
+    const Patch p = from_power(Polynomial::parse("x^2 + 2", 1), line);
+    const Patch q = from_power(Polynomial::parse("x^2", 1), line);
+    CHECK(sign_of_affine_difference(p, q) == Sign::positive);
+    CHECK(sign_of_affine_difference(q, p) == Sign::negative);
+    // Exactly equal corners, no radius: zero; a radius: unknown.
+    Patch z(2, {1, 1, 0}), w(2, {2, 2, 0});
+    for (double& c : z.c)
+        c = 1.5;
+    for (double& c : w.c)
+        c = 1.5;
+    CHECK(sign_of_affine_difference(z, w) == Sign::zero);
+    w.rad = 0x1p-1074;
+    CHECK(sign_of_affine_difference(z, w) == Sign::unknown);
+    // Not finite: unknown.
+    z.c[0] = INFINITY;
+    w.c[0] = INFINITY;
+    w.rad = 0;
+    CHECK(sign_of_affine_difference(z, w) == Sign::unknown);
+}
+
 TEST_CASE("sign of exact constants and of the zero patch", "[patch][bounds]") {
     Patch z(2, {2, 1, 0});
     CHECK(sign(z) == Sign::zero);
