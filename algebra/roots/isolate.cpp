@@ -115,18 +115,26 @@ RootInterval refine(const Patch& p, const Patch& q, double a, double b, int sa,
     for (int iter = 0; iter < 200 && b - a > o.width; ++iter) {
         double na = a, nb = b;
         if (newton) {
+            // Two rounding-mode switches per step, not four (each costs about 35 ns, more
+            // than the step's arithmetic): the value at m with the Newton step, then both end
+            // signs, each under one guard (value_at's own guard is then a no-op); what is
+            // computed in round-to-nearest stays outside them, so the results are the same.
             const double m = 0.5 * a + 0.5 * b;
-            const Interval F = value_at(p, m);
             Interval N;
             {
                 UpwardRounding guard;
+                const Interval F = value_at(p, m);
                 N = iops::sub(Interval::point(m), idiv(F, D));
             }
             na = std::max(a, N.lo);
             nb = std::min(b, N.hi);
             // Newton's interval holds the root; keep it only if its ends certify that.
-            if (!(na < nb) || nb - na > 0.5 * (b - a) || value_sign(p, na) != sa ||
-                value_sign(p, nb) != -sa)
+            bool keep = na < nb && !(nb - na > 0.5 * (b - a));
+            if (keep) {
+                UpwardRounding guard;
+                keep = value_sign(p, na) == sa && value_sign(p, nb) == -sa;
+            }
+            if (!keep)
                 na = a, nb = b;
         }
         if (na == a && nb == b) {

@@ -80,8 +80,12 @@ struct Krawczyk {
 // patches' bounds over the whole box (valid for every sub-box, so the iteration X <- K(X) n X
 // may reuse it).
 // F(m, out) writes enclosures of the two components at the point m.
+// `F_upward` says that F_at gives the same results when called in upward rounding (closed
+// forms that set it themselves: affine_value): then it runs under the step's own guard (one
+// rounding-mode switch per step, not three).
 template <class Eval>
-Krawczyk krawczyk(const Eval& F_at, const Box& box, const Interval J[2][2]) {
+Krawczyk krawczyk(const Eval& F_at, const Box& box, const Interval J[2][2],
+                  bool F_upward = false) {
     // Y = inverse of the midpoint Jacobian (any matrix is valid; a good one contracts).
     const double a = J[0][0].mid(), b = J[0][1].mid(), c = J[1][0].mid(), d = J[1][1].mid();
     const double det = a * d - b * c;
@@ -94,8 +98,11 @@ Krawczyk krawczyk(const Eval& F_at, const Box& box, const Interval J[2][2]) {
     auto K_of = [&](Interval K[2]) {
         const double m[2] = {X[0].mid(), X[1].mid()};
         Interval F[2];
-        F_at(m, F);
+        if (!F_upward)
+            F_at(m, F);
         UpwardRounding g;
+        if (F_upward)
+            F_at(m, F);
         Interval M[2][2];
         for (int i = 0; i < 2; ++i)
             for (int j = 0; j < 2; ++j) {
@@ -161,10 +168,6 @@ Krawczyk krawczyk_on(const Field* const f[3], const Box& b) {
 struct AffineDifference {
     Interval da, db, dc;
 };
-AffineDifference affine_difference(const AffinePart& A, const AffinePart& B) {
-    UpwardRounding guard;
-    return {isub(A.a, B.a), isub(A.b, B.b), isub(A.c, B.c)};
-}
 Interval affine_value(const AffineDifference& d, double x, double y) {
     UpwardRounding guard;
     return iadd(iadd(imul(d.da, Interval::point(x)), imul(d.db, Interval::point(y))), d.dc);
@@ -525,9 +528,18 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields,
             bool linear = !generic && field(i).affine().family >= 0 &&
                           field(i).affine().family == field(j).affine().family;
             AffineDifference ad;
+            Interval linear_slope; // of a linear pair: neg_quotient below, with ad's guard
             if (linear) {
-                ad = affine_difference(field(i).affine(), field(j).affine());
+                // One rounding-mode switch for the difference and its slope (each switch
+                // costs more than the arithmetic); the same operations as
+                // affine_difference and neg_quotient.
+                UpwardRounding guard;
+                const AffinePart &A = field(i).affine(), &B = field(j).affine();
+                ad = {isub(A.a, B.a), isub(A.b, B.b), isub(A.c, B.c)};
                 linear = ad.da.lo > 0 || ad.da.hi < 0 || ad.db.lo > 0 || ad.db.hi < 0;
+                if (linear)
+                    linear_slope = ad.db.lo > 0 || ad.db.hi < 0 ? ineg(idiv(ad.da, ad.db))
+                                                                : ineg(idiv(ad.db, ad.da));
             }
             Patch dx, dy;
             Interval gx, gy;
@@ -560,10 +572,10 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields,
             Interval slope;
             if (gy.lo > 0 || gy.hi < 0) {
                 lp.axis = 0;
-                slope = neg_quotient(gx, gy);
+                slope = linear ? linear_slope : neg_quotient(gx, gy);
             } else if (gx.lo > 0 || gx.hi < 0) {
                 lp.axis = 1;
-                slope = neg_quotient(gy, gx);
+                slope = linear ? linear_slope : neg_quotient(gy, gx);
             } else {
                 return false; // not a graph over either axis: split
             }
@@ -591,7 +603,7 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields,
             // the side segments, they were tighter than the isolation's; at random point
             // n = 10^5 a few linear leaves then failed to match a segment's transition, and
             // the reruns of the subdivision for their exact rung cost half the time again.)
-            SmallVector<LeafZero, 8> zs;
+            SmallVector<LeafZero, 8> zs; // u_lo, u_hi: the unit parameters until all are found
             for (int side = 0; side < 4; ++side) {
                 const int fa = fixed_axis(side), free = 1 - fa;
                 if (generic) {
@@ -609,12 +621,19 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields,
                     if (r.kind != RootInterval::Kind::isolated || r.lo == 0 || r.hi == 1 ||
                         r.lo == r.hi)
                         return false; // a cluster, or a zero at a corner: not certified here
-                    UpwardRounding g;
-                    const Interval u = iadd(Interval::point(box.lo[std::size_t(free)]),
-                                            imul(Interval{r.lo, r.hi},
-                                                 isub(Interval::point(box.hi[std::size_t(free)]),
-                                                      Interval::point(box.lo[std::size_t(free)]))));
-                    zs.push_back({pair, side, u.lo, u.hi});
+                    zs.push_back({pair, side, r.lo, r.hi});
+                }
+            }
+            if (!zs.empty()) { // the box's coordinates, under one guard for the pair
+                UpwardRounding g;
+                for (LeafZero& z : zs) {
+                    const std::size_t free = std::size_t(1 - fixed_axis(z.side));
+                    const Interval u = iadd(Interval::point(box.lo[free]),
+                                            imul(Interval{z.u_lo, z.u_hi},
+                                                 isub(Interval::point(box.hi[free]),
+                                                      Interval::point(box.lo[free]))));
+                    z.u_lo = u.lo;
+                    z.u_hi = u.hi;
                 }
             }
             // Pair the zeros consecutively along the graph axis: arcs of a graph occupy
@@ -658,7 +677,7 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields,
                                            : evaluate(diff[i][j], box, m);
             }
         };
-        Krawczyk kr = krawczyk(F_at, box, J);
+        Krawczyk kr = krawczyk(F_at, box, J, affine[0].linear && affine[1].linear);
         auto explicit_pairs = [&] {
             return !by_enclosures(bis[0][0], bis[0][1]) && !by_enclosures(bis[1][0], bis[1][1]);
         };
