@@ -249,8 +249,10 @@ int child_main(const std::string& type, long n, bool cgal, double memory_gb) {
     try {
         std::string text = random_scene_json(type, n, 1, domain);
         const Scene s = parse_scene(text);
-        if (!cgal || (type != "point" && type != "power" && type != "circle"))
-            text = std::string(); // only CGAL reads it again (170 MB at 10^6 sites)
+        // Only CGAL reads the text again, and only for the types it has a diagram of.
+        const bool cgal_reads = cgal && (type == "point" || type == "power" || type == "circle");
+        if (!cgal_reads)
+            text = std::string(); // 170 MB at 10^6 sites
         const long rss_scene = rss_kb();
         const Run r = run_diagram(s, options(), 1);
         long hwm = 0;
@@ -265,7 +267,7 @@ int child_main(const std::string& type, long n, bool cgal, double memory_gb) {
         }
         // A second, warm run (allocator pools grown, pages mapped) where it is cheap.
         const double warm = n <= 20000 ? run_diagram(s, options(), 1).median() : -1;
-        const CgalRun c = cgal ? run_cgal(type, text) : CgalRun{};
+        const CgalRun c = cgal_reads ? run_cgal(type, text) : CgalRun{};
         std::printf("RESULT %.6f %ld %ld %ld %ld %d %ld %ld %.17g %.6f %.6f %.17g\n", r.median(),
                     r.stats.boxes, r.stats.leaves, r.stats.graph_boxes, r.stats.unresolved,
                     r.stats.max_depth, rss_scene, hwm, r.area, c.time, warm, c.area);

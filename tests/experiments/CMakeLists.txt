@@ -1,5 +1,6 @@
-# Tests of the reproduction harness (experiments/): quick_test runs the real `table1 --quick`
-# and `figures` binaries (named by ALGVOR_TABLE1_EXE and ALGVOR_FIGURES_EXE) and checks their
+# Tests of the reproduction harness (experiments/): quick_test runs the real `table1 --quick`,
+# `figures` and `bench_diagram --quick` binaries (named by ALGVOR_TABLE1_EXE,
+# ALGVOR_FIGURES_EXE and ALGVOR_BENCH_EXE) and checks their
 # outputs against papers/emm2013/ and against invariants of the diagrams. Label `experiments`;
 # it takes about half a minute (the l_8 scene of 50 sites dominates).
 algvor_add_test(NAME experiments.quick_test
@@ -7,7 +8,8 @@ algvor_add_test(NAME experiments.quick_test
     LABELS experiments
     DEPS nlohmann_json::nlohmann_json
     TIMEOUT 600)
-add_dependencies(experiments.quick_test table1 figures)
+add_dependencies(experiments.quick_test table1 figures bench_diagram)
 target_compile_definitions(experiments.quick_test PRIVATE
     ALGVOR_TABLE1_EXE="$<TARGET_FILE:table1>"
-    ALGVOR_FIGURES_EXE="$<TARGET_FILE:figures>")
+    ALGVOR_FIGURES_EXE="$<TARGET_FILE:figures>"
+    ALGVOR_BENCH_EXE="$<TARGET_FILE:bench_diagram>")

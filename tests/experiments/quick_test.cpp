@@ -10,7 +10,10 @@
 // - a second run of one scene gives the same statistics (deterministic but for the times);
 // - figures makes Figure 1 with its boxes overlay and Figure 5 with offset curves, and
 //   reports the Apollonius and ellipse figures as pictures or as pending, never neither; a
-//   picture made draws its sites' curves, and every diagram drawn passed `verify` (wrong 0).
+//   picture made draws its sites' curves, and every diagram drawn passed `verify` (wrong 0);
+// - `bench_diagram --quick` runs every scene of its plan (no row failed or skipped: a child
+//   that cannot read its scene once left the anisotropic rows failed in a full run) and each
+//   diagram's cells, and CGAL's where computed, tile the domain.
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
@@ -330,4 +333,28 @@ TEST_CASE("figures: Figure 1 with boxes, Figure 5 with offset curves, the rest m
         CHECK(md.compare(k + 26, 8, "wrong 0,") == 0);
     }
     CHECK(checked >= 3); // Figure 1 twice and Figure 5 at least
+}
+
+TEST_CASE("bench_diagram --quick: every run of the plan finishes and tiles the domain",
+          "[experiments]") {
+    TempDir dir("bench");
+    REQUIRE(run(std::string("'") + ALGVOR_BENCH_EXE + "' --quick --out '" + dir.path.string() +
+                "'") == 0);
+    const Csv c = read_csv(dir.path / "scaling.csv");
+    // The quick plan (bench_diagram.cpp): point 10^3 and 10^4, anisotropic, power, circle 10^3.
+    std::multiset<std::string> types;
+    for (const auto& row : c.rows) {
+        const std::string what = row.at("type") + " n = " + row.at("n");
+        INFO(what << ": " << row.at("status"));
+        types.insert(row.at("type"));
+        CHECK(row.at("status") == "ok");
+        if (row.at("status") != "ok")
+            continue;
+        CHECK(std::fabs(std::stod(row.at("area")) - 16) <= 1e-9);
+        CHECK(as_long(row.at("graph_boxes")) <= as_long(row.at("leaves")));
+        CHECK(as_long(row.at("leaves")) <= as_long(row.at("boxes")));
+        if (std::stod(row.at("cgal_area")) >= 0) // -1: not computed (none, or a graph only)
+            CHECK(std::fabs(std::stod(row.at("cgal_area")) - 16) <= 1e-6);
+    }
+    CHECK(types == std::multiset<std::string>{"point", "point", "anisotropic", "power", "circle"});
 }
