@@ -388,6 +388,26 @@ TEST_CASE("evaluate_range encloses the exact values over a parameter sub-box",
     CHECK_THROWS_AS(evaluate_range(p, outside), std::invalid_argument);
 }
 
+namespace {
+// What is wrong with claiming sign s for a polynomial of these exact Bernstein coefficients
+// (positive, negative or zero: every coefficient so), or "" (unknown claims nothing).
+std::string wrong_sign_claim(Sign s, const Grid<Rational>& exact) {
+    auto all = [&](auto pred) {
+        for (const auto& v : exact.c)
+            if (!pred(v.sign()))
+                return false;
+        return true;
+    };
+    if (s == Sign::positive && !all([](int g) { return g > 0; }))
+        return "positive is wrong";
+    if (s == Sign::negative && !all([](int g) { return g < 0; }))
+        return "negative is wrong";
+    if (s == Sign::zero && !all([](int g) { return g == 0; }))
+        return "zero is wrong";
+    return "";
+}
+} // namespace
+
 TEST_CASE("sign_of_difference is never wrong and decides clear differences", "[patch][bounds]") {
     Rng rng = make_rng(0x5a0d);
     int decided = 0;
@@ -429,19 +449,7 @@ TEST_CASE("sign_of_difference is never wrong and decides clear differences", "[p
         for (std::size_t k = 0; k < diff.c.size(); ++k)
             diff.c[k] = diff.c[k] - pbd.c[k];
         const Grid<Rational> exact = exact_bernstein(diff, eb);
-        auto all = [&](auto pred) {
-            for (const auto& v : exact.c)
-                if (!pred(v.sign()))
-                    return false;
-            return true;
-        };
-        std::string msg;
-        if (s == Sign::positive && !all([](int g) { return g > 0; }))
-            msg = "positive is wrong";
-        if (s == Sign::negative && !all([](int g) { return g < 0; }))
-            msg = "negative is wrong";
-        if (s == Sign::zero && !all([](int g) { return g == 0; }))
-            msg = "zero is wrong";
+        std::string msg = wrong_sign_claim(s, exact);
         if (expect > 0 && s != Sign::positive)
             msg = std::string("a - b >= max|b| + 1, but ") + to_string(s);
         if (expect < 0 && s != Sign::negative)
@@ -487,19 +495,7 @@ TEST_CASE("sign_of_affine_difference: never wrong, decides whenever sign_of_diff
         for (std::size_t k = 0; k < diff.c.size(); ++k)
             diff.c[k] = diff.c[k] - pb.c[k];
         const Grid<Rational> exact = exact_bernstein(diff, eb);
-        auto all = [&](auto pred) {
-            for (const auto& v : exact.c)
-                if (!pred(v.sign()))
-                    return false;
-            return true;
-        };
-        std::string msg;
-        if (s == Sign::positive && !all([](int g) { return g > 0; }))
-            msg = "positive is wrong";
-        if (s == Sign::negative && !all([](int g) { return g < 0; }))
-            msg = "negative is wrong";
-        if (s == Sign::zero && !all([](int g) { return g == 0; }))
-            msg = "zero is wrong";
+        std::string msg = wrong_sign_claim(s, exact);
         if (t != Sign::unknown && s != t)
             msg = std::string("sign_of_difference decides ") + to_string(t) + ", affine " +
                   to_string(s);
