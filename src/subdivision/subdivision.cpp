@@ -321,25 +321,27 @@ SubdivisionResult subdivide(const FieldSet& fs, const Box& domain, const Subdivi
         if ((curved_many && count > 4 && count <= 64) || linear_many) {
             Marks dead;
             dead.resize(count);
+            // Drops each field that another is below on the whole box (above(i, j): f_i > f_j).
+            auto drop_dominated = [&](auto above) {
+                for (std::size_t i = 0; i < count; ++i)
+                    for (std::size_t j = 0; j < count && !dead[i]; ++j)
+                        if (i != j && !dead[j] && above(i, j))
+                            dead[i] = true;
+            };
             if (linear_many) {
-                // Affine differences: each field's corners read once
-                // (sign_of_affine_difference).
+                // Affine differences: each field's corners read once (sign_of_affine_difference).
                 if (cv.size() < count)
                     cv.resize(count);
                 for (std::size_t i = 0; i < count; ++i)
                     cv[i] = corners(pool[it.first + i]);
-                for (std::size_t i = 0; i < count; ++i)
-                    for (std::size_t j = 0; j < count && !dead[i]; ++j)
-                        if (i != j && !dead[j] &&
-                            sign_of_affine_difference(cv[i], cv[j]) == Sign::positive)
-                            dead[i] = true;
+                drop_dominated([&](std::size_t i, std::size_t j) {
+                    return sign_of_affine_difference(cv[i], cv[j]) == Sign::positive;
+                });
             } else {
-                for (std::size_t i = 0; i < count; ++i)
-                    for (std::size_t j = 0; j < count && !dead[i]; ++j)
-                        if (i != j && !dead[j] &&
-                            sign_of_difference(pool[it.first + i], pool[it.first + j]) ==
-                                Sign::positive)
-                            dead[i] = true;
+                drop_dominated([&](std::size_t i, std::size_t j) {
+                    return sign_of_difference(pool[it.first + i], pool[it.first + j]) ==
+                           Sign::positive;
+                });
             }
             count = compact(it.first, count, dead);
         }
