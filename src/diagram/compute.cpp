@@ -71,11 +71,14 @@ Certificate incidence_certificate(const FieldSet& fs, const std::vector<int>& si
     *on_balls = ball_line_intersection(line[0], line[1]).has_value();
     return *on_balls ? Certificate::ball : Certificate::exact;
 }
-// The diagram of a scene whose sites are in canonical order (compute_diagram below); its
-// site indices are those of that order. `copy`: the scene, when it is compute_diagram's own
-// copy in canonical order; its sites are freed once the fields are made (random anisotropic
-// n = 10^5: 57 MB, alive through the subdivision).
-Diagram compute_in_order(const Scene& scene, const DiagramOptions& opt, Scene* copy) {
+// The diagram of the scene's sites in canonical order (compute_diagram below): `sites`, and
+// `duplicates` over their positions; its site indices are those of that order. The fields
+// read the sites' polynomials in place (the scene outlives them): no copy of the scene is
+// made (its canonical copy, alive through make_fields, cost random point n = 10^4 34M
+// instructions, make_fields' own copies of the polynomials 38M more).
+Diagram compute_in_order(const Scene& scene, const std::vector<const Site*>& sites,
+                         const std::vector<std::pair<int, int>>& duplicates,
+                         const DiagramOptions& opt) {
     Diagram d;
     d.domain = scene.domain;
     d.eps = opt.eps.value_or(scene.eps);
@@ -84,10 +87,8 @@ Diagram compute_in_order(const Scene& scene, const DiagramOptions& opt, Scene* c
         2, {scene.domain[0], scene.domain[2], 0}, {scene.domain[1], scene.domain[3], 0}};
     // No shared part is subtracted: it would leave linear fields, whose min/max bounds
     // filter far worse than those of squared distances (measured: 100x more boxes at n = 800).
-    const FieldSet fs = make_fields(scene, false);
-    const std::size_t site_count = scene.sites.size();
-    if (copy) // (the fields hold their own polynomials, or share the implicit sites' data)
-        copy->sites = std::vector<Site>();
+    const FieldSet fs = make_fields_borrowing(sites, duplicates);
+    const std::size_t site_count = sites.size();
 
     SubdivisionOptions so;
     so.eps = d.eps;
@@ -455,9 +456,9 @@ int compare_sites(const Site& x, const Site& y) {
 // The computation in canonical order: the scene's sites sorted by compare_sites (ties by
 // input index), and the output index of each canonical position.
 struct CanonicalScene {
-    Scene scene;             ///< sites in canonical order, duplicates in canonical indices
+    std::vector<const Site*> sites; ///< the scene's sites in canonical order
+    std::vector<std::pair<int, int>> duplicates; ///< the scene's, in canonical indices
     std::vector<int> to_out; ///< canonical index -> input index (a permutation)
-    bool identity = true;    ///< the input order is canonical already (scene left empty)
 };
 
 CanonicalScene canonical_scene(const Scene& in) {
@@ -481,7 +482,6 @@ CanonicalScene canonical_scene(const Scene& in) {
     std::map<int, std::vector<int>> groups; // input owner -> its duplicates' input indices
     for (const auto& [dup, owner] : in.duplicates)
         groups[owner].push_back(dup);
-    std::vector<std::pair<int, int>> duplicates; // canonical (duplicate, owner)
     for (auto& [owner, dups] : groups) {
         std::vector<int> pos{at[std::size_t(owner)]};
         for (int m : dups)
@@ -491,22 +491,13 @@ CanonicalScene canonical_scene(const Scene& in) {
         c.to_out[std::size_t(pos[0])] = owner;
         for (std::size_t j = 1; j < pos.size(); ++j) {
             c.to_out[std::size_t(pos[j])] = dups[j - 1];
-            duplicates.emplace_back(pos[j], pos[0]);
+            c.duplicates.emplace_back(pos[j], pos[0]);
         }
     }
-    std::sort(duplicates.begin(), duplicates.end());
-    for (std::size_t k = 0; k < n; ++k)
-        c.identity = c.identity && c.to_out[k] == int(k);
-    c.identity = c.identity && duplicates == in.duplicates;
-    if (c.identity)
-        return c;
-    c.scene.domain = in.domain;
-    c.scene.eps = in.eps;
-    c.scene.max_box = in.max_box;
-    c.scene.sites.reserve(n);
+    std::sort(c.duplicates.begin(), c.duplicates.end());
+    c.sites.reserve(n);
     for (int i : order)
-        c.scene.sites.push_back(in.sites[std::size_t(i)]);
-    c.scene.duplicates = std::move(duplicates);
+        c.sites.push_back(&in.sites[std::size_t(i)]);
     return c;
 }
 
@@ -540,8 +531,7 @@ void relabel(Diagram& d, const std::vector<int>& to_out) {
 Diagram compute_diagram(const Scene& scene, const DiagramOptions& opt) {
     const auto t0 = std::chrono::steady_clock::now();
     CanonicalScene c = canonical_scene(scene);
-    Diagram d = c.identity ? compute_in_order(scene, opt, nullptr)
-                           : compute_in_order(c.scene, opt, &c.scene);
+    Diagram d = compute_in_order(scene, c.sites, c.duplicates, opt);
     relabel(d, c.to_out);
     // Listed in an order of the output alone: edges by sites, then first point; vertices by
     // point, then sites; ties keep the canonical computation's order.

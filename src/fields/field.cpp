@@ -4,11 +4,17 @@
 
 #include "algebra/numeric/rounding.hpp"
 
+#include <flint/fmpq_mpoly.h>
+#include <gmp.h>
+
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
 #include <limits>
-#include <map>
 #include <stdexcept>
+#include <unordered_map>
 
 namespace algvor {
 
@@ -70,27 +76,225 @@ void set_from_intervals(Patch& out, const Interval* v) {
     out.rad = std::max(rad, least_rad);
 }
 
+// One term of a family key: "i,j:" then the exact coefficient, "d" and the 16 hex digits of
+// its bits when it is a double (lo == hi: its tightest enclosure is a point), else "q" and
+// its canonical fraction (`exact`, called only then). Equal coefficients give equal text.
+template <class Exact>
+void append_key_term(std::string& key, int i, int j, const Interval& iv, Exact exact) {
+    key += char('0' + i / 10);
+    key += char('0' + i % 10);
+    key += ',';
+    key += char('0' + j / 10);
+    key += char('0' + j % 10);
+    key += ':';
+    if (iv.lo == iv.hi && std::isfinite(iv.lo)) {
+        std::uint64_t bits;
+        std::memcpy(&bits, &iv.lo, sizeof bits);
+        char hex[17];
+        for (int k = 15; k >= 0; --k, bits >>= 4)
+            hex[k] = "0123456789abcdef"[bits & 15];
+        hex[16] = 0;
+        key += 'd';
+        key += hex;
+    } else {
+        key += 'q';
+        key += exact();
+    }
+    key += ';';
+}
+
+// N 2^-k, N != 0, rounded down and up to doubles into `out`, when its magnitude lies within
+// [2^-1000, 2^1000] (then both are normal doubles and the only inexactness is the cut after
+// the 53 leading bits of |N|: the tightest enclosure, as Rational::to_double_down/up give);
+// false otherwise.
+bool round_dyadic(const fmpz_t N, slong k, Interval& out) {
+    const slong bits = slong(fmpz_bits(N)); // 2^(bits - 1) <= |N| < 2^bits
+    const slong e = bits - k;               // |N 2^-k| < 2^e
+    if (e < -999 || e > 1000)
+        return false;
+    const slong s = bits > 53 ? bits - 53 : 0; // the bits cut off
+    std::uint64_t m;                           // the 53 (or fewer) leading bits
+    bool inexact;
+    if (!COEFF_IS_MPZ(*N)) {
+        const std::uint64_t u = std::uint64_t(std::llabs(*N)); // |N| < 2^62
+        m = u >> s;
+        inexact = s > 0 && (u & ((std::uint64_t(1) << s) - 1)) != 0;
+    } else {
+        const mpz_srcptr z = COEFF_TO_PTR(*N);
+        const mp_size_t n = mp_size_t(mpz_size(z)), li = mp_size_t(s / 64);
+        const int off = int(s % 64);
+        const std::uint64_t lo = mpz_getlimbn(z, li), hi = li + 1 < n ? mpz_getlimbn(z, li + 1) : 0;
+        m = off == 0 ? lo : (lo >> off) | (hi << (64 - off)); // (|N| < 2^(s + 53))
+        // The lowest set bit of a negative number is that of its magnitude.
+        inexact = mpz_scan1(z, 0) < mp_bitcnt_t(s);
+    }
+    const double d = std::ldexp(double(m), int(s - k)); // exact: m <= 2^53, normal range
+    const double d1 = inexact ? std::ldexp(double(m + 1), int(s - k)) : d;
+    out = fmpz_sgn(N) < 0 ? Interval{-d1, -d} : Interval{d, d1};
+    return true;
+}
+
+// The terms of f as FLINT stores them: term i's exponents, and its exact coefficient, f's
+// content cnum / cden times the integer z_i, as the numerator cnum z_i over cden.
+struct Terms {
+    explicit Terms(const Polynomial& f)
+        : A(f.get()), zctx(f.ctx()->zctx), cnum(fmpq_numref(A->content)),
+          cden(fmpq_denref(A->content)) {
+        fmpz_init(N);
+        // A power-of-two denominator (scenes of doubles): k its exponent, else -1.
+        const slong v = slong(fmpz_val2(cden));
+        k = slong(fmpz_bits(cden)) == v + 1 ? v : -1;
+    }
+    ~Terms() {
+        fmpz_clear(N);
+    }
+    Terms(const Terms&) = delete;
+    Terms& operator=(const Terms&) = delete;
+    slong length() const { return A->zpoly->length; }
+    void exponents(slong i, ulong* e) const { fmpz_mpoly_get_term_exp_ui(e, A->zpoly, i, zctx); }
+    const fmpz* numerator(slong i) {
+        const fmpz* z = A->zpoly->coeffs + i;
+        if (fmpz_is_one(cnum))
+            return z;
+        fmpz_mul(N, cnum, z);
+        return N;
+    }
+    // The exact coefficient of term i (canonical).
+    Rational exact(slong i) {
+        Rational r;
+        fmpq_mul_fmpz(r.get(), A->content, A->zpoly->coeffs + i);
+        return r;
+    }
+
+    const fmpq_mpoly_struct* A;
+    const fmpz_mpoly_ctx_struct* zctx;
+    const fmpz* cnum;
+    const fmpz* cden;
+    slong k;
+    fmpz_t N; ///< numerator's scratch
+};
+
 } // namespace
 
 std::string linear_family_key(const Grid<Rational>& q) {
     std::string key;
     for (int j = 0; j <= q.deg[1]; ++j)
         for (int i = 0; i <= q.deg[0]; ++i)
-            if (i + j >= 2 && q.at(i, j).sign() != 0)
-                key += std::to_string(i) + "," + std::to_string(j) + ":" + q.at(i, j).str() + ";";
+            if (i + j >= 2 && q.at(i, j).sign() != 0) {
+                const Rational& c = q.at(i, j);
+                append_key_term(key, i, j, {c.to_double_down(), c.to_double_up()},
+                                [&] { return c.str(); });
+            }
     return key;
 }
 
-PolynomialField::PolynomialField(Polynomial f) : f_(std::move(f)) {
-    if (f_.nvars() != 2)
-        throw std::invalid_argument("PolynomialField: a polynomial in x, y is needed");
-    init(f_.dense(), nullptr); // once: each conversion from FLINT costs
+bool enclose_quadratic_terms(const Polynomial& f, Grid<Interval>& power,
+                             Grid<Interval> (&dpower)[2], std::string* key) {
+    if (f.nvars() != 2)
+        return false;
+    Terms T(f);
+    const slong n = T.length();
+    if (T.k < 0 || n > 9)
+        return false;
+    std::array<ulong, 2> e[9];
+    std::array<int, max_vars> deg{0, 0, 0};
+    for (slong i = 0; i < n; ++i) {
+        T.exponents(i, e[i].data());
+        if (e[i][0] > 2 || e[i][1] > 2)
+            return false;
+        deg[0] = std::max(deg[0], int(e[i][0]));
+        deg[1] = std::max(deg[1], int(e[i][1]));
+    }
+    power = Grid<Interval>(2, deg);
+    for (int axis = 0; axis < 2; ++axis) {
+        std::array<int, max_vars> d = deg;
+        d[std::size_t(axis)] = std::max(0, d[std::size_t(axis)] - 1);
+        dpower[axis] = Grid<Interval>(2, d);
+    }
+    std::string exact[3][3]; // the fractions of top terms that are not doubles
+    for (slong i = 0; i < n; ++i) {
+        Interval v;
+        if (!round_dyadic(T.numerator(i), T.k, v))
+            return false;
+        const int a = int(e[i][0]), b = int(e[i][1]);
+        power.at(a, b) = v;
+        // (a c) x^(a - 1) y^b and (b c) x^a y^(b - 1): a, b <= 2, so a c is enclosed by a
+        // times the ends exactly (no overflow below 2^1001).
+        if (a > 0)
+            dpower[0].at(a - 1, b) = a == 1 ? v : Interval{2 * v.lo, 2 * v.hi};
+        if (b > 0)
+            dpower[1].at(a, b - 1) = b == 1 ? v : Interval{2 * v.lo, 2 * v.hi};
+        if (key && a + b >= 2 && v.lo != v.hi)
+            exact[a][b] = T.exact(i).str();
+    }
+    if (key) {
+        key->clear();
+        for (int j = 0; j <= deg[1]; ++j)
+            for (int i = 0; i <= deg[0]; ++i) {
+                const Interval& v = power.at(i, j);
+                if (i + j >= 2 && !(v.lo == 0 && v.hi == 0))
+                    append_key_term(*key, i, j, v, [&] { return exact[i][j]; });
+            }
+    }
+    return true;
 }
 
-PolynomialField::PolynomialField(Polynomial f, std::string& family_key) : f_(std::move(f)) {
-    if (f_.nvars() != 2)
+std::array<Rational, 3> exact_affine_coefficients(const Polynomial& f) {
+    if (f.nvars() != 2)
+        throw std::invalid_argument("exact_affine_coefficients: a polynomial in x, y is needed");
+    std::array<Rational, 3> out; // constant, x, y
+    Terms T(f);
+    for (slong i = T.length() - 1; i >= 0; --i) { // lex order: the low terms come last
+        ulong e[2];
+        T.exponents(i, e);
+        if (e[0] + e[1] > 1)
+            continue; // (x comes after y^2 in FLINT's lex order)
+        Rational& r = out[e[0] == 1 ? 1 : e[1] == 1 ? 2 : 0];
+        if (T.k < 0) {
+            r = T.exact(i);
+            continue;
+        }
+        // N / 2^k in lowest terms: the powers of two that N has in common with 2^k out.
+        const fmpz* N = T.numerator(i);
+        const slong v = std::min(slong(fmpz_val2(N)), T.k);
+        fmpz_fdiv_q_2exp(fmpq_numref(r.get()), N, ulong(v));
+        fmpz_one(fmpq_denref(r.get()));
+        fmpz_mul_2exp(fmpq_denref(r.get()), fmpq_denref(r.get()), ulong(T.k - v));
+    }
+    return out;
+}
+
+PolynomialField::PolynomialField(Polynomial f) : own_(std::move(f)), f_(&own_) {
+    init(nullptr);
+}
+
+PolynomialField::PolynomialField(Polynomial f, std::string& family_key)
+    : own_(std::move(f)), f_(&own_) {
+    init(&family_key);
+}
+
+PolynomialField::PolynomialField(const Polynomial* f, std::string& family_key) : f_(f) {
+    init(&family_key);
+}
+
+void PolynomialField::init(std::string* family_key) {
+    if (f_->nvars() != 2)
         throw std::invalid_argument("PolynomialField: a polynomial in x, y is needed");
-    init(f_.dense(), &family_key);
+    // Quadratic fields of dyadic coefficients (point, power, anisotropic and Moebius sites of
+    // doubles: nearly all) are enclosed from FLINT's terms directly, the same enclosures as
+    // the exact route's below (about 3.5K instructions a point site against 22K).
+    if (enclose_quadratic_terms(*f_, power_, dpower_, family_key)) {
+        AffinePart ap;
+        auto at = [&](int i, int j) -> Interval {
+            return i > power_.deg[0] || j > power_.deg[1] ? Interval{0, 0} : power_.at(i, j);
+        };
+        ap.a = at(1, 0);
+        ap.b = at(0, 1);
+        ap.c = at(0, 0);
+        set_affine(ap);
+        return; // degree <= 2: no l_p field (lp_ stays 0)
+    }
+    init(f_->dense(), family_key); // once: each conversion from FLINT costs
 }
 
 void PolynomialField::init(const Grid<Rational>& q, std::string* family_key) {
@@ -118,7 +322,7 @@ void PolynomialField::init(const Grid<Rational>& q, std::string* family_key) {
                            b = Rational(0) - q.at(0, p - 1) / Rational(p);
             const Polynomial x = Polynomial::variable(2, 0), y = Polynomial::variable(2, 1);
             if ((x - Polynomial(2, a)).pow(unsigned(p)) + (y - Polynomial(2, b)).pow(unsigned(p)) ==
-                f_) {
+                *f_) {
                 lp_ = p;
                 lp_a_ = {a.to_double_down(), a.to_double_up()};
                 lp_b_ = {b.to_double_down(), b.to_double_up()};
@@ -176,7 +380,7 @@ Patch PolynomialField::on_box(const Box& box) const {
     // enough to stop every certificate there). Above degree 2 the conversion is exact, then
     // rounded once (rad 1e-13); quadratic fields keep the cheaper interval route.
     if (std::max(power_.deg[0], power_.deg[1]) > 2)
-        return from_power(f_, box);
+        return from_power(*f_, box);
     return from_power(power_, box);
 }
 
@@ -235,20 +439,28 @@ Interval PolynomialField::value(double x, double y) const {
     return acc;
 }
 
-FieldSet make_fields(const Scene& scene, bool subtract_common) {
+namespace {
+
+// make_fields on sites given by pointers (see field.hpp); `borrow`: the fields read the
+// sites' polynomials (only where nothing is subtracted).
+FieldSet build_fields(const std::vector<const Site*>& sites,
+                      const std::vector<std::pair<int, int>>& duplicates, bool subtract_common,
+                      bool borrow) {
     FieldSet out;
-    std::vector<bool> dup(scene.sites.size(), false);
-    for (const auto& d : scene.duplicates)
+    std::vector<bool> dup(sites.size(), false);
+    for (const auto& d : duplicates)
         dup[std::size_t(d.first)] = true;
-    for (std::size_t i = 0; i < scene.sites.size(); ++i)
+    for (std::size_t i = 0; i < sites.size(); ++i)
         if (!dup[i])
             out.participants.push_back(int(i));
+    const bool implicit_sites =
+        std::any_of(sites.begin(), sites.end(), [](const Site* s) { return is_implicit(s->type); });
 
     // The shared part: the terms of total degree >= 2 of the first participant, if every
     // participant has exactly those terms (f_i - f_0 of total degree <= 1).
     Polynomial common(2);
-    if (subtract_common && !out.participants.empty() && !has_implicit_sites(scene)) {
-        const Polynomial& f0 = scene.sites[std::size_t(out.participants[0])].field;
+    if (subtract_common && !out.participants.empty() && !implicit_sites) {
+        const Polynomial& f0 = sites[std::size_t(out.participants[0])]->field;
         const Grid<Rational> d0 = f0.dense();
         for (int j = 0; j <= d0.deg[1]; ++j)
             for (int i = 0; i <= d0.deg[0]; ++i)
@@ -260,7 +472,7 @@ FieldSet make_fields(const Scene& scene, bool subtract_common) {
                 }
         bool shared = !common.is_zero();
         for (std::size_t k = 1; shared && k < out.participants.size(); ++k) {
-            const Polynomial diff = scene.sites[std::size_t(out.participants[k])].field - f0;
+            const Polynomial diff = sites[std::size_t(out.participants[k])]->field - f0;
             const Grid<Rational> dd = diff.dense();
             for (int j = 0; shared && j <= dd.deg[1]; ++j)
                 for (int i = 0; shared && i <= dd.deg[0]; ++i)
@@ -271,24 +483,43 @@ FieldSet make_fields(const Scene& scene, bool subtract_common) {
         if (!shared)
             common = Polynomial(2);
     }
-    out.fields.reserve(scene.sites.size());
+    out.fields.reserve(sites.size());
     // Linear families: fields with the same terms of degree >= 2, numbered in order of first
     // appearance.
-    std::map<std::string, int> families;
+    std::unordered_map<std::string, int> families;
     std::string key;
-    for (const Site& s : scene.sites) {
-        if (is_implicit(s.type)) {
-            out.fields.push_back(std::make_unique<ImplicitField>(s));
+    for (const Site* s : sites) {
+        if (is_implicit(s->type)) {
+            out.fields.push_back(std::make_unique<ImplicitField>(*s));
             continue;
         }
-        auto f = std::make_unique<PolynomialField>(
-            out.subtracted_common ? s.field - common : s.field, key);
+        std::unique_ptr<PolynomialField> f;
+        if (out.subtracted_common)
+            f = std::make_unique<PolynomialField>(s->field - common, key);
+        else if (borrow)
+            f = std::make_unique<PolynomialField>(&s->field, key);
+        else
+            f = std::make_unique<PolynomialField>(Polynomial(s->field), key);
         AffinePart ap = f->affine();
         ap.family = families.emplace(key, int(families.size())).first->second;
         f->set_affine(ap);
         out.fields.push_back(std::move(f));
     }
     return out;
+}
+
+} // namespace
+
+FieldSet make_fields(const Scene& scene, bool subtract_common) {
+    std::vector<const Site*> sites(scene.sites.size());
+    for (std::size_t i = 0; i < sites.size(); ++i)
+        sites[i] = &scene.sites[i];
+    return build_fields(sites, scene.duplicates, subtract_common, false);
+}
+
+FieldSet make_fields_borrowing(const std::vector<const Site*>& sites,
+                               const std::vector<std::pair<int, int>>& duplicates) {
+    return build_fields(sites, duplicates, false, true);
 }
 
 } // namespace algvor

@@ -16,8 +16,12 @@
 //   patches are constant enclosures: their derivatives would mean nothing) are meshed from
 //   `enclose` alone (src/fields/difference.hpp).
 // - `PolynomialField` is every explicit field (point, lp, anisotropic, power, moebius,
-//   polynomial): its exact polynomial, and enclosures of its monomial coefficients from
-//   which all double-level patches are built (rigorously, in interval arithmetic).
+//   polynomial): its exact polynomial (its own copy, or the site's, read in place by
+//   make_fields_borrowing), and enclosures of its monomial coefficients from which all
+//   double-level patches are built (rigorously, in interval arithmetic). The enclosures are
+//   the tightest (each exact coefficient rounded down and up); quadratic fields with dyadic
+//   coefficients take them from FLINT's terms without rationals (enclose_quadratic_terms),
+//   the others from the exact dense grid.
 // - An l_p field (x - a)^p + (y - b)^p with p > 2 (found in the exact polynomial, whatever the
 //   site type) takes its patches, segment patches and values in closed form: over [lo, hi]
 //   the Bernstein coefficients of (x - a)^p are (lo - a)^(p - i) (hi - a)^i, computed in
@@ -44,13 +48,29 @@
 
 #include <array>
 #include <memory>
+#include <utility>
 #include <vector>
 
 namespace algvor {
 
 /// The key of a polynomial's linear family: its terms of total degree >= 2 with their exact
-/// coefficients, in grid order. Two fields of equal keys differ by an affine function.
+/// coefficients, in grid order (a coefficient that is a double by its bits, any other by its
+/// canonical fraction). Two fields of equal keys differ by an affine function.
 std::string linear_family_key(const Grid<Rational>& q);
+
+/// The exact coefficients of the terms of total degree <= 1 of a polynomial in x, y:
+/// {constant, of x, of y} (read from FLINT's terms directly, no dense grid).
+std::array<Rational, 3> exact_affine_coefficients(const Polynomial& f);
+
+/// Enclosures of the monomial coefficients of f (2 variables, degree <= 2 in each), each the
+/// tightest: [v, v] for an exact double v, else the two doubles about it, as
+/// Rational::to_double_down/up give; into `power` (f's dense grid) and `dpower` (its partial
+/// derivatives' grids), and the key of its linear family (linear_family_key's) into `key`.
+/// Read from FLINT's terms without rationals, where the content's denominator is a power of
+/// two (doubles in the scene); false (nothing promised) otherwise or near the ends of the
+/// double range, where the caller takes the exact route.
+bool enclose_quadratic_terms(const Polynomial& f, Grid<Interval>& power,
+                             Grid<Interval> (&dpower)[2], std::string* key);
 
 /// The affine part of an explicit field and its linear family (see the contract above).
 struct AffinePart {
@@ -106,18 +126,24 @@ class PolynomialField final : public Field {
     explicit PolynomialField(Polynomial f);
     /// The same, and the key of its linear family into `family_key` (make_fields).
     PolynomialField(Polynomial f, std::string& family_key);
+    /// A field that reads `*f` (not copied: it must outlive the field), and its family's key.
+    PolynomialField(const Polynomial* f, std::string& family_key);
+    PolynomialField(const PolynomialField&) = delete;
+    PolynomialField& operator=(const PolynomialField&) = delete;
     int degree(int axis) const override { return power_.deg[std::size_t(axis)]; }
     Patch on_box(const Box& box) const override;
     void on_box_into(const Box& box, Patch& out) const override;
     Patch on_segment(int fixed_axis, double c, double lo, double hi) const override;
     Interval value(double x, double y) const override;
-    const Polynomial& exact() const override { return f_; }
+    const Polynomial& exact() const override { return *f_; }
     BoxEnclosure enclose(const Box& box) const override;
     bool fresh_patches() const override { return lp_ > 2; }
 
   private:
+    void init(std::string* family_key);
     void init(const Grid<Rational>& q, std::string* family_key);
-    Polynomial f_;
+    Polynomial own_{2};     ///< the polynomial, when the field owns it
+    const Polynomial* f_;   ///< &own_, or the borrowed one
     /// f_ = (x - a)^lp_ + (y - b)^lp_ with a in lp_a_, b in lp_b_; 0 when it is not.
     int lp_ = 0;
     Interval lp_a_, lp_b_;
@@ -136,5 +162,11 @@ struct FieldSet {
 /// all participating fields share, when they all share them (never with implicit sites,
 /// which become ImplicitFields).
 FieldSet make_fields(const Scene& scene, bool subtract_common);
+
+/// The same for the sites `sites` in this order, `duplicates` as Scene::duplicates over these
+/// positions, nothing subtracted: the explicit fields read the sites' polynomials without
+/// copying them, so the sites must outlive the FieldSet (compute_diagram's input scene).
+FieldSet make_fields_borrowing(const std::vector<const Site*>& sites,
+                               const std::vector<std::pair<int, int>>& duplicates);
 
 } // namespace algvor

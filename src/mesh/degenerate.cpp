@@ -96,12 +96,23 @@ LinearForms linear_forms(const FieldSet& fs) {
     const std::size_t n = fs.fields.size();
     lf.family.assign(n, -1);
     lf.l.resize(n);
+    // make_fields numbered the families of its fields already, by the same key in the same
+    // order (Field::affine): taken from there when every explicit field has one, with the
+    // affine parts read from the terms (random point n = 10^4: 135M -> 13M instructions).
+    const bool numbered = std::all_of(fs.fields.begin(), fs.fields.end(), [](const auto& f) {
+        return f->exact().nvars() != 2 || f->affine().family >= 0;
+    });
     std::map<std::string, int> ids;
     for (std::size_t s = 0; s < n; ++s) {
         const Polynomial& f = fs.fields[s]->exact();
         if (f.nvars() != 2) { // an implicit field's g(x, y, z): a family of its own
             lf.family[s] = -1 - int(s);
             lf.l[s] = {Rational(0), Rational(0), Rational(0)};
+            continue;
+        }
+        if (numbered) {
+            lf.family[s] = fs.fields[s]->affine().family;
+            lf.l[s] = exact_affine_coefficients(f);
             continue;
         }
         const Grid<Rational> q = f.dense({1, 1, 0});
