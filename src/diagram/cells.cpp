@@ -237,7 +237,7 @@ void MeshedLeaves::add(std::size_t leaf, const Box& box, LeafOutput& o) {
     for (ExactIncidence& e : o.incidences)
         incidences.push_back(std::move(e));
     exact_searches += o.exact_searches;
-    o = LeafOutput{};
+    o.clear();
 }
 
 void MeshedLeaves::finish() {
@@ -343,12 +343,21 @@ std::vector<Cell> assemble_cells(const MeshedLeaves& leaves, std::size_t sites) 
                 if (to == edges[e0].first)
                     break;
                 // Several ways on (a cell touching itself at a point): the first clockwise
-                // from the way back, which keeps each ring simple.
+                // from the way back, which keeps each ring simple. (One way on, the usual
+                // case, is taken without the angles.)
+                const auto [cb, ce] = out_edges(to);
+                std::size_t unused = 0, only = edges.size();
+                for (std::size_t cand = cb; cand < ce && unused < 2; ++cand)
+                    if (!used[cand])
+                        ++unused, only = cand;
+                if (unused == 1) {
+                    e = only;
+                    continue;
+                }
                 const Point2 from = point(edges[e].first);
                 const double back = std::atan2(from[1] - pt[1], from[0] - pt[0]);
                 std::size_t best = edges.size();
                 double best_turn = 0;
-                const auto [cb, ce] = out_edges(to);
                 for (std::size_t cand = cb; cand < ce; ++cand) {
                     if (used[cand])
                         continue;
@@ -435,54 +444,97 @@ std::vector<Edge> assemble_edges(const MeshedLeaves& leaves, const std::vector<V
     }
     // The same arc twice (a fallback star whose boundary holds one point as two nodes, both
     // taken as transitions) is one piece of bisector: kept once, so that the pieces meeting at
-    // its ends still chain into one edge.
+    // its ends still chain into one edge. Found by hashing (sites, points from the lesser end)
+    // in arc order, the first of equal arcs kept: what a stable sort of them did (1.9% of
+    // random point n = 10^4).
     {
         auto forward = [](const A& a) { return a.pts.front() < a.pts.back(); };
-        auto less = [&](const A& x, const A& y) {
-            if (x.sites != y.sites)
-                return x.sites < y.sites;
-            if (x.pts.size() != y.pts.size())
-                return x.pts.size() < y.pts.size();
-            const bool fx = forward(x), fy = forward(y);
-            for (std::size_t k = 0; k < x.pts.size(); ++k) {
-                const Point2 p = fx ? x.pts[k] : x.pts[x.pts.size() - 1 - k],
-                             q = fy ? y.pts[k] : y.pts[y.pts.size() - 1 - k];
-                if (p != q)
-                    return p < q;
-            }
-            return false;
+        auto at = [&](const A& a, bool f, std::size_t k) {
+            return f ? a.pts[k] : a.pts[a.pts.size() - 1 - k];
         };
-        std::vector<std::size_t> order(arcs.size());
-        for (std::size_t i = 0; i < order.size(); ++i)
-            order[i] = i;
-        std::stable_sort(order.begin(), order.end(),
-                         [&](std::size_t x, std::size_t y) { return less(arcs[x], arcs[y]); });
-        std::vector<bool> twice(arcs.size(), false); // all but the first of equal arcs
-        for (std::size_t k = 1; k < order.size(); ++k)
-            twice[order[k]] = !less(arcs[order[k - 1]], arcs[order[k]]);
+        auto hash = [&](const A& a) {
+            std::uint64_t h = Hash::mix(std::uint64_t(std::uint32_t(a.sites[0])) << 32 |
+                                        std::uint32_t(a.sites[1])) ^
+                              a.pts.size();
+            const bool f = forward(a);
+            for (std::size_t k = 0; k < a.pts.size(); ++k) {
+                const Point2 p = at(a, f, k);
+                h = Hash::mix(Hash::mix(h ^ bits(p[0])) ^ bits(p[1]));
+            }
+            return h;
+        };
+        auto equal = [&](const A& x, const A& y) {
+            if (x.sites != y.sites || x.pts.size() != y.pts.size())
+                return false;
+            const bool fx = forward(x), fy = forward(y);
+            for (std::size_t k = 0; k < x.pts.size(); ++k)
+                if (at(x, fx, k) != at(y, fy, k))
+                    return false;
+            return true;
+        };
+        std::size_t size = 16;
+        while (size < 2 * arcs.size())
+            size *= 2;
+        std::vector<std::uint32_t> slot(size, 0); // arc index + 1, or 0: empty
         std::size_t w = 0;
-        for (std::size_t i = 0; i < arcs.size(); ++i)
-            if (!twice[i])
-                arcs[w++] = arcs[i];
+        for (std::size_t i = 0; i < arcs.size(); ++i) {
+            std::size_t h = std::size_t(hash(arcs[i])) & (size - 1);
+            bool twice = false;
+            for (; slot[h] != 0; h = (h + 1) & (size - 1))
+                if (equal(arcs[slot[h] - 1], arcs[i])) {
+                    twice = true;
+                    break;
+                }
+            if (twice)
+                continue;
+            // Kept: stored at its new place (the table's entries stay valid, w <= i).
+            slot[h] = std::uint32_t(w + 1);
+            arcs[w++] = arcs[i];
+        }
         arcs.resize(w);
     }
     std::unordered_map<PointKey, bool, Hash> is_vertex;
     for (const Vertex& v : vertices)
         is_vertex[key(v.p)] = true;
-    // End points per (pair, point): a sorted array, searched by binary search (a tree map of
-    // vectors cost a third of the assembly's time and two heap blocks per end).
-    using EndKey = std::tuple<int, int, std::uint64_t, std::uint64_t>;
-    auto end_key = [&](std::size_t i, Point2 p) {
-        const PointKey k = key(p);
-        return EndKey{arcs[i].sites[0], arcs[i].sites[1], k.x, k.y};
+    // End points per (pair, point): an open-addressing table (linear probing, at most half
+    // full) of the ends, each with the first two arcs that end there, in arc order, and
+    // whether more do (a tree map of vectors cost a third of the assembly's time and two heap
+    // blocks per end; a sorted array of them, searched by binary search, a sixth). A slot
+    // names its end by the first arc there and which end of it: 8 bytes.
+    struct End {
+        std::uint32_t first = 0;  ///< 2 (first arc) + (1: its back end) + 1; 0: empty slot
+        std::uint32_t second = 0; ///< the second arc + 1; 0: none; UINT32_MAX: three or more
     };
-    std::vector<std::pair<EndKey, std::size_t>> ends;
-    ends.reserve(2 * arcs.size());
-    for (std::size_t i = 0; i < arcs.size(); ++i) {
-        ends.push_back({end_key(i, arcs[i].pts.front()), i});
-        ends.push_back({end_key(i, arcs[i].pts.back()), i});
-    }
-    std::sort(ends.begin(), ends.end());
+    std::size_t end_size = 16;
+    while (end_size < 4 * arcs.size())
+        end_size *= 2;
+    std::vector<End> ends(end_size);
+    // The slot of the end p of an arc of `sites`: its own, or the empty one where it goes.
+    auto end_slot = [&](const std::array<int, 2>& sites, Point2 p) -> End& {
+        const PointKey k = key(p);
+        std::size_t h = std::size_t(Hash::mix(Hash::mix(k.x * 31 + Hash::mix(k.y)) ^
+                                              (std::uint64_t(std::uint32_t(sites[0])) << 32 |
+                                               std::uint32_t(sites[1])))) &
+                        (end_size - 1);
+        for (;; h = (h + 1) & (end_size - 1)) {
+            End& e = ends[h];
+            if (e.first == 0)
+                return e;
+            const A& a = arcs[(e.first - 1) >> 1];
+            if (a.sites == sites && key((e.first - 1) & 1 ? a.pts.back() : a.pts.front()) == k)
+                return e;
+        }
+    };
+    for (std::size_t i = 0; i < arcs.size(); ++i)
+        for (const std::uint32_t back : {0u, 1u}) {
+            End& e = end_slot(arcs[i].sites, back ? arcs[i].pts.back() : arcs[i].pts.front());
+            if (e.first == 0)
+                e.first = std::uint32_t(2 * i + back + 1);
+            else if (e.second == 0)
+                e.second = std::uint32_t(i + 1);
+            else
+                e.second = UINT32_MAX;
+        }
     std::vector<bool> used(arcs.size(), false);
     std::vector<Edge> out;
     // The unused arc of the same pair that continues at p, if exactly one does and p is not a
@@ -490,14 +542,10 @@ std::vector<Edge> assemble_edges(const MeshedLeaves& leaves, const std::vector<V
     auto other_at = [&](std::size_t i, Point2 p) -> long {
         if (is_vertex.count(key(p)))
             return -1;
-        const EndKey k = end_key(i, p);
-        const auto lo = std::lower_bound(
-            ends.begin(), ends.end(), k,
-            [](const std::pair<EndKey, std::size_t>& e, const EndKey& x) { return e.first < x; });
-        if (ends.end() - lo < 2 || lo[0].first != k || lo[1].first != k ||
-            (ends.end() - lo > 2 && lo[2].first == k))
+        const End& e = end_slot(arcs[i].sites, p);
+        if (e.second == 0 || e.second == UINT32_MAX) // (an empty slot has no second either)
             return -1;
-        const std::size_t v0 = lo[0].second, v1 = lo[1].second;
+        const std::size_t v0 = (e.first - 1) >> 1, v1 = e.second - 1;
         if (!used[v0] && used[v1])
             return long(v0);
         if (!used[v1] && used[v0])

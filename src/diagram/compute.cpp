@@ -252,7 +252,7 @@ Diagram compute_in_order(const Scene& scene, const std::vector<const Site*>& sit
                 leaf.exact = false;
                 ++sub.fallback_leaves;
                 if (!mesh(leaf, i)) {
-                    scratch = LeafOutput{}; // nothing half-traced goes into the cells
+                    scratch.clear(); // nothing half-traced goes into the cells
                     unmeshed[i] = true;
                 }
             }

@@ -163,7 +163,7 @@ bool bisector_on_boundary(const LinearForms& lf, const Box& box, const std::vect
 
 bool mesh_linear_leaf(const std::vector<LeafMesh>& leaves, int li, const SegmentMap& sm,
                       const LinearForms& lf, LeafOutput& out, std::vector<int>& want_exact) {
-    out = LeafOutput{};
+    out.clear();
     const LeafMesh& leaf = leaves[std::size_t(li)];
     const ExactBox B(leaf.box);
     const std::vector<int>& F = leaf.fields;

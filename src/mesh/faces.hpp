@@ -115,12 +115,54 @@ bool incidence_near(const ExactIncidence& e, const Box& box);
 bool another_vertex_in_leaf(const LeafMesh& leaf, const FieldSet& fs,
                             const std::vector<std::string>& keys);
 
+/// A vector whose elements outlive clear(): the next leaf's polygons and arcs reuse their
+/// point vectors' storage (one LeafOutput is scratch for all leaves, in turn): a fresh
+/// vector per polygon and arc, and a fresh LeafOutput per leaf, made malloc and free about
+/// 15% of all instructions on random point n = 10^4.
+template <class T> class SlotVector {
+  public:
+    std::size_t size() const { return n_; }
+    bool empty() const { return n_ == 0; }
+    T* begin() { return v_.data(); }
+    T* end() { return v_.data() + n_; }
+    const T* begin() const { return v_.data(); }
+    const T* end() const { return v_.data() + n_; }
+    T& operator[](std::size_t i) { return v_[i]; }
+    const T& operator[](std::size_t i) const { return v_[i]; }
+    T& back() { return v_[n_ - 1]; }
+    /// Empties the list; the elements stay, for reuse by add().
+    void clear() { n_ = 0; }
+    void pop_back() { --n_; }
+    /// Keeps the first n elements (n <= size()).
+    void truncate(std::size_t n) { n_ = n; }
+    /// A new last element: a reused one (the caller sets every member) or a fresh one.
+    T& add() {
+        if (n_ == v_.size())
+            v_.emplace_back();
+        return v_[n_++];
+    }
+    /// Copy-assigned over a reused element: its vectors keep their storage.
+    void push_back(const T& x) { add() = x; }
+
+  private:
+    std::vector<T> v_;
+    std::size_t n_ = 0;
+};
+
 struct LeafOutput {
-    std::vector<LabelledPolygon> polygons;
-    std::vector<ArcPolyline> arcs;
+    SlotVector<LabelledPolygon> polygons;
+    SlotVector<ArcPolyline> arcs;
     std::optional<Vertex> vertex;
     std::vector<ExactIncidence> incidences; ///< exact leaves only; merged over all leaves
     int exact_searches = 0; ///< fallback leaves: exact vertex searches run (escalations.exact)
+    /// Empty, with the storage kept.
+    void clear() {
+        polygons.clear();
+        arcs.clear();
+        vertex.reset();
+        incidences.clear();
+        exact_searches = 0;
+    }
 };
 
 /// Whether a fallback star of the two fields a, b on `box` (patches pa, pb over it) would
