@@ -46,14 +46,14 @@ void boundary(const LeafMesh& leaf, int li, const SegmentMap& sm, std::vector<No
     for (int side = 0; side < 4; ++side) {
         const bool forward = side == bottom || side == right;
         for (int si : sm.sides[std::size_t(li)][std::size_t(side)]) {
-            const Segment& s = sm.segments[std::size_t(si)];
+            const SegmentStore::View s = sm.segments.view(std::size_t(si));
             auto point = [&](double u) -> Point2 {
                 return s.fixed_axis == 0 ? Point2{s.c, u} : Point2{u, s.c};
             };
             const double start = forward ? s.lo : s.hi;
             nodes.push_back({point(start), side, false, {0, 0}, start, -1});
-            const std::size_t n = s.cuts.size();
-            lab.push_back(forward ? s.labels.front() : s.labels.back());
+            const std::size_t n = s.ncuts;
+            lab.push_back(s.labels[forward ? 0 : n]);
             for (std::size_t k = 0; k < n; ++k) {
                 const std::size_t i = forward ? k : n - 1 - k;
                 nodes.push_back({point(s.cuts[i]), side, true, s.pairs[i], s.cuts[i], -1});
@@ -1109,7 +1109,7 @@ bool mesh_leaf(const LeafMesh& leaf, int li, const SegmentMap& sm, const FieldSe
             bool certified = true;
             for (const auto& side : sm.sides[std::size_t(li)])
                 for (int si : side)
-                    certified = certified && sm.segments[std::size_t(si)].certified;
+                    certified = certified && sm.segments.certified(std::size_t(si));
             if (transitions == 4 && certified) {
                 node = bisector_node(leaf, fs, out.exact_searches);
                 if (node) {
@@ -1133,7 +1133,7 @@ bool mesh_leaf(const LeafMesh& leaf, int li, const SegmentMap& sm, const FieldSe
             bool certified = true;
             for (const auto& side : sm.sides[std::size_t(li)])
                 for (int si : side)
-                    certified = certified && sm.segments[std::size_t(si)].certified;
+                    certified = certified && sm.segments.certified(std::size_t(si));
             const std::size_t N = nodes.size();
             if (T.size() == 4 && certified && lab[T[0]] == lab[T[2]] && lab[T[1]] == lab[T[3]] &&
                 lab[T[0]] != lab[T[1]]) {
@@ -1205,7 +1205,7 @@ bool mesh_leaf(const LeafMesh& leaf, int li, const SegmentMap& sm, const FieldSe
             bool certified = true;
             for (const auto& side : sm.sides[std::size_t(li)])
                 for (int si : side)
-                    certified = certified && sm.segments[std::size_t(si)].certified;
+                    certified = certified && sm.segments.certified(std::size_t(si));
             std::array<int, 3> f{leaf.fields[0], leaf.fields[1], leaf.fields[2]};
             std::sort(f.begin(), f.end());
             const std::vector<std::array<int, 2>> want{{f[0], f[1]}, {f[0], f[2]}, {f[1], f[2]}};
@@ -1451,9 +1451,9 @@ bool mesh_leaf(const LeafMesh& leaf, int li, const SegmentMap& sm, const FieldSe
     // leaf holds one vertex, so a second one (or one besides the leaf's own) fails the leaf.
     for (const auto& side : sm.sides[std::size_t(li)])
         for (int si : side) {
-            const Segment& s = sm.segments[std::size_t(si)];
-            if (s.tie[0] < 0 || s.leaf_lo != li)
+            if (!sm.segments.tied(std::size_t(si)) || sm.segments.leaf_lo(std::size_t(si)) != li)
                 continue;
+            const Segment s = sm.segments[std::size_t(si)];
             for (std::size_t k = 0; k < s.cuts.size(); ++k) {
                 const std::array<int, 2>& p = s.pairs[k];
                 if (p[0] != s.tie[0] && p[1] != s.tie[0])

@@ -68,6 +68,23 @@ Segment SegmentStore::operator[](std::size_t i) const {
     return s;
 }
 
+SegmentStore::View SegmentStore::view(std::size_t i) const {
+    const Rec& r = rec(i);
+    const std::array<double, 3> g = geometry(r);
+    static const int none = -1;
+    View v{g[0], g[1], g[2], r.fixed_axis, r.ncuts, nullptr, nullptr, &none};
+    if (r.ncuts == 0) {
+        if (r.env >= 0)
+            v.labels = &r.env; // the one label
+        return v;
+    }
+    const std::size_t m = std::size_t(r.env), f = first_[m];
+    v.cuts = cuts_.data() + f;
+    v.pairs = pairs_.data() + f;
+    v.labels = labels_.data() + f + m;
+    return v;
+}
+
 void SegmentStore::push_back(const Segment& s) {
     if (size_ % chunk == 0) {
         chunks_.emplace_back();

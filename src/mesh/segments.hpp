@@ -81,6 +81,18 @@ class SegmentStore {
     void push_back(const Segment& s);
     /// Stores the envelope of segment i (labels, cuts, pairs, tie, certified, on_ladder).
     void set(std::size_t i, const Segment& s);
+    /// Segment i's line, ends and envelope, read in place (the meshing reads every segment
+    /// around each leaf: making the Segment was a third of the leaf boundary's cost). The
+    /// pointers are valid until the next push_back or set.
+    struct View {
+        double c, lo, hi;
+        int fixed_axis;
+        std::size_t ncuts;
+        const double* cuts;
+        const std::array<int, 2>* pairs;
+        const int* labels; ///< ncuts + 1 of them (an envelope not computed yet: one, -1)
+    };
+    View view(std::size_t i) const;
     // Without making the Segment:
     bool certified(std::size_t i) const { return (rec(i).flags & certified_bit) != 0; }
     bool on_ladder(std::size_t i) const { return (rec(i).flags & ladder_bit) != 0; }
