@@ -406,6 +406,8 @@ std::array<int, 2> tie_across(const Segment& s, const std::vector<LeafMesh>& lea
 } // namespace
 
 void tie_view(SegmentMap& sm, int li) {
+    if (!sm.segments.any_tied())
+        return;
     for (const auto& side : sm.sides[std::size_t(li)])
         for (int si : side) {
             if (!sm.segments.tied(std::size_t(si)) ||

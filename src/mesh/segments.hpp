@@ -97,6 +97,8 @@ class SegmentStore {
     bool certified(std::size_t i) const { return (rec(i).flags & certified_bit) != 0; }
     bool on_ladder(std::size_t i) const { return (rec(i).flags & ladder_bit) != 0; }
     bool tied(std::size_t i) const { return (rec(i).flags & tie_bit) != 0; }
+    /// Whether any segment is tied (most diagrams have none: the leaves skip their lookups).
+    bool any_tied() const { return !ties_.empty(); }
     double lo(std::size_t i) const { return geometry(rec(i))[1]; }
     int leaf_lo(std::size_t i) const { return rec(i).leaf_lo; }
     int leaf_hi(std::size_t i) const { return rec(i).leaf_hi; }
@@ -187,6 +189,8 @@ void tie_view(SegmentMap& segments, int li);
 /// The Voronoi edges along the tied segments of which leaf `li` is the low leaf (once per
 /// segment: its pieces labelled tie[0]), appended to `arcs` (faces.hpp's ArcPolyline: sites ascending, two points).
 template <class Arcs> void tie_arcs(const SegmentMap& segments, int li, Arcs& arcs) {
+    if (!segments.segments.any_tied())
+        return;
     for (const auto& side : segments.sides[std::size_t(li)])
         for (int si : side) {
             if (!segments.segments.tied(std::size_t(si)) ||
