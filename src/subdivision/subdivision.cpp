@@ -246,7 +246,92 @@ SubdivisionResult subdivide(const FieldSet& fs, const Box& domain, const Subdivi
         // Algorithm 2: the min/max filter, compacting the survivors in place.
         std::size_t count = it.count;
         known_valid = false;
-        if (count > 1) {
+        // Moves the patch of pool[k] down to the survivors' slot w < k. The slots past the
+        // survivors are dead (the children go above `top`): a small patch is copied down (a
+        // swap moved three), a large one swapped (its storage stays in the pool).
+        auto move_down = [&](std::size_t w, std::size_t k) {
+            if (pool[k].c.size() <= 9)
+                pool[w] = pool[k];
+            else
+                std::swap(pool[w], pool[k]);
+            ids[w] = ids[k];
+        };
+        // Default mode, more than 16 fields of one linear family (points, power sites: the
+        // boxes near the root): instead of the min/max bounds, each field is dropped where
+        // one of a few references is below it on the whole box, the affine difference signed
+        // at the corners (sign_of_affine_difference, as in the pairwise test below). The
+        // references are the fields least at nine points of the box, its centre, its corners
+        // and the midpoints of its sides, told from the corner coefficients: within a family
+        // the fields differ by affine functions, so the least at a side's midpoint or at the
+        // centre is the least sum of the corners there. (A choice: it decides only which
+        // pairs are tried; the corner test proves each drop, and the references stay.) Their
+        // cells cross the box's boundary, between it and the sites beyond, which the min/max
+        // bounds keep over about three times the area of the true cells (for a box far
+        // inside one cell no better than the bounds, either). Random point n = 10^4 seed 1:
+        // 1.64M -> 1.08M fields over all boxes, 4814M -> 4674M instructions, with the same
+        // boxes and leaves: a field above another on a box is above it on every box inside,
+        // where the pairwise tests drop it once 64 or fewer are left. (Measured: the bounds
+        // as well cost more than they drop; more points, or references from 8 fields on,
+        // gain nothing.)
+        const bool by_references = !opt.paper && opt.linear && count > 16 &&
+                                   one_family(*opt.linear, &ids[it.first], count);
+        if (by_references) {
+            constexpr std::size_t points = 9;
+            std::array<double, points> least;
+            least.fill(INFINITY);
+            std::array<std::size_t, points> least_at{};
+            if (cv.size() < count)
+                cv.resize(count);
+            for (std::size_t k = 0; k < count; ++k) {
+                const Corners c = corners(pool[it.first + k]);
+                cv[k] = c;
+                // c.v: the values at (lo, lo), (hi, lo), (lo, hi), (hi, hi).
+                const std::array<double, points> at = {
+                    (c.v[0] + c.v[1]) + (c.v[2] + c.v[3]),
+                    c.v[0],
+                    c.v[1],
+                    c.v[2],
+                    c.v[3],
+                    c.v[0] + c.v[1],
+                    c.v[1] + c.v[3],
+                    c.v[2] + c.v[3],
+                    c.v[0] + c.v[2]};
+                for (std::size_t q = 0; q < points; ++q)
+                    if (at[q] < least[q])
+                        least[q] = at[q], least_at[q] = k;
+            }
+            std::array<std::size_t, points> refs{};
+            std::size_t nrefs = 0;
+            for (std::size_t q = 0; q < points; ++q)
+                if (std::find(refs.begin(), refs.begin() + long(nrefs), least_at[q]) ==
+                    refs.begin() + long(nrefs))
+                    refs[nrefs++] = least_at[q];
+            auto above_a_reference = [&](std::size_t i) {
+                for (std::size_t r = 0; r < nrefs; ++r)
+                    if (refs[r] == i)
+                        return false;
+                const Corners& a = cv[i];
+                for (std::size_t r = 0; r < nrefs; ++r) {
+                    const Corners& b = cv[refs[r]];
+                    // Below the reference at a corner: not above it (most pairs end here).
+                    if (!(a.v[0] > b.v[0] && a.v[1] > b.v[1] && a.v[2] > b.v[2] &&
+                          a.v[3] > b.v[3]))
+                        continue;
+                    if (sign_of_affine_difference(a, b) == Sign::positive)
+                        return true;
+                }
+                return false;
+            };
+            std::size_t w = it.first;
+            for (std::size_t k = 0; k < count; ++k) {
+                if (above_a_reference(k))
+                    continue;
+                if (w != it.first + k)
+                    move_down(w, it.first + k);
+                ++w;
+            }
+            count = w - it.first;
+        } else if (count > 1) {
             // Both bounds in one pass; the least ones kept for the second loop.
             if (mins.size() < it.count)
                 mins.resize(it.count);
@@ -263,16 +348,8 @@ SubdivisionResult subdivide(const FieldSet& fs, const Box& domain, const Subdivi
             for (std::size_t k = it.first; k < top; ++k) {
                 if (k != best && mins[k - it.first] >= U)
                     continue;
-                if (w != k) {
-                    // The slots past the survivors are dead (the children go above `top`):
-                    // a small patch is copied down (a swap moved three), a large one swapped
-                    // (its storage stays in the pool).
-                    if (pool[k].c.size() <= 9)
-                        pool[w] = pool[k];
-                    else
-                        std::swap(pool[w], pool[k]);
-                    ids[w] = ids[k];
-                }
+                if (w != k)
+                    move_down(w, k);
                 ++w;
             }
             count = w - it.first;
