@@ -271,6 +271,9 @@ std::vector<Cell> assemble_cells(const MeshedLeaves& leaves, std::size_t sites) 
     };
     std::vector<Undirected> und;
     std::vector<std::pair<PointKey, PointKey>> edges;
+    std::vector<char> used;
+    std::vector<Ring> rings;
+    Ring ring;
     std::vector<Cell> cells(sites);
     for (std::size_t s = 0; s < sites; ++s) {
         cells[s].site = int(s);
@@ -327,12 +330,13 @@ std::vector<Cell> assemble_cells(const MeshedLeaves& leaves, std::size_t sites) 
                 ++e;
             return std::pair{b, e};
         };
-        std::vector<bool> used(edges.size(), false);
-        std::vector<Ring> rings;
+        used.assign(edges.size(), 0);
+        rings.clear();
         for (std::size_t e0 = 0; e0 < edges.size(); ++e0) {
             if (used[e0])
                 continue;
-            Ring r;
+            Ring& r = ring; // (scratch: the ring is copied out at its exact size)
+            r.pts.clear();
             std::size_t e = e0;
             r.pts.push_back(point(edges[e].first));
             while (true) {
@@ -375,7 +379,7 @@ std::vector<Cell> assemble_cells(const MeshedLeaves& leaves, std::size_t sites) 
                 e = best;
             }
             if (r.pts.size() >= 4 && r.pts.front() == r.pts.back())
-                rings.push_back(std::move(r));
+                rings.push_back(r);
         }
         // Outer rings and holes.
         std::vector<Ring> outers, holes;
@@ -552,41 +556,57 @@ std::vector<Edge> assemble_edges(const MeshedLeaves& leaves, const std::vector<V
             return long(v1);
         return -1;
     };
+    std::vector<std::pair<std::size_t, bool>> ahead, behind; // (arc, backward in the edge)
     for (std::size_t i0 = 0; i0 < arcs.size(); ++i0) {
         if (used[i0])
             continue;
         used[i0] = true;
-        std::vector<Point2> pts(arcs[i0].pts.begin(), arcs[i0].pts.end());
-        // Extend forward from the last point, then backward from the first; the backward
-        // pieces are gathered in reverse and put in front once.
-        while (true) {
-            const Point2 p = pts.back();
+        // Extend forward from the last point, then backward from the first: the arcs met
+        // (and whether each is read backward) first, then the points, into a vector of the
+        // exact size (growing it as the arcs came was most of the assembly's allocations).
+        ahead.clear();
+        behind.clear();
+        std::size_t count = arcs[i0].pts.size();
+        for (Point2 p = arcs[i0].pts.back();;) {
             const long j = other_at(i0, p);
             if (j < 0)
                 break;
             used[std::size_t(j)] = true;
             const PointSpan& q = arcs[std::size_t(j)].pts;
-            if (q.front() == p)
-                pts.insert(pts.end(), q.begin() + 1, q.end());
-            else
-                pts.insert(pts.end(), q.rbegin() + 1, q.rend());
+            const bool reversed = !(q.front() == p);
+            ahead.push_back({std::size_t(j), reversed});
+            count += q.size() - 1;
+            p = reversed ? q.front() : q.back();
         }
-        std::vector<Point2> before; // the points before pts.front(), nearest first
-        Point2 first = pts.front();
-        while (true) {
+        for (Point2 first = arcs[i0].pts.front();;) {
             const long j = other_at(i0, first);
             if (j < 0)
                 break;
             used[std::size_t(j)] = true;
             const PointSpan& q = arcs[std::size_t(j)].pts;
-            if (q.back() == first)
-                before.insert(before.end(), q.rbegin() + 1, q.rend());
-            else
-                before.insert(before.end(), q.begin() + 1, q.end());
-            first = before.back();
+            const bool reversed = !(q.back() == first);
+            behind.push_back({std::size_t(j), reversed});
+            count += q.size() - 1;
+            first = reversed ? q.back() : q.front();
         }
-        if (!before.empty())
-            pts.insert(pts.begin(), before.rbegin(), before.rend());
+        std::vector<Point2> pts;
+        pts.reserve(count);
+        // The pieces behind, farthest first, each without its point nearer to i0.
+        for (auto it = behind.rbegin(); it != behind.rend(); ++it) {
+            const PointSpan& q = arcs[it->first].pts;
+            if (it->second)
+                pts.insert(pts.end(), q.rbegin(), q.rend() - 1);
+            else
+                pts.insert(pts.end(), q.begin(), q.end() - 1);
+        }
+        pts.insert(pts.end(), arcs[i0].pts.begin(), arcs[i0].pts.end());
+        for (const auto& [j, reversed] : ahead) {
+            const PointSpan& q = arcs[j].pts;
+            if (reversed)
+                pts.insert(pts.end(), q.rbegin() + 1, q.rend());
+            else
+                pts.insert(pts.end(), q.begin() + 1, q.end());
+        }
         out.push_back({arcs[i0].sites, std::move(pts)});
     }
     std::sort(out.begin(), out.end(), [](const Edge& a, const Edge& b) {

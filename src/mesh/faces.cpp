@@ -1362,7 +1362,8 @@ bool mesh_leaf(const LeafMesh& leaf, int li, const SegmentMap& sm, const FieldSe
     }
 
     // Match every transition with the leaf's zero of that bisector on that side.
-    std::vector<int> zero_node(leaf.zeros.size(), -1);
+    thread_local std::vector<int> zero_node; // (scratch, as nodes)
+    zero_node.assign(leaf.zeros.size(), -1);
     for (std::size_t k = 0; k < nodes.size(); ++k) {
         if (!nodes[k].transition)
             continue;

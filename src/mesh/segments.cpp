@@ -477,7 +477,12 @@ bool envelope_closed_form(Segment& s, const Sites& f, const FieldSet& fs) {
             return false;
     const double x0 = s.fixed_axis == 0 ? s.c : s.lo, y0 = s.fixed_axis == 0 ? s.lo : s.c;
     const double len = s.hi - s.lo; // exact: dyadic box sides
-    Interval P[6][6], S[6][6];      // d_ij for i < j
+    // d_ij for i < j at pair index i k + j (k <= 6): uninitialized, each set before use (an
+    // Interval[6][6] pair zeroed was a tenth of this function's cost).
+    union Pairs {
+        Pairs() {}
+        Interval v[36];
+    } P, S;
     SmallVector<Root, 8> roots;
     SmallVector<std::size_t, 8> gap_label;
     {
@@ -492,8 +497,8 @@ bool envelope_closed_form(Segment& s, const Sites& f, const FieldSet& fs) {
                                dc = isub(fi.c, fj.c);
                 const Interval p = iadd(iadd(imul(da, X), imul(db, Y)), dc);
                 const Interval sl = imul(s.fixed_axis == 0 ? db : da, L);
-                P[i][j] = p;
-                S[i][j] = sl;
+                P.v[i * k + j] = p;
+                S.v[i * k + j] = sl;
                 if (sl.lo > 0 || sl.hi < 0) {
                     const Interval u = ineg(idiv(p, sl));
                     if (u.hi < 0 || u.lo > 1)
@@ -517,8 +522,8 @@ bool envelope_closed_form(Segment& s, const Sites& f, const FieldSet& fs) {
                 return false;
         // d_ij(u) for any i != j.
         auto diff_at = [&](std::size_t i, std::size_t j, const Interval& u) {
-            const Interval v = iadd(P[std::min(i, j)][std::max(i, j)],
-                                    imul(S[std::min(i, j)][std::max(i, j)], u));
+            const std::size_t ij = std::min(i, j) * k + std::max(i, j);
+            const Interval v = iadd(P.v[ij], imul(S.v[ij], u));
             return i < j ? v : ineg(v);
         };
         for (std::size_t g = 0; g <= roots.size(); ++g) {
