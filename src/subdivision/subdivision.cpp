@@ -132,6 +132,16 @@ void drop_unread_derivatives(LeafMesh& mesh, double tol) {
     }
 }
 
+// Whether the field of corners a lies above that of corners b on the whole box, the two of
+// one linear family: sign_of_affine_difference(a, b) positive. Below at some corner (where the
+// difference rounds to 0 or less, the same answer) it is not: most pairs end there, before
+// the rounding bound.
+[[gnu::always_inline]] inline bool above_on_box(const Corners& a, const Corners& b) {
+    if (!(a.v[0] > b.v[0] && a.v[1] > b.v[1] && a.v[2] > b.v[2] && a.v[3] > b.v[3]))
+        return false;
+    return sign_of_affine_difference(a, b) == Sign::positive;
+}
+
 } // namespace
 
 SubdivisionResult subdivide(const FieldSet& fs, const Box& domain, const SubdivisionOptions& opt) {
@@ -310,16 +320,9 @@ SubdivisionResult subdivide(const FieldSet& fs, const Box& domain, const Subdivi
                 for (std::size_t r = 0; r < nrefs; ++r)
                     if (refs[r] == i)
                         return false;
-                const Corners& a = cv[i];
-                for (std::size_t r = 0; r < nrefs; ++r) {
-                    const Corners& b = cv[refs[r]];
-                    // Below the reference at a corner: not above it (most pairs end here).
-                    if (!(a.v[0] > b.v[0] && a.v[1] > b.v[1] && a.v[2] > b.v[2] &&
-                          a.v[3] > b.v[3]))
-                        continue;
-                    if (sign_of_affine_difference(a, b) == Sign::positive)
+                for (std::size_t r = 0; r < nrefs; ++r)
+                    if (above_on_box(cv[i], cv[refs[r]]))
                         return true;
-                }
                 return false;
             };
             std::size_t w = it.first;
@@ -411,9 +414,8 @@ SubdivisionResult subdivide(const FieldSet& fs, const Box& domain, const Subdivi
                     cv.resize(count);
                 for (std::size_t i = 0; i < count; ++i)
                     cv[i] = corners(pool[it.first + i]);
-                drop_dominated([&](std::size_t i, std::size_t j) {
-                    return sign_of_affine_difference(cv[i], cv[j]) == Sign::positive;
-                });
+                drop_dominated(
+                    [&](std::size_t i, std::size_t j) { return above_on_box(cv[i], cv[j]); });
             } else {
                 drop_dominated([&](std::size_t i, std::size_t j) {
                     return sign_of_difference(pool[it.first + i], pool[it.first + j]) ==
