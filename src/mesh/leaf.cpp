@@ -94,7 +94,10 @@ Krawczyk krawczyk(const Eval& F_at, const Box& box, const Interval J[2][2],
         return r;
     const double Y[2][2] = {{d / det, -b / det}, {-c / det, a / det}};
     Interval X[2] = {{box.lo[0], box.hi[0]}, {box.lo[1], box.hi[1]}};
-    // K(X) = m - Y F(m) + (I - Y J)(X - m), in interval arithmetic.
+    // K(X) = m - Y F(m) + (I - Y J)(X - m), in interval arithmetic. I - Y J is the same in
+    // every step (Y and J are): made in the first, under its guard.
+    Interval M[2][2];
+    bool have_M = false;
     auto K_of = [&](Interval K[2]) {
         const double m[2] = {X[0].mid(), X[1].mid()};
         Interval F[2];
@@ -103,13 +106,15 @@ Krawczyk krawczyk(const Eval& F_at, const Box& box, const Interval J[2][2],
         UpwardRounding g;
         if (F_upward)
             F_at(m, F);
-        Interval M[2][2];
-        for (int i = 0; i < 2; ++i)
-            for (int j = 0; j < 2; ++j) {
-                const Interval s = iadd(imul(Interval::point(Y[i][0]), J[0][j]),
-                                        imul(Interval::point(Y[i][1]), J[1][j]));
-                M[i][j] = isub(Interval::point(i == j ? 1.0 : 0.0), s);
-            }
+        if (!have_M) {
+            for (int i = 0; i < 2; ++i)
+                for (int j = 0; j < 2; ++j) {
+                    const Interval s = iadd(imul(Interval::point(Y[i][0]), J[0][j]),
+                                            imul(Interval::point(Y[i][1]), J[1][j]));
+                    M[i][j] = isub(Interval::point(i == j ? 1.0 : 0.0), s);
+                }
+            have_M = true;
+        }
         const Interval dX[2] = {isub(X[0], Interval::point(m[0])),
                                 isub(X[1], Interval::point(m[1]))};
         for (int i = 0; i < 2; ++i) {
