@@ -233,6 +233,12 @@ Patch constant_patch(const Interval& r, int nvars) {
 }
 
 Patch restrict_to_side(const Patch& p, int axis, int side) {
+    Patch r;
+    restrict_to_side(p, axis, side, r);
+    return r;
+}
+
+void restrict_to_side(const Patch& p, int axis, int side, Patch& out) {
     if (p.nvars == 2 && (axis == 0 || axis == 1)) {
         // The common case (a leaf's bisector on its sides), without the generic walk: the
         // line of coefficients with index 0 (or deg) along axis, in order.
@@ -240,17 +246,16 @@ Patch restrict_to_side(const Patch& p, int axis, int side) {
         const std::size_t n = std::size_t(p.deg[std::size_t(free)]);
         const std::size_t st = p.stride(free);
         const std::size_t off = side ? std::size_t(p.deg[std::size_t(axis)]) * p.stride(axis) : 0;
-        Patch r(1, {int(n), 0, 0});
+        out.reshape(1, {int(n), 0, 0});
         for (std::size_t i = 0; i <= n; ++i)
-            r.c[i] = p.c[off + i * st];
-        r.rad = p.rad;
-        return r;
+            out.c[i] = p.c[off + i * st];
+        out.rad = p.rad;
+        return;
     }
     Grid<double> g = kernel::restrict_to_side<double>(p, axis, side);
-    Patch r(g.nvars, g.deg);
-    r.c = std::move(g.c);
-    r.rad = p.rad; // exact: a side's coefficients are a subset of the patch's
-    return r;
+    out.reshape(g.nvars, g.deg);
+    out.c = std::move(g.c);
+    out.rad = p.rad; // exact: a side's coefficients are a subset of the patch's
 }
 
 Patch derivative(const Patch& p, int axis, double width) {
@@ -316,18 +321,26 @@ Patch elevate(const Patch& p, std::array<int, max_vars> deg) {
 }
 
 namespace {
+// a + b or a - b of equal shapes into out (the kernel's loop, without elevation copies; each
+// coefficient read before the same one is written: out may be a or b).
+[[gnu::always_inline]] inline void add_sub_equal(const Patch& a, const Patch& b, bool minus,
+                                                 Patch& out) {
+    out.reshape(a.nvars, a.deg);
+    double M = 0;
+    for (std::size_t k = 0; k < a.c.size(); ++k) {
+        const double v = minus ? a.c[k] - b.c[k] : a.c[k] + b.c[k];
+        out.c[k] = v;
+        M = std::max(M, std::fabs(v));
+    }
+    out.rad = up(up(a.rad + b.rad) + up(unit_roundoff * M));
+}
+
 Patch add_sub(const Patch& a, const Patch& b, bool minus) {
     if (a.nvars != b.nvars)
         throw std::invalid_argument("add: patches differ in variables");
-    if (a.deg == b.deg) { // the common case: the kernel's loop, without elevation copies
-        Patch r(a.nvars, a.deg);
-        double M = 0;
-        for (std::size_t k = 0; k < a.c.size(); ++k) {
-            const double v = minus ? a.c[k] - b.c[k] : a.c[k] + b.c[k];
-            r.c[k] = v;
-            M = std::max(M, std::fabs(v));
-        }
-        r.rad = up(up(a.rad + b.rad) + up(unit_roundoff * M));
+    if (a.deg == b.deg) { // the common case
+        Patch r;
+        add_sub_equal(a, b, minus, r);
         return r;
     }
     std::array<int, max_vars> d{0, 0, 0};
@@ -349,6 +362,12 @@ Patch add(const Patch& a, const Patch& b) {
 }
 Patch sub(const Patch& a, const Patch& b) {
     return add_sub(a, b, true);
+}
+void sub(const Patch& a, const Patch& b, Patch& out) {
+    if (a.nvars == b.nvars && a.deg == b.deg)
+        add_sub_equal(a, b, true, out);
+    else
+        out = add_sub(a, b, true);
 }
 
 namespace {

@@ -64,6 +64,8 @@ Patch constant_patch(const Interval& r, int nvars);
 /// The patch on the side u_axis = 0 (side 0) or u_axis = 1 (side 1), in one variable fewer
 /// (a 1-variable patch restricted gives a 1-variable patch of degree 0: the end value).
 Patch restrict_to_side(const Patch& p, int axis, int side);
+/// The same into `out` (not p), which keeps its storage when already of that shape.
+void restrict_to_side(const Patch& p, int axis, int side, Patch& out);
 
 /// Partial derivative d/dx_axis, where the patch's box has the given width along axis. The
 /// width must be the box's exact width (hi - lo is exact for the dyadic boxes of a
@@ -76,6 +78,8 @@ Patch elevate(const Patch& p, std::array<int, max_vars> deg);
 /// a + b and a - b, elevating both to their common degrees first.
 Patch add(const Patch& a, const Patch& b);
 Patch sub(const Patch& a, const Patch& b);
+/// sub(a, b) into `out`, which keeps its storage when already of that shape.
+void sub(const Patch& a, const Patch& b, Patch& out);
 
 /// Certain lower and upper bounds of the polynomial over the box (the control-grid bounds).
 double min_bound(const Patch& p);

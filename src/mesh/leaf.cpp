@@ -435,7 +435,7 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields,
                 if (sgn[i][j] != Sign::unknown)
                     continue;
             }
-            diff[i][j] = sub(*patches[i], *patches[j]);
+            sub(*patches[i], *patches[j], diff[i][j]);
             if (!affine_pair)
                 sgn[i][j] = sign(diff[i][j]);
             if (sgn[i][j] == Sign::unknown) {
@@ -520,6 +520,7 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields,
     SmallVector<LeafZero, 8> zeros;
     SmallVector<LeafArc, 8> arcs_found;
     RootList rs;
+    Patch on_side; // a bisector's patch on one side (the same storage for all)
     for (std::size_t ia = 0; ia < k; ++ia)
         for (std::size_t ib = ia + 1; ib < k; ++ib) {
             const std::size_t i = keep[ia], j = keep[ib];
@@ -620,7 +621,8 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields,
                 } else if (b.nvars == 2 && one_sign_on_side(b, fa, side_end(side))) {
                     rs.clear(); // no zero: isolate_roots' first test, without the side's patch
                 } else {
-                    isolate_roots(restrict_to_side(b, fa, side_end(side)), iso, rs);
+                    restrict_to_side(b, fa, side_end(side), on_side);
+                    isolate_roots(on_side, iso, rs);
                 }
                 for (const RootInterval& r : rs) {
                     if (r.kind != RootInterval::Kind::isolated || r.lo == 0 || r.hi == 1 ||
