@@ -54,11 +54,11 @@ struct Piece {
 constexpr std::size_t input_slot = std::size_t(-1);
 
 // Enclosure of a 1-variable patch's value at the unit parameter x: de Casteljau in interval
-// arithmetic on the stack (this runs in every refinement step).
-Interval value_at(const Patch& p, double x) {
+// arithmetic on the stack (this runs in every refinement step). Under an UpwardRounding guard
+// of the caller's (refine's steps hold one: a nested guard still reads both control words).
+Interval value_at_upward(const Patch& p, double x) {
     const std::size_t n = std::size_t(p.deg[0]);
     if (n == 2) { // the quadratic fields' sides: the loop below, unrolled
-        UpwardRounding guard;
         Interval w0{-((-p.c[0]) + p.rad), p.c[0] + p.rad},
             w1{-((-p.c[1]) + p.rad), p.c[1] + p.rad}, w2{-((-p.c[2]) + p.rad), p.c[2] + p.rad};
         const Interval t = Interval::point(x), s = iops::sub(Interval::point(1.0), t);
@@ -67,7 +67,6 @@ Interval value_at(const Patch& p, double x) {
         return iops::combine_nonneg(w0, s, w1, t);
     }
     kernel::LineScratch<Interval> w(n + 1);
-    UpwardRounding guard;
     for (std::size_t i = 0; i <= n; ++i)
         w[i] = {-((-p.c[i]) + p.rad), p.c[i] + p.rad};
     const Interval t = Interval::point(x), s = iops::sub(Interval::point(1.0), t);
@@ -77,14 +76,19 @@ Interval value_at(const Patch& p, double x) {
     return w[0];
 }
 
-// Sign of the original patch at the unit parameter x, or 0 if undecided.
-int value_sign(const Patch& p, double x) {
-    const Interval v = value_at(p, x);
+// Sign of the original patch at the unit parameter x, or 0 if undecided; under a guard of the
+// caller's, or (value_sign) its own.
+int value_sign_upward(const Patch& p, double x) {
+    const Interval v = value_at_upward(p, x);
     if (v.lo > 0)
         return 1;
     if (v.hi < 0)
         return -1;
     return 0;
+}
+int value_sign(const Patch& p, double x) {
+    UpwardRounding guard;
+    return value_sign_upward(p, x);
 }
 
 // Refines an isolating interval [a, b] of p (signs sa at a, -sa at b, both certain) whose
@@ -117,13 +121,13 @@ RootInterval refine(const Patch& p, const Patch& q, double a, double b, int sa,
         if (newton) {
             // Two rounding-mode switches per step, not four (each costs about 35 ns, more
             // than the step's arithmetic): the value at m with the Newton step, then both end
-            // signs, each under one guard (value_at's own guard is then a no-op); what is
-            // computed in round-to-nearest stays outside them, so the results are the same.
+            // signs, each under one guard (read by value_at_upward, value_sign_upward); what
+            // is computed in round-to-nearest stays outside them, so the results are the same.
             const double m = 0.5 * a + 0.5 * b;
             Interval N;
             {
                 UpwardRounding guard;
-                const Interval F = value_at(p, m);
+                const Interval F = value_at_upward(p, m);
                 N = iops::sub(Interval::point(m), idiv(F, D));
             }
             na = std::max(a, N.lo);
@@ -132,7 +136,7 @@ RootInterval refine(const Patch& p, const Patch& q, double a, double b, int sa,
             bool keep = na < nb && !(nb - na > 0.5 * (b - a));
             if (keep) {
                 UpwardRounding guard;
-                keep = value_sign(p, na) == sa && value_sign(p, nb) == -sa;
+                keep = value_sign_upward(p, na) == sa && value_sign_upward(p, nb) == -sa;
             }
             if (!keep)
                 na = a, nb = b;
