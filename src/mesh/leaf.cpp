@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <new>
 
 namespace algvor {
 
@@ -32,7 +33,7 @@ Interval neg_quotient(Interval n, Interval d) {
 
 // A k x k table of one leaf's fields, t[i][j]: inline for up to four fields (the usual leaf;
 // a table of vectors was about a third of the allocations of the whole diagram), on the heap
-// beyond.
+// beyond. Only the k x k entries are made (most leaves have two or three fields).
 template <class T> class Table {
   public:
     Table(std::size_t k, const T& init) : k_(k) {
@@ -40,18 +41,29 @@ template <class T> class Table {
             big_.assign(k * k, init);
         } else {
             for (std::size_t i = 0; i < k * k; ++i)
-                small_[i] = init;
+                new (inline_at(i)) T(init);
         }
     }
-    T* operator[](std::size_t i) { return (k_ * k_ > small ? big_.data() : small_) + i * k_; }
+    ~Table() {
+        if (k_ * k_ <= small)
+            for (std::size_t i = 0; i < k_ * k_; ++i)
+                inline_at(i)->~T();
+    }
+    Table(const Table&) = delete;
+    Table& operator=(const Table&) = delete;
+    T* operator[](std::size_t i) { return (k_ * k_ > small ? big_.data() : inline_at(0)) + i * k_; }
     const T* operator[](std::size_t i) const {
-        return (k_ * k_ > small ? big_.data() : small_) + i * k_;
+        return (k_ * k_ > small ? big_.data() : inline_at(0)) + i * k_;
     }
 
   private:
     static constexpr std::size_t small = 16;
+    T* inline_at(std::size_t i) { return std::launder(reinterpret_cast<T*>(raw_)) + i; }
+    const T* inline_at(std::size_t i) const {
+        return std::launder(reinterpret_cast<const T*>(raw_)) + i;
+    }
     std::size_t k_;
-    T small_[small];
+    alignas(T) unsigned char raw_[small * sizeof(T)];
     std::vector<T> big_;
 };
 
