@@ -100,6 +100,16 @@ Diagram compute_in_order(const Scene& scene, const std::vector<const Site*>& sit
     // 1 -> 0, 4 more leaves). Inseparable places (a true degenerate vertex, vertices 1e-9
     // apart) cost 8 more levels of depth each, a few leaves.
     so.min_box = d.eps / 4096;
+    // A box of four or more curved fields that would be a fallback leaf at min_box is tried
+    // on down to eps/2^20 (1e-9 at eps 1e-3), and kept split where that separates them: two
+    // true vertices 2.6e-7 apart (a Voronoi edge that short) shared one and were reported as
+    // one vertex of four sites. Their number grows as n^2 (the chance of an edge shorter
+    // than d is about n d^2 per site): random anisotropic n = 10^5 seed 1 had 2, 10^6 had
+    // 136. Not for all vertex boxes: at this limit they broke vertices that min_box proves
+    // (a field tangent to another at the vertex, whose difference at 1e-9 falls below the
+    // rounding: corner_vertex_test), and boxes of two fields at it took random mixed
+    // n = 1000 three times as long.
+    so.vertex_min_box = d.eps / 1048576;
     // Two-field leaves at eps whose fallback star would pinch are split on in the
     // subdivision (a rerun of all of it cost random anisotropic n = 10^4 twice the time).
     so.split_pinching_stars = !opt.paper;

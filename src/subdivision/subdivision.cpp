@@ -144,15 +144,19 @@ void drop_unread_derivatives(LeafMesh& mesh, double tol) {
 
 } // namespace
 
-SubdivisionResult subdivide(const FieldSet& fs, const Box& domain, const SubdivisionOptions& opt) {
+namespace {
+// The subdivision of `domain` with the fields `roots` (the participants, or a trial box's
+// fields) active on it.
+SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
+                                 const SubdivisionOptions& opt, const std::vector<int>& roots) {
     SubdivisionResult res;
     std::vector<Patch> pool;
     std::vector<int> ids;
-    const std::size_t n = fs.participants.size();
+    const std::size_t n = roots.size();
     pool.resize(n);
     ids.resize(n);
     for (std::size_t k = 0; k < n; ++k) {
-        ids[k] = fs.participants[k];
+        ids[k] = roots[k];
         pool[k] = fs.fields[std::size_t(ids[k])]->on_box(domain);
     }
     // Per field: whether a child's patch is split from its parent's (polynomial patches,
@@ -549,6 +553,29 @@ SubdivisionResult subdivide(const FieldSet& fs, const Box& domain, const Subdivi
                              two_field_star_hides_cell(pool[it.first], pool[it.first + 1])))) {
                     pinched = true; // split on, as if forced (below: `deep`); or an island
                                     // cell may hide in the box (two_field_star_hides_cell)
+                } else if (at_eps && !opt.paper && !linear && count >= 4 &&
+                           opt.vertex_min_box > 0 && size > opt.vertex_min_box &&
+                           [&] {
+                               // The trial (vertex_min_box): the box alone, from its fields.
+                               SubdivisionOptions deeper = opt;
+                               deeper.min_box = opt.vertex_min_box;
+                               deeper.vertex_min_box = 0;
+                               SubdivisionResult r = subdivide_from(fs, it.box, deeper, leaf_fields);
+                               res.boxes += r.boxes - 1; // (the box itself is counted)
+                               for (const LeafMesh& l : r.leaves)
+                                   if (l.fields.size() >= 4)
+                                       return false;
+                               for (LeafMesh& l : r.leaves)
+                                   res.leaves.push_back(std::move(l));
+                               res.leaf_count += r.leaf_count;
+                               res.graph_boxes += r.graph_boxes;
+                               res.bisector_boxes += r.bisector_boxes;
+                               res.fallback_leaves += r.fallback_leaves;
+                               res.exact_leaves += r.exact_leaves;
+                               res.max_depth = std::max(res.max_depth, it.depth + r.max_depth);
+                               return true;
+                           }()) {
+                    continue; // its boxes are leaves already
                 } else if (at_eps) {
                     mesh = LeafMesh{};
                     mesh.box = it.box;
@@ -631,6 +658,11 @@ SubdivisionResult subdivide(const FieldSet& fs, const Box& domain, const Subdivi
         stack.push_back(hi);
     }
     return res;
+}
+} // namespace
+
+SubdivisionResult subdivide(const FieldSet& fs, const Box& domain, const SubdivisionOptions& opt) {
+    return subdivide_from(fs, domain, opt, fs.participants);
 }
 
 } // namespace algvor

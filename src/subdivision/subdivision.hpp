@@ -14,7 +14,8 @@
 //   crossings of its sides, two_field_star_pinches in mesh/faces.hpp) or that is in
 //   `force_split` (the meshing found its fallback star pinching a cell where those crossings
 //   were not all certain: compute.cpp) is split on, and the boxes of two fields below it go
-//   down to min_box, as boxes of three do. The
+//   down to min_box, as boxes of three do. A box of four or more curved fields that would
+//   become a fallback leaf at min_box is tried deeper (`vertex_min_box`). The
 //   default mode also drops fields dominated by another (pairwise difference of certain
 //   sign) when at most 4 remain.
 // - The exact rung (when `linear` is given): a stopped box whose fields are of one family of
@@ -70,6 +71,14 @@ struct SubdivisionOptions {
     /// Smallest box side in the default mode: boxes not proved simple are split past eps
     /// down to this (issue: near-degenerate vertices); in paper mode eps is the limit.
     double min_box = 0;
+    /// Default mode: a box of four or more fields not of one linear family that reaches
+    /// min_box and would become a fallback leaf is tried on down to this size (0: never).
+    /// Where that leaves no box of four or more fields (two vertices closer than min_box, a
+    /// Voronoi edge that short, separated), its boxes replace it; otherwise (a true degenerate
+    /// vertex, or fields tangent there, whose difference falls below the rounding as the
+    /// square of the box) the fallback leaf of min_box stays, and the trial's boxes are
+    /// counted in `boxes` only.
+    double vertex_min_box = 0;
     /// The families of linear bisectors; nullptr: no exact rung (doubles and fallbacks only).
     const LinearForms* linear = nullptr;
     /// Boxes that must be exact leaves: a neighbour's exact meshing disagreed with them.
