@@ -150,6 +150,57 @@ bool operator==(const Polynomial& a, const Polynomial& b) {
     return a.nvars_ == b.nvars_ && fmpq_mpoly_equal(a.p_, b.p_, a.ctx());
 }
 
+TermReader::TermReader(const Polynomial& f) : A_(f.get()), zctx_(f.ctx()->zctx) {
+    fmpz_init(n_);
+    const fmpz* d = fmpq_denref(A_->content);
+    const slong v = slong(fmpz_val2(d));
+    k_ = slong(fmpz_bits(d)) == v + 1 ? v : -1;
+}
+
+TermReader::~TermReader() {
+    fmpz_clear(n_);
+}
+
+void TermReader::exponents(slong i, ulong* e) const {
+    fmpz_mpoly_get_term_exp_ui(e, A_->zpoly, i, zctx_);
+}
+
+const fmpz* TermReader::numerator(slong i) {
+    const fmpz* z = A_->zpoly->coeffs + i;
+    if (fmpz_is_one(fmpq_numref(A_->content)))
+        return z;
+    fmpz_mul(n_, fmpq_numref(A_->content), z);
+    return n_;
+}
+
+Rational TermReader::coefficient(slong i) const {
+    Rational r;
+    const fmpz* z = A_->zpoly->coeffs + i;
+    if (k_ < 0) {
+        fmpq_mul_fmpz(r.get(), A_->content, z);
+        return r;
+    }
+    // N / 2^k in lowest terms: the powers of two that N shares with 2^k out (no gcd).
+    fmpz* p = fmpq_numref(r.get());
+    fmpz* q = fmpq_denref(r.get());
+    fmpz_mul(p, fmpq_numref(A_->content), z);
+    const slong v = std::min(slong(fmpz_val2(p)), k_);
+    fmpz_fdiv_q_2exp(p, p, ulong(v));
+    fmpz_one(q);
+    fmpz_mul_2exp(q, q, ulong(k_ - v));
+    return r;
+}
+
+slong TermReader::log2_bits(slong i) {
+    if (k_ >= 0) {
+        // N / 2^k in lowest terms is (N / 2^v) / 2^(k - v), v = min(val2 N, k): of bits
+        // bits(N) - v and k - v + 1, whatever v is.
+        return slong(fmpz_bits(numerator(i))) - k_ - 1;
+    }
+    const Rational c = coefficient(i);
+    return slong(fmpz_bits(fmpq_numref(c.get()))) - slong(fmpz_bits(fmpq_denref(c.get())));
+}
+
 // ---- parsing -------------------------------------------------------------------------------
 
 namespace {

@@ -66,4 +66,36 @@ class Polynomial {
     fmpq_mpoly_t p_;
 };
 
+/// A polynomial's terms read in place, as FLINT stores them: term i's coefficient is the
+/// content cnum / cden (a canonical fraction) times an integer z_i. `numerator` gives
+/// cnum z_i, over cden, without the gcd that its canonical fraction costs
+/// (fmpq_mpoly_get_term_coeff_fmpq, about 1.6K instructions a term). Terms in FLINT's order
+/// (lex, x > y > z, highest first). The polynomial must outlive the reader, unchanged.
+class TermReader {
+  public:
+    explicit TermReader(const Polynomial& f);
+    ~TermReader();
+    TermReader(const TermReader&) = delete;
+    TermReader& operator=(const TermReader&) = delete;
+
+    slong length() const { return A_->zpoly->length; }
+    /// Term i's exponents (nvars of them).
+    void exponents(slong i, ulong* e) const;
+    /// k when cden = 2^k (every coefficient dyadic, as in scenes of doubles), else -1.
+    slong dyadic_exponent() const { return k_; }
+    /// cnum z_i (valid until the next call).
+    const fmpz* numerator(slong i);
+    /// Term i's coefficient, canonical.
+    Rational coefficient(slong i) const;
+    /// bits(p) - bits(q) of term i's coefficient p / q in lowest terms (so log2 |p / q|
+    /// within 1).
+    slong log2_bits(slong i);
+
+  private:
+    const fmpq_mpoly_struct* A_;
+    const fmpz_mpoly_ctx_struct* zctx_;
+    slong k_;
+    fmpz_t n_; ///< numerator's scratch
+};
+
 } // namespace algvor

@@ -134,46 +134,6 @@ bool round_dyadic(const fmpz_t N, slong k, Interval& out) {
     return true;
 }
 
-// The terms of f as FLINT stores them: term i's exponents, and its exact coefficient, f's
-// content cnum / cden times the integer z_i, as the numerator cnum z_i over cden.
-struct Terms {
-    explicit Terms(const Polynomial& f)
-        : A(f.get()), zctx(f.ctx()->zctx), cnum(fmpq_numref(A->content)),
-          cden(fmpq_denref(A->content)) {
-        fmpz_init(N);
-        // A power-of-two denominator (scenes of doubles): k its exponent, else -1.
-        const slong v = slong(fmpz_val2(cden));
-        k = slong(fmpz_bits(cden)) == v + 1 ? v : -1;
-    }
-    ~Terms() {
-        fmpz_clear(N);
-    }
-    Terms(const Terms&) = delete;
-    Terms& operator=(const Terms&) = delete;
-    slong length() const { return A->zpoly->length; }
-    void exponents(slong i, ulong* e) const { fmpz_mpoly_get_term_exp_ui(e, A->zpoly, i, zctx); }
-    const fmpz* numerator(slong i) {
-        const fmpz* z = A->zpoly->coeffs + i;
-        if (fmpz_is_one(cnum))
-            return z;
-        fmpz_mul(N, cnum, z);
-        return N;
-    }
-    // The exact coefficient of term i (canonical).
-    Rational exact(slong i) {
-        Rational r;
-        fmpq_mul_fmpz(r.get(), A->content, A->zpoly->coeffs + i);
-        return r;
-    }
-
-    const fmpq_mpoly_struct* A;
-    const fmpz_mpoly_ctx_struct* zctx;
-    const fmpz* cnum;
-    const fmpz* cden;
-    slong k;
-    fmpz_t N; ///< numerator's scratch
-};
-
 } // namespace
 
 std::string linear_family_key(const Grid<Rational>& q) {
@@ -192,9 +152,9 @@ bool enclose_quadratic_terms(const Polynomial& f, Grid<Interval>& power,
                              Grid<Interval> (&dpower)[2], std::string* key) {
     if (f.nvars() != 2)
         return false;
-    Terms T(f);
+    TermReader T(f);
     const slong n = T.length();
-    if (T.k < 0 || n > 9)
+    if (T.dyadic_exponent() < 0 || n > 9)
         return false;
     std::array<ulong, 2> e[9];
     std::array<int, max_vars> deg{0, 0, 0};
@@ -214,7 +174,7 @@ bool enclose_quadratic_terms(const Polynomial& f, Grid<Interval>& power,
     std::string exact[3][3]; // the fractions of top terms that are not doubles
     for (slong i = 0; i < n; ++i) {
         Interval v;
-        if (!round_dyadic(T.numerator(i), T.k, v))
+        if (!round_dyadic(T.numerator(i), T.dyadic_exponent(), v))
             return false;
         const int a = int(e[i][0]), b = int(e[i][1]);
         power.at(a, b) = v;
@@ -225,7 +185,7 @@ bool enclose_quadratic_terms(const Polynomial& f, Grid<Interval>& power,
         if (b > 0)
             dpower[1].at(a, b - 1) = b == 1 ? v : Interval{2 * v.lo, 2 * v.hi};
         if (key && a + b >= 2 && v.lo != v.hi)
-            exact[a][b] = T.exact(i).str();
+            exact[a][b] = T.coefficient(i).str();
     }
     if (key) {
         key->clear();
@@ -243,23 +203,12 @@ std::array<Rational, 3> exact_affine_coefficients(const Polynomial& f) {
     if (f.nvars() != 2)
         throw std::invalid_argument("exact_affine_coefficients: a polynomial in x, y is needed");
     std::array<Rational, 3> out; // constant, x, y
-    Terms T(f);
+    TermReader T(f);
     for (slong i = T.length() - 1; i >= 0; --i) { // lex order: the low terms come last
         ulong e[2];
         T.exponents(i, e);
-        if (e[0] + e[1] > 1)
-            continue; // (x comes after y^2 in FLINT's lex order)
-        Rational& r = out[e[0] == 1 ? 1 : e[1] == 1 ? 2 : 0];
-        if (T.k < 0) {
-            r = T.exact(i);
-            continue;
-        }
-        // N / 2^k in lowest terms: the powers of two that N has in common with 2^k out.
-        const fmpz* N = T.numerator(i);
-        const slong v = std::min(slong(fmpz_val2(N)), T.k);
-        fmpz_fdiv_q_2exp(fmpq_numref(r.get()), N, ulong(v));
-        fmpz_one(fmpq_denref(r.get()));
-        fmpz_mul_2exp(fmpq_denref(r.get()), fmpq_denref(r.get()), ulong(T.k - v));
+        if (e[0] + e[1] <= 1) // (not a break: x comes after y^2 in lex order)
+            out[e[0] == 1 ? 1 : e[1] == 1 ? 2 : 0] = T.coefficient(i);
     }
     return out;
 }

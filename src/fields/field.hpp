@@ -142,12 +142,12 @@ class PolynomialField final : public Field {
   private:
     void init(std::string* family_key);
     void init(const Grid<Rational>& q, std::string* family_key);
-    Polynomial own_{2};     ///< the polynomial, when the field owns it
-    const Polynomial* f_;   ///< &own_, or the borrowed one
+    Polynomial own_{2};   ///< the polynomial, when the field owns it
+    const Polynomial* f_; ///< &own_, or the borrowed one
     /// f_ = (x - a)^lp_ + (y - b)^lp_ with a in lp_a_, b in lp_b_; 0 when it is not.
     int lp_ = 0;
     Interval lp_a_, lp_b_;
-    Grid<Interval> power_;  ///< enclosures of the monomial coefficients of f_
+    Grid<Interval> power_;     ///< enclosures of the monomial coefficients of f_
     Grid<Interval> dpower_[2]; ///< of its partial derivatives
 };
 

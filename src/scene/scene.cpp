@@ -237,29 +237,128 @@ Number read_number(const Tree& t, const Node& v) {
 // ---- fields --------------------------------------------------------------------------------
 
 /// Writes a dx^2 + 2 b dx dy + c dy^2 - w, dx = x - px, dy = y - py, into polynomials
-/// directly: the six rational coefficients are put over their common denominator and pushed
-/// as the integer terms of the fmpq_mpoly (content * primitive integer polynomial, FLINT's
-/// documented representation), which fmpq_mpoly_reduce then makes canonical.
+/// directly: the six coefficients are put over a common denominator (2^E when every input
+/// is dyadic, their lcm otherwise) and pushed as the integer terms of the fmpq_mpoly
+/// (content * primitive integer polynomial, FLINT's documented representation), which
+/// fmpq_mpoly_reduce then makes canonical: one polynomial, one representation, either way.
 class QuadraticWriter {
   public:
     QuadraticWriter() {
         for (auto& c : c_)
             fmpq_init(c);
+        for (auto& z : z6_)
+            fmpz_init(z);
         fmpz_init(d_);
-        fmpz_init(z_);
+        fmpz_init(t_);
+        fmpz_init(u_);
     }
     ~QuadraticWriter() {
         for (auto& c : c_)
             fmpq_clear(c);
+        for (auto& z : z6_)
+            fmpz_clear(z);
         fmpz_clear(d_);
-        fmpz_clear(z_);
+        fmpz_clear(t_);
+        fmpz_clear(u_);
     }
     QuadraticWriter(const QuadraticWriter&) = delete;
     QuadraticWriter& operator=(const QuadraticWriter&) = delete;
 
     Polynomial operator()(const Rational& px, const Rational& py, const Rational& a,
                           const Rational& b, const Rational& c, const Rational& w) {
-        // Terms in the order of the lex monomial order with x > y, descending:
+        Polynomial f(2);
+        if (!dyadic(f, px, py, a, b, c, w))
+            rational(f, px, py, a, b, c, w);
+        return f;
+    }
+
+  private:
+    // Terms in the order of the lex monomial order with x > y, descending.
+    static constexpr ulong exps[6][2] = {{2, 0}, {1, 1}, {1, 0}, {0, 2}, {0, 1}, {0, 0}};
+
+    /// s where den(r) = 2^s, else -1.
+    static slong dyadic_exponent(const Rational& r) {
+        const fmpz* d = fmpq_denref(r.get());
+        const slong v = slong(fmpz_val2(d));
+        return slong(fmpz_bits(d)) == v + 1 ? v : -1;
+    }
+
+    // z = u v 2^shift (v null: u 2^shift), or z += that (`add`, by t_). The shift first:
+    // z and t_ then stay large (multi-limb), so their storage is reused from site to site.
+    void shifted(fmpz_t z, const fmpz* u, const fmpz* v, slong shift, bool add) {
+        fmpz* r = add ? t_ : z;
+        fmpz_mul_2exp(r, u, ulong(shift));
+        if (v)
+            fmpz_mul(r, r, v);
+        if (add)
+            fmpz_add(z, z, t_);
+    }
+
+    // The inputs all dyadic, N 2^-s (scenes of doubles; false otherwise): the coefficients
+    // times 2^E, E the largest of their denominators' exponents, are integers of the
+    // inputs' numerators, summed after shifts, without the gcds of fractions (the rational
+    // route below cost about 11K instructions a point site, this one 5K).
+    bool dyadic(Polynomial& f, const Rational& px, const Rational& py, const Rational& a,
+                const Rational& b, const Rational& c, const Rational& w) {
+        const slong spx = dyadic_exponent(px), spy = dyadic_exponent(py), sa = dyadic_exponent(a),
+                    sb = dyadic_exponent(b), sc = dyadic_exponent(c), sw = dyadic_exponent(w);
+        if (std::min({spx, spy, sa, sb, sc, sw}) < 0)
+            return false;
+        const fmpz *Px = fmpq_numref(px.get()), *Py = fmpq_numref(py.get()),
+                   *A = fmpq_numref(a.get()), *B = fmpq_numref(b.get()), *C = fmpq_numref(c.get()),
+                   *W = fmpq_numref(w.get());
+        const bool b0 = fmpz_is_zero(B);
+        // Every term's exponent is at most one of these (all s >= 0).
+        const slong E = std::max({sa + 2 * spx, sb + spx + spy, sc + 2 * spy, sw});
+        shifted(z6_[0], A, nullptr, E - sa, false);
+        if (b0)
+            fmpz_zero(z6_[1]);
+        else
+            shifted(z6_[1], B, nullptr, E - sb + 1, false);
+        // x: -2 (a px + b py); y: -2 (c py + b px)
+        shifted(z6_[2], A, Px, E - sa - spx + 1, false);
+        shifted(z6_[3], C, nullptr, E - sc, false);
+        shifted(z6_[4], C, Py, E - sc - spy + 1, false);
+        if (!b0) {
+            shifted(z6_[2], B, Py, E - sb - spy + 1, true);
+            shifted(z6_[4], B, Px, E - sb - spx + 1, true);
+        }
+        fmpz_neg(z6_[2], z6_[2]);
+        fmpz_neg(z6_[4], z6_[4]);
+        // 1: a px^2 + 2 b px py + c py^2 - w
+        fmpz_mul(u_, A, Px);
+        shifted(z6_[5], u_, Px, E - sa - 2 * spx, false);
+        fmpz_mul(u_, C, Py);
+        shifted(z6_[5], u_, Py, E - sc - 2 * spy, true);
+        if (!b0) {
+            fmpz_mul(u_, B, Px);
+            shifted(z6_[5], u_, Py, E - sb - spx - spy + 1, true);
+        }
+        if (!fmpz_is_zero(W)) {
+            fmpz_neg(u_, W);
+            shifted(z6_[5], u_, nullptr, E - sw, true);
+        }
+        fmpz_one(d_);
+        fmpz_mul_2exp(d_, d_, ulong(E));
+        set_terms(f, z6_, d_);
+        return true;
+    }
+
+    // f = (the integer coefficients z in the order of exps) / d, made canonical.
+    static void set_terms(Polynomial& f, const fmpz_t* z, const fmpz_t d) {
+        fmpq_mpoly_struct* A = f.get();
+        const fmpz_mpoly_ctx_struct* zctx = f.ctx()->zctx;
+        fmpz_mpoly_fit_length(A->zpoly, 6, zctx);
+        for (std::size_t i = 0; i < 6; ++i)
+            if (!fmpz_is_zero(z[i]))
+                fmpz_mpoly_push_term_fmpz_ui(A->zpoly, z[i], exps[i], zctx);
+        fmpz_one(fmpq_numref(A->content));
+        fmpz_set(fmpq_denref(A->content), d);
+        fmpq_mpoly_reduce(A, f.ctx());
+    }
+
+    void rational(Polynomial& f, const Rational& px, const Rational& py, const Rational& a,
+                  const Rational& b, const Rational& c, const Rational& w) {
         // x^2, x y, x, y^2, y, 1. (Products by 0 and 1, the point-like cases, are skipped.)
         const bool b0 = b.sign() == 0;
         fmpq_set(c_[0], a.get());
@@ -285,29 +384,20 @@ class QuadraticWriter {
         if (w.sign() != 0)
             fmpq_sub(c_[5], c_[5], w.get());
 
-        static const ulong exps[6][2] = {{2, 0}, {1, 1}, {1, 0}, {0, 2}, {0, 1}, {0, 0}};
-        Polynomial f(2);
-        fmpq_mpoly_struct* A = f.get();
-        const fmpz_mpoly_ctx_struct* zctx = f.ctx()->zctx;
-        fmpz_mpoly_fit_length(A->zpoly, 6, zctx);
         fmpz_one(d_);
         for (const auto& ci : c_)
             if (!fmpq_is_zero(ci))
                 fmpz_lcm(d_, d_, fmpq_denref(ci));
         for (std::size_t i = 0; i < 6; ++i) {
-            if (fmpq_is_zero(c_[i]))
-                continue;
-            fmpz_divexact(z_, d_, fmpq_denref(c_[i]));
-            fmpz_mul(z_, z_, fmpq_numref(c_[i]));
-            fmpz_mpoly_push_term_fmpz_ui(A->zpoly, z_, exps[i], zctx);
+            fmpz_zero(z6_[i]);
+            if (!fmpq_is_zero(c_[i])) {
+                fmpz_divexact(z6_[i], d_, fmpq_denref(c_[i]));
+                fmpz_mul(z6_[i], z6_[i], fmpq_numref(c_[i]));
+            }
         }
-        fmpz_one(fmpq_numref(A->content));
-        fmpz_set(fmpq_denref(A->content), d_);
-        fmpq_mpoly_reduce(A, f.ctx());
-        return f;
+        set_terms(f, z6_, d_);
     }
 
-  private:
     static void times(fmpq* r, const Rational& u, const Rational& v) {
         if (fmpq_is_one(u.get()))
             fmpq_set(r, v.get());
@@ -316,7 +406,8 @@ class QuadraticWriter {
     }
 
     fmpq_t c_[6];
-    fmpz_t d_, z_;
+    fmpz_t z6_[6]; ///< the integer coefficients, in the order of exps
+    fmpz_t d_, t_, u_;
 };
 
 /// A hash of the exact polynomial. FLINT's fmpq_mpoly is canonical (content times a
@@ -798,11 +889,6 @@ void find_duplicates(Scene& scene) {
     std::sort(scene.duplicates.begin(), scene.duplicates.end());
 }
 
-/// log2 |q| within 1, for q != 0 (from the bit lengths: no overflow).
-double log2_abs(const fmpq_t q) {
-    return double(fmpz_bits(fmpq_numref(q))) - double(fmpz_bits(fmpq_denref(q)));
-}
-
 /// The double computations on a field (Bernstein patches, interval bounds) must neither
 /// overflow nor lose its variation on the domain to underflow. Past these, four points gave
 /// an internal error on [-5e153, 5e153]^2 and wrong cells on [-1e-160, 1e-160]^2 (verify 612
@@ -823,18 +909,16 @@ void check_field_range(const Polynomial& f, const std::array<double, 4>& dom,
     const slong n = fmpq_mpoly_length(f.get(), f.ctx());
     if (n == 0)
         return;
-    fmpq_t c;
-    fmpq_init(c);
+    TermReader terms(f); // no canonical fraction per term: a point site 9.7K -> 1.2K instr.
     double hi = -HUGE_VAL, top = -HUGE_VAL;
     long top_degree = -1;
     for (slong i = 0; i < n; ++i) {
         ulong e[3] = {0, 0, 0};
-        fmpq_mpoly_get_term_coeff_fmpq(c, f.get(), i, f.ctx());
-        fmpq_mpoly_get_term_exp_ui(e, f.get(), i, f.ctx());
+        terms.exponents(i, e);
         long d = 0;
         for (int v = 0; v < nvars; ++v)
             d += long(e[v]);
-        const double l = log2_abs(c);
+        const double l = double(terms.log2_bits(i)); // log2 |c| within 1
         hi = std::max(hi, l + double(d) * log2_big);
         if (d > top_degree) {
             top_degree = d;
@@ -843,7 +927,6 @@ void check_field_range(const Polynomial& f, const std::array<double, 4>& dom,
         if (d == top_degree)
             top = std::max(top, l + double(d) * log2_longer);
     }
-    fmpq_clear(c);
     hi += std::log2(double(n));
     char buf[200];
     if (hi > max_log2_field) {

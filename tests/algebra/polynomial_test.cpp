@@ -1,6 +1,7 @@
 // Exact polynomials (algebra/poly/polynomial.hpp): the checked parser (accepts the scene
 // format exactly, rejects malformed text with a PolynomialError naming a column), str()
-// round trips, evaluation, dense extraction and arithmetic against independent exact sums.
+// round trips, evaluation, dense extraction and arithmetic against independent exact sums;
+// TermReader against FLINT's own canonical coefficients.
 #include "oracle.hpp"
 
 #include "algebra/poly/polynomial.hpp"
@@ -8,6 +9,7 @@
 #include <catch2/catch.hpp>
 
 #include <stdexcept>
+#include <string>
 #include <utility>
 
 using namespace algvor;
@@ -293,4 +295,45 @@ TEST_CASE("polynomial contracts are checked", "[polynomial][contract]") {
     CHECK(Polynomial(2).is_zero());
     CHECK(Polynomial(2).degree(0) == 0);
     CHECK(Polynomial(2).dense().c.size() == 1);
+}
+
+TEST_CASE("TermReader reads each term's coefficient as FLINT's canonical one",
+          "[polynomial][terms]") {
+    // Dyadic contents (the power-of-two route, shared powers of two of every size) and
+    // others, in 2 and 3 variables.
+    const char* texts[] = {
+        "x^2 + y^2 - 2*x + 1",      "3/4*x^2 - 5/8*x*y + 7/1024",
+        "6*x - 10*y + 4",           "1/3*x^2 + 2/9*y + 5",
+        "x^3*y - 1/4096*y^2 + 3/2", "0",
+        "-12/7*x*y*z + z^2 - 1",    "2^40*2^30*x + 3/2^45*(1/2)^45*y - ((1/2)^40)^5"};
+    for (const char* t : texts) {
+        for (int nvars : {2, 3}) {
+            if (nvars == 2 && std::string(t).find('z') != std::string::npos)
+                continue;
+            const Polynomial f = P(t, nvars);
+            INFO(t << " in " << nvars << " variables");
+            TermReader r(f);
+            const fmpq_mpoly_struct* A = f.get();
+            REQUIRE(r.length() == fmpq_mpoly_length(A, f.ctx()));
+            const bool dyadic =
+                fmpz_val2(fmpq_denref(A->content)) + 1 == fmpz_bits(fmpq_denref(A->content));
+            CHECK((r.dyadic_exponent() >= 0) == dyadic);
+            for (slong i = 0; i < r.length(); ++i) {
+                Rational c;
+                fmpq_mpoly_get_term_coeff_fmpq(c.get(), A, i, f.ctx());
+                CHECK(r.coefficient(i) == c);
+                CHECK(fmpq_is_canonical(r.coefficient(i).get()));
+                CHECK(r.log2_bits(i) == slong(fmpz_bits(fmpq_numref(c.get()))) -
+                                            slong(fmpz_bits(fmpq_denref(c.get()))));
+                Rational n; // numerator / cden is the coefficient
+                fmpq_set_fmpz_frac(n.get(), r.numerator(i), fmpq_denref(A->content));
+                CHECK(n == c);
+                ulong e[3], g[3];
+                r.exponents(i, e);
+                fmpq_mpoly_get_term_exp_ui(g, A, i, f.ctx());
+                for (int v = 0; v < nvars; ++v)
+                    CHECK(e[v] == g[v]);
+            }
+        }
+    }
 }

@@ -129,13 +129,13 @@ TEST_CASE("linear families: one numbering for make_fields and linear_forms, by e
     const Rational one(1), near = Rational(1) + Rational(1, 1ul << 60), third(1, 3);
     const Polynomial x = Polynomial::variable(2, 0), y = Polynomial::variable(2, 1);
     const Polynomial fs_[] = {
-        monomial(one, 2, 0) + monomial(one, 0, 2) + x,                       // 0: family A
+        monomial(one, 2, 0) + monomial(one, 0, 2) + x,                      // 0: family A
         monomial(one, 2, 0) + monomial(one, 0, 2) + Polynomial(2, third),   // A (dense route)
-        monomial(near, 2, 0) + monomial(one, 0, 2),                          // B
+        monomial(near, 2, 0) + monomial(one, 0, 2),                         // B
         monomial(near, 2, 0) + monomial(one, 0, 2) + monomial(third, 1, 0), // B (dense route)
-        monomial(one, 2, 0) + monomial(near, 0, 2) + y,                      // C
-        monomial(one, 3, 0) + monomial(one, 0, 2),                           // D (cubic)
-        monomial(one, 2, 0) + monomial(one, 0, 2) - y,                       // A
+        monomial(one, 2, 0) + monomial(near, 0, 2) + y,                     // C
+        monomial(one, 3, 0) + monomial(one, 0, 2),                          // D (cubic)
+        monomial(one, 2, 0) + monomial(one, 0, 2) - y,                      // A
     };
     Scene scene;
     scene.domain = {-2, 2, -2, 2};

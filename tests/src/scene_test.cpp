@@ -549,6 +549,19 @@ TEST_CASE("scene: built fields equal FORMATS.md's formulas", "[scene][fields]") 
                 a * dx * dx + b * dx * dy + b * dy * dx + c * dy * dy - Polynomial(2, w));
             CHECK(only_site(R"({"type": "lp", "exponent": 8, "p": )" + p + "}").field ==
                   dx.pow(8) + dy.pow(8));
+            // Every number a double (dyadic): the integer route of the writer, for each type.
+            const Rational wd = Rational::from_double(0.3), vd = Rational::from_double(0.7);
+            const Polynomial bd(2, Rational::from_double(-0.1));
+            CHECK(only_site(R"({"type": "power", "w": 0.3, "p": )" + p + "}").field ==
+                  dx * dx + dy * dy - Polynomial(2, wd * wd));
+            CHECK(only_site(R"({"type": "moebius", "v": 0.7, "w": 0.3, "p": )" + p + "}").field ==
+                  Polynomial(2, vd) * (dx * dx + dy * dy) - Polynomial(2, wd));
+            CHECK(
+                only_site(
+                    R"({"type": "anisotropic", "M": [[0.75, -0.1], [-0.1, 2.5]], "w": 0.3, "p": )" +
+                    p + "}")
+                    .field ==
+                a * dx * dx + bd * dx * dy + bd * dy * dx + c * dy * dy - Polynomial(2, wd));
         }
 }
 
