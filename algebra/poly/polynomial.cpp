@@ -183,9 +183,13 @@ Rational TermReader::coefficient(slong i) const {
     // N / 2^k in lowest terms: the powers of two that N shares with 2^k out (no gcd).
     fmpz* p = fmpq_numref(r.get());
     fmpz* q = fmpq_denref(r.get());
-    fmpz_mul(p, fmpq_numref(A_->content), z);
-    const slong v = std::min(slong(fmpz_val2(p)), k_);
-    fmpz_fdiv_q_2exp(p, p, ulong(v));
+    const fmpz* n = z;
+    if (!fmpz_is_one(fmpq_numref(A_->content))) {
+        fmpz_mul(p, fmpq_numref(A_->content), z);
+        n = p;
+    }
+    const slong v = std::min(slong(fmpz_val2(n)), k_);
+    fmpz_fdiv_q_2exp(p, n, ulong(v));
     fmpz_one(q);
     fmpz_mul_2exp(q, q, ulong(k_ - v));
     return r;

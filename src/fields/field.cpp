@@ -81,25 +81,21 @@ void set_from_intervals(Patch& out, const Interval* v) {
 // its canonical fraction (`exact`, called only then). Equal coefficients give equal text.
 template <class Exact>
 void append_key_term(std::string& key, int i, int j, const Interval& iv, Exact exact) {
-    key += char('0' + i / 10);
-    key += char('0' + i % 10);
-    key += ',';
-    key += char('0' + j / 10);
-    key += char('0' + j % 10);
-    key += ':';
+    char t[24] = {char('0' + i / 10), char('0' + i % 10), ',', char('0' + j / 10),
+                  char('0' + j % 10), ':'};
     if (iv.lo == iv.hi && std::isfinite(iv.lo)) {
         std::uint64_t bits;
         std::memcpy(&bits, &iv.lo, sizeof bits);
-        char hex[17];
-        for (int k = 15; k >= 0; --k, bits >>= 4)
-            hex[k] = "0123456789abcdef"[bits & 15];
-        hex[16] = 0;
-        key += 'd';
-        key += hex;
-    } else {
-        key += 'q';
-        key += exact();
+        t[6] = 'd';
+        for (int k = 22; k >= 7; --k, bits >>= 4)
+            t[k] = "0123456789abcdef"[bits & 15];
+        t[23] = ';';
+        key.append(t, 24); // (one append: this runs once a term for every site)
+        return;
     }
+    t[6] = 'q';
+    key.append(t, 7);
+    key += exact();
     key += ';';
 }
 
@@ -450,7 +446,10 @@ FieldSet build_fields(const std::vector<const Site*>& sites,
         else
             f = std::make_unique<PolynomialField>(Polynomial(s->field), key);
         AffinePart ap = f->affine();
-        ap.family = families.emplace(key, int(families.size())).first->second;
+        auto family = families.find(key); // (emplace would build a node every time)
+        if (family == families.end())
+            family = families.emplace(key, int(families.size())).first;
+        ap.family = family->second;
         f->set_affine(ap);
         out.fields.push_back(std::move(f));
     }
