@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include <flint/fmpq_mpoly.h>
+#include <gmp.h>
 
 #include <algorithm>
 #include <charconv>
@@ -411,28 +412,38 @@ class QuadraticWriter {
 };
 
 /// A hash of the exact polynomial. FLINT's fmpq_mpoly is canonical (content times a
-/// primitive integer polynomial with positive leading coefficient, terms sorted), so equal
-/// polynomials hash equally. Integers enter through their residues mod 2^61 - 1.
+/// primitive integer polynomial with positive leading coefficient, terms sorted), and so is
+/// each fmpz (an mpz only for values beyond a word, its limbs normalised), so equal
+/// polynomials hash equally. Integers enter by their words: the value, or the mpz's signed
+/// size and limbs (their residues mod 2^61 - 1 cost 1.2K instructions a point site).
 std::uint64_t field_hash(const Polynomial& f) {
-    constexpr ulong prime = (ulong(1) << 61) - 1;
     auto mix = [](std::uint64_t h, std::uint64_t v) {
         h ^= v + 0x9e3779b97f4a7c15ULL + (h << 6) + (h >> 2);
         h *= 0xff51afd7ed558ccdULL;
         return h ^ (h >> 33);
     };
+    auto mix_fmpz = [&](std::uint64_t h, const fmpz* z) {
+        if (!COEFF_IS_MPZ(*z))
+            return mix(h, std::uint64_t(*z));
+        const mpz_srcptr m = COEFF_TO_PTR(*z);
+        h = mix(h, std::uint64_t(m->_mp_size));
+        for (std::size_t i = 0; i < mpz_size(m); ++i)
+            h = mix(h, std::uint64_t(mpz_getlimbn(m, mp_size_t(i))));
+        return h;
+    };
     const fmpq_mpoly_struct* A = f.get();
     const fmpz_mpoly_ctx_struct* zctx = f.ctx()->zctx;
     const slong terms = A->zpoly->length;
     std::uint64_t h = mix(0, std::uint64_t(terms));
-    h = mix(h, fmpz_fdiv_ui(fmpq_numref(A->content), prime));
-    h = mix(h, fmpz_fdiv_ui(fmpq_denref(A->content), prime));
+    h = mix_fmpz(h, fmpq_numref(A->content));
+    h = mix_fmpz(h, fmpq_denref(A->content));
     ulong exps[max_vars] = {0, 0, 0};
     h = mix(h, std::uint64_t(f.nvars()));
     for (slong k = 0; k < terms; ++k) {
         fmpz_mpoly_get_term_exp_ui(exps, A->zpoly, k, zctx);
         for (int v = 0; v < f.nvars(); ++v)
             h = mix(h, exps[v]);
-        h = mix(h, fmpz_fdiv_ui(A->zpoly->coeffs + k, prime));
+        h = mix_fmpz(h, A->zpoly->coeffs + k);
     }
     return h;
 }
