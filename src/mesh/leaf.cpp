@@ -740,7 +740,7 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields,
             out.has_vertex = true;
             out.vertex = {0.5 * (kr.x_lo + kr.x_hi), 0.5 * (kr.y_lo + kr.y_hi)};
             // On each bisector the vertex splits the one arc whose graph-axis range holds it.
-            std::vector<LeafArc> arcs;
+            SmallVector<LeafArc, 8> arcs;
             for (const LeafArc& a : out.arcs) {
                 const LeafPair& lp = out.pairs[std::size_t(a.pair)];
                 const double vlo = lp.axis == 0 ? kr.x_lo : kr.y_lo,
@@ -771,7 +771,7 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields,
                 if (halves != 2)
                     return false;
             }
-            out.arcs = std::move(arcs);
+            out.arcs.assign(arcs.begin(), arcs.end());
         }
     }
     return true;
