@@ -339,9 +339,42 @@ class QuadraticWriter {
             fmpz_neg(u_, W);
             shifted(z6_[5], u_, nullptr, E - sw, true);
         }
-        fmpz_one(d_);
-        fmpz_mul_2exp(d_, d_, ulong(E));
-        set_terms(f, z6_, d_);
+        // Canonical: when one coefficient is +-2^m (x^2's of point and power sites), the gcd
+        // of all is 2^g, g their least 2-valuation: the primitive part with a positive
+        // leading term and the content are had by shifts (else by fmpq_mpoly_reduce's gcds).
+        slong g = -1;
+        bool power_of_two = false;
+        int lead = 0; // the sign of the leading term (the first in exps' order)
+        for (const auto& z : z6_)
+            if (!fmpz_is_zero(z)) {
+                const slong v = slong(fmpz_val2(z));
+                g = g < 0 ? v : std::min(g, v);
+                power_of_two = power_of_two || slong(fmpz_bits(z)) == v + 1;
+                lead = lead != 0 ? lead : fmpz_sgn(z);
+            }
+        if (!power_of_two) {
+            fmpz_one(d_);
+            fmpz_mul_2exp(d_, d_, ulong(E));
+            set_terms(f, z6_, d_);
+            return true;
+        }
+        fmpq_mpoly_struct* P = f.get();
+        const fmpz_mpoly_ctx_struct* zctx = f.ctx()->zctx;
+        fmpz_mpoly_fit_length(P->zpoly, 6, zctx);
+        for (std::size_t i = 0; i < 6; ++i)
+            if (!fmpz_is_zero(z6_[i])) {
+                fmpz_fdiv_q_2exp(z6_[i], z6_[i], ulong(g)); // exact
+                if (lead < 0)
+                    fmpz_neg(z6_[i], z6_[i]);
+                fmpz_mpoly_push_term_fmpz_ui(P->zpoly, z6_[i], exps[i], zctx);
+            }
+        // content lead 2^(g - E), in lowest terms
+        fmpz_set_si(fmpq_numref(P->content), lead);
+        fmpz_mul_2exp(fmpq_numref(P->content), fmpq_numref(P->content),
+                      ulong(std::max(g - E, slong(0))));
+        fmpz_one(fmpq_denref(P->content));
+        fmpz_mul_2exp(fmpq_denref(P->content), fmpq_denref(P->content),
+                      ulong(std::max(E - g, slong(0))));
         return true;
     }
 

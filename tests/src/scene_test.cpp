@@ -549,7 +549,14 @@ TEST_CASE("scene: built fields equal FORMATS.md's formulas", "[scene][fields]") 
                 a * dx * dx + b * dx * dy + b * dy * dx + c * dy * dy - Polynomial(2, w));
             CHECK(only_site(R"({"type": "lp", "exponent": 8, "p": )" + p + "}").field ==
                   dx.pow(8) + dy.pow(8));
-            // Every number a double (dyadic): the integer route of the writer, for each type.
+            // Every number a double (dyadic): the integer route of the writer, for each type,
+            // its result in FLINT's canonical form (equality and hashing assume it).
+            for (const char* site :
+                 {R"({"type": "point", "p": )", R"({"type": "power", "w": 0.3, "p": )",
+                  R"({"type": "moebius", "v": 0.7, "w": 0.3, "p": )"}) {
+                const Polynomial f = only_site(site + p + "}").field;
+                CHECK(fmpq_mpoly_is_canonical(f.get(), f.ctx()));
+            }
             const Rational wd = Rational::from_double(0.3), vd = Rational::from_double(0.7);
             const Polynomial bd(2, Rational::from_double(-0.1));
             CHECK(only_site(R"({"type": "power", "w": 0.3, "p": )" + p + "}").field ==
