@@ -148,6 +148,36 @@ namespace {
 // The subdivision of `domain` with the fields `roots` (the participants, or a trial box's
 // fields) active on it.
 SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
+                                 const SubdivisionOptions& opt, const std::vector<int>& roots);
+
+// The trial of vertex_min_box (subdivision.hpp) on `box` at `depth`, with its fields: its
+// leaves and statistics go into `res` when no leaf of four or more fields is left (true);
+// otherwise only its boxes are counted (false). (A function of its own, not a lambda in the
+// loop: capturing the loop's state by reference slowed the loop of random circle n = 1000
+// from 0.98 to 1.48 s user, where no trial ran.)
+bool separated_deeper(const FieldSet& fs, const Box& box, int depth,
+                      const SubdivisionOptions& opt, const std::vector<int>& fields,
+                      SubdivisionResult& res) {
+    SubdivisionOptions deeper = opt;
+    deeper.min_box = opt.vertex_min_box;
+    deeper.vertex_min_box = 0;
+    SubdivisionResult r = subdivide_from(fs, box, deeper, fields);
+    res.boxes += r.boxes - 1; // (the box itself is counted)
+    for (const LeafMesh& l : r.leaves)
+        if (l.fields.size() >= 4)
+            return false;
+    for (LeafMesh& l : r.leaves)
+        res.leaves.push_back(std::move(l));
+    res.leaf_count += r.leaf_count;
+    res.graph_boxes += r.graph_boxes;
+    res.bisector_boxes += r.bisector_boxes;
+    res.fallback_leaves += r.fallback_leaves;
+    res.exact_leaves += r.exact_leaves;
+    res.max_depth = std::max(res.max_depth, depth + r.max_depth);
+    return true;
+}
+
+SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
                                  const SubdivisionOptions& opt, const std::vector<int>& roots) {
     SubdivisionResult res;
     std::vector<Patch> pool;
@@ -555,26 +585,7 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
                                     // cell may hide in the box (two_field_star_hides_cell)
                 } else if (at_eps && !opt.paper && !linear && count >= 4 &&
                            opt.vertex_min_box > 0 && size > opt.vertex_min_box &&
-                           [&] {
-                               // The trial (vertex_min_box): the box alone, from its fields.
-                               SubdivisionOptions deeper = opt;
-                               deeper.min_box = opt.vertex_min_box;
-                               deeper.vertex_min_box = 0;
-                               SubdivisionResult r = subdivide_from(fs, it.box, deeper, leaf_fields);
-                               res.boxes += r.boxes - 1; // (the box itself is counted)
-                               for (const LeafMesh& l : r.leaves)
-                                   if (l.fields.size() >= 4)
-                                       return false;
-                               for (LeafMesh& l : r.leaves)
-                                   res.leaves.push_back(std::move(l));
-                               res.leaf_count += r.leaf_count;
-                               res.graph_boxes += r.graph_boxes;
-                               res.bisector_boxes += r.bisector_boxes;
-                               res.fallback_leaves += r.fallback_leaves;
-                               res.exact_leaves += r.exact_leaves;
-                               res.max_depth = std::max(res.max_depth, it.depth + r.max_depth);
-                               return true;
-                           }()) {
+                           separated_deeper(fs, it.box, it.depth, opt, leaf_fields, res)) {
                     continue; // its boxes are leaves already
                 } else if (at_eps) {
                     mesh = LeafMesh{};
