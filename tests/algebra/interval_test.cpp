@@ -115,7 +115,7 @@ TEST_CASE("iadd, isub, imul give the best enclosure of the exact extremes", "[in
             d = isub(a, b);
             m = imul(a, b);
         }
-        REQUIRE(std::fegetround() == FE_TONEAREST);
+        REQUIRE(algvor::double_rounding() == FE_TONEAREST);
         const Rational al = q(a.lo), ah = q(a.hi), bl = q(b.lo), bh = q(b.hi);
         std::string msg = optimal_failure(s, al + bl, ah + bh);
         if (!msg.empty())
@@ -153,7 +153,7 @@ TEST_CASE("imul_si, idiv_si, idiv, ineg, ihull enclose the exact results", "[int
             ng = ineg(a);
             hl = ihull(a, b);
         }
-        REQUIRE(std::fegetround() == FE_TONEAREST);
+        REQUIRE(algvor::double_rounding() == FE_TONEAREST);
         const Rational al = q(a.lo), ah = q(a.hi), bl = q(b.lo), bh = q(b.hi), kq(k);
         std::string msg;
         auto step = [&](const std::string& what, const std::string& m) {
@@ -200,7 +200,7 @@ TEST_CASE("IntervalArith policy: half_sum, combine, set_si, and width_up", "[int
             ar.combine(c, a, s, b, t);
             ar.set_si(k, -(1L << 40) - 1);
         }
-        REQUIRE(std::fegetround() == FE_TONEAREST);
+        REQUIRE(algvor::double_rounding() == FE_TONEAREST);
         const Rational tq = q(t0), sq = Rational(1) - tq;
         std::string msg;
         for (const double x : {a.lo, a.hi})
@@ -232,27 +232,27 @@ TEST_CASE("IntervalArith policy: half_sum, combine, set_si, and width_up", "[int
 
 TEST_CASE("UpwardRounding rounds up inside and restores the previous mode",
           "[interval][rounding]") {
-    REQUIRE(std::fegetround() == FE_TONEAREST);
+    REQUIRE(algvor::double_rounding() == FE_TONEAREST);
     volatile double one = 1.0, three = 3.0;
     const double nearest = one / three;
     {
         UpwardRounding guard;
-        CHECK(std::fegetround() == FE_UPWARD);
+        CHECK(algvor::double_rounding() == FE_UPWARD);
         CHECK(one / three > nearest); // 1/3 rounds down to nearest; up is one ulp above
         {
             UpwardRounding nested;
-            CHECK(std::fegetround() == FE_UPWARD);
+            CHECK(algvor::double_rounding() == FE_UPWARD);
         }
-        CHECK(std::fegetround() == FE_UPWARD);
+        CHECK(algvor::double_rounding() == FE_UPWARD);
     }
-    CHECK(std::fegetround() == FE_TONEAREST);
+    CHECK(algvor::double_rounding() == FE_TONEAREST);
     // Restores whatever was set before, not always round-to-nearest.
     REQUIRE(std::fesetround(FE_DOWNWARD) == 0);
     {
         UpwardRounding guard;
-        CHECK(std::fegetround() == FE_UPWARD);
+        CHECK(algvor::double_rounding() == FE_UPWARD);
     }
-    CHECK(std::fegetround() == FE_DOWNWARD);
+    CHECK(algvor::double_rounding() == FE_DOWNWARD);
     std::fesetround(FE_TONEAREST);
     // And on the way out of an exception.
     try {
@@ -260,7 +260,7 @@ TEST_CASE("UpwardRounding rounds up inside and restores the previous mode",
         throw std::runtime_error("inside the guard");
     } catch (const std::runtime_error&) {
     }
-    CHECK(std::fegetround() == FE_TONEAREST);
+    CHECK(algvor::double_rounding() == FE_TONEAREST);
 }
 
 TEST_CASE("up() bounds the exact value a round-to-nearest result stands for",

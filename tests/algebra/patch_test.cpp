@@ -942,21 +942,21 @@ TEST_CASE("patch operations refuse invalid arguments", "[patch][contract]") {
 
 TEST_CASE("patch operations leave round-to-nearest in place, also when they throw",
           "[patch][rounding]") {
-    REQUIRE(std::fegetround() == FE_TONEAREST);
+    REQUIRE(algvor::double_rounding() == FE_TONEAREST);
     Box box;
     box.nvars = 1;
     box.lo[0] = 1e5;
     box.hi[0] = 1e5 + 1;
     const Patch p = from_power(Polynomial::parse("x^3 - 2*x + 1/3", 1), box);
-    CHECK(std::fegetround() == FE_TONEAREST);
+    CHECK(algvor::double_rounding() == FE_TONEAREST);
     const double x = 1e5 + 0.25, t = 0.75;
     (void)evaluate(p, box, &x);
-    CHECK(std::fegetround() == FE_TONEAREST);
+    CHECK(algvor::double_rounding() == FE_TONEAREST);
     (void)evaluate_unit(p, &t);
-    CHECK(std::fegetround() == FE_TONEAREST);
+    CHECK(algvor::double_rounding() == FE_TONEAREST);
     // 1e300 x^8 over [1e5, 1e5 + 1] overflows the double range in the conversion.
     Grid<double> huge(1, {8, 0, 0});
     huge.c[8] = 1e300;
     CHECK_THROWS_AS(from_power(huge, box), std::overflow_error);
-    CHECK(std::fegetround() == FE_TONEAREST);
+    CHECK(algvor::double_rounding() == FE_TONEAREST);
 }
