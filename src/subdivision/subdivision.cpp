@@ -142,9 +142,7 @@ void drop_unread_derivatives(LeafMesh& mesh, double tol) {
     return sign_of_affine_difference(a, b) == Sign::positive;
 }
 
-} // namespace
 
-namespace {
 // The subdivision of `domain` with the fields `roots` (the participants, or a trial box's
 // fields) active on it.
 SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
@@ -152,9 +150,7 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
 
 // The trial of vertex_min_box (subdivision.hpp) on `box` at `depth`, with its fields: its
 // leaves and statistics go into `res` when no leaf of four or more fields is left (true);
-// otherwise only its boxes are counted (false). (A function of its own, not a lambda in the
-// loop: capturing the loop's state by reference slowed the loop of random circle n = 1000
-// from 0.98 to 1.48 s user, where no trial ran.)
+// otherwise only its boxes are counted (false).
 bool separated_deeper(const FieldSet& fs, const Box& box, int depth,
                       const SubdivisionOptions& opt, const std::vector<int>& fields,
                       SubdivisionResult& res) {
