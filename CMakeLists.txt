@@ -14,6 +14,9 @@ option(ALGVOR_BUILD_TESTS "Build the Catch2 tests" ON)
 option(ALGVOR_BUILD_EXPERIMENTS "Build the experiments and benchmarks" ON)
 option(ALGVOR_SANITIZE "Build everything with AddressSanitizer and UBSan" OFF)
 option(ALGVOR_BUILD_CORE "Build src/: the diagram pipeline (algvor::core) and the algvor command line" ON)
+set(ALGVOR_ALLOCATOR "jemalloc" CACHE STRING
+    "Allocator of the executables (algvor, experiments): jemalloc or system")
+set_property(CACHE ALGVOR_ALLOCATOR PROPERTY STRINGS jemalloc system)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -65,6 +68,22 @@ find_package(Arb REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 message(STATUS "algvor: FLINT ${FLINT_VERSION}, Arb ${Arb_VERSION} "
                "(Arb inside FLINT: ${Arb_IN_FLINT})")
+# The executables run on jemalloc with huge pages (src/cli/allocator.cpp says why and what
+# it measured); the libraries leave the allocator to the program that links them. Under the
+# sanitizers the system's: ASan brings its own allocator.
+if(ALGVOR_SANITIZE AND ALGVOR_ALLOCATOR STREQUAL "jemalloc")
+    set(ALGVOR_ALLOCATOR "system")
+endif()
+if(ALGVOR_ALLOCATOR STREQUAL "jemalloc")
+    find_package(Jemalloc)
+    if(NOT Jemalloc_FOUND)
+        message(FATAL_ERROR "algvor: jemalloc not found: install libjemalloc-dev "
+                            "(scripts/install-deps.sh), or configure with -DALGVOR_ALLOCATOR=system")
+    endif()
+elseif(NOT ALGVOR_ALLOCATOR STREQUAL "system")
+    message(FATAL_ERROR "algvor: ALGVOR_ALLOCATOR is '${ALGVOR_ALLOCATOR}': jemalloc or system")
+endif()
+message(STATUS "algvor: executables' allocator: ${ALGVOR_ALLOCATOR}")
 
 # ---------------------------------------------------------------------------------------------
 # Libraries, in dependency order: src -> certify -> algebra.

@@ -5,6 +5,10 @@
 #       Links algvor's warning flags (and -Werror under ALGVOR_WERROR) PRIVATE into <target>.
 #       Use it for executables that are not made with algvor_library / algvor_add_test.
 #
+#   algvor_use_allocator(<target>)
+#       The executable <target> runs on ALGVOR_ALLOCATOR (top-level CMakeLists.txt): with
+#       jemalloc it links it and compiles in its settings (src/cli/allocator.cpp).
+#
 #   algvor_install_headers(<dir>)
 #       <dir> is relative to the source root (e.g. `algebra`). Installs every *.hpp under it
 #       to ${CMAKE_INSTALL_INCLUDEDIR}/algvor/<dir>/..., keeping sub-folders, so that the
@@ -32,6 +36,15 @@ function(algvor_set_warnings target)
     # BUILD_INTERFACE: for static libraries a PRIVATE link still shows up as $<LINK_ONLY:...>
     # in the exported interface; algvor_warnings must not be part of the export.
     target_link_libraries(${target} PRIVATE $<BUILD_INTERFACE:algvor_warnings>)
+endfunction()
+
+function(algvor_use_allocator target)
+    if(ALGVOR_ALLOCATOR STREQUAL "jemalloc")
+        # The source itself, not a library: nothing refers to `malloc_conf`, so an archive
+        # member defining it would be left out by the linker.
+        target_sources(${target} PRIVATE ${PROJECT_SOURCE_DIR}/src/cli/allocator.cpp)
+        target_link_libraries(${target} PRIVATE Jemalloc::Jemalloc)
+    endif()
 endfunction()
 
 function(algvor_install_headers dir)

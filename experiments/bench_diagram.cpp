@@ -11,7 +11,7 @@
 //     parent's; it also reports its resident set with the scene alone. The time is that of the
 //     first (cold) run; for n <= 20000 a second (warm) run follows. The child runs under a
 //     wall-clock limit (S, default 600 s; killed past it) and an address-space limit
-//     (RLIMIT_AS, 1.5 G GB, G default 8: reserved pages that are never touched count there,
+//     (RLIMIT_AS, 2.5 G GB, G default 8: reserved pages that are never touched count there,
 //     see child_main). Before a run, the peak memory (resident) and time are extrapolated
 //     from the largest n measured so far (memory linear in n; time with the log-log slope
 //     measured so far, at least 1); an n whose extrapolation exceeds a limit is not run, and
@@ -241,9 +241,12 @@ int child_main(const std::string& type, long n, bool cgal, double memory_gb) {
     // The limit is on the address space, which runs ahead of the resident set that the
     // parent's extrapolation and G are about: a vector reserves up to twice what it fills
     // (the leaves' vector, copied as it grows, has both blocks mapped then) and those pages
-    // are never touched. Random anisotropic n = 10^5: VmPeak 1.94 GB at VmHWM 1.56 GB; under
-    // an address-space limit equal to G the 10^6 run that fits in G would have been stopped.
-    const rlim_t bytes = rlim_t(1.5 * memory_gb * 1073741824.0);
+    // are never touched. Random anisotropic n = 10^5: VmPeak 1.94 GB at VmHWM 1.56 GB on
+    // glibc's malloc; under an address-space limit equal to G the 10^6 run that fits in G
+    // would have been stopped. jemalloc (src/cli/allocator.cpp) keeps the address space of
+    // freed blocks mapped for reuse: VmPeak 2.80 GB at VmHWM 1.51 GB on the same scene,
+    // 1.23 GB at 0.56 GB for random point n = 10^5; hence 2.5 G.
+    const rlim_t bytes = rlim_t(2.5 * memory_gb * 1073741824.0);
     const rlimit lim{bytes, bytes};
     setrlimit(RLIMIT_AS, &lim);
     try {
@@ -480,13 +483,14 @@ int main(int argc, char** argv) {
                       {"algvor_over_cgal", ratio}});
         rows.push_back(j);
     }
-    std::string md = format("Measured %s on %s (%u cores, %.0f GB), %s, flags `%s`, algvor `%s`; "
-                            "one thread; random scenes of seed 1 in [-2, 2]^2, eps 0.001, max "
-                            "box 0.05, default mode. Limits per run: %.0f s wall-clock, %.0f GB "
-                            "address space.%s\n\n",
-                            m.date.c_str(), m.cpu.c_str(), m.cores, m.memory_gb, m.compiler.c_str(),
-                            m.flags.c_str(), m.revision.c_str(), limit, memory_gb,
-                            quick ? " **Quick mode.**" : "");
+    std::string md =
+        format("Measured %s on %s (%u cores, %.0f GB), %s, flags `%s`, %s, algvor `%s`; "
+               "one thread; random scenes of seed 1 in [-2, 2]^2, eps 0.001, max "
+               "box 0.05, default mode. Limits per run: %.0f s wall-clock, %.0f GB "
+               "resident (extrapolated), %.0f GB address space.%s\n\n",
+               m.date.c_str(), m.cpu.c_str(), m.cores, m.memory_gb, m.compiler.c_str(),
+               m.flags.c_str(), m.allocator.c_str(), m.revision.c_str(), limit, memory_gb,
+               2.5 * memory_gb, quick ? " **Quick mode.**" : "");
     md += "| sites | n | algvor s (cold) | warm s | boxes | leaves | graph_boxes | max depth | "
           "unresolved | peak RSS MB | KB / site | CGAL | CGAL s | algvor / CGAL |\n";
     md += "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";

@@ -50,6 +50,38 @@ std::string command_output(const std::string& cmd) {
     return out;
 }
 
+// jemalloc's control interface, where the program runs on it (CMake: ALGVOR_ALLOCATOR).
+extern "C" int mallctl(const char* name, void* old, std::size_t* old_len, void* value,
+                       std::size_t len) __attribute__((weak));
+
+namespace {
+std::string proc_first_line(const char* file) {
+    std::ifstream in(file);
+    std::string line;
+    std::getline(in, line);
+    return line;
+}
+
+// Read from the running allocator, not from the build's settings: jemalloc ignores a
+// `malloc_conf` it cannot parse, and runs on 4 KB pages where the kernel has no huge pages.
+std::string allocator_description() {
+    if (mallctl == nullptr)
+        return "system malloc";
+    const char *version = nullptr, *thp = nullptr;
+    std::size_t len = sizeof(const char*);
+    if (mallctl("version", &version, &len, nullptr, 0) != 0 || version == nullptr)
+        version = "?";
+    len = sizeof(const char*);
+    if (mallctl("opt.thp", &thp, &len, nullptr, 0) != 0 || thp == nullptr)
+        thp = "?";
+    const std::string kernel = proc_first_line("/sys/kernel/mm/transparent_hugepage/enabled");
+    std::string v = version;
+    v = v.substr(0, v.find('-')); // 5.3.0-0-g54eaed1d...: the release
+    return "jemalloc " + v + ", thp " + std::string(thp) +
+           " (kernel: " + (kernel.empty() ? "?" : kernel) + ")";
+}
+} // namespace
+
 Machine machine() {
     Machine m;
     m.cpu = proc_field("/proc/cpuinfo", "model name");
@@ -61,12 +93,15 @@ Machine machine() {
     m.compiler = std::string("gcc ") + __VERSION__;
 #endif
     m.flags = ALGVOR_BENCH_FLAGS;
+    m.allocator = allocator_description();
     // -dirty only for changes to what is measured: the harness's own outputs (results/,
     // figures/, the report) change while a full run goes on, and would mark its later parts.
-    m.revision = command_output("git -C '" ALGVOR_SOURCE_DIR "' rev-parse --short HEAD 2>/dev/null");
+    m.revision =
+        command_output("git -C '" ALGVOR_SOURCE_DIR "' rev-parse --short HEAD 2>/dev/null");
     if (m.revision.empty())
         m.revision = "unknown";
-    else if (!command_output("git -C '" ALGVOR_SOURCE_DIR "' status --porcelain --untracked-files=no"
+    else if (!command_output("git -C '" ALGVOR_SOURCE_DIR
+                             "' status --porcelain --untracked-files=no"
                              " -- . ':(exclude)papers/emm2013/results'"
                              " ':(exclude)papers/emm2013/figures'"
                              " ':(exclude)papers/emm2013/REPRODUCTION.md' 2>/dev/null")
@@ -81,17 +116,18 @@ Machine machine() {
 
 nlohmann::json to_json(const Machine& m) {
     return {{"cpu", m.cpu},           {"cores", m.cores}, {"memory_gb", m.memory_gb},
-            {"compiler", m.compiler}, {"flags", m.flags}, {"revision", m.revision},
-            {"date", m.date},         {"threads_used", 1}};
+            {"compiler", m.compiler}, {"flags", m.flags}, {"allocator", m.allocator},
+            {"revision", m.revision}, {"date", m.date},   {"threads_used", 1}};
 }
 
 std::string machine_csv_header() {
-    return "revision,date,cpu,cores,compiler,flags";
+    return "revision,date,cpu,cores,compiler,flags,allocator";
 }
 
 std::string machine_csv_values(const Machine& m) {
     return csv_field(m.revision) + "," + csv_field(m.date) + "," + csv_field(m.cpu) + "," +
-           std::to_string(m.cores) + "," + csv_field(m.compiler) + "," + csv_field(m.flags);
+           std::to_string(m.cores) + "," + csv_field(m.compiler) + "," + csv_field(m.flags) + "," +
+           csv_field(m.allocator);
 }
 
 std::string paper_dir() {

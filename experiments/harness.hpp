@@ -30,6 +30,7 @@ namespace algvor::experiments {
 
 struct Machine {
     std::string cpu, compiler, flags, revision, date;
+    std::string allocator; ///< what this process's malloc is (jemalloc: version, huge pages)
     unsigned cores = 0;
     double memory_gb = 0;
 };

@@ -260,13 +260,14 @@ std::string mode_cells(const Summary& s) {
 
 std::string markdown(const std::vector<Summary>& sums, const Machine& m, bool quick) {
     std::string o;
-    o += format("Measured %s on %s (%u cores, %.0f GB), %s, flags `%s`, algvor `%s`; one thread. "
-                "%s\n\n",
-                m.date.c_str(), m.cpu.c_str(), m.cores, m.memory_gb, m.compiler.c_str(),
-                m.flags.c_str(), m.revision.c_str(),
-                quick ? "**Quick mode** (few sizes, one seed, one run): a smoke test of the "
-                        "harness, not the reproduction."
-                      : "Full mode.");
+    o += format(
+        "Measured %s on %s (%u cores, %.0f GB), %s, flags `%s`, %s, algvor `%s`; one thread. "
+        "%s\n\n",
+        m.date.c_str(), m.cpu.c_str(), m.cores, m.memory_gb, m.compiler.c_str(), m.flags.c_str(),
+        m.allocator.c_str(), m.revision.c_str(),
+        quick ? "**Quick mode** (few sizes, one seed, one run): a smoke test of the "
+                "harness, not the reproduction."
+              : "Full mode.");
     o += "| diagram | n | paper s | ours s | speed-up | paper boxes | ours graph_boxes | "
          "ratio | `--paper` s | speed-up | `--paper` graph_boxes | ratio | seeds x runs |\n";
     o += "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";

@@ -19,6 +19,7 @@ packages=(
     catch2
     libbenchmark-dev
     libcgal-dev
+    libjemalloc-dev
     librsvg2-bin
     python3-matplotlib
 )

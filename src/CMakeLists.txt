@@ -44,6 +44,7 @@ target_compile_definitions(algvor_core PRIVATE ALGVOR_VERSION="${PROJECT_VERSION
 # The command line: diagram, random, verify (FORMATS.md), and the algebra demonstration.
 add_executable(algvor cli/main.cpp cli/demo.cpp)
 target_link_libraries(algvor PRIVATE algvor::core algvor::certify algvor::algebra)
+algvor_use_allocator(algvor)
 target_compile_definitions(algvor PRIVATE ALGVOR_VERSION="${PROJECT_VERSION}")
 algvor_set_warnings(algvor)
 install(TARGETS algvor RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

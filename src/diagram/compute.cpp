@@ -32,6 +32,9 @@ namespace {
 // the order they were made, while its output is smaller and partly goes elsewhere (blocks
 // that the holes do not fit): without this the resident set grew through the meshing
 // (random anisotropic n = 10^5: 1.49 -> 1.54 GB) although the memory in use fell by 245 MB.
+// A program on jemalloc (algvor's executables: src/cli/allocator.cpp) does not need it:
+// jemalloc reuses the holes itself (the same scene peaked at 1.50 GB there, on huge pages),
+// and glibc's trim then finds nothing to do.
 void release_free_pages() {
 #ifdef __GLIBC__
     malloc_trim(0);

@@ -12,4 +12,5 @@ add_dependencies(experiments.quick_test table1 figures bench_diagram)
 target_compile_definitions(experiments.quick_test PRIVATE
     ALGVOR_TABLE1_EXE="$<TARGET_FILE:table1>"
     ALGVOR_FIGURES_EXE="$<TARGET_FILE:figures>"
-    ALGVOR_BENCH_EXE="$<TARGET_FILE:bench_diagram>")
+    ALGVOR_BENCH_EXE="$<TARGET_FILE:bench_diagram>"
+    ALGVOR_EXPECT_JEMALLOC=$<STREQUAL:${ALGVOR_ALLOCATOR},jemalloc>)

@@ -201,7 +201,8 @@ TEST_CASE("table1 --quick: the CSV, the JSON and the Markdown table", "[experime
                                                    "cpu",
                                                    "cores",
                                                    "compiler",
-                                                   "flags"};
+                                                   "flags",
+                                                   "allocator"};
     CHECK(c.header == header_start);
     std::set<std::tuple<std::string, long, long, std::string>> got;
     for (std::size_t k = 0; k < c.rows.size(); ++k) {
@@ -238,8 +239,17 @@ TEST_CASE("table1 --quick: the CSV, the JSON and the Markdown table", "[experime
     // The JSON carries the machine and one row per CSV row.
     std::ifstream jin(dir.path / "table1.json");
     const nlohmann::json j = nlohmann::json::parse(jin);
-    for (const char* key : {"cpu", "cores", "compiler", "flags", "revision", "date"})
+    for (const char* key : {"cpu", "cores", "compiler", "flags", "allocator", "revision", "date"})
         CHECK(j.at("machine").contains(key));
+    // The allocator the timings were made on, read from the running table1: with jemalloc,
+    // its huge pages (src/cli/allocator.cpp) must have been taken up, not silently dropped.
+    const std::string allocator = j.at("machine").at("allocator");
+#if ALGVOR_EXPECT_JEMALLOC
+    CHECK(allocator.rfind("jemalloc ", 0) == 0);
+    CHECK(allocator.find("thp always") != std::string::npos);
+#else
+    CHECK(allocator == "system malloc");
+#endif
     CHECK(j.at("rows").size() == c.rows.size());
     CHECK(j.at("mode") == "quick");
 
