@@ -163,11 +163,7 @@ Diagram compute_in_order(const Scene& scene, const std::vector<const Site*>& sit
         sub = subdivide(fs, domain, so);
         t_sub += seconds_since(ts);
         sm = build_segments(sub.leaves);
-        for (std::size_t i = 0; i < sm.segments.size(); ++i) {
-            Segment s = sm.segments[i];
-            compute_envelope(s, sub.leaves, fs, opt.escalate ? &envelope_ladder : nullptr);
-            sm.segments.set(i, s);
-        }
+        compute_envelopes(sm, sub.leaves, fs, opt.escalate ? &envelope_ladder : nullptr);
         // The same limits as the subdivision's: leaves around a vertex (three or more fields)
         // may be split down to min_box, leaves with two fields down to eps.
         const std::size_t before = force.size() + force_exact.size();

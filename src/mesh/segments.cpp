@@ -11,9 +11,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <iterator>
 #include <map>
 #include <stdexcept>
+#include <utility>
 
 namespace algvor {
 
@@ -23,10 +25,71 @@ namespace {
 // one axis at a time (the other axis' are made after: their four together beside the
 // segments were the peak of the memory, random anisotropic n = 10^4).
 struct SideRecord {
-    double c, lo;
+    std::uint64_t line; ///< the line's coordinate c as ordered_bits
+    double lo;
     std::uint32_t leaf;
     bool high_side; ///< the leaf lies on the high side of the line (the side is its lo side)
 };
+
+// An unsigned integer in the order of the doubles (no NaN): 2^63 plus or minus the magnitude's
+// bits, so that -0 and +0 are one line and the low bytes of short mantissas stay 0 on both
+// sides of 0 (the radix sort below skips them).
+std::uint64_t ordered_bits(double d) {
+    std::uint64_t u;
+    std::memcpy(&u, &d, sizeof u);
+    const std::uint64_t half = std::uint64_t(1) << 63, magnitude = u & (half - 1);
+    return u & half ? half - magnitude : half + magnitude;
+}
+
+// Sorts the records by line, the low side's before the high side's on each line, and by lo
+// along it (the order of a comparison sort on (c, high_side, lo), which is total: two sides
+// on one side of a line with the same lo would overlap). `rec` holds the low sides first,
+// then the high sides, each in the reverse of the leaves' order. A stable radix sort by the
+// line's bits keeps that order on each line (only the bits in which the lines differ: about
+// 30 on dyadic boxes), and that is the order by lo: two leaves on one side of a line are told
+// apart by a split in the other axis, and the depth-first subdivision pops the high child
+// first (subdivision.cpp pushes the low one first). A run that is not sorted is sorted. (A
+// comparison sort of all records, 2 per leaf and axis, took 12M of the 373M instructions of
+// random point n = 800; this 5M.)
+void sort_sides(std::vector<SideRecord>& rec, std::vector<SideRecord>& tmp) {
+    const std::size_t n = rec.size();
+    if (n == 0)
+        return;
+    std::uint64_t varying = 0; // the bits in which some line differs from the first
+    for (const SideRecord& r : rec)
+        varying |= r.line ^ rec[0].line;
+    if (varying != 0) {
+        // Digits of 11 bits from the lowest varying bit up (for dyadic boxes: 3 of them).
+        constexpr int bits = 11;
+        const int low = __builtin_ctzll(varying), high = 63 - __builtin_clzll(varying);
+        const int digits = (high - low) / bits + 1;
+        std::array<std::array<std::uint32_t, 1 << bits>, (64 + bits - 1) / bits> count{};
+        auto digit = [&](const SideRecord& r, int d) {
+            return std::size_t((r.line >> (low + bits * d)) & ((1u << bits) - 1));
+        };
+        for (const SideRecord& r : rec)
+            for (int d = 0; d < digits; ++d)
+                ++count[std::size_t(d)][digit(r, d)];
+        tmp.resize(n);
+        for (int d = 0; d < digits; ++d) {
+            std::uint32_t sum = 0;
+            for (std::uint32_t& k : count[std::size_t(d)])
+                sum += std::exchange(k, sum);
+            for (const SideRecord& r : rec)
+                tmp[count[std::size_t(d)][digit(r, d)]++] = r;
+            rec.swap(tmp);
+        }
+    }
+    auto by_lo = [](const SideRecord& a, const SideRecord& b) { return a.lo < b.lo; };
+    for (std::size_t g = 0; g < n;) {
+        std::size_t e = g + 1;
+        while (e < n && rec[e].line == rec[g].line && rec[e].high_side == rec[g].high_side)
+            ++e;
+        if (!std::is_sorted(rec.begin() + long(g), rec.begin() + long(e), by_lo))
+            std::sort(rec.begin() + long(g), rec.begin() + long(e), by_lo);
+        g = e;
+    }
+}
 
 } // namespace
 
@@ -43,8 +106,13 @@ std::array<double, 3> SegmentStore::geometry(const Rec& r) const {
 }
 
 Segment SegmentStore::operator[](std::size_t i) const {
-    const Rec& r = rec(i);
     Segment s;
+    get(i, s);
+    return s;
+}
+
+void SegmentStore::get(std::size_t i, Segment& s) const {
+    const Rec& r = rec(i);
     const std::array<double, 3> g = geometry(r);
     s.c = g[0];
     s.lo = g[1];
@@ -54,18 +122,19 @@ Segment SegmentStore::operator[](std::size_t i) const {
     s.fixed_axis = r.fixed_axis;
     s.certified = (r.flags & certified_bit) != 0;
     s.on_ladder = (r.flags & ladder_bit) != 0;
-    if (r.flags & tie_bit)
-        s.tie = ties_.at(std::uint32_t(i));
+    s.tie = r.flags & tie_bit ? ties_.at(std::uint32_t(i)) : std::array<int, 2>{-1, -1};
     if (r.ncuts == 0) {
+        s.cuts.clear();
+        s.pairs.clear();
+        s.labels.clear();
         if (r.env >= 0)
             s.labels.push_back(r.env);
-        return s;
+        return;
     }
     const std::size_t m = std::size_t(r.env), f = first_[m], n = r.ncuts;
     s.cuts.assign(cuts_.data() + f, cuts_.data() + f + n);
     s.pairs.assign(pairs_.data() + f, pairs_.data() + f + n);
     s.labels.assign(labels_.data() + f + m, labels_.data() + f + m + n + 1);
-    return s;
 }
 
 SegmentStore::View SegmentStore::view(std::size_t i) const {
@@ -85,21 +154,13 @@ SegmentStore::View SegmentStore::view(std::size_t i) const {
     return v;
 }
 
-void SegmentStore::push_back(const Segment& s) {
+void SegmentStore::push_back(int leaf_lo, int leaf_hi, int fixed_axis) {
     if (size_ % chunk == 0) {
         chunks_.emplace_back();
         chunks_.back().reserve(chunk);
     }
-    Rec r{};
-    r.leaf_lo = s.leaf_lo;
-    r.leaf_hi = s.leaf_hi;
-    r.fixed_axis = std::uint8_t(s.fixed_axis);
-    r.env = -1;
-    if (geometry(r) != std::array<double, 3>{s.c, s.lo, s.hi})
-        throw std::logic_error("SegmentStore: a segment that its leaves' boxes do not give");
-    chunks_.back().push_back(r);
+    chunks_.back().push_back({leaf_lo, leaf_hi, -1, 0, std::uint8_t(fixed_axis), certified_bit});
     ++size_;
-    store_envelope(size_ - 1, s);
 }
 
 void SegmentStore::set(std::size_t i, const Segment& s) {
@@ -127,19 +188,19 @@ void SegmentStore::store_envelope(std::size_t i, const Segment& s) {
     std::size_t m;
     if (r.ncuts == n) { // the same shape again (tie_view): in place
         m = std::size_t(r.env);
+        const std::size_t f = first_[m];
+        std::copy(s.cuts.begin(), s.cuts.end(), cuts_.begin() + long(f));
+        std::copy(s.pairs.begin(), s.pairs.end(), pairs_.begin() + long(f));
+        std::copy(s.labels.begin(), s.labels.end(), labels_.begin() + long(f + m));
     } else {
         m = first_.size();
         if (m > std::size_t(INT32_MAX) || cuts_.size() + n > UINT32_MAX)
             throw std::length_error("SegmentStore: too many cuts");
         first_.push_back(std::uint32_t(cuts_.size()));
-        cuts_.resize(cuts_.size() + n);
-        pairs_.resize(pairs_.size() + n);
-        labels_.resize(labels_.size() + n + 1);
+        cuts_.insert(cuts_.end(), s.cuts.begin(), s.cuts.end());
+        pairs_.insert(pairs_.end(), s.pairs.begin(), s.pairs.end());
+        labels_.insert(labels_.end(), s.labels.begin(), s.labels.end());
     }
-    const std::size_t f = first_[m];
-    std::copy(s.cuts.begin(), s.cuts.end(), cuts_.begin() + long(f));
-    std::copy(s.pairs.begin(), s.pairs.end(), pairs_.begin() + long(f));
-    std::copy(s.labels.begin(), s.labels.end(), labels_.begin() + long(f + m));
     r.ncuts = std::uint16_t(n);
     r.env = std::int32_t(m);
 }
@@ -147,45 +208,31 @@ void SegmentStore::store_envelope(std::size_t i, const Segment& s) {
 SegmentMap build_segments(const std::vector<LeafMesh>& leaves) {
     SegmentMap out;
     out.segments = SegmentStore(&leaves);
-    std::vector<SideRecord> rec;
+    std::vector<SideRecord> rec, tmp;
     std::size_t first_horizontal = 0;
     for (int axis = 0; axis < 2; ++axis) {
         if (axis == 1)
             first_horizontal = out.segments.size();
         // Sides on the lines x = c (axis 0: the leaves' left and right sides) or y = c.
-        rec.clear();
-        rec.reserve(leaves.size() * 2);
-        for (std::size_t i = 0; i < leaves.size(); ++i) {
+        rec.resize(2 * leaves.size());
+        const std::size_t fixed = std::size_t(axis), free = std::size_t(1 - axis);
+        const std::size_t n = leaves.size();
+        for (std::size_t i = 0; i < n; ++i) {
             const Box& b = leaves[i].box;
             const std::uint32_t li = std::uint32_t(i);
-            const std::size_t a = std::size_t(axis), o = std::size_t(1 - axis);
-            rec.push_back({b.hi[a], b.lo[o], li, false}); // right (axis 0) or top
-            rec.push_back({b.lo[a], b.lo[o], li, true});  // left or bottom
+            rec[n - 1 - i] = {ordered_bits(b.hi[fixed]), b.lo[free], li, false}; // right or top
+            rec[2 * n - 1 - i] = {ordered_bits(b.lo[fixed]), b.lo[free], li, true}; // left
         }
         // The end of a side along its line: the leaf box's upper bound in the free axis.
-        auto hi_of = [&](const SideRecord& r) {
-            return leaves[r.leaf].box.hi[std::size_t(1 - axis)];
-        };
-        std::sort(rec.begin(), rec.end(), [](const SideRecord& a, const SideRecord& b) {
-            if (a.c != b.c)
-                return a.c < b.c;
-            if (a.high_side != b.high_side)
-                return a.high_side < b.high_side;
-            return a.lo < b.lo;
-        });
-        auto emit = [&](double c, double lo, double hi, int low_leaf, int high_leaf) {
-            Segment s;
-            s.fixed_axis = axis;
-            s.c = c;
-            s.lo = lo;
-            s.hi = hi;
-            s.leaf_lo = low_leaf;
-            s.leaf_hi = high_leaf;
-            out.segments.push_back(s);
+        auto hi_of = [&](const SideRecord& r) { return leaves[r.leaf].box.hi[free]; };
+        sort_sides(rec, tmp);
+        // (The segment's c, lo and hi are those that its leaves' boxes give: SegmentStore.)
+        auto emit = [&](int low_leaf, int high_leaf) {
+            out.segments.push_back(low_leaf, high_leaf, axis);
         };
         for (std::size_t g = 0; g < rec.size();) {
             std::size_t e = g;
-            while (e < rec.size() && rec[e].c == rec[g].c)
+            while (e < rec.size() && rec[e].line == rec[g].line)
                 ++e;
             std::size_t m = g;
             while (m < e && !rec[m].high_side)
@@ -194,18 +241,16 @@ SegmentMap build_segments(const std::vector<LeafMesh>& leaves) {
             // pairwise disjoint. Inside the domain both cover the same stretch of the line (a
             // point just left of it and one just right lie in leaves that end and start there);
             // on the domain's boundary only one list is there.
-            const double c = rec[g].c;
             if (m == g || m == e) {
                 for (std::size_t k = g; k < e; ++k)
-                    emit(c, rec[k].lo, hi_of(rec[k]), m == e ? int(rec[k].leaf) : -1,
-                         m == e ? -1 : int(rec[k].leaf));
+                    emit(m == e ? int(rec[k].leaf) : -1, m == e ? -1 : int(rec[k].leaf));
             } else {
                 std::size_t a = g, b = m;
                 while (a < m && b < e) {
                     const double ha = hi_of(rec[a]), hb = hi_of(rec[b]);
                     const double lo = std::max(rec[a].lo, rec[b].lo), hi = std::min(ha, hb);
                     if (lo < hi)
-                        emit(c, lo, hi, int(rec[a].leaf), int(rec[b].leaf));
+                        emit(int(rec[a].leaf), int(rec[b].leaf));
                     if (ha < hb)
                         ++a;
                     else if (hb < ha)
@@ -218,6 +263,7 @@ SegmentMap build_segments(const std::vector<LeafMesh>& leaves) {
         }
     }
     rec = std::vector<SideRecord>();
+    tmp = std::vector<SideRecord>();
     // The side lists: sides of the low leaf on a segment's line are its right (axis 0) or
     // top (axis 1) side; of the high leaf, its left or bottom side. Counted, then filled in
     // the order of the segments (by line, then lo).
@@ -250,16 +296,12 @@ SegmentMap build_segments(const std::vector<LeafMesh>& leaves) {
                     out.sides.ids_[next[k]++] = int(i);
     }
     // Counter-clockwise order: bottom and right sides by increasing coordinate, top and left
-    // by decreasing.
+    // by decreasing. The segments along one side lie on one line, where they were made by
+    // increasing lo: reversed for the top and left sides.
     for (std::size_t li = 0; li < leaves.size(); ++li)
-        for (int side = 0; side < 4; ++side) {
-            int* b = out.sides.ids_.data() + first[4 * li + std::size_t(side)];
-            int* e = out.sides.ids_.data() + first[4 * li + std::size_t(side) + 1];
-            std::sort(b, e, [&](int x, int y) {
-                const double ax = segs.lo(std::size_t(x)), ay = segs.lo(std::size_t(y));
-                return side == bottom || side == right ? ax < ay : ax > ay;
-            });
-        }
+        for (int side : {top, left})
+            std::reverse(out.sides.ids_.data() + first[4 * li + std::size_t(side)],
+                         out.sides.ids_.data() + first[4 * li + std::size_t(side) + 1]);
     return out;
 }
 
@@ -278,9 +320,11 @@ Sites intersect_sorted(const std::vector<int>& a, const std::vector<int>& b) {
     Sites r;
     if (a.size() * b.size() <= 64) { // the usual few fields: no sorting of both lists
         for (int x : a)
-            if (std::find(b.begin(), b.end(), x) != b.end())
-                r.push_back(x);
-        std::sort(r.begin(), r.end());
+            if (std::find(b.begin(), b.end(), x) != b.end()) {
+                r.push_back(x); // into its place (std::sort's setup cost more for these few)
+                for (std::size_t i = r.size() - 1; i > 0 && r[i - 1] > r[i]; --i)
+                    std::swap(r[i - 1], r[i]);
+            }
         return r;
     }
     const Sites sa = sorted(a), sb = sorted(b);
@@ -367,14 +411,18 @@ bool envelope_on_ladder(const Segment& s, const Sites& f, const FieldSet& fs,
 
 namespace {
 
+// `polynomial` below: per site, Field::polynomial_patches (made once for all segments: the
+// virtual calls for every field of both leaves of each segment took 1.3M of the 343M
+// instructions of random point n = 800).
 void envelope_of(Segment& s, const Sites& f, const std::vector<LeafMesh>& leaves,
-                 const FieldSet& fs, const LeafLadder* ladder);
+                 const FieldSet& fs, const std::vector<char>& polynomial,
+                 const LeafLadder* ladder);
 
 // A tie across the segment: the low leaf has exactly one field a that the high one has not,
 // the high leaf one field b that the low one has not, and a, b are tied on the whole line
 // (tied_on_line). Returns {a, b} or {-1, -1}.
 std::array<int, 2> tie_across(const Segment& s, const std::vector<LeafMesh>& leaves,
-                              const FieldSet& fs) {
+                              const FieldSet& fs, const std::vector<char>& polynomial) {
     if (s.leaf_lo < 0 || s.leaf_hi < 0)
         return {-1, -1};
     // A pair with an implicit field, or one that a leaf told apart off a tied side
@@ -384,7 +432,7 @@ std::array<int, 2> tie_across(const Segment& s, const std::vector<LeafMesh>& lea
                      leaves[std::size_t(s.leaf_hi)].side_tie[0] >= 0;
     for (const int li : {s.leaf_lo, s.leaf_hi})
         for (const int site : leaves[std::size_t(li)].fields)
-            candidate = candidate || !fs.fields[std::size_t(site)]->polynomial_patches();
+            candidate = candidate || !polynomial[std::size_t(site)];
     if (!candidate)
         return {-1, -1};
     const Sites L = sorted(leaves[std::size_t(s.leaf_lo)].fields),
@@ -426,29 +474,46 @@ void tie_view(SegmentMap& sm, int li) {
         }
 }
 
+namespace {
+
 void compute_envelope(Segment& s, const std::vector<LeafMesh>& leaves, const FieldSet& fs,
-                      const LeafLadder* ladder) {
+                      const std::vector<char>& polynomial, const LeafLadder* ladder) {
     Sites f = s.leaf_lo >= 0 && s.leaf_hi >= 0
                   ? intersect_sorted(leaves[std::size_t(s.leaf_lo)].fields,
                                      leaves[std::size_t(s.leaf_hi)].fields)
                   : sorted(leaves[std::size_t(s.leaf_lo >= 0 ? s.leaf_lo : s.leaf_hi)].fields);
     s.tie = {-1, -1};
-    const std::array<int, 2> tie = tie_across(s, leaves, fs);
+    const std::array<int, 2> tie = tie_across(s, leaves, fs, polynomial);
     if (tie[0] >= 0) { // the envelope of the common fields and a (equal to b on the line)
         f.push_back(tie[0]);
         std::sort(f.begin(), f.end());
     }
-    envelope_of(s, f, leaves, fs, ladder);
+    envelope_of(s, f, leaves, fs, polynomial, ladder);
     if (tie[0] < 0 || std::find(s.labels.begin(), s.labels.end(), tie[0]) == s.labels.end())
         return; // no tie, or a common field lower on the whole segment: one view for both
     // With cuts: vertices of a, b and a third field on the line (mesh_leaf reports them),
     // for explicit pairs; implicit ones are left to their leaves' Apollonius rung.
-    const bool explicit_pair = fs.fields[std::size_t(tie[0])]->polynomial_patches() &&
-                               fs.fields[std::size_t(tie[1])]->polynomial_patches();
+    const bool explicit_pair =
+        polynomial[std::size_t(tie[0])] != 0 && polynomial[std::size_t(tie[1])] != 0;
     if (s.certified && (s.labels.size() == 1 || explicit_pair))
         s.tie = tie;
     else
         s.certified = false; // a vertex of a, b and a third field on the line: not here
+}
+
+} // namespace
+
+void compute_envelopes(SegmentMap& sm, const std::vector<LeafMesh>& leaves, const FieldSet& fs,
+                       const LeafLadder* ladder) {
+    std::vector<char> polynomial(fs.fields.size());
+    for (std::size_t i = 0; i < fs.fields.size(); ++i)
+        polynomial[i] = fs.fields[i]->polynomial_patches();
+    Segment s; // one for all segments: its small vectors keep their room
+    for (std::size_t i = 0; i < sm.segments.size(); ++i) {
+        sm.segments.get(i, s);
+        compute_envelope(s, leaves, fs, polynomial, ladder);
+        sm.segments.set(i, s);
+    }
 }
 
 namespace {
@@ -478,7 +543,7 @@ bool envelope_closed_form(Segment& s, const Sites& f, const FieldSet& fs) {
     const double x0 = s.fixed_axis == 0 ? s.c : s.lo, y0 = s.fixed_axis == 0 ? s.lo : s.c;
     const double len = s.hi - s.lo; // exact: dyadic box sides
     // d_ij for i < j at pair index i k + j (k <= 6): uninitialized, each set before use (an
-    // Interval[6][6] pair zeroed was a tenth of this function's cost).
+    // Interval[6][6] pair zeroed was a tenth of this function's cost). (D below too.)
     union Pairs {
         Pairs() {}
         Interval v[36];
@@ -520,16 +585,24 @@ bool envelope_closed_form(Segment& s, const Sites& f, const FieldSet& fs) {
         for (std::size_t r = 1; r < roots.size(); ++r)
             if (!(roots[r - 1].hi < roots[r].lo))
                 return false;
-        // d_ij(u) for any i != j.
+        // d_ij(u) for any i != j, each pair's made once per gap (the search for the least
+        // field and the test of its certainty below read most pairs twice).
+        Pairs D;
+        std::uint64_t made = 0; // bit ij: D.v[ij] is d_ij at this gap's u
         auto diff_at = [&](std::size_t i, std::size_t j, const Interval& u) {
             const std::size_t ij = std::min(i, j) * k + std::max(i, j);
-            const Interval v = iadd(P.v[ij], imul(S.v[ij], u));
+            if (!(made >> ij & 1)) {
+                D.v[ij] = iadd(P.v[ij], imul(S.v[ij], u));
+                made |= std::uint64_t(1) << ij;
+            }
+            const Interval& v = D.v[ij];
             return i < j ? v : ineg(v);
         };
         for (std::size_t g = 0; g <= roots.size(); ++g) {
             const double a = g == 0 ? 0.0 : roots[g - 1].hi,
                          b = g == roots.size() ? 1.0 : roots[g].lo;
             const Interval u = Interval::point(0.5 * a + 0.5 * b); // any point between
+            made = 0;
             std::size_t best = 0;
             for (std::size_t i = 1; i < k; ++i)
                 if (diff_at(i, best, u).mid() < 0)
@@ -559,7 +632,8 @@ bool envelope_closed_form(Segment& s, const Sites& f, const FieldSet& fs) {
 }
 
 void envelope_of(Segment& s, const Sites& f, const std::vector<LeafMesh>& leaves,
-                 const FieldSet& fs, const LeafLadder* ladder) {
+                 const FieldSet& fs, const std::vector<char>& polynomial,
+                 const LeafLadder* ladder) {
     s.cuts.clear();
     s.pairs.clear();
     s.labels.clear();
@@ -580,7 +654,7 @@ void envelope_of(Segment& s, const Sites& f, const std::vector<LeafMesh>& leaves
     // segment, on the stack for the usual two to four fields.
     bool patches = true;
     for (int site : f)
-        patches = patches && fs.fields[std::size_t(site)]->polynomial_patches();
+        patches = patches && polynomial[std::size_t(site)];
     if (patches && envelope_closed_form(s, f, fs))
         return;
     Patch p_small[4];

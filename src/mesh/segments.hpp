@@ -5,7 +5,7 @@
 //   by exactly one leaf on each side of the line (or lying on the domain's boundary, with one
 //   leaf). Their end points are exact dyadic coordinates. Each leaf lists its segments per
 //   side, in counter-clockwise traversal order.
-// - `compute_envelope` finds, once per segment, the 1-D lower envelope of the fields active
+// - `compute_envelopes` finds, once per segment, the 1-D lower envelope of the fields active
 //   in both leaves (the minimum on the segment belongs to both active sets): the pieces'
 //   labels (site indices) and the transition points between them, with every root isolated
 //   and every piece's argmin certain in double interval arithmetic. Both leaves read the same
@@ -74,11 +74,14 @@ class SegmentStore {
     std::size_t size() const { return size_; }
     bool empty() const { return size_ == 0; }
     Segment operator[](std::size_t i) const;
+    /// operator[] into `s`, whose small vectors keep their room.
+    void get(std::size_t i, Segment& s) const;
     SegmentStore() = default;
     explicit SegmentStore(const std::vector<LeafMesh>* leaves) : leaves_(leaves) {}
-    /// Appends a segment (its geometry and envelope): c, lo and hi must be those that its
-    /// leaves' boxes give (the side's line; the overlap of their sides, or the one leaf's).
-    void push_back(const Segment& s);
+    /// Appends a segment between two leaves (-1: none, on the domain's boundary), certified
+    /// and without an envelope: its line and ends are those that the leaves' boxes give (the
+    /// side's line; the overlap of their sides, or the one leaf's).
+    void push_back(int leaf_lo, int leaf_hi, int fixed_axis);
     /// Stores the envelope of segment i (labels, cuts, pairs, tie, certified, on_ladder).
     void set(std::size_t i, const Segment& s);
     /// Segment i's line, ends and envelope, read in place (the meshing reads every segment
@@ -99,7 +102,6 @@ class SegmentStore {
     bool tied(std::size_t i) const { return (rec(i).flags & tie_bit) != 0; }
     /// Whether any segment is tied (most diagrams have none: the leaves skip their lookups).
     bool any_tied() const { return !ties_.empty(); }
-    double lo(std::size_t i) const { return geometry(rec(i))[1]; }
     int leaf_lo(std::size_t i) const { return rec(i).leaf_lo; }
     int leaf_hi(std::size_t i) const { return rec(i).leaf_hi; }
 
@@ -179,8 +181,9 @@ struct SegmentMap {
 
 SegmentMap build_segments(const std::vector<LeafMesh>& leaves);
 
-void compute_envelope(Segment& s, const std::vector<LeafMesh>& leaves, const FieldSet& fields,
-                      const LeafLadder* ladder = nullptr);
+/// The envelope of every segment (the contract above), stored in `segments`.
+void compute_envelopes(SegmentMap& segments, const std::vector<LeafMesh>& leaves,
+                       const FieldSet& fields, const LeafLadder* ladder = nullptr);
 
 /// Swaps tie[0] and tie[1] in the labels of the tied segments on the sides of leaf `li` of
 /// which it is the high leaf: before meshing it (its view) and again after (the low view).
