@@ -6,18 +6,15 @@
 #include <cstring>
 #include <iterator>
 #include <tuple>
-#include <unordered_map>
 
 namespace algvor {
 
 namespace {
 
 std::uint64_t bits(double d) {
-    if (d == 0)
-        d = 0; // -0 and +0 are one point
     std::uint64_t u;
     std::memcpy(&u, &d, sizeof u);
-    return u;
+    return u << 1 ? u : 0; // -0 and +0 are one point (in integers: no branch on a comparison)
 }
 
 struct PointKey {
@@ -38,17 +35,17 @@ bool lt(const PointKey& a, const PointKey& b) {
     return a.x != b.x ? a.x < b.x : a.y < b.y;
 }
 
-struct Hash {
-    static std::uint64_t mix(std::uint64_t h) {
-        h ^= h >> 33;
-        h *= 0xff51afd7ed558ccdULL;
-        h ^= h >> 33;
-        return h;
-    }
-    std::size_t operator()(const PointKey& k) const {
-        return std::size_t(mix(k.x * 31 + mix(k.y)));
-    }
-};
+// A point's key and `extra` folded by multiplications by odd constants (Fibonacci hashing),
+// the top 64 - shift bits of the last product: they depend on all bits, while the
+// coordinates' low bits are mostly 0 (dyadic boxes). With three rounds of a 64-bit mix
+// (x ^= x >> 33; x *= c; x ^= x >> 33) per point and a std::unordered_map of the vertices,
+// assemble_edges took 10.8M instructions of random point n = 800, with these 8.7M.
+std::size_t point_hash(const PointKey& k, std::uint64_t extra, unsigned shift) {
+    return std::size_t(
+        (((k.x * 0x9e3779b97f4a7c15ULL) ^ k.y) * 0xc2b2ae3d27d4eb4fULL ^ extra) *
+            0x165667b19e3779f9ULL >>
+        shift);
+}
 
 bool point_in_ring(Point2 p, const Ring& r) {
     bool in = false;
@@ -101,19 +98,22 @@ PointRuns::Run PointRuns::add(const Point2* pts, std::size_t n) {
 }
 
 namespace {
-std::size_t slot_hash(int site, const std::uint64_t lo[2], const std::uint64_t hi[2]) {
-    return std::size_t(Hash::mix(Hash::mix(Hash::mix(Hash::mix(lo[0] * 31 + lo[1]) ^ hi[0]) ^
-                                           hi[1]) ^
-                                 std::uint64_t(std::uint32_t(site))));
+// The edge's bits folded by multiplications by odd constants (Fibonacci hashing): the top bits
+// of the last product depend on all bits, and the table takes its index from them (the
+// coordinates' low bits are mostly 0: dyadic boxes). With four rounds of a 64-bit mix,
+// SideEdges::add took 8.4M instructions of random point n = 800, with this 6.0M.
+std::uint64_t slot_hash(int site, const std::uint64_t lo[2], const std::uint64_t hi[2]) {
+    const std::uint64_t a = (lo[0] * 0x9e3779b97f4a7c15ULL ^ lo[1]) * 0xc2b2ae3d27d4eb4fULL,
+                        b = (hi[0] * 0x165667b19e3779f9ULL ^ hi[1]) * 0xd6e8feb86659fd93ULL;
+    return ((a ^ b) + std::uint32_t(site)) * 0x9e3779b97f4a7c15ULL;
 }
 } // namespace
 
 void MeshedLeaves::SideEdges::add(int site, const std::uint64_t lo[2], const std::uint64_t hi[2],
                                   int dir) {
-    if (2 * (count_ + 1) > slots_.size())
+    if (2 * (count_ + 1) > mask_ + 1)
         grow();
-    const std::size_t mask = slots_.size() - 1;
-    std::size_t i = slot_hash(site, lo, hi) & mask;
+    std::size_t i = home(site, lo, hi);
     while (true) {
         Slot& s = slots_[i];
         if (s.site < 0) {
@@ -124,17 +124,17 @@ void MeshedLeaves::SideEdges::add(int site, const std::uint64_t lo[2], const std
         if (s.site == site && s.lo[0] == lo[0] && s.lo[1] == lo[1] && s.hi[0] == hi[0] &&
             s.hi[1] == hi[1])
             break;
-        i = (i + 1) & mask;
+        i = (i + 1) & mask_;
     }
     if ((slots_[i].net += dir) != 0)
         return;
     // Removal by backward shift: each entry after the hole that may fill it moves up.
     --count_;
     std::size_t hole = i;
-    for (std::size_t j = (i + 1) & mask; slots_[j].site >= 0; j = (j + 1) & mask) {
-        const std::size_t home = slot_hash(slots_[j].site, slots_[j].lo, slots_[j].hi) & mask;
+    for (std::size_t j = (i + 1) & mask_; slots_[j].site >= 0; j = (j + 1) & mask_) {
+        const std::size_t h = home(slots_[j].site, slots_[j].lo, slots_[j].hi);
         // j may move to the hole when its home is not in (hole, j] cyclically.
-        const bool stays = hole <= j ? (hole < home && home <= j) : (hole < home || home <= j);
+        const bool stays = hole <= j ? (hole < h && h <= j) : (hole < h || h <= j);
         if (!stays) {
             slots_[hole] = slots_[j];
             hole = j;
@@ -143,16 +143,23 @@ void MeshedLeaves::SideEdges::add(int site, const std::uint64_t lo[2], const std
     slots_[hole].site = -1;
 }
 
+std::size_t MeshedLeaves::SideEdges::home(int site, const std::uint64_t lo[2],
+                                         const std::uint64_t hi[2]) const {
+    return std::size_t(slot_hash(site, lo, hi) >> shift_);
+}
+
 void MeshedLeaves::SideEdges::grow() {
     std::vector<Slot> old = std::move(slots_);
-    slots_.assign(std::max<std::size_t>(1024, 2 * old.size()), Slot{{0, 0}, {0, 0}, -1, 0});
+    const std::size_t size = std::max<std::size_t>(1024, 2 * old.size());
+    slots_.assign(size, Slot{{0, 0}, {0, 0}, -1, 0});
+    mask_ = size - 1;
+    shift_ = 64 - unsigned(__builtin_ctzll(size));
     count_ = 0;
     for (const Slot& s : old)
         if (s.site >= 0) {
-            const std::size_t mask = slots_.size() - 1;
-            std::size_t i = slot_hash(s.site, s.lo, s.hi) & mask;
+            std::size_t i = home(s.site, s.lo, s.hi);
             while (slots_[i].site >= 0)
-                i = (i + 1) & mask;
+                i = (i + 1) & mask_;
             slots_[i] = s;
             ++count_;
         }
@@ -165,6 +172,7 @@ std::vector<MeshedLeaves::SideEdges::Slot> MeshedLeaves::SideEdges::take() {
             left.push_back(s);
     slots_ = std::vector<Slot>();
     count_ = 0;
+    mask_ = std::size_t(-1); // (grows at the next add)
     std::sort(left.begin(), left.end(), [](const Slot& x, const Slot& y) {
         return std::tie(x.site, x.lo[0], x.lo[1], x.hi[0], x.hi[1]) <
                std::tie(y.site, y.lo[0], y.lo[1], y.hi[0], y.hi[1]);
@@ -173,42 +181,48 @@ std::vector<MeshedLeaves::SideEdges::Slot> MeshedLeaves::SideEdges::take() {
 }
 
 void MeshedLeaves::add(std::size_t leaf, const Box& box, LeafOutput& o) {
-    // The side lines of the box inside the domain: x = lo, x = hi, y = lo, y = hi.
-    const double line[4] = {box.lo[0], box.hi[0], box.lo[1], box.hi[1]};
-    const bool inner[4] = {box.lo[0] > domain[0], box.hi[0] < domain[1], box.lo[1] > domain[2],
-                           box.hi[1] < domain[3]};
+    // The side lines of the box inside the domain, x = lo, x = hi, y = lo, y = hi, by their
+    // keys' bits; for a side on the domain's boundary a NaN's that no arithmetic makes, so
+    // that no point is on it (comparisons of integers, without branches).
+    const std::uint64_t none = ~std::uint64_t(0);
+    const std::uint64_t line[4] = {box.lo[0] > domain[0] ? bits(box.lo[0]) : none,
+                                   box.hi[0] < domain[1] ? bits(box.hi[0]) : none,
+                                   box.lo[1] > domain[2] ? bits(box.lo[1]) : none,
+                                   box.hi[1] < domain[3] ? bits(box.hi[1]) : none};
     // Which inner side lines a point lies on (bits 0-3).
-    auto on_lines = [&](const Point2& p) {
-        return unsigned(inner[0] && p[0] == line[0]) | unsigned(inner[1] && p[0] == line[1]) << 1 |
-               unsigned(inner[2] && p[1] == line[2]) << 2 | unsigned(inner[3] && p[1] == line[3]) << 3;
+    auto on_lines = [&](const PointKey& k) {
+        return unsigned(k.x == line[0]) | unsigned(k.x == line[1]) << 1 |
+               unsigned(k.y == line[2]) << 2 | unsigned(k.y == line[3]) << 3;
     };
     std::vector<char>& keep = keep_scratch_;
-    std::vector<std::array<std::uint64_t, 2>>& keys = key_scratch_;
-    std::vector<unsigned>& lines = line_scratch_;
     for (const LabelledPolygon& p : o.polygons) {
         const std::size_t n = p.pts.size();
-        keys.resize(n);
-        lines.resize(n);
-        for (std::size_t k = 0; k < n; ++k) {
-            const PointKey pk = key(p.pts[k]);
-            keys[k] = {pk.x, pk.y};
-            lines[k] = on_lines(p.pts[k]);
-        }
         keep.assign(n, 1); // keep[k]: the edge pts[k] -> pts[k + 1 mod n] is stored
         bool all = true;
+        // The edge's ends a -> b, each point's key and lines made once.
+        PointKey ka{}, kfirst{};
+        unsigned la = 0, lfirst = 0;
+        if (n > 0) {
+            kfirst = ka = key(p.pts[0]);
+            lfirst = la = on_lines(ka);
+        }
         for (std::size_t k = 0; k < n; ++k) {
-            const std::size_t k1 = k + 1 == n ? 0 : k + 1;
-            const PointKey ka{keys[k][0], keys[k][1]}, kb{keys[k1][0], keys[k1][1]};
-            if (ka == kb) { // no edge (assemble_cells skips it)
+            const bool last = k + 1 == n;
+            const PointKey kb = last ? kfirst : key(p.pts[k + 1]);
+            const unsigned lb = last ? lfirst : on_lines(kb);
+            const PointKey ea = ka;
+            const unsigned ela = la;
+            ka = kb, la = lb;
+            if (ea == kb) { // no edge (assemble_cells skips it)
                 keep[k] = 0, all = false;
                 continue;
             }
-            if ((lines[k] & lines[k1]) == 0)
+            if ((ela & lb) == 0)
                 continue; // not along an inner side
             keep[k] = 0, all = false;
-            const bool forward = lt(ka, kb);
-            const PointKey& lo = forward ? ka : kb;
-            const PointKey& hi = forward ? kb : ka;
+            const bool forward = lt(ea, kb);
+            const PointKey& lo = forward ? ea : kb;
+            const PointKey& hi = forward ? kb : ea;
             const std::uint64_t l[2] = {lo.x, lo.y}, h[2] = {hi.x, hi.y};
             pending.add(p.site, l, h, forward ? 1 : -1);
         }
@@ -285,7 +299,7 @@ std::vector<Cell> assemble_cells(const MeshedLeaves& leaves, std::size_t sites) 
             const Point2* pts = leaves.polygon_points.data(poly.pts);
             const std::size_t n = poly.pts.count;
             for (std::size_t i = 0; i + (poly.closed ? 0 : 1) < n; ++i) {
-                const Point2 a = pts[i], b = pts[(i + 1) % n];
+                const Point2 a = pts[i], b = pts[i + 1 == n ? 0 : i + 1];
                 if (a == b)
                     continue;
                 const PointKey ka = key(a), kb = key(b);
@@ -456,14 +470,15 @@ std::vector<Edge> assemble_edges(const MeshedLeaves& leaves, const std::vector<V
         auto at = [&](const A& a, bool f, std::size_t k) {
             return f ? a.pts[k] : a.pts[a.pts.size() - 1 - k];
         };
+        // Folded by multiplications as point_hash: the table takes the top bits.
         auto hash = [&](const A& a) {
-            std::uint64_t h = Hash::mix(std::uint64_t(std::uint32_t(a.sites[0])) << 32 |
-                                        std::uint32_t(a.sites[1])) ^
-                              a.pts.size();
+            std::uint64_t h =
+                (std::uint64_t(std::uint32_t(a.sites[0])) << 32 | std::uint32_t(a.sites[1])) ^
+                a.pts.size();
             const bool f = forward(a);
             for (std::size_t k = 0; k < a.pts.size(); ++k) {
                 const Point2 p = at(a, f, k);
-                h = Hash::mix(Hash::mix(h ^ bits(p[0])) ^ bits(p[1]));
+                h = ((h ^ bits(p[0])) * 0x9e3779b97f4a7c15ULL ^ bits(p[1])) * 0xc2b2ae3d27d4eb4fULL;
             }
             return h;
         };
@@ -479,10 +494,11 @@ std::vector<Edge> assemble_edges(const MeshedLeaves& leaves, const std::vector<V
         std::size_t size = 16;
         while (size < 2 * arcs.size())
             size *= 2;
+        const unsigned shift = 64 - unsigned(__builtin_ctzll(size));
         std::vector<std::uint32_t> slot(size, 0); // arc index + 1, or 0: empty
         std::size_t w = 0;
         for (std::size_t i = 0; i < arcs.size(); ++i) {
-            std::size_t h = std::size_t(hash(arcs[i])) & (size - 1);
+            std::size_t h = std::size_t(hash(arcs[i]) >> shift);
             bool twice = false;
             for (; slot[h] != 0; h = (h + 1) & (size - 1))
                 if (equal(arcs[slot[h] - 1], arcs[i])) {
@@ -497,9 +513,26 @@ std::vector<Edge> assemble_edges(const MeshedLeaves& leaves, const std::vector<V
         }
         arcs.resize(w);
     }
-    std::unordered_map<PointKey, bool, Hash> is_vertex;
+    // The vertices' points: a set by open addressing (std::unordered_map's lookups were a
+    // sixth of this function). The empty slot holds a NaN's bits that no arithmetic makes.
+    std::size_t vertex_size = 16;
+    while (vertex_size < 2 * vertices.size())
+        vertex_size *= 2;
+    const unsigned vertex_shift = 64 - unsigned(__builtin_ctzll(vertex_size));
+    const PointKey no_point{~std::uint64_t(0), ~std::uint64_t(0)};
+    std::vector<PointKey> vertex_keys(vertex_size, no_point);
+    // The slot of k: its own, or the empty one where it goes.
+    auto vertex_slot = [&](const PointKey& k) -> PointKey& {
+        for (std::size_t h = point_hash(k, 0, vertex_shift);; h = (h + 1) & (vertex_size - 1))
+            if (vertex_keys[h] == no_point || vertex_keys[h] == k)
+                return vertex_keys[h];
+    };
     for (const Vertex& v : vertices)
-        is_vertex[key(v.p)] = true;
+        vertex_slot(key(v.p)) = key(v.p);
+    auto is_vertex = [&](Point2 p) {
+        const PointKey k = key(p);
+        return vertex_slot(k) == k;
+    };
     // End points per (pair, point): an open-addressing table (linear probing, at most half
     // full) of the ends, each with the first two arcs that end there, in arc order, and
     // whether more do (a tree map of vectors cost a third of the assembly's time and two heap
@@ -512,14 +545,13 @@ std::vector<Edge> assemble_edges(const MeshedLeaves& leaves, const std::vector<V
     std::size_t end_size = 16;
     while (end_size < 4 * arcs.size())
         end_size *= 2;
+    const unsigned end_shift = 64 - unsigned(__builtin_ctzll(end_size));
     std::vector<End> ends(end_size);
     // The slot of the end p of an arc of `sites`: its own, or the empty one where it goes.
     auto end_slot = [&](const std::array<int, 2>& sites, Point2 p) -> End& {
         const PointKey k = key(p);
-        std::size_t h = std::size_t(Hash::mix(Hash::mix(k.x * 31 + Hash::mix(k.y)) ^
-                                              (std::uint64_t(std::uint32_t(sites[0])) << 32 |
-                                               std::uint32_t(sites[1])))) &
-                        (end_size - 1);
+        std::size_t h = point_hash(
+            k, std::uint64_t(std::uint32_t(sites[0])) << 32 | std::uint32_t(sites[1]), end_shift);
         for (;; h = (h + 1) & (end_size - 1)) {
             End& e = ends[h];
             if (e.first == 0)
@@ -544,7 +576,7 @@ std::vector<Edge> assemble_edges(const MeshedLeaves& leaves, const std::vector<V
     // The unused arc of the same pair that continues at p, if exactly one does and p is not a
     // vertex (edges end at vertices).
     auto other_at = [&](std::size_t i, Point2 p) -> long {
-        if (is_vertex.count(key(p)))
+        if (is_vertex(p))
             return -1;
         const End& e = end_slot(arcs[i].sites, p);
         if (e.second == 0 || e.second == UINT32_MAX) // (an empty slot has no second either)

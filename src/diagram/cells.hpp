@@ -115,15 +115,16 @@ struct MeshedLeaves {
 
       private:
         void grow();
+        std::size_t home(int site, const std::uint64_t lo[2], const std::uint64_t hi[2]) const;
         std::vector<Slot> slots_;
         std::size_t count_ = 0;
+        std::size_t mask_ = std::size_t(-1); ///< slots_.size() - 1
+        unsigned shift_ = 0;                 ///< 64 - log2 slots_.size(): the hash's top bits
     };
     SideEdges pending;
 
   private:
     std::vector<char> keep_scratch_;
-    std::vector<std::array<std::uint64_t, 2>> key_scratch_;
-    std::vector<unsigned> line_scratch_;
     std::vector<Point2> chain_scratch_;
 };
 
