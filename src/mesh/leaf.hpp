@@ -100,7 +100,7 @@ template <class T> class LeafList {
             new (q + i) T(std::move(p_[i]));
             p_[i].~T();
         }
-        ::operator delete(p_);
+        deallocate();
         p_ = q;
         cap_ = std::uint32_t(n);
     }
@@ -134,10 +134,14 @@ template <class T> class LeafList {
   private:
     void release() {
         clear();
-        ::operator delete(p_);
+        deallocate();
         p_ = nullptr;
         cap_ = 0;
     }
+    // With the size: jemalloc (the executables' allocator) frees a block of known size without
+    // looking it up (random point n = 800: 346M -> 334M instructions; its free without the
+    // size, about 44 instructions a call, had been 4.5% of them).
+    void deallocate() { ::operator delete(p_, std::size_t(cap_) * sizeof(T)); }
     T* p_ = nullptr;
     std::uint32_t n_ = 0, cap_ = 0;
 };
