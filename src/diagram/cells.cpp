@@ -278,13 +278,20 @@ std::vector<Cell> assemble_cells(const MeshedLeaves& leaves, std::size_t sites) 
         for (const MeshedLeaves::Polygon& poly : leaves.polygons)
             by_site[next[std::size_t(poly.site)]++] = &poly;
     }
-    // A directed edge a -> b, stored as its end points in key order and a direction.
+    // A segment, by its end points in key order, with its net count: +1 per edge lo -> hi,
+    // -1 per hi -> lo.
     struct Undirected {
         PointKey lo, hi;
-        int dir; // +1: lo -> hi
+        int net;
     };
     std::vector<Undirected> und;
+    std::vector<std::uint32_t> und_slot; // open addressing: index in und + 1, or 0: empty
     std::vector<std::pair<PointKey, PointKey>> edges;
+    struct Start {
+        PointKey p;
+        std::uint32_t b, e; ///< the range of p's out-edges in `edges`; e = 0: an empty slot
+    };
+    std::vector<Start> starts;
     std::vector<char> used;
     std::vector<Ring> rings;
     Ring ring;
@@ -292,8 +299,19 @@ std::vector<Cell> assemble_cells(const MeshedLeaves& leaves, std::size_t sites) 
     for (std::size_t s = 0; s < sites; ++s) {
         cells[s].site = int(s);
         // Directed edges of the site's polygons, opposite pairs cancelled: what is left of
-        // each segment is its net count, in the direction of its sign.
+        // each segment is its net count, in the direction of its sign. The segments are found
+        // by a table of their ends (sorting the edges by them instead: random anisotropic
+        // n = 1000 took 25M more instructions, a sixth of this function); `edges`, sorted
+        // below, does not depend on their order.
+        std::size_t count = 0;
+        for (std::size_t k = first[s]; k < first[s + 1]; ++k)
+            count += by_site[k]->pts.count;
+        std::size_t und_size = 16;
+        while (und_size < 2 * count)
+            und_size *= 2;
+        const unsigned und_shift = 64 - unsigned(__builtin_ctzll(und_size));
         und.clear();
+        und_slot.assign(und_size, 0);
         for (std::size_t k = first[s]; k < first[s + 1]; ++k) {
             const MeshedLeaves::Polygon& poly = *by_site[k];
             const Point2* pts = leaves.polygon_points.data(poly.pts);
@@ -305,28 +323,24 @@ std::vector<Cell> assemble_cells(const MeshedLeaves& leaves, std::size_t sites) 
                 const PointKey ka = key(a), kb = key(b);
                 if (ka == kb)
                     continue; // -0 and +0: one point
-                if (lt(ka, kb))
-                    und.push_back({ka, kb, 1});
-                else
-                    und.push_back({kb, ka, -1});
+                const bool forward = lt(ka, kb);
+                const PointKey& lo = forward ? ka : kb;
+                const PointKey& hi = forward ? kb : ka;
+                std::size_t h = point_hash(lo, hi.x * 0xd6e8feb86659fd93ULL ^ hi.y, und_shift);
+                while (und_slot[h] != 0 &&
+                       !(und[und_slot[h] - 1].lo == lo && und[und_slot[h] - 1].hi == hi))
+                    h = (h + 1) & (und_size - 1);
+                if (und_slot[h] == 0) {
+                    und.push_back({lo, hi, 0});
+                    und_slot[h] = std::uint32_t(und.size());
+                }
+                und[und_slot[h] - 1].net += forward ? 1 : -1;
             }
         }
-        std::sort(und.begin(), und.end(), [&](const Undirected& x, const Undirected& y) {
-            if (!(x.lo == y.lo))
-                return lt(x.lo, y.lo);
-            return lt(x.hi, y.hi);
-        });
         edges.clear();
-        for (std::size_t i = 0; i < und.size();) {
-            std::size_t j = i;
-            int net = 0;
-            while (j < und.size() && und[j].lo == und[i].lo && und[j].hi == und[i].hi)
-                net += und[j++].dir;
-            for (int c = 0; c < std::abs(net); ++c)
-                edges.push_back(net > 0 ? std::pair{und[i].lo, und[i].hi}
-                                        : std::pair{und[i].hi, und[i].lo});
-            i = j;
-        }
+        for (const Undirected& u : und)
+            for (int c = 0; c < std::abs(u.net); ++c)
+                edges.push_back(u.net > 0 ? std::pair{u.lo, u.hi} : std::pair{u.hi, u.lo});
         if (edges.empty())
             continue;
         // Out-edges per start point, in a deterministic order: contiguous once sorted.
@@ -335,14 +349,29 @@ std::vector<Cell> assemble_cells(const MeshedLeaves& leaves, std::size_t sites) 
                 return lt(x.first, y.first);
             return lt(x.second, y.second);
         });
-        auto out_edges = [&](const PointKey& p) {
-            const auto lo = std::lower_bound(edges.begin(), edges.end(), p,
-                                             [&](const std::pair<PointKey, PointKey>& e,
-                                                 const PointKey& q) { return lt(e.first, q); });
-            std::size_t b = std::size_t(lo - edges.begin()), e = b;
-            while (e < edges.size() && edges[e].first == p)
+        // Their ranges by start point, in an open-addressing table (a binary search at each
+        // step of the rings instead: random anisotropic n = 1000 took 17M more instructions).
+        std::size_t size = 16;
+        while (size < 2 * edges.size())
+            size *= 2;
+        const unsigned shift = 64 - unsigned(__builtin_ctzll(size));
+        starts.assign(size, Start{{0, 0}, 0, 0});
+        for (std::size_t b = 0; b < edges.size();) {
+            std::size_t e = b + 1;
+            while (e < edges.size() && edges[e].first == edges[b].first)
                 ++e;
-            return std::pair{b, e};
+            std::size_t h = point_hash(edges[b].first, 0, shift);
+            while (starts[h].e != 0)
+                h = (h + 1) & (size - 1);
+            starts[h] = {edges[b].first, std::uint32_t(b), std::uint32_t(e)};
+            b = e;
+        }
+        auto out_edges = [&](const PointKey& p) {
+            for (std::size_t h = point_hash(p, 0, shift);; h = (h + 1) & (size - 1)) {
+                const Start& st = starts[h];
+                if (st.e == 0 || st.p == p)
+                    return std::pair<std::size_t, std::size_t>{st.b, st.e};
+            }
         };
         used.assign(edges.size(), 0);
         rings.clear();
