@@ -52,7 +52,7 @@ template <class Num> struct Grid {
     /// Sets the shape; coefficients are value-initialised only where the size grows.
     /// Throws std::length_error beyond max_degree (the kernels' scratch is sized for it).
     void reshape(int n, std::array<int, max_vars> d) {
-        if (n == nvars && d == deg && c.size() == count())
+        if (n == nvars && same_degrees(d) && c.size() == count())
             return; // the common case of a reused patch: already of that shape
         if (n < 1 || n > max_vars)
             bad_shape(n, -1);
@@ -64,6 +64,10 @@ template <class Num> struct Grid {
             deg[std::size_t(a)] = d[std::size_t(a)];
         }
         c.resize(count());
+    }
+    /// deg == d, compared one by one (std::array's == calls memcmp).
+    bool same_degrees(const std::array<int, max_vars>& d) const {
+        return deg[0] == d[0] && deg[1] == d[1] && deg[2] == d[2];
     }
     std::size_t count() const {
         return std::size_t(deg[0] + 1) * std::size_t(deg[1] + 1) * std::size_t(deg[2] + 1);

@@ -238,6 +238,17 @@ Patch restrict_to_side(const Patch& p, int axis, int side) {
     return r;
 }
 
+namespace {
+// restrict_to_side's general case, out of line (its kernel's frame is not paid by the
+// common case).
+[[gnu::noinline]] void restrict_to_side_generic(const Patch& p, int axis, int side, Patch& out) {
+    Grid<double> g = kernel::restrict_to_side<double>(p, axis, side);
+    out.reshape(g.nvars, g.deg);
+    out.c = std::move(g.c);
+    out.rad = p.rad; // exact: a side's coefficients are a subset of the patch's
+}
+} // namespace
+
 void restrict_to_side(const Patch& p, int axis, int side, Patch& out) {
     if (p.nvars == 2 && (axis == 0 || axis == 1)) {
         // The common case (a leaf's bisector on its sides), without the generic walk: the
@@ -247,15 +258,14 @@ void restrict_to_side(const Patch& p, int axis, int side, Patch& out) {
         const std::size_t st = p.stride(free);
         const std::size_t off = side ? std::size_t(p.deg[std::size_t(axis)]) * p.stride(axis) : 0;
         out.reshape(1, {int(n), 0, 0});
+        const double* in = p.c.data() + off; // (out is not p)
+        double* o = out.c.data();
         for (std::size_t i = 0; i <= n; ++i)
-            out.c[i] = p.c[off + i * st];
+            o[i] = in[i * st];
         out.rad = p.rad;
         return;
     }
-    Grid<double> g = kernel::restrict_to_side<double>(p, axis, side);
-    out.reshape(g.nvars, g.deg);
-    out.c = std::move(g.c);
-    out.rad = p.rad; // exact: a side's coefficients are a subset of the patch's
+    restrict_to_side_generic(p, axis, side, out);
 }
 
 Patch derivative(const Patch& p, int axis, double width) {
@@ -364,7 +374,7 @@ Patch sub(const Patch& a, const Patch& b) {
     return add_sub(a, b, true);
 }
 void sub(const Patch& a, const Patch& b, Patch& out) {
-    if (a.nvars == b.nvars && a.deg == b.deg)
+    if (a.nvars == b.nvars && a.same_degrees(b.deg))
         add_sub_equal(a, b, true, out);
     else
         out = add_sub(a, b, true);
@@ -399,9 +409,19 @@ double max_bound(const Patch& p) {
 void bounds(const Patch& p, double& lo, double& hi) {
     const double* c = p.c.data();
     double mn = c[0], mx = c[0];
-    for (std::size_t k = 1; k < p.c.size(); ++k) {
-        mn = c[k] < mn ? c[k] : mn;
-        mx = c[k] > mx ? c[k] : mx;
+    // The same comparisons in the same order either way; a quadratic patch's nine (the
+    // subdivision's filter bounds every field of most boxes) in a loop the compiler unrolls.
+    auto take = [&](double v) {
+        mn = v < mn ? v : mn;
+        mx = v > mx ? v : mx;
+    };
+    if (p.c.size() == 9) {
+#pragma GCC unroll 8
+        for (std::size_t k = 1; k < 9; ++k)
+            take(c[k]);
+    } else {
+        for (std::size_t k = 1; k < p.c.size(); ++k)
+            take(c[k]);
     }
     if (p.rad == 0) {
         lo = mn;
@@ -413,7 +433,7 @@ void bounds(const Patch& p, double& lo, double& hi) {
 }
 
 Sign sign_of_difference(const Patch& a, const Patch& b) {
-    if (a.nvars != b.nvars || a.deg != b.deg)
+    if (a.nvars != b.nvars || !a.same_degrees(b.deg))
         return sign(sub(a, b));
     // The coefficients of a - b are the differences, each rounded (error <= u |d|): bound
     // them without building the patch.
@@ -434,12 +454,6 @@ Sign sign_of_difference(const Patch& a, const Patch& b) {
     if (all_zero && a.rad == 0 && b.rad == 0)
         return Sign::zero;
     return Sign::unknown;
-}
-
-Sign sign_of_affine_difference(const Patch& a, const Patch& b) {
-    if (a.nvars != 2 || b.nvars != 2)
-        return sign_of_difference(a, b);
-    return sign_of_affine_difference(corners(a), corners(b));
 }
 
 Sign sign(const Patch& p) {

@@ -95,8 +95,9 @@ Sign sign_of_difference(const Patch& a, const Patch& b);
 /// (within each patch's radius), so the four corner differences decide. Certain as
 /// sign_of_difference, and positive or negative wherever it is (its corners are among all the
 /// coefficients, its rounding bound no larger), at a third of the cost. Patches in other than
-/// 2 variables: sign_of_difference.
-Sign sign_of_affine_difference(const Patch& a, const Patch& b);
+/// 2 variables: sign_of_difference. (Inline, below: the pair tests of the subdivision and
+/// the leaves call it millions of times.)
+inline Sign sign_of_affine_difference(const Patch& a, const Patch& b);
 /// What sign_of_affine_difference reads of a 2-variable patch: its corner coefficients
 /// (its values at the corners (lo, lo), (hi, lo), (lo, hi), (hi, hi), within rad) and rad.
 /// A box's fields are read once and their pairs compared many times (the subdivision's
@@ -132,6 +133,11 @@ inline Corners corners(const Patch& p) {
     }
     const double t = hi + rad;
     return t + (std::fabs(t) * 0x1p-51 + eta) < 0 ? Sign::negative : Sign::unknown;
+}
+inline Sign sign_of_affine_difference(const Patch& a, const Patch& b) {
+    if (a.nvars != 2 || b.nvars != 2)
+        return sign_of_difference(a, b);
+    return sign_of_affine_difference(corners(a), corners(b));
 }
 inline bool certainly_positive(const Patch& p) {
     return sign(p) == Sign::positive;

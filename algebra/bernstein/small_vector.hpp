@@ -100,10 +100,8 @@ template <class T, std::size_t N> class SmallVector {
         cap_ = std::uint32_t(n);
     }
     void push_back(const T& v) {
-        if (size_ == capacity()) {
-            const T copy = v; // v may live in this vector
-            reserve(2 * capacity());
-            ptr()[size_++] = copy;
+        if (size_ == capacity()) [[unlikely]] {
+            grow_and_push(v);
             return;
         }
         ptr()[size_++] = v;
@@ -129,6 +127,12 @@ template <class T, std::size_t N> class SmallVector {
     }
 
   private:
+    // push_back's rare case, out of line so that its common one inlines.
+    [[gnu::noinline]] void grow_and_push(const T& v) {
+        const T copy = v; // v may live in this vector
+        reserve(2 * capacity());
+        ptr()[size_++] = copy;
+    }
     size_type capacity() const { return heap_ ? cap_ : N; }
     T* ptr() { return heap_ ? heap_ : reinterpret_cast<T*>(raw_); }
     const T* ptr() const { return heap_ ? heap_ : reinterpret_cast<const T*>(raw_); }

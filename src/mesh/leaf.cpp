@@ -36,12 +36,25 @@ Interval neg_quotient(Interval n, Interval d) {
 // beyond. Only the k x k entries are made (most leaves have two or three fields).
 template <class T> class Table {
   public:
+    /// Entries T() (a default patch is cheaper to make than a copy of one).
+    explicit Table(std::size_t k) : k_(k) {
+        if (k * k > small) {
+            big_.resize(k * k);
+            base_ = big_.data();
+        } else {
+            for (std::size_t i = 0; i < k * k; ++i)
+                new (inline_at(i)) T();
+            base_ = inline_at(0);
+        }
+    }
     Table(std::size_t k, const T& init) : k_(k) {
         if (k * k > small) {
             big_.assign(k * k, init);
+            base_ = big_.data();
         } else {
             for (std::size_t i = 0; i < k * k; ++i)
                 new (inline_at(i)) T(init);
+            base_ = inline_at(0);
         }
     }
     ~Table() {
@@ -51,10 +64,8 @@ template <class T> class Table {
     }
     Table(const Table&) = delete;
     Table& operator=(const Table&) = delete;
-    T* operator[](std::size_t i) { return (k_ * k_ > small ? big_.data() : inline_at(0)) + i * k_; }
-    const T* operator[](std::size_t i) const {
-        return (k_ * k_ > small ? big_.data() : inline_at(0)) + i * k_;
-    }
+    T* operator[](std::size_t i) { return base_ + i * k_; }
+    const T* operator[](std::size_t i) const { return base_ + i * k_; }
 
   private:
     static constexpr std::size_t small = 16;
@@ -63,6 +74,7 @@ template <class T> class Table {
         return std::launder(reinterpret_cast<const T*>(raw_)) + i;
     }
     std::size_t k_;
+    T* base_; // the first entry, inline or in big_ (the table is neither copied nor moved)
     alignas(T) unsigned char raw_[small * sizeof(T)];
     std::vector<T> big_;
 };
@@ -400,11 +412,15 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields,
                   const LeafLadder* ladder, bool grown_vertex_test,
                   const LeafLadder* vertex_ladder) {
     auto field = [&](std::size_t i) -> const Field& { return *fs.fields[std::size_t(fields[i])]; };
+    const std::size_t k0 = fields.size();
     // Pairs with an implicit field are tracked through range and gradient enclosures
-    // (fields/difference.hpp): their patches are constants.
-    auto by_enclosures = [&](std::size_t i, std::size_t j) {
-        return needs_enclosures(field(i), field(j));
-    };
+    // (fields/difference.hpp, needs_enclosures): their patches are constants. Asked once per
+    // field (a virtual call; the Krawczyk steps ask again for each of their evaluations).
+    SmallVector<unsigned char, 8> constant;
+    constant.resize(k0);
+    for (std::size_t i = 0; i < k0; ++i)
+        constant[i] = !field(i).polynomial_patches();
+    auto by_enclosures = [&](std::size_t i, std::size_t j) { return constant[i] || constant[j]; };
     auto exact_of = [&](std::size_t i) -> const Polynomial& {
         return ladder->fields->fields[std::size_t(fields[i])]->exact();
     };
@@ -415,13 +431,14 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields,
     };
     out = LeafMesh{};
     out.box = box;
-    const std::size_t k0 = fields.size();
     // Drop dominated fields: f_i - f_j > 0 on the whole box means i is never minimal.
     SmallVector<unsigned char, 8> alive;
     alive.resize(k0);
     std::fill(alive.begin(), alive.end(), 1);
-    Table<Patch> diff(k0, Patch{});
-    Table<BoxEnclosure> enc(k0, BoxEnclosure{});
+    Table<Patch> diff(k0);
+    // Read for the pairs by_enclosures only: none where no field is constant.
+    const bool any_constant = std::find(constant.begin(), constant.end(), 1) != constant.end();
+    Table<BoxEnclosure> enc(any_constant ? k0 : 0);
     Table<Sign> sgn(k0, Sign::unknown);
     DifferencesOnBox dob(fs, box);
     SmallVector<std::array<std::size_t, 3>, 2> explicit_ties; // i, j, the Sign off the side
@@ -450,7 +467,9 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields,
             sub(*patches[i], *patches[j], diff[i][j]);
             if (!affine_pair)
                 sgn[i][j] = sign(diff[i][j]);
-            if (sgn[i][j] == Sign::unknown) {
+            // (An affine pair's bisector is a line, never curved: sign_off_tied_side would
+            // leave it unknown.)
+            if (sgn[i][j] == Sign::unknown && !affine_pair) {
                 const Sign t = sign_off_tied_side(field(i), field(j), box, diff[i][j]);
                 if (t != Sign::unknown) {
                     explicit_ties.push_back({i, j, std::size_t(t)});

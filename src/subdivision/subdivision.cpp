@@ -46,7 +46,7 @@ bool hidden_by_radius(const Patch& a, const Patch& b) {
             if (!(std::fabs(a.at(cx * a.deg[0], cy * a.deg[1]) -
                             b.at(cx * b.deg[0], cy * b.deg[1])) <= corner_bound))
                 return false;
-    if (a.nvars != b.nvars || a.deg != b.deg) {
+    if (a.nvars != b.nvars || !a.same_degrees(b.deg)) {
         const Patch d = sub(a, b);
         for (double c : d.c)
             if (!(std::fabs(c) <= hidden_factor * d.rad))
@@ -185,11 +185,17 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
         ids[k] = roots[k];
         pool[k] = fs.fields[std::size_t(ids[k])]->on_box(domain);
     }
-    // Per field: whether a child's patch is split from its parent's (polynomial patches,
-    // not fresh_patches), asked once (virtual calls, on every split).
-    std::vector<unsigned char> split_patch(fs.fields.size());
-    for (std::size_t k = 0; k < fs.fields.size(); ++k)
-        split_patch[k] = fs.fields[k]->polynomial_patches() && !fs.fields[k]->fresh_patches();
+    // Per field, asked once (virtual calls and two indirections, on every split and every
+    // pair test): whether its patches are polynomial (not constant enclosures), whether a
+    // child's patch is split from its parent's (polynomial, not fresh_patches), its linear
+    // family (Field::affine).
+    std::vector<unsigned char> polynomial(fs.fields.size()), split_patch(fs.fields.size());
+    std::vector<int> family(fs.fields.size());
+    for (std::size_t k = 0; k < fs.fields.size(); ++k) {
+        polynomial[k] = fs.fields[k]->polynomial_patches();
+        split_patch[k] = polynomial[k] && !fs.fields[k]->fresh_patches();
+        family[k] = fs.fields[k]->affine().family;
+    }
     std::vector<Item> stack;
     stack.push_back({domain, 0, 0, n, false});
     res.boxes = 1;
@@ -207,14 +213,14 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
     // (Field::affine) an affine function, decided by the four corners
     // (sign_of_affine_difference: the same answers or better, a third of the cost).
     auto pair_sign = [&](std::size_t a, std::size_t b) {
-        const int fam = fs.fields[std::size_t(ids[a])]->affine().family;
-        if (fam >= 0 && fam == fs.fields[std::size_t(ids[b])]->affine().family)
+        const int fam = family[std::size_t(ids[a])];
+        if (fam >= 0 && fam == family[std::size_t(ids[b])])
             return sign_of_affine_difference(pool[a], pool[b]);
         return sign_of_difference(pool[a], pool[b]);
     };
     auto dominated = [&](const Box& box, std::size_t a, std::size_t b, DifferencesOnBox& dob) {
-        const Field &fa = *fs.fields[std::size_t(ids[a])], &fb = *fs.fields[std::size_t(ids[b])];
-        if (needs_enclosures(fa, fb)) // constant patches: the mean-value form is much tighter
+        // needs_enclosures: constant patches, where the mean-value form is much tighter.
+        if (!polynomial[std::size_t(ids[a])] || !polynomial[std::size_t(ids[b])])
             return dob(ids[a], ids[b]).range.lo > 0;
         const std::size_t ka = a - known_first, kb = b - known_first;
         unsigned char& memo = known[ka * known_count + kb];
@@ -229,21 +235,30 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
             return s == Sign::positive;
         if (!precision_may_decide_difference(pool[a], pool[b]))
             return false;
+        const Field &fa = *fs.fields[std::size_t(ids[a])], &fb = *fs.fields[std::size_t(ids[b])];
         return ladder_sign(fa.exact() - fb.exact(), box, -1, opt.ladder->options,
                            *opt.ladder->counts) == Sign::positive;
     };
-    // Drops the fields marked dead from pool[first, first + count), keeping the order of the
-    // others; returns how many are left.
+    // Moves the patch of pool[k] down to the survivors' slot w < k. The slots past the
+    // survivors are dead (the children go above `top`): a small patch is copied down (a
+    // swap moved three), a large one swapped (its storage stays in the pool).
+    auto move_down = [&](std::size_t w, std::size_t k) {
+        if (pool[k].c.size() <= 9)
+            pool[w] = pool[k];
+        else
+            std::swap(pool[w], pool[k]);
+        ids[w] = ids[k];
+    };
+    // Drops the fields marked dead (dead[i] for pool[first + i]) from pool[first, first +
+    // count), keeping the order of the others; returns how many are left.
     using Marks = SmallVector<unsigned char, 8>; // per field of a box: dropped
-    auto compact = [&](std::size_t first, std::size_t count, const Marks& dead) {
+    auto compact = [&](std::size_t first, std::size_t count, const unsigned char* dead) {
         std::size_t w = first;
         for (std::size_t i = 0; i < count; ++i) {
             if (dead[i])
                 continue;
-            if (w != first + i) {
-                std::swap(pool[w], pool[first + i]);
-                ids[w] = ids[first + i];
-            }
+            if (w != first + i)
+                move_down(w, first + i);
             ++w;
         }
         return w - first;
@@ -252,8 +267,7 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
     // by the radius (splitting cannot reveal it) has those pairs decided on the ladder, at any
     // size; the fields found dominated are dropped in place. Returns the new count.
     auto separate = [&](const Item& it, std::size_t count) {
-        Marks dead;
-        dead.resize(count);
+        std::array<unsigned char, 4> dead{}; // (count <= 4)
         for (std::size_t i = 0; i < count; ++i)
             for (std::size_t j = i + 1; j < count; ++j) {
                 const std::size_t a = it.first + i, b = it.first + j;
@@ -270,12 +284,13 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
                 else if (s == Sign::negative)
                     dead[j] = true;
             }
-        return compact(it.first, count, dead);
+        return compact(it.first, count, dead.data());
     };
     std::vector<const Patch*> leaf_patches;
     std::vector<int> leaf_fields;
     std::vector<double> mins; // the filter's least bounds, per field of the box
     std::vector<Corners> cv;  // the corners of a box's patches (one linear family)
+    std::vector<unsigned char> is_ref; // by position in the box: a reference (all 0 between boxes)
 
     while (!stack.empty()) {
         const Item it = stack.back();
@@ -286,16 +301,6 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
         // Algorithm 2: the min/max filter, compacting the survivors in place.
         std::size_t count = it.count;
         known_valid = false;
-        // Moves the patch of pool[k] down to the survivors' slot w < k. The slots past the
-        // survivors are dead (the children go above `top`): a small patch is copied down (a
-        // swap moved three), a large one swapped (its storage stays in the pool).
-        auto move_down = [&](std::size_t w, std::size_t k) {
-            if (pool[k].c.size() <= 9)
-                pool[w] = pool[k];
-            else
-                std::swap(pool[w], pool[k]);
-            ids[w] = ids[k];
-        };
         // Default mode, more than 16 fields of one linear family (points, power sites: the
         // boxes near the root): instead of the min/max bounds, each field is dropped where
         // one of a few references is below it on the whole box, the affine difference signed
@@ -346,10 +351,13 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
                 if (std::find(refs.begin(), refs.begin() + long(nrefs), least_at[q]) ==
                     refs.begin() + long(nrefs))
                     refs[nrefs++] = least_at[q];
+            if (is_ref.size() < count)
+                is_ref.resize(count);
+            for (std::size_t r = 0; r < nrefs; ++r)
+                is_ref[refs[r]] = 1;
             auto above_a_reference = [&](std::size_t i) {
-                for (std::size_t r = 0; r < nrefs; ++r)
-                    if (refs[r] == i)
-                        return false;
+                if (is_ref[i])
+                    return false;
                 for (std::size_t r = 0; r < nrefs; ++r)
                     if (above_on_box(cv[i], cv[refs[r]]))
                         return true;
@@ -364,6 +372,8 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
                 ++w;
             }
             count = w - it.first;
+            for (std::size_t r = 0; r < nrefs; ++r)
+                is_ref[refs[r]] = 0;
         } else if (count > 1) {
             // Both bounds in one pass; the least ones kept for the second loop.
             if (mins.size() < it.count)
@@ -408,7 +418,7 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
         const bool curved_many =
             !opt.paper && stalled >= 3 &&
             std::all_of(&ids[it.first], &ids[it.first] + count, [&](int id) {
-                return fs.fields[std::size_t(id)]->polynomial_patches();
+                return polynomial[std::size_t(id)] != 0;
             });
         if (curved_many && count > 64) {
             std::size_t best = it.first;
@@ -424,40 +434,61 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
             for (std::size_t i = 0; i < count; ++i)
                 dead[i] = it.first + i != best &&
                           sign_of_difference(pool[it.first + i], pool[best]) == Sign::positive;
-            count = compact(it.first, count, dead);
+            count = compact(it.first, count, dead.data());
         }
         const bool linear_many = !opt.paper && count > 4 && count <= 64 && opt.linear &&
                                  one_family(*opt.linear, &ids[it.first], count);
         if ((curved_many && count > 4 && count <= 64) || linear_many) {
             Marks dead;
             dead.resize(count);
-            // Drops each field that another is below on the whole box (above(i, j): f_i > f_j).
-            auto drop_dominated = [&](auto above) {
-                for (std::size_t i = 0; i < count; ++i)
+            // Drops each field that another is below on the whole box (above(i, j): f_i > f_j),
+            // except those that `undominated` shows above none.
+            auto drop_dominated = [&](auto above, auto undominated) {
+                for (std::size_t i = 0; i < count; ++i) {
+                    if (undominated(i))
+                        continue;
                     for (std::size_t j = 0; j < count && !dead[i]; ++j)
                         if (i != j && !dead[j] && above(i, j))
                             dead[i] = true;
+                }
             };
             if (linear_many) {
                 // Affine differences: each field's corners read once (sign_of_affine_difference).
                 if (cv.size() < count)
                     cv.resize(count);
-                for (std::size_t i = 0; i < count; ++i)
+                std::array<double, 4> least;
+                least.fill(INFINITY);
+                for (std::size_t i = 0; i < count; ++i) {
                     cv[i] = corners(pool[it.first + i]);
+                    for (std::size_t q = 0; q < 4; ++q)
+                        least[q] = cv[i].v[q] < least[q] ? cv[i].v[q] : least[q];
+                }
+                // A field whose value at some corner no other field's is below is above none
+                // of them there (above_on_box compares the corners first): its tests are
+                // skipped, with the same outcome. (Which fields a dropped one is tested
+                // against does not depend on the order: those after it, and those before it
+                // that stay.)
+                auto least_at_a_corner = [&](std::size_t i) {
+                    const double* v = cv[i].v;
+                    return v[0] <= least[0] || v[1] <= least[1] || v[2] <= least[2] ||
+                           v[3] <= least[3];
+                };
                 drop_dominated(
-                    [&](std::size_t i, std::size_t j) { return above_on_box(cv[i], cv[j]); });
+                    [&](std::size_t i, std::size_t j) { return above_on_box(cv[i], cv[j]); },
+                    least_at_a_corner);
             } else {
-                drop_dominated([&](std::size_t i, std::size_t j) {
-                    return sign_of_difference(pool[it.first + i], pool[it.first + j]) ==
-                           Sign::positive;
-                });
+                drop_dominated(
+                    [&](std::size_t i, std::size_t j) {
+                        return sign_of_difference(pool[it.first + i], pool[it.first + j]) ==
+                               Sign::positive;
+                    },
+                    [](std::size_t) { return false; });
             }
-            count = compact(it.first, count, dead);
+            count = compact(it.first, count, dead.data());
         }
         // Default mode: drop dominated fields when few remain.
         if (!opt.paper && count > 1 && count <= 4) {
-            Marks dead;
-            dead.resize(count);
+            std::array<unsigned char, 4> dead{};
             DifferencesOnBox dob(fs, it.box);
             known.fill(not_yet);
             known_first = it.first;
@@ -480,7 +511,7 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
                     moved[i * left + j] = known[kept[i] * count + kept[j]];
             known = moved;
             known_count = left;
-            count = compact(it.first, count, dead);
+            count = compact(it.first, count, dead.data());
             known_valid = true;
         }
 
@@ -574,8 +605,8 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
                            (two_field_star_pinches(it.box, *fs.fields[std::size_t(ids[it.first])],
                                                    *fs.fields[std::size_t(ids[it.first + 1])],
                                                    pool[it.first], pool[it.first + 1]) ||
-                            (fs.fields[std::size_t(ids[it.first])]->polynomial_patches() &&
-                             fs.fields[std::size_t(ids[it.first + 1])]->polynomial_patches() &&
+                            (polynomial[std::size_t(ids[it.first])] &&
+                             polynomial[std::size_t(ids[it.first + 1])] &&
                              two_field_star_hides_cell(pool[it.first], pool[it.first + 1])))) {
                     pinched = true; // split on, as if forced (below: `deep`); or an island
                                     // cell may hide in the box (two_field_star_hides_cell)
