@@ -243,6 +243,29 @@ void power_to_bernstein(const A& ar, const Grid<typename A::num>& power, const t
         const std::size_t st = out.stride(a);
         LineScratch<N> q(std::size_t(n) + 1), b(std::size_t(n) + 1);
         for_each_line(out, a, [&](std::size_t base) {
+            if (n == 2) {
+                // The quadratic fields' lines (every field's patch over the domain): the
+                // loops below written out, the same operations in the same order (the
+                // binomials C(i, k) and C(2, k) as constants).
+                N* c = &out.c[base];
+                ar.zero(q[0]), ar.zero(q[1]), ar.zero(q[2]);
+                ar.mul(tmp, q[0], lo[a]), ar.add(q[0], tmp, c[2 * st]);
+                ar.mul(tmp, q[1], lo[a]), ar.mul(tmp2, q[0], w[a]), ar.add(q[1], tmp, tmp2);
+                ar.mul(tmp, q[0], lo[a]), ar.add(q[0], tmp, c[st]);
+                ar.mul(tmp, q[2], lo[a]), ar.mul(tmp2, q[1], w[a]), ar.add(q[2], tmp, tmp2);
+                ar.mul(tmp, q[1], lo[a]), ar.mul(tmp2, q[0], w[a]), ar.add(q[1], tmp, tmp2);
+                ar.mul(tmp, q[0], lo[a]), ar.add(q[0], tmp, c[0]);
+                auto term = [&](N& bi, int k, long cik) {
+                    ar.mul_si(tmp, q[std::size_t(k)], cik);
+                    ar.div_si(tmp, tmp, k == 1 ? 2 : 1);
+                    ar.add(bi, bi, tmp);
+                };
+                ar.zero(b[0]), term(b[0], 0, 1);
+                ar.zero(b[1]), term(b[1], 0, 1), term(b[1], 1, 1);
+                ar.zero(b[2]), term(b[2], 0, 1), term(b[2], 1, 2), term(b[2], 2, 1);
+                ar.set(c[0], b[0]), ar.set(c[st], b[1]), ar.set(c[2 * st], b[2]);
+                return;
+            }
             // Horner: q <- q (lo + w u) + coef_k, from the leading coefficient down.
             for (int j = 0; j <= n; ++j)
                 ar.zero(q[std::size_t(j)]);
