@@ -62,6 +62,17 @@ Interval value_at_upward(const Patch& p, double x) {
         Interval w0{-((-p.c[0]) + p.rad), p.c[0] + p.rad},
             w1{-((-p.c[1]) + p.rad), p.c[1] + p.rad}, w2{-((-p.c[2]) + p.rad), p.c[2] + p.rad};
         const Interval t = Interval::point(x), s = iops::sub(Interval::point(1.0), t);
+        if (s.lo == s.hi && s.lo != 0) {
+            // 1 - x exact (the usual case), s and t points: mul_nonneg's products without
+            // its sign tests (both of its choices are the same product then).
+            auto step = [&](const Interval& a, const Interval& b) {
+                return iops::add(Interval{-((-a.lo) * s.lo), a.hi * s.hi},
+                                 Interval{-((-b.lo) * t.lo), b.hi * t.hi});
+            };
+            w0 = step(w0, w1);
+            w1 = step(w1, w2);
+            return step(w0, w1);
+        }
         w0 = iops::combine_nonneg(w0, s, w1, t);
         w1 = iops::combine_nonneg(w1, s, w2, t);
         return iops::combine_nonneg(w0, s, w1, t);

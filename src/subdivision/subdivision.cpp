@@ -291,6 +291,9 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
     std::vector<double> mins; // the filter's least bounds, per field of the box
     std::vector<Corners> cv;  // the corners of a box's patches (one linear family)
     std::vector<unsigned char> is_ref; // by position in the box: a reference (all 0 between boxes)
+    // A stopped box's leaf, made afresh where it stops (analyze_leaf makes its own) and moved
+    // into res.leaves: one LeafMesh for all boxes, not one made and destroyed per box.
+    LeafMesh mesh;
 
     while (!stack.empty()) {
         const Item it = stack.back();
@@ -563,10 +566,10 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
         const bool pinch_check =
             opt.split_pinching_stars && !opt.paper && !linear && !deep && opt.min_box > 0;
         bool pinched = false;
-        LeafMesh mesh;
         if (stop) {
             leaf_fields.assign(ids.begin() + long(it.first), ids.begin() + long(it.first + count));
             if (count == 1) {
+                mesh = LeafMesh{};
                 mesh.box = it.box;
                 mesh.fields = leaf_fields;
                 is_leaf = true;
@@ -581,6 +584,8 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
                 // a fourth field above the others' envelope is dropped; neither for a linear
                 // family, whose exact rung decides both (the envelope test cost 24% of point
                 // n = 10^4's instructions).
+                if (exact_forced)
+                    mesh = LeafMesh{}; // (not analysed: the exact rung below takes all fields)
                 if (!exact_forced &&
                     analyze_leaf(it.box, leaf_fields, leaf_patches, fs, mesh,
                                  size <= opt.eps ? opt.ladder : nullptr,
