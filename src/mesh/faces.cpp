@@ -84,18 +84,22 @@ bool bisector_point(const FieldSet& fs, int a, int b, int axis, double g, const 
 // The partial derivatives of the bisector f_a - f_b over the leaf's box: the leaf's own (a
 // curved bisector keeps them), or made on first use (only arcs whose slope enclosure over the
 // whole box is too wide for the tolerance need them). The fields' patches are then made
-// afresh on the box: any enclosure of the same polynomials serves.
+// afresh on the box: any enclosure of the same polynomials serves. The leaf's are read in
+// place: a copy of its shared_ptr per arc changed the reference count atomically twice, for
+// straight bisectors, which never read them.
 class BisectorDerivatives {
   public:
     BisectorDerivatives(const FieldSet& fs, int site_a, int site_b, const LeafPair& lp,
                         const Box& box)
-        : fs_(fs), a_(site_a), b_(site_b), box_(box), d_(lp.derivatives) {}
+        : fs_(fs), a_(site_a), b_(site_b), box_(box), d_(lp.derivatives.get()) {}
+    BisectorDerivatives(const BisectorDerivatives&) = delete; // d_ may point into made_
     const std::array<Patch, 2>& get() {
         if (!d_) {
             const Patch diff = sub(fs_.fields[std::size_t(a_)]->on_box(box_),
                                    fs_.fields[std::size_t(b_)]->on_box(box_));
-            d_ = std::make_shared<const std::array<Patch, 2>>(std::array<Patch, 2>{
-                derivative(diff, 0, box_.width(0)), derivative(diff, 1, box_.width(1))});
+            made_ = std::array<Patch, 2>{derivative(diff, 0, box_.width(0)),
+                                         derivative(diff, 1, box_.width(1))};
+            d_ = &*made_;
         }
         return *d_;
     }
@@ -104,7 +108,8 @@ class BisectorDerivatives {
     const FieldSet& fs_;
     int a_, b_;
     const Box& box_;
-    std::shared_ptr<const std::array<Patch, 2>> d_;
+    const std::array<Patch, 2>* d_;
+    std::optional<std::array<Patch, 2>> made_;
 };
 
 // Enclosure of the slope g' of the bisector graph (over lp.axis) on the sub-box spanned by
@@ -601,6 +606,22 @@ bool trace(const std::vector<Node>& nodes, const std::vector<int>& lab,
            const SlotVector<Arc>& arcs, const std::optional<Point2>& v, bool star,
            LeafOutput& out) {
     const std::size_t N = nodes.size();
+    // Without arcs (every transition has one) the boundary is one polygon when its labels
+    // agree, and the walk below would fail otherwise: a leaf of one field, a third of the
+    // leaves of random point scenes, is made without the walk's bookkeeping.
+    if (arcs.empty()) {
+        if (N == 0)
+            return true;
+        for (std::size_t k = 1; k < N; ++k)
+            if (lab[k] != lab[0])
+                return false;
+        LabelledPolygon& poly = out.polygons.add();
+        poly.site = lab[0];
+        poly.pts.resize(N);
+        for (std::size_t k = 0; k < N; ++k)
+            poly.pts[k] = nodes[k].p;
+        return true;
+    }
     // (Scratch kept from leaf to leaf, as mesh_leaf's.)
     thread_local std::vector<int> at_vertex; // arcs ending at the vertex, sorted by angle there
     thread_local std::vector<double> ang;
@@ -609,7 +630,9 @@ bool trace(const std::vector<Node>& nodes, const std::vector<int>& lab,
     for (std::size_t k = 0; k < arcs.size(); ++k)
         if (arcs[k].to == -1)
             at_vertex.push_back(int(k));
-    ang.assign(arcs.size(), 0);
+    // (Read only by the sort of the arcs at the vertex.)
+    if (!at_vertex.empty())
+        ang.assign(arcs.size(), 0);
     if (v)
         for (int k : at_vertex) {
             const auto& pts = arcs[std::size_t(k)].pts;
@@ -623,36 +646,41 @@ bool trace(const std::vector<Node>& nodes, const std::vector<int>& lab,
         std::sort(at_vertex.begin(), at_vertex.end(),
                   [&](int x, int y) { return ang[std::size_t(x)] < ang[std::size_t(y)]; });
     seen.assign(N, 0);
+    // The scratch read through plain pointers: as thread_local vectors, their storage was
+    // looked up again at every node.
+    char* const is_seen = seen.data();
+    const int* const label = lab.data();
+    const Node* const node = nodes.data();
     for (std::size_t start = 0; start < N; ++start) {
-        if (seen[start])
+        if (is_seen[start])
             continue;
         LabelledPolygon& poly = out.polygons.add(); // (dropped again on failure)
-        poly.site = lab[start];
+        poly.site = label[start];
         poly.pts.clear();
         std::size_t k = start;
         for (std::size_t guard = 0; guard < 4 * N + 8; ++guard) {
-            if (seen[k]) {
+            if (is_seen[k]) {
                 if (k != start) {
                     out.polygons.pop_back();
                     return false;
                 }
                 break;
             }
-            if (lab[k] != poly.site) {
+            if (label[k] != poly.site) {
                 out.polygons.pop_back();
                 return false;
             }
-            seen[k] = 1;
-            poly.pts.push_back(nodes[k].p);
-            const std::size_t next = (k + 1) % N;
-            if (!nodes[next].transition) {
+            is_seen[k] = 1;
+            poly.pts.push_back(node[k].p);
+            const std::size_t next = k + 1 == N ? 0 : k + 1;
+            if (!node[next].transition) {
                 k = next;
                 continue;
             }
             // Into the leaf along the arc at the transition.
-            const Arc& A = arcs[std::size_t(nodes[next].arc)];
+            const Arc& A = arcs[std::size_t(node[next].arc)];
             const bool forward = A.from == int(next);
-            poly.pts.push_back(nodes[next].p);
+            poly.pts.push_back(node[next].p);
             if (forward || A.to != -1) {
                 const std::vector<Point2>& pts = A.pts;
                 if (A.to == -1 || forward) {
@@ -671,7 +699,7 @@ bool trace(const std::vector<Node>& nodes, const std::vector<int>& lab,
                 }
                 poly.pts.push_back(*v);
                 // Next arc clockwise around the vertex from the one we came along.
-                const auto it = std::find(at_vertex.begin(), at_vertex.end(), nodes[next].arc);
+                const auto it = std::find(at_vertex.begin(), at_vertex.end(), node[next].arc);
                 const std::size_t pos = std::size_t(it - at_vertex.begin());
                 const int B = at_vertex[(pos + at_vertex.size() - 1) % at_vertex.size()];
                 const Arc& arcB = arcs[std::size_t(B)];
@@ -1400,7 +1428,6 @@ bool mesh_leaf(const LeafMesh& leaf, int li, const SegmentMap& sm, const FieldSe
         const int n1 = la.z1 >= 0 ? zero_node[std::size_t(la.z1)] : -1;
         const LeafPair& lp = leaf.pairs[std::size_t(la.pair)];
         const int sa = leaf.fields[std::size_t(lp.a)], sb = leaf.fields[std::size_t(lp.b)];
-        BisectorDerivatives derivatives(fs, sa, sb, lp, box);
         if (la.z1 >= 0) {
             if ((n0 < 0) != (n1 < 0))
                 return false; // half visible without a vertex between
@@ -1409,6 +1436,7 @@ bool mesh_leaf(const LeafMesh& leaf, int li, const SegmentMap& sm, const FieldSe
         } else if (n0 < 0) {
             continue; // the hidden half of a bisector through the vertex
         }
+        BisectorDerivatives derivatives(fs, sa, sb, lp, box);
         Arc& arc = add_arc(n0, -1, {std::min(sa, sb), std::max(sa, sb)});
         if (la.z1 >= 0) {
             arc.from = n0;
@@ -1437,19 +1465,28 @@ bool mesh_leaf(const LeafMesh& leaf, int li, const SegmentMap& sm, const FieldSe
         return false;
     if (!trace(nodes, lab, arcs, v, false, out))
         return false;
-    for (const Arc& a : arcs)
-        emit_arc(a.sites, a.pts);
+    // The arcs' points go to the output by a swap of the vectors (both kept as scratch, the
+    // arc's refilled for a later leaf), not a copy.
+    for (Arc& a : arcs) {
+        ArcPolyline& o = out.arcs.add();
+        o.sites = a.sites;
+        o.pts.swap(a.pts);
+    }
     if (leaf.has_vertex) {
         std::vector<int> sites = leaf.fields;
         std::sort(sites.begin(), sites.end());
-        out.vertex =
-            Vertex{*v, sites, leaf.ball_vertex ? Certificate::ball : Certificate::interval};
+        out.vertex = Vertex{*v, std::move(sites),
+                            leaf.ball_vertex ? Certificate::ball : Certificate::interval};
     }
     // A cut of a tied segment of which this is the low leaf (segments.hpp, Segment::tie: its
     // low view here) between tie[0] and a third field c is a vertex of tie[0], tie[1] and c:
     // on the line f_tie[0] = f_tie[1] exactly, and the cut encloses the one zero of
     // f_tie[0] - f_c there (isolated, certified envelope). Reported once, from this leaf; a
     // leaf holds one vertex, so a second one (or one besides the leaf's own) fails the leaf.
+    // (Most diagrams have no tied segment: their leaves skip the walk over their sides, 0.9M
+    // instructions on random point n = 800.)
+    if (!sm.segments.any_tied())
+        return true;
     for (const auto& side : sm.sides[std::size_t(li)])
         for (int si : side) {
             if (!sm.segments.tied(std::size_t(si)) || sm.segments.leaf_lo(std::size_t(si)) != li)
