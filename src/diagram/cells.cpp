@@ -41,10 +41,9 @@ bool lt(const PointKey& a, const PointKey& b) {
 // (x ^= x >> 33; x *= c; x ^= x >> 33) per point and a std::unordered_map of the vertices,
 // assemble_edges took 10.8M instructions of random point n = 800, with these 8.7M.
 std::size_t point_hash(const PointKey& k, std::uint64_t extra, unsigned shift) {
-    return std::size_t(
-        (((k.x * 0x9e3779b97f4a7c15ULL) ^ k.y) * 0xc2b2ae3d27d4eb4fULL ^ extra) *
-            0x165667b19e3779f9ULL >>
-        shift);
+    return std::size_t((((k.x * 0x9e3779b97f4a7c15ULL) ^ k.y) * 0xc2b2ae3d27d4eb4fULL ^ extra) *
+                           0x165667b19e3779f9ULL >>
+                       shift);
 }
 
 bool point_in_ring(Point2 p, const Ring& r) {
@@ -144,7 +143,7 @@ void MeshedLeaves::SideEdges::add(int site, const std::uint64_t lo[2], const std
 }
 
 std::size_t MeshedLeaves::SideEdges::home(int site, const std::uint64_t lo[2],
-                                         const std::uint64_t hi[2]) const {
+                                          const std::uint64_t hi[2]) const {
     return std::size_t(slot_hash(site, lo, hi) >> shift_);
 }
 
@@ -501,9 +500,7 @@ std::vector<Edge> assemble_edges(const MeshedLeaves& leaves, const std::vector<V
         };
         // Folded by multiplications as point_hash: the table takes the top bits.
         auto hash = [&](const A& a) {
-            std::uint64_t h =
-                (std::uint64_t(std::uint32_t(a.sites[0])) << 32 | std::uint32_t(a.sites[1])) ^
-                a.pts.size();
+            std::uint64_t h = pair_key(a.sites) ^ a.pts.size();
             const bool f = forward(a);
             for (std::size_t k = 0; k < a.pts.size(); ++k) {
                 const Point2 p = at(a, f, k);
@@ -512,7 +509,7 @@ std::vector<Edge> assemble_edges(const MeshedLeaves& leaves, const std::vector<V
             return h;
         };
         auto equal = [&](const A& x, const A& y) {
-            if (x.sites != y.sites || x.pts.size() != y.pts.size())
+            if (pair_key(x.sites) != pair_key(y.sites) || x.pts.size() != y.pts.size())
                 return false;
             const bool fx = forward(x), fy = forward(y);
             for (std::size_t k = 0; k < x.pts.size(); ++k)
@@ -579,14 +576,14 @@ std::vector<Edge> assemble_edges(const MeshedLeaves& leaves, const std::vector<V
     // The slot of the end p of an arc of `sites`: its own, or the empty one where it goes.
     auto end_slot = [&](const std::array<int, 2>& sites, Point2 p) -> End& {
         const PointKey k = key(p);
-        std::size_t h = point_hash(
-            k, std::uint64_t(std::uint32_t(sites[0])) << 32 | std::uint32_t(sites[1]), end_shift);
+        std::size_t h = point_hash(k, pair_key(sites), end_shift);
         for (;; h = (h + 1) & (end_size - 1)) {
             End& e = ends[h];
             if (e.first == 0)
                 return e;
             const A& a = arcs[(e.first - 1) >> 1];
-            if (a.sites == sites && key((e.first - 1) & 1 ? a.pts.back() : a.pts.front()) == k)
+            if (pair_key(a.sites) == pair_key(sites) &&
+                key((e.first - 1) & 1 ? a.pts.back() : a.pts.front()) == k)
                 return e;
         }
     };
@@ -671,8 +668,9 @@ std::vector<Edge> assemble_edges(const MeshedLeaves& leaves, const std::vector<V
         out.push_back({arcs[i0].sites, std::move(pts)});
     }
     std::sort(out.begin(), out.end(), [](const Edge& a, const Edge& b) {
-        if (a.sites != b.sites)
-            return a.sites < b.sites;
+        const std::uint64_t ka = pair_key(a.sites), kb = pair_key(b.sites);
+        if (ka != kb)
+            return ka < kb;
         return a.pts.front() < b.pts.front();
     });
     return out;

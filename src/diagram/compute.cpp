@@ -545,8 +545,9 @@ Diagram compute_diagram(const Scene& scene, const DiagramOptions& opt) {
     // Listed in an order of the output alone: edges by sites, then first point; vertices by
     // point, then sites; ties keep the canonical computation's order.
     std::stable_sort(d.edges.begin(), d.edges.end(), [](const Edge& a, const Edge& b) {
-        if (a.sites != b.sites)
-            return a.sites < b.sites;
+        const std::uint64_t ka = pair_key(a.sites), kb = pair_key(b.sites);
+        if (ka != kb)
+            return ka < kb;
         return a.pts.front() < b.pts.front();
     });
     std::stable_sort(d.vertices.begin(), d.vertices.end(), [](const Vertex& a, const Vertex& b) {

@@ -13,6 +13,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -39,6 +40,13 @@ struct Edge {
     std::array<int, 2> sites{0, 0}; ///< ascending
     std::vector<Point2> pts;        ///< polyline, at least two points
 };
+
+/// Two site indices (non-negative) as one number in their lexicographic order: for sorting
+/// and hashing edges (comparing the arrays themselves calls memcmp: 0.9% of random point
+/// n = 10^4).
+inline std::uint64_t pair_key(const std::array<int, 2>& sites) {
+    return std::uint64_t(std::uint32_t(sites[0])) << 32 | std::uint32_t(sites[1]);
+}
 
 enum class Certificate { interval, ball, exact, unresolved };
 const char* to_string(Certificate c);
