@@ -226,6 +226,7 @@ SegmentMap build_segments(const std::vector<LeafMesh>& leaves) {
         // The end of a side along its line: the leaf box's upper bound in the free axis.
         auto hi_of = [&](const SideRecord& r) { return leaves[r.leaf].box.hi[free]; };
         sort_sides(rec, tmp);
+        tmp = std::vector<SideRecord>(); // not beside this axis' segments (SideRecord, above)
         // (The segment's c, lo and hi are those that its leaves' boxes give: SegmentStore.)
         auto emit = [&](int low_leaf, int high_leaf) {
             out.segments.push_back(low_leaf, high_leaf, axis);
@@ -263,7 +264,6 @@ SegmentMap build_segments(const std::vector<LeafMesh>& leaves) {
         }
     }
     rec = std::vector<SideRecord>();
-    tmp = std::vector<SideRecord>();
     // The side lists: sides of the low leaf on a segment's line are its right (axis 0) or
     // top (axis 1) side; of the high leaf, its left or bottom side. Counted, then filled in
     // the order of the segments (by line, then lo).

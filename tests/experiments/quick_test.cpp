@@ -242,7 +242,9 @@ TEST_CASE("table1 --quick: the CSV, the JSON and the Markdown table", "[experime
     for (const char* key : {"cpu", "cores", "compiler", "flags", "allocator", "revision", "date"})
         CHECK(j.at("machine").contains(key));
     // The allocator the timings were made on, read from the running table1: with jemalloc,
-    // its huge pages (src/cli/allocator.cpp) must have been taken up, not silently dropped.
+    // its setting of huge pages (src/cli/allocator.cpp) must have been taken up, not silently
+    // dropped. (Whether the kernel then gives them is the machine's: the description ends
+    // with its transparent_hugepage setting, and jemalloc keeps "always" even under "never".)
     const std::string allocator = j.at("machine").at("allocator");
 #if ALGVOR_EXPECT_JEMALLOC
     CHECK(allocator.rfind("jemalloc ", 0) == 0);
