@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <optional>
 #include <stdexcept>
 
@@ -112,6 +113,8 @@ ImplicitField::ImplicitField(const Site& site) : type_(site.type), im_(site.impl
     UpwardRounding guard;
     if (type_ == SiteType::ellipse) {
         const Interval a = enclose_rational(im_->a), b = enclose_rational(im_->b);
+        a_ = a;
+        b_ = b;
         a2_ = imul(a, a);
         b2_ = imul(b, b);
         rc_ = enclose_rational(im_->rc);
@@ -294,6 +297,73 @@ BoxEnclosure ImplicitField::curve_enclosure(const Box& box) const {
     return with_gradient(box, grad);
 }
 
+std::optional<Interval> ImplicitField::nearest_point_window(double x, double y) const {
+    // In doubles, a candidate only: q in the ellipse's frame (X along u = (rc, rs), Y along
+    // v = (-rs, rc)), and the angle t of its nearest point (a cos t, b sin t) by Newton on
+    // the derivative of the squared distance, from the best of 16 angles.
+    const double a = a_.mid(), b = b_.mid(), rc = rc_.mid(), rs = rs_.mid();
+    const double dx = x - cx_.mid(), dy = y - cy_.mid();
+    const double X = dx * rc + dy * rs, Y = dy * rc - dx * rs;
+    auto dist2 = [&](double t) {
+        const double ex = X - a * std::cos(t), ey = Y - b * std::sin(t);
+        return ex * ex + ey * ey;
+    };
+    double t = 0, best = inf;
+    for (int k = 0; k < 16; ++k) {
+        const double tk = k * (std::numbers::pi / 8);
+        if (const double d2 = dist2(tk); d2 < best) {
+            best = d2;
+            t = tk;
+        }
+    }
+    for (int it = 0; it < 8; ++it) {
+        const double c = std::cos(t), s = std::sin(t);
+        const double d1 = a * X * s - b * Y * c + (b * b - a * a) * s * c;
+        const double d2 = a * X * c + b * Y * s + (b * b - a * a) * (c * c - s * s);
+        if (!(d2 > 0))
+            break;
+        t -= d1 / d2;
+    }
+    // Proved from here. The point p = c + a cos t u + b sin t v of the exact ellipse (cos t,
+    // sin t written rationally from the double tan(t/2) or cot(t/2), so that the enclosed
+    // pair is an exact unit vector) bounds the distance from above where q is outside:
+    // dist(q, E) <= |q - p|; phi at any unit direction bounds max phi from below, and a
+    // positive phi proves q outside (then d = dist(q, E)). The direction is p's normal,
+    // (cos t / a, sin t / b) in the frame, where the two bounds meet.
+    const double c = std::cos(t), s = std::sin(t);
+    const double nxl = c / a, nyl = s / b, nl = std::hypot(nxl, nyl);
+    const double nx = (nxl * rc - nyl * rs) / nl, ny = (nxl * rs + nyl * rc) / nl;
+    UpwardRounding guard;
+    // The unit vector ((1 - h^2), 2 h) / (1 + h^2), negated when `flip`: the half-angle form
+    // of (ux, uy), from the side that keeps |h| <= 1.
+    auto unit = [](double ux, double uy, Interval& cu, Interval& su) {
+        const bool flip = ux < 0;
+        const Interval H = Interval::point(flip ? -uy / (1 - ux) : uy / (1 + ux));
+        const Interval H2 = square(H), den = iadd(Interval::point(1), H2);
+        cu = idiv(isub(Interval::point(1), H2), den);
+        su = idiv(imul_si(H, 2), den);
+        if (flip) {
+            cu = ineg(cu);
+            su = ineg(su);
+        }
+    };
+    Interval cn, sn, ct, st;
+    unit(nx, ny, cn, sn);
+    unit(c, s, ct, st);
+    const double L = phi(x, y, cn, sn).lo;
+    if (!(L > 0))
+        return std::nullopt;
+    const Interval pu = imul(a_, ct), pv = imul(b_, st);
+    const Interval px = iadd(cx_, isub(imul(pu, rc_), imul(pv, rs_)));
+    const Interval py = iadd(cy_, iadd(imul(pu, rs_), imul(pv, rc_)));
+    const Interval ex = isub(Interval::point(x), px), ey = isub(Interval::point(y), py);
+    const double U = isqrt(iadd(square(ex), square(ey))).hi;
+    // support_window's own stopping width: wider means Newton missed the nearest point.
+    if (!(U >= L) || U - L > 0x1p-24 * (1 + L))
+        return std::nullopt;
+    return Interval{L, U};
+}
+
 Interval ImplicitField::refine_in(double x, double y, Interval w, bool first_only) const {
     // The roots of g(q, .) in the window w; the distance is one of them (first_only: the
     // first), so their hull within w encloses it.
@@ -367,7 +437,15 @@ Interval ImplicitField::value(double x, double y) const {
         return refine_in(x, y, B, true);
     }
     default: {
-        Interval w = support_window(x, y);
+        // Outside an ellipse the nearest point gives the window in a few operations (the
+        // branch and bound costs about 110 values of phi; random ellipse scenes spent most
+        // of their time here, in the polylines of their bisectors).
+        const std::optional<Interval> near =
+            type_ == SiteType::ellipse ? nearest_point_window(x, y) : std::nullopt;
+        // Its window is then about as tight as the root isolation below makes one.
+        if (near && near->hi - near->lo <= 0x1p-40 * (1 + near->lo))
+            return *near;
+        Interval w = near ? *near : support_window(x, y);
         const Interval z = refine_in(x, y, w, false);
         return {std::max(w.lo, z.lo), std::min(w.hi, z.hi)};
     }

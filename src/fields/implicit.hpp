@@ -17,7 +17,12 @@
 //   then isolated (Descartes, algebra/roots) and their hull, within [L, U], is the answer,
 //   tight to about 2^-40 of the window when one root is there. Spurious roots of g (other
 //   critical values of phi, the negated ones of the even ellipse equation) cannot be taken:
-//   only roots inside the proved window count. implicit: the roots of g(q, .) in [0, B], B a
+//   only roots inside the proved window count. Outside an ellipse the window comes first
+//   from its nearest point, found in doubles and proved afterwards: L = phi at that point's
+//   normal (a lower bound of max phi, and q is outside when L > 0), U = the distance from q
+//   to the point (the exact point of the ellipse for an exact unit vector), taken when U - L
+//   is within the branch and bound's stopping width, and returned as the value when within
+//   2^-40 (random ellipse scenes 4-10x faster; the rest falls back). implicit: the roots of g(q, .) in [0, B], B a
 //   root bound (Fujiwara's); the first isolating interval holds the smallest.
 // - `range(box)`: the paper's Section 3.1 field bound. I = a window of the distances over
 //   the box (value at the centre +- the half-diagonal, d being 1-Lipschitz, for circle,
@@ -111,6 +116,10 @@ class ImplicitField final : public Field {
     /// over the directions where phi may exceed max phi - slack.
     Interval support_window(double x, double y, double slack = 0,
                             std::array<Interval, 2>* normals = nullptr) const;
+    /// ellipse, outside it: [L, U] from the nearest point found in doubles (L = phi at its
+    /// normal, U = the distance to it), when that proves q outside (L > 0) and is as tight as
+    /// support_window's; else nothing.
+    std::optional<Interval> nearest_point_window(double x, double y) const;
     BoxEnclosure curve_enclosure(const Box& box) const;
     /// Range (mean-value form) and centre value over the box, given a gradient enclosure.
     BoxEnclosure with_gradient(const Box& box, const std::array<Interval, 2>& grad) const;
@@ -131,7 +140,7 @@ class ImplicitField final : public Field {
     mutable std::shared_ptr<const Polynomial> normalized_g_; ///< g, first coefficient 1
     Grid<Interval> g_;            ///< monomial coefficients of g, enclosed
     Grid<Interval> gx_, gy_, gz_; ///< of its partial derivatives
-    Interval cx_, cy_, r_, a2_, b2_, rc_, rs_;
+    Interval cx_, cy_, r_, a_, b_, a2_, b2_, rc_, rs_;
     std::vector<Interval> fourier_;
     double k2_ = 0;    ///< sup |h''| (rounded up)
     double reach_ = 0; ///< ellipse, support: the curve lies in |p - c| <= reach_
