@@ -98,6 +98,20 @@ Interval square(const Interval& v) {
                     imul(Interval::point(m), Interval::point(m)).hi};
 }
 
+// The exact unit vector ((1 - h^2), 2 h) / (1 + h^2) for the double h (negated when `flip`),
+// enclosed (under the caller's guard): directions and points of a curve written rationally,
+// so that what is enclosed lies exactly on the unit circle.
+void half_angle_unit(double h, bool flip, Interval& c, Interval& s) {
+    const Interval H = Interval::point(h);
+    const Interval den = iadd(Interval::point(1), imul(H, H));
+    c = idiv(isub(Interval::point(1), imul(H, H)), den);
+    s = idiv(imul_si(H, 2), den);
+    if (flip) {
+        c = ineg(c);
+        s = ineg(s);
+    }
+}
+
 } // namespace
 
 ImplicitField::ImplicitField(const Site& site) : type_(site.type), im_(site.implicit) {
@@ -177,14 +191,8 @@ Interval ImplicitField::support_window(double x, double y, double slack,
              Interval::point(magnitude(isub(Interval::point(y), cy_))))
             .hi;
     auto direction = [&](double s, int half) {
-        const Interval S = Interval::point(s);
-        const Interval den = iadd(Interval::point(1), imul(S, S));
-        Interval c = idiv(isub(Interval::point(1), imul(S, S)), den);
-        Interval sn = idiv(imul_si(S, 2), den);
-        if (half < 0) {
-            c = ineg(c);
-            sn = ineg(sn);
-        }
+        Interval c, sn;
+        half_angle_unit(s, half < 0, c, sn);
         return phi(x, y, c, sn);
     };
     struct Gap {
@@ -334,18 +342,10 @@ std::optional<Interval> ImplicitField::nearest_point_window(double x, double y) 
     const double nxl = c / a, nyl = s / b, nl = std::hypot(nxl, nyl);
     const double nx = (nxl * rc - nyl * rs) / nl, ny = (nxl * rs + nyl * rc) / nl;
     UpwardRounding guard;
-    // The unit vector ((1 - h^2), 2 h) / (1 + h^2), negated when `flip`: the half-angle form
-    // of (ux, uy), from the side that keeps |h| <= 1.
+    // The half-angle form of (ux, uy), from the side that keeps |h| <= 1.
     auto unit = [](double ux, double uy, Interval& cu, Interval& su) {
         const bool flip = ux < 0;
-        const Interval H = Interval::point(flip ? -uy / (1 - ux) : uy / (1 + ux));
-        const Interval H2 = square(H), den = iadd(Interval::point(1), H2);
-        cu = idiv(isub(Interval::point(1), H2), den);
-        su = idiv(imul_si(H, 2), den);
-        if (flip) {
-            cu = ineg(cu);
-            su = ineg(su);
-        }
+        half_angle_unit(flip ? -uy / (1 - ux) : uy / (1 + ux), flip, cu, su);
     };
     Interval cn, sn, ct, st;
     unit(nx, ny, cn, sn);
