@@ -44,17 +44,11 @@ Interval ihull(const Interval& a, const Interval& b) {
 }
 
 Interval ineg(const Interval& a) {
-    return {-a.hi, -a.lo};
+    return iops::neg(a);
 }
 
 Interval idiv(const Interval& a, const Interval& b) {
-    if (b.contains_zero())
-        return {-INFINITY, INFINITY};
-    const double q[4] = {a.lo / b.lo, a.lo / b.hi, a.hi / b.lo, a.hi / b.hi}; // rounded up
-    const double r[4] = {(-a.lo) / b.lo, (-a.lo) / b.hi, (-a.hi) / b.lo,
-                         (-a.hi) / b.hi}; // -(q) rounded up
-    return {-std::max(std::max(r[0], r[1]), std::max(r[2], r[3])),
-            std::max(std::max(q[0], q[1]), std::max(q[2], q[3]))};
+    return iops::div(a, b);
 }
 
 void IntervalArith::set_si(num& r, long k) const {

@@ -6,12 +6,15 @@
 //   lower ends as -(-a op b) rounded up.
 // - Only translation units compiled with -frounding-math may include this header (GCC then
 //   defines __ROUNDING_MATH__): elsewhere the compiler could fold -(-a - b) into a + b, which
-//   is exact only in round-to-nearest. Code outside algebra/ calls the out-of-line functions.
+//   is exact only in round-to-nearest. Elsewhere code calls the out-of-line functions; a hot
+//   file outside algebra/ may include it when its CMakeLists gives that file the same flags
+//   (src/CMakeLists.txt: segments.cpp).
 #pragma once
 
 #include "algebra/numeric/interval.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #ifndef __ROUNDING_MATH__
 #error "interval_ops.hpp needs -frounding-math (algebra/ is built with it)"
@@ -33,6 +36,21 @@ inline Interval mul(const Interval& a, const Interval& b) {
     const double n1 = (-a.lo) * b.lo, n2 = (-a.lo) * b.hi, n3 = (-a.hi) * b.lo, n4 = (-a.hi) * b.hi;
     return {-std::max(std::max(n1, n2), std::max(n3, n4)),
             std::max(std::max(p1, p2), std::max(p3, p4))};
+}
+
+inline Interval neg(const Interval& a) {
+    return {-a.hi, -a.lo};
+}
+
+/// a / b; the whole line when b contains 0.
+inline Interval div(const Interval& a, const Interval& b) {
+    if (b.contains_zero())
+        return {-INFINITY, INFINITY};
+    const double q[4] = {a.lo / b.lo, a.lo / b.hi, a.hi / b.lo, a.hi / b.hi}; // rounded up
+    const double r[4] = {(-a.lo) / b.lo, (-a.lo) / b.hi, (-a.hi) / b.lo,
+                         (-a.hi) / b.hi}; // -(q) rounded up
+    return {-std::max(std::max(r[0], r[1]), std::max(r[2], r[3])),
+            std::max(std::max(q[0], q[1]), std::max(q[2], q[3]))};
 }
 
 /// a * b for b >= 0 (b.lo >= 0): two products per end instead of four.

@@ -3,6 +3,7 @@
 #include "src/fields/difference.hpp"
 
 #include "algebra/numeric/rounding.hpp"
+#include "algebra/numeric/interval_ops.hpp"
 #include "algebra/roots/isolate.hpp"
 #include "certify/ladder/line_roots.hpp"
 
@@ -558,14 +559,14 @@ bool envelope_closed_form(Segment& s, const Sites& f, const FieldSet& fs) {
             for (std::size_t j = i + 1; j < k; ++j) {
                 const AffinePart &fi = fs.fields[std::size_t(f[i])]->affine(),
                                  &fj = fs.fields[std::size_t(f[j])]->affine();
-                const Interval da = isub(fi.a, fj.a), db = isub(fi.b, fj.b),
-                               dc = isub(fi.c, fj.c);
-                const Interval p = iadd(iadd(imul(da, X), imul(db, Y)), dc);
-                const Interval sl = imul(s.fixed_axis == 0 ? db : da, L);
+                const Interval da = iops::sub(fi.a, fj.a), db = iops::sub(fi.b, fj.b),
+                               dc = iops::sub(fi.c, fj.c);
+                const Interval p = iops::add(iops::add(iops::mul(da, X), iops::mul(db, Y)), dc);
+                const Interval sl = iops::mul(s.fixed_axis == 0 ? db : da, L);
                 P.v[i * k + j] = p;
                 S.v[i * k + j] = sl;
                 if (sl.lo > 0 || sl.hi < 0) {
-                    const Interval u = ineg(idiv(p, sl));
+                    const Interval u = iops::neg(iops::div(p, sl));
                     if (u.hi < 0 || u.lo > 1)
                         continue; // the one root is off the segment
                     // Narrow enough that its midpoint, the cut, is within the slack by which
@@ -575,7 +576,7 @@ bool envelope_closed_form(Segment& s, const Sites& f, const FieldSet& fs) {
                         return false;
                     roots.push_back({u.lo, u.hi, int(i), int(j), false});
                 } else {
-                    const Interval end = iadd(p, sl); // d(1); d is monotone or constant
+                    const Interval end = iops::add(p, sl); // d(1); d is monotone or constant
                     if (!((p.lo > 0 && end.lo > 0) || (p.hi < 0 && end.hi < 0)))
                         return false;
                 }
@@ -592,11 +593,11 @@ bool envelope_closed_form(Segment& s, const Sites& f, const FieldSet& fs) {
         auto diff_at = [&](std::size_t i, std::size_t j, const Interval& u) {
             const std::size_t ij = std::min(i, j) * k + std::max(i, j);
             if (!(made >> ij & 1)) {
-                D.v[ij] = iadd(P.v[ij], imul(S.v[ij], u));
+                D.v[ij] = iops::add(P.v[ij], iops::mul(S.v[ij], u));
                 made |= std::uint64_t(1) << ij;
             }
             const Interval& v = D.v[ij];
-            return i < j ? v : ineg(v);
+            return i < j ? v : iops::neg(v);
         };
         for (std::size_t g = 0; g <= roots.size(); ++g) {
             const double a = g == 0 ? 0.0 : roots[g - 1].hi,
