@@ -202,6 +202,32 @@ Interval affine_value(const AffineDifference& d, double x, double y) {
     return iadd(iadd(imul(d.da, Interval::point(x)), imul(d.db, Interval::point(y))), d.dc);
 }
 
+// The vertex of three fields of one linear family, where b_01 = f_0 - f_1 and b_02 = f_0 - f_2
+// are the affine functions p and q: the solution of a 2 x 2 linear system with enclosed
+// coefficients, by Cramer's rule in interval arithmetic. Each formula evaluated on the
+// enclosures encloses its value for every choice of coefficients inside them, so the
+// exact vertex lies in (x, y); with a determinant of certain sign it is the only common
+// zero in the plane: unique in the box when (x, y) lies inside the box's interior, none
+// when it misses the closed box. Otherwise (a vertex next to the boundary, nearly parallel
+// bisectors) undecided, and the Krawczyk test takes over. (The test's iterations, each a
+// dozen interval operations, cost 2% of random point n = 800.)
+Krawczyk linear_vertex(const AffineDifference& p, const AffineDifference& q, const Box& box) {
+    Krawczyk r;
+    UpwardRounding guard;
+    const Interval det = isub(imul(p.da, q.db), imul(p.db, q.da));
+    if (det.contains_zero())
+        return r;
+    const Interval x = idiv(isub(imul(p.db, q.dc), imul(p.dc, q.db)), det),
+                   y = idiv(isub(imul(p.dc, q.da), imul(p.da, q.dc)), det);
+    if (x.hi < box.lo[0] || x.lo > box.hi[0] || y.hi < box.lo[1] || y.lo > box.hi[1]) {
+        r.result = Krawczyk::none;
+    } else if (x.lo > box.lo[0] && x.hi < box.hi[0] && y.lo > box.lo[1] && y.hi < box.hi[1]) {
+        r.result = Krawczyk::unique;
+        r.x_lo = x.lo, r.x_hi = x.hi, r.y_lo = y.lo, r.y_hi = y.hi;
+    }
+    return r;
+}
+
 // Whether every coefficient of the 2-variable patch p on a side (the row that
 // restrict_to_side(p, axis, side) takes) is of one certain sign, |c| > rad: isolate_roots
 // finds no zero there then (its first test), and the side's patch need not be made (most
@@ -715,7 +741,10 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields,
                                            : evaluate(diff[i][j], box, m);
             }
         };
-        Krawczyk kr = krawczyk(F_at, box, J, affine[0].linear && affine[1].linear);
+        const bool linear_triple = affine[0].linear && affine[1].linear;
+        Krawczyk kr = linear_triple ? linear_vertex(affine[0].d, affine[1].d, box) : Krawczyk{};
+        if (kr.result == Krawczyk::undecided)
+            kr = krawczyk(F_at, box, J, linear_triple);
         auto explicit_pairs = [&] {
             return !by_enclosures(bis[0][0], bis[0][1]) && !by_enclosures(bis[1][0], bis[1][1]);
         };
