@@ -21,6 +21,8 @@ struct Item {
     /// Consecutive boxes of max_box or less down to this one on which the min/max filter
     /// left five or more fields (see the pairwise test for curved fields below).
     int stalled = 0;
+    /// The box's fields are of one linear family (its parent's were: these are some of them).
+    bool family = false;
 };
 
 // How far below the radius a difference must stay, on every control coefficient, to count as
@@ -218,6 +220,14 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
             return sign_of_affine_difference(pool[a], pool[b]);
         return sign_of_difference(pool[a], pool[b]);
     };
+    // Where the doubles leave f_a - f_b undecided on a box of eps or less: the ladder.
+    auto ladder_dominated = [&](const Box& box, std::size_t a, std::size_t b) {
+        if (!precision_may_decide_difference(pool[a], pool[b]))
+            return false;
+        const Field &fa = *fs.fields[std::size_t(ids[a])], &fb = *fs.fields[std::size_t(ids[b])];
+        return ladder_sign(fa.exact() - fb.exact(), box, -1, opt.ladder->options,
+                           *opt.ladder->counts) == Sign::positive;
+    };
     auto dominated = [&](const Box& box, std::size_t a, std::size_t b, DifferencesOnBox& dob) {
         // needs_enclosures: constant patches, where the mean-value form is much tighter.
         if (!polynomial[std::size_t(ids[a])] || !polynomial[std::size_t(ids[b])])
@@ -233,11 +243,7 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
         const Sign s = static_cast<Sign>(memo);
         if (s != Sign::unknown || !opt.ladder || std::max(box.width(0), box.width(1)) > opt.eps)
             return s == Sign::positive;
-        if (!precision_may_decide_difference(pool[a], pool[b]))
-            return false;
-        const Field &fa = *fs.fields[std::size_t(ids[a])], &fb = *fs.fields[std::size_t(ids[b])];
-        return ladder_sign(fa.exact() - fb.exact(), box, -1, opt.ladder->options,
-                           *opt.ladder->counts) == Sign::positive;
+        return ladder_dominated(box, a, b);
     };
     // Moves the patch of pool[k] down to the survivors' slot w < k. The slots past the
     // survivors are dead (the children go above `top`): a small patch is copied down (a
@@ -321,8 +327,11 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
         // where the pairwise tests drop it once 64 or fewer are left. (Measured: the bounds
         // as well cost more than they drop; more points, or references from 8 fields on,
         // gain nothing.)
-        const bool by_references = !opt.paper && opt.linear && count > 16 &&
-                                   one_family(*opt.linear, &ids[it.first], count);
+        // Whether the box's fields are of one linear family (asked once: the fields left by
+        // the filters below are some of them, of the same family).
+        const bool family_box =
+            it.family || (opt.linear && count > 0 && one_family(*opt.linear, &ids[it.first], count));
+        const bool by_references = !opt.paper && family_box && count > 16;
         if (by_references) {
             constexpr std::size_t points = 9;
             std::array<double, points> least;
@@ -377,7 +386,12 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
             count = w - it.first;
             for (std::size_t r = 0; r < nrefs; ++r)
                 is_ref[refs[r]] = 0;
-        } else if (count > 1) {
+        } else if (count > 1 && !(family_box && !opt.paper)) {
+            // Default mode, one linear family: no bounds. The pairwise corner tests below
+            // (more than four fields, then four or fewer) drop every field that they drop: a
+            // field whose least coefficient is at least the least upper bound U is above that
+            // bound's field at every corner, by more than both radii, which
+            // sign_of_affine_difference proves (but within a rounding of U).
             // Both bounds in one pass; the least ones kept for the second loop.
             if (mins.size() < it.count)
                 mins.resize(it.count);
@@ -439,8 +453,11 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
                           sign_of_difference(pool[it.first + i], pool[best]) == Sign::positive;
             count = compact(it.first, count, dead.data());
         }
-        const bool linear_many = !opt.paper && count > 4 && count <= 64 && opt.linear &&
-                                 one_family(*opt.linear, &ids[it.first], count);
+        // The same for the fields left (a mixed box whose filter left one family: asked again).
+        const bool family_left =
+            family_box ||
+            (opt.linear && count > 0 && one_family(*opt.linear, &ids[it.first], count));
+        const bool linear_many = !opt.paper && count > 4 && count <= 64 && family_left;
         if ((curved_many && count > 4 && count <= 64) || linear_many) {
             Marks dead;
             dead.resize(count);
@@ -496,10 +513,49 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
             known.fill(not_yet);
             known_first = it.first;
             known_count = count;
-            for (std::size_t i = 0; i < count; ++i)
-                for (std::size_t j = 0; j < count && !dead[i]; ++j)
-                    if (i != j && !dead[j] && dominated(it.box, it.first + i, it.first + j, dob))
-                        dead[i] = true;
+            // Fields of one family (Field::affine, as pair_sign asks) with 2-variable
+            // polynomial patches (points, power sites): the same tests in the same order, each
+            // pair's sign_of_affine_difference (pair_sign) from the corners read once per field.
+            const int fam = family[std::size_t(ids[it.first])];
+            bool by_corners = fam >= 0;
+            std::array<Corners, 4> c4;
+            for (std::size_t i = 0; i < count && by_corners; ++i) {
+                const Patch& p = pool[it.first + i];
+                const std::size_t id = std::size_t(ids[it.first + i]);
+                by_corners = family[id] == fam && p.nvars == 2 && polynomial[id];
+                c4[i] = corners(p);
+            }
+            if (by_corners) {
+                const bool ladder_here =
+                    opt.ladder && std::max(it.box.width(0), it.box.width(1)) <= opt.eps;
+                // Every pair's sign at once (the loop below reads some of them; the
+                // statistics read the survivors' pairs, which they would compute alike).
+                for (std::size_t i = 0; i < count; ++i)
+                    for (std::size_t j = i + 1; j < count; ++j) {
+                        const Sign d = sign_of_affine_difference(c4[i], c4[j]);
+                        known[i * count + j] = static_cast<unsigned char>(d);
+                        known[j * count + i] = static_cast<unsigned char>(
+                            d == Sign::positive   ? Sign::negative
+                            : d == Sign::negative ? Sign::positive
+                                                  : d);
+                    }
+                for (std::size_t i = 0; i < count; ++i)
+                    for (std::size_t j = 0; j < count && !dead[i]; ++j) {
+                        if (i == j || dead[j])
+                            continue;
+                        const Sign sg = static_cast<Sign>(known[i * count + j]);
+                        if (sg == Sign::positive ||
+                            (sg == Sign::unknown && ladder_here &&
+                             ladder_dominated(it.box, it.first + i, it.first + j)))
+                            dead[i] = true;
+                    }
+            } else {
+                for (std::size_t i = 0; i < count; ++i)
+                    for (std::size_t j = 0; j < count && !dead[i]; ++j)
+                        if (i != j && !dead[j] &&
+                            dominated(it.box, it.first + i, it.first + j, dob))
+                            dead[i] = true;
+            }
             // The signs known, moved to the survivors' positions (the statistics below read
             // them).
             std::array<std::size_t, 4> kept{};
@@ -507,14 +563,16 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
             for (std::size_t i = 0; i < count; ++i)
                 if (!dead[i])
                     kept[left++] = i;
-            std::array<unsigned char, 16> moved;
-            moved.fill(not_yet);
-            for (std::size_t i = 0; i < left; ++i)
-                for (std::size_t j = 0; j < left; ++j)
-                    moved[i * left + j] = known[kept[i] * count + kept[j]];
-            known = moved;
-            known_count = left;
-            count = compact(it.first, count, dead.data());
+            if (left < count) {
+                std::array<unsigned char, 16> moved;
+                moved.fill(not_yet);
+                for (std::size_t i = 0; i < left; ++i)
+                    for (std::size_t j = 0; j < left; ++j)
+                        moved[i * left + j] = known[kept[i] * count + kept[j]];
+                known = moved;
+                known_count = left;
+                count = compact(it.first, count, dead.data());
+            }
             known_valid = true;
         }
 
@@ -531,8 +589,7 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
         // seed 1: 527 such exact leaves at eps, 22% of the instructions). Vertices closer than
         // that (cocircular points, a grid perturbed by 1e-9) are not separated, or only by
         // many levels (+57% of the time of such a 60 x 60 grid): decided exactly at eps.
-        const bool linear =
-            opt.linear && count > 1 && one_family(*opt.linear, &ids[it.first], count);
+        const bool linear = family_left && count > 1;
         const bool forced =
             opt.force_split &&
             opt.force_split->count({it.box.lo[0], it.box.hi[0], it.box.lo[1], it.box.hi[1]}) > 0;
@@ -566,14 +623,14 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
         const bool pinch_check =
             opt.split_pinching_stars && !opt.paper && !linear && !deep && opt.min_box > 0;
         bool pinched = false;
+        bool single = false; // a leaf of one field: made in place in res.leaves, below
         if (stop) {
-            leaf_fields.assign(ids.begin() + long(it.first), ids.begin() + long(it.first + count));
             if (count == 1) {
-                mesh = LeafMesh{};
-                mesh.box = it.box;
-                mesh.fields = leaf_fields;
+                single = true;
                 is_leaf = true;
             } else {
+                leaf_fields.assign(ids.begin() + long(it.first),
+                                   ids.begin() + long(it.first + count));
                 leaf_patches.clear();
                 for (std::size_t k = 0; k < count; ++k)
                     leaf_patches.push_back(&pool[it.first + k]);
@@ -645,7 +702,7 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
         // refinement), the actual leaves otherwise, with the fields left after the analysis.
         if (paper_leaf_here || (!opt.paper && is_leaf)) {
             ++res.leaf_count;
-            if ((opt.paper ? count : mesh.fields.size()) >= 2)
+            if ((opt.paper || single ? count : mesh.fields.size()) >= 2)
                 ++res.graph_boxes;
             // Bisector boxes: some difference of two active fields may vanish in the box (the
             // boxes that the paper's Algorithm 3 meshes; its Table 1 may count these).
@@ -661,7 +718,13 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
                 ++res.bisector_boxes;
         }
         if (is_leaf) {
-            res.leaves.push_back(std::move(mesh));
+            if (single) {
+                LeafMesh& one = res.leaves.emplace_back();
+                one.box = it.box;
+                one.fields.assign(1, ids[it.first]);
+            } else {
+                res.leaves.push_back(std::move(mesh));
+            }
             continue;
         }
 
@@ -680,6 +743,7 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
         lo.below_paper_leaf = hi.below_paper_leaf = it.below_paper_leaf || paper_leaf_here;
         lo.deep = hi.deep = deep || pinched;
         lo.stalled = hi.stalled = stalled;
+        lo.family = hi.family = family_left;
         if (pool.size() < top + 2 * count) {
             pool.resize(top + 2 * count);
             ids.resize(top + 2 * count);
