@@ -13,6 +13,10 @@
 #include <cmath>
 #include <stdexcept>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace algvor {
 
 namespace {
@@ -176,12 +180,62 @@ void split(const Patch& p, int axis, Patch& lo, Patch& hi) {
     if (p.nvars == 2 && p.deg[0] == 2 && p.deg[1] == 2 && (axis == 0 || axis == 1)) {
         // The quadratic fields' patches (most of the subdivision's splits): the kernel's
         // unrolled midpoint split, the same operations, without its line walk.
-        lo.reshape(2, p.deg);
-        hi.reshape(2, p.deg);
-        const std::size_t st = axis == 0 ? 1 : 3, step = axis == 0 ? 3 : 1;
+        // (A pool's patches are of that shape already: told from the degrees alone.)
+        auto shape = [&](Patch& q) {
+            if (!(q.nvars == 2 && q.same_degrees(p.deg) && q.c.size() == 9))
+                q.reshape(2, p.deg);
+        };
+        shape(lo);
+        shape(hi);
         const double* in = p.c.data();
         double* l = lo.c.data();
         double* h = hi.c.data();
+#if defined(__SSE2__)
+        // The same operations, two at a time (each lane rounds as the scalar code does): the
+        // lines along x are rows of three, (c0, c1) and (c1, c2) halved in one step; the lines
+        // along y are columns, the first two of them side by side. M is a maximum: exact, in
+        // any order.
+        const __m128d half = _mm_set1_pd(0.5);
+        const __m128d abs_mask = _mm_castsi128_pd(_mm_set1_epi64x(0x7fffffffffffffff));
+        __m128d mv = _mm_max_pd(_mm_and_pd(_mm_loadu_pd(in), abs_mask),
+                                _mm_and_pd(_mm_loadu_pd(in + 2), abs_mask));
+        mv = _mm_max_pd(mv, _mm_and_pd(_mm_loadu_pd(in + 4), abs_mask));
+        mv = _mm_max_pd(mv, _mm_and_pd(_mm_loadu_pd(in + 6), abs_mask));
+        mv = _mm_max_sd(mv, _mm_and_pd(_mm_load_sd(in + 8), abs_mask));
+        const double M = std::max(_mm_cvtsd_f64(mv), _mm_cvtsd_f64(_mm_unpackhi_pd(mv, mv)));
+        if (axis == 0) {
+            for (std::size_t b = 0; b < 9; b += 3) {
+                const __m128d c01 = _mm_loadu_pd(in + b), c12 = _mm_loadu_pd(in + b + 1);
+                const __m128d lm = _mm_mul_pd(_mm_add_pd(c01, c12), half); // (l1, m)
+                const __m128d l2 = _mm_mul_sd(_mm_add_sd(lm, _mm_unpackhi_pd(lm, lm)), half);
+                _mm_storeu_pd(l + b, _mm_unpacklo_pd(c01, lm)); // (c0, l1)
+                _mm_store_sd(l + b + 2, l2);
+                _mm_store_sd(h + b, l2);
+                _mm_storeu_pd(h + b + 1, _mm_unpackhi_pd(lm, c12)); // (m, c2)
+            }
+        } else {
+            const __m128d c0 = _mm_loadu_pd(in), c1 = _mm_loadu_pd(in + 3),
+                          c2 = _mm_loadu_pd(in + 6);
+            const __m128d l1 = _mm_mul_pd(_mm_add_pd(c0, c1), half),
+                          m = _mm_mul_pd(_mm_add_pd(c1, c2), half),
+                          l2 = _mm_mul_pd(_mm_add_pd(l1, m), half);
+            _mm_storeu_pd(l, c0);
+            _mm_storeu_pd(l + 3, l1);
+            _mm_storeu_pd(l + 6, l2);
+            _mm_storeu_pd(h, l2);
+            _mm_storeu_pd(h + 3, m);
+            _mm_storeu_pd(h + 6, c2);
+            const double d0 = in[2], d1 = in[5], d2 = in[8];
+            const double e1 = (d0 + d1) * 0.5, em = (d1 + d2) * 0.5, e2 = (e1 + em) * 0.5;
+            l[2] = d0;
+            l[5] = e1;
+            l[8] = e2;
+            h[2] = e2;
+            h[5] = em;
+            h[8] = d2;
+        }
+#else
+        const std::size_t st = axis == 0 ? 1 : 3, step = axis == 0 ? 3 : 1;
         double M = 0; // max_abs(p.c), in the same pass
         for (std::size_t line = 0; line < 3; ++line) {
             const std::size_t b = line * step;
@@ -197,6 +251,7 @@ void split(const Patch& p, int axis, Patch& lo, Patch& hi) {
             h[b + st] = m;
             h[b + 2 * st] = c2;
         }
+#endif
         const double e = up(up(2.0 * unit_roundoff * M) * growth) + 2.0 * eta;
         lo.rad = hi.rad = up(p.rad + e);
         return;

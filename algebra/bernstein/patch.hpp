@@ -106,7 +106,7 @@ struct Corners {
     double v[4];
     double rad;
 };
-inline Corners corners(const Patch& p) {
+[[gnu::always_inline]] inline Corners corners(const Patch& p) {
     const std::size_t r = std::size_t(p.deg[0]) + 1;
     const double* c = p.c.data();
     return {{c[0], c[r - 1], c[r * std::size_t(p.deg[1])], c[p.c.size() - 1]}, p.rad};
