@@ -38,10 +38,11 @@ algvor_library(NAME algvor_core EXPORT_NAME core
     SOURCES ${ALGVOR_CORE_SOURCES}
     DEPS algvor::certify algvor::algebra nlohmann_json::nlohmann_json
     HEADERS src)
-# The side segments' closed-form envelopes run interval arithmetic under an UpwardRounding
-# guard: compiled as algebra/ is (-frounding-math, no contraction), the file may use the
-# inline operations of algebra/numeric/interval_ops.hpp instead of a call per operation.
-set_source_files_properties(mesh/segments.cpp PROPERTIES
+# The side segments' closed-form envelopes and the leaves' closed-form zeros on their sides
+# run interval arithmetic under an UpwardRounding guard: compiled as algebra/ is
+# (-frounding-math, no contraction), these files may use the inline operations of
+# algebra/numeric/interval_ops.hpp instead of a call per operation.
+set_source_files_properties(mesh/segments.cpp mesh/leaf.cpp PROPERTIES
     COMPILE_OPTIONS "-frounding-math;-ffp-contract=off")
 # The GeoJSON writer states the version in its "algvor" member (FORMATS.md).
 target_compile_definitions(algvor_core PRIVATE ALGVOR_VERSION="${PROJECT_VERSION}")

@@ -8,7 +8,7 @@
 //   defines __ROUNDING_MATH__): elsewhere the compiler could fold -(-a - b) into a + b, which
 //   is exact only in round-to-nearest. Elsewhere code calls the out-of-line functions; a hot
 //   file outside algebra/ may include it when its CMakeLists gives that file the same flags
-//   (src/CMakeLists.txt: segments.cpp).
+//   (src/CMakeLists.txt: segments.cpp, leaf.cpp).
 #pragma once
 
 #include "algebra/numeric/interval.hpp"

@@ -64,6 +64,42 @@ void boundary(const LeafMesh& leaf, int li, const SegmentMap& sm, std::vector<No
     (void)leaf;
 }
 
+// The leaf's zero of fields a < b (indices into leaf.fields) that transition n (on leaf li's
+// side) crosses, by the pair's single crossing (LeafPair::single_crossing; the argument is at
+// the matching in mesh_leaf), or -1: the pair not of a single crossing on that side's line,
+// the leaf's zeros of the pair on the side not one, or a segment of the side that holds the
+// cut not certified (its transitions need not be zeros of the pair). Out of line and cold:
+// asked only where the slack fails (6 transitions at random point n = 10^5 seed 1).
+[[gnu::cold, gnu::noinline]] int single_crossing_zero(const LeafMesh& leaf, int li,
+                                                      const SegmentMap& sm, const Node& n, int a,
+                                                      int b) {
+    const int fa = n.side == bottom || n.side == top ? 1 : 0;
+    int found = -1, count = 0;
+    for (std::size_t z = 0; z < leaf.zeros.size(); ++z) {
+        const LeafZero& lz = leaf.zeros[z];
+        const LeafPair& lp = leaf.pairs[std::size_t(lz.pair)];
+        if (lp.a != a || lp.b != b || lz.side != n.side)
+            continue;
+        if (!(lp.single_crossing >> fa & 1))
+            return -1;
+        found = int(z);
+        ++count;
+    }
+    if (count != 1)
+        return -1;
+    // The segment the transition came from holds its cut: every one that does is certified.
+    bool held = false;
+    for (int si : sm.sides[std::size_t(li)][std::size_t(n.side)]) {
+        const SegmentStore::View s = sm.segments.view(std::size_t(si));
+        if (n.u >= s.lo && n.u <= s.hi) {
+            if (!sm.segments.certified(std::size_t(si)))
+                return -1;
+            held = true;
+        }
+    }
+    return held ? found : -1;
+}
+
 // A point of the bisector of sites a, b at graph coordinate g (axis), inside the leaf box.
 // `width`: the relative width to which the point is refined (the polyline needs points
 // within tol of the curve, far coarser; 2^-40 keeps explicit scenes' output as it was, and
@@ -1389,33 +1425,57 @@ bool mesh_leaf(const LeafMesh& leaf, int li, const SegmentMap& sm, const FieldSe
         return true;
     }
 
-    // Match every transition with the leaf's zero of that bisector on that side.
+    // Match every transition with the leaf's zero of that bisector on that side: the one
+    // whose enclosure holds the cut, up to a slack (the cut is the midpoint of the segment's
+    // own enclosure of the zero, which may reach past the leaf's tighter one). For a pair with
+    // at most one zero on the side's line (LeafPair::single_crossing: a line whose
+    // coefficient along the side excludes 0) and a certified envelope, the pair's one zero
+    // on that side, wherever the cut lies: the envelope changes from one field of the pair
+    // to the other at the cut, each certified least at a point of the segment before and
+    // after it, so the difference changes sign between them and vanishes at a point of the
+    // segment, a part of the closed side; the leaf's zeros of the pair on the side enclose
+    // every zero on the closed side (analyze_leaf), and there is only one, so that point is
+    // the leaf's zero. (With the slack, a cut outside the closed form's tight enclosure by
+    // more than it failed the leaf: 028ac22.)
     thread_local std::vector<int> zero_node; // (scratch, as nodes)
     zero_node.assign(leaf.zeros.size(), -1);
-    for (std::size_t k = 0; k < nodes.size(); ++k) {
-        if (!nodes[k].transition)
+    // (Read once: with the call below in the loop, the sizes were read again in every step,
+    // 0.5M instructions on random point n = 800.)
+    const Node* const nd = nodes.data();
+    const std::size_t n_nodes = nodes.size(), n_fields = leaf.fields.size(),
+                      n_zeros = leaf.zeros.size();
+    const int* const lf = leaf.fields.data();
+    const LeafZero* const lzs = leaf.zeros.data();
+    const LeafPair* const lps = leaf.pairs.data();
+    const double slack = 1e-9 * std::max(box.width(0), box.width(1));
+    for (std::size_t k = 0; k < n_nodes; ++k) {
+        const Node& n = nd[k];
+        if (!n.transition)
             continue;
         int a = -1, b = -1;
-        for (std::size_t i = 0; i < leaf.fields.size(); ++i) {
-            if (leaf.fields[i] == nodes[k].pair[0])
+        for (std::size_t i = 0; i < n_fields; ++i) {
+            if (lf[i] == n.pair[0])
                 a = int(i);
-            if (leaf.fields[i] == nodes[k].pair[1])
+            if (lf[i] == n.pair[1])
                 b = int(i);
         }
         if (a < 0 || b < 0)
             return false;
         if (a > b)
             std::swap(a, b);
-        const double slack = 1e-9 * std::max(box.width(0), box.width(1));
         int best = -1;
-        for (std::size_t z = 0; z < leaf.zeros.size(); ++z) {
-            const LeafZero& lz = leaf.zeros[z];
-            const LeafPair& lp = leaf.pairs[std::size_t(lz.pair)];
-            if (lp.a != a || lp.b != b || lz.side != nodes[k].side)
+        for (std::size_t z = 0; z < n_zeros; ++z) {
+            const LeafZero& lz = lzs[z];
+            const LeafPair& lp = lps[std::size_t(lz.pair)];
+            if (lp.a != a || lp.b != b || lz.side != n.side)
                 continue;
-            if (nodes[k].u >= lz.u_lo - slack && nodes[k].u <= lz.u_hi + slack)
+            if (n.u >= lz.u_lo - slack && n.u <= lz.u_hi + slack)
                 best = int(z);
         }
+        // Where the slack finds the zero and the pair has only one there, that is the same
+        // one: the rule above is asked only where the slack fails.
+        if (best < 0) [[unlikely]]
+            best = single_crossing_zero(leaf, li, sm, n, a, b);
         if (best < 0 || zero_node[std::size_t(best)] >= 0)
             return false;
         zero_node[std::size_t(best)] = int(k);

@@ -1,5 +1,6 @@
 #include "src/mesh/leaf.hpp"
 
+#include "algebra/numeric/interval_ops.hpp"
 #include "algebra/numeric/rounding.hpp"
 #include "algebra/roots/isolate.hpp"
 #include "certify/ladder/ball_krawczyk.hpp"
@@ -592,9 +593,14 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields,
                           field(i).affine().family == field(j).affine().family;
             AffineDifference ad;
             Interval linear_slope; // of a linear pair: neg_quotient below, with ad's guard
+            // A linear pair's zeros on the sides in closed form (side_zero below), by side.
+            enum class SideZero : unsigned char { none, one, isolate };
+            SideZero side_zero[4] = {SideZero::isolate, SideZero::isolate, SideZero::isolate,
+                                     SideZero::isolate};
+            Interval side_at[4];
             if (linear) {
-                // One rounding-mode switch for the difference and its slope (each switch
-                // costs more than the arithmetic); the same operations as
+                // One rounding-mode switch for the difference, its slope and its zeros on the
+                // sides (each switch costs more than the arithmetic); the same operations as
                 // affine_difference and neg_quotient.
                 UpwardRounding guard;
                 const AffinePart &A = field(i).affine(), &B = field(j).affine();
@@ -603,6 +609,31 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields,
                 if (linear)
                     linear_slope = ad.db.lo > 0 || ad.db.hi < 0 ? ineg(idiv(ad.da, ad.db))
                                                                 : ineg(idiv(ad.db, ad.da));
+                // On the side x_fa = c the difference is exactly S t + (F c + dc) in the free
+                // coordinate t, S and F the enclosed coefficients of the free and the fixed
+                // axis (da or db). S of certain sign: the line crosses the side's line once,
+                // at t* = -(F c + dc) / S, enclosed here for every choice of the coefficients
+                // in their enclosures, so the enclosure holds the one zero of the exact
+                // difference on the line. Inside the open side: that zero, the only one on the
+                // closed side; off the closed side: none there. Anything else (S enclosing 0,
+                // the enclosure touching a corner) is left to the patch's isolation below.
+                if (linear)
+                    for (int side = 0; side < 4; ++side) {
+                        const std::size_t fa = std::size_t(fixed_axis(side)), fr = 1 - fa;
+                        const Interval& S = fr == 0 ? ad.da : ad.db;
+                        if (!(S.lo > 0 || S.hi < 0))
+                            continue;
+                        const Interval& F = fa == 0 ? ad.da : ad.db;
+                        const double c = side_end(side) ? box.hi[fa] : box.lo[fa];
+                        const Interval t =
+                            iops::neg(iops::div(iops::add(iops::mul_point(F, c), ad.dc), S));
+                        if (t.hi < box.lo[fr] || t.lo > box.hi[fr])
+                            side_zero[side] = SideZero::none;
+                        else if (t.lo > box.lo[fr] && t.hi < box.hi[fr]) {
+                            side_zero[side] = SideZero::one;
+                            side_at[side] = t;
+                        }
+                    }
             }
             Patch dx, dy;
             Interval gx, gy;
@@ -644,6 +675,11 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields,
             }
             lp.slope_width = slope.width_up();
             lp.enclosures = generic;
+            // Bit fa: the line crosses each line x_fa = c at most once (its coefficient
+            // along the free axis 1 - fa excludes 0), read by the meshing (LeafPair).
+            if (linear)
+                lp.single_crossing =
+                    (ad.db.lo > 0 || ad.db.hi < 0 ? 1 : 0) | (ad.da.lo > 0 || ad.da.hi < 0 ? 2 : 0);
             // A curved bisector keeps its derivative patches: its slope's enclosure is wider
             // than a linear one's, whose width is rounding and radius only (about 1e-12 of
             // the slope on eps-boxes). The threshold decides cost, not results (see
@@ -662,13 +698,22 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields,
             grad[0].push_back(gx);
             grad[1].push_back(gy);
             affine.push_back({linear, ad});
-            // Zeros on the four sides. (In closed form for a pair of one linear family, as on
-            // the side segments, they were tighter than the isolation's; at random point
-            // n = 10^5 a few linear leaves then failed to match a segment's transition, and
-            // the reruns of the subdivision for their exact rung cost half the time again.)
+            // Zeros on the four sides: a linear pair's in closed form where that is clean
+            // (above), else by root isolation of the difference's side patch. (The closed
+            // form's enclosures are tighter than the segments' cuts need for the slack by
+            // which the meshing once matched them: 028ac22; the meshing now takes a linear
+            // pair's one zero on a side without it, LeafPair::single_crossing.)
             SmallVector<LeafZero, 8> zs; // u_lo, u_hi: the unit parameters until all are found
+            LeafZero closed[4];          // the closed form's, in the box's coordinates already
+            int n_closed = 0;
             for (int side = 0; side < 4; ++side) {
                 const int fa = fixed_axis(side), free = 1 - fa;
+                if (side_zero[side] == SideZero::one) {
+                    closed[n_closed++] = {pair, side, side_at[side].lo, side_at[side].hi};
+                    continue;
+                }
+                if (side_zero[side] == SideZero::none)
+                    continue;
                 if (generic) {
                     const std::vector<RootInterval> r = difference_roots(
                         field(i), field(j), fa,
@@ -700,6 +745,8 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields,
                     z.u_hi = u.hi;
                 }
             }
+            for (int c = 0; c < n_closed; ++c)
+                zs.push_back(closed[c]);
             // Pair the zeros consecutively along the graph axis: arcs of a graph occupy
             // disjoint ranges of it.
             auto coord = [&](const LeafZero& z) -> Interval {

@@ -157,6 +157,12 @@ struct LeafPair {
     /// from the partial derivative patches of the bisector over the box. (Here, not after
     /// slope_width: 40 bytes a pair, not 48.)
     bool enclosures = false;
+    /// Bit fa set: two fields of one linear family (Field::affine) whose difference, exactly
+    /// da x + db y + dc, has its coefficient along the free axis 1 - fa of certain sign, so
+    /// that it vanishes at most once on any line x_fa = c: on each side with fixed axis fa the
+    /// pair has at most one zero (the leaf's, where it lists one), and the meshing matches a
+    /// certified transition of the pair on that side with it without comparing positions.
+    unsigned char single_crossing = 0;
     double slope_width = 0; ///< width of the enclosure of g' over the box
     /// Those patches (d/dx, d/dy), kept only for a curved bisector, whose arcs the meshing
     /// refines: a linear one's slope is known to rounding (two patches per pair were a fifth

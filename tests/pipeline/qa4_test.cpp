@@ -207,7 +207,11 @@ TEST_CASE("a linear bisector through corners beside a curved field: vertices pro
         const long double x = v.p[0], y = v.p[1], sx = v.sites == std::vector<int>{0, 1, 3} ? 1 : -1;
         INFO("vertex " << x << ", " << y << ", certificate " << int(v.certificate));
         CHECK((v.sites == std::vector<int>{0, 1, 3} || v.sites == std::vector<int>{0, 1, 2}));
-        CHECK(v.certificate == algvor::Certificate::ball);
+        // Proved on balls in a fallback leaf (9bcdf13) while the leaves' zeros of the points'
+        // bisector came from root isolation; with their closed form (tighter enclosures) a
+        // leaf about each vertex is analyzed in doubles and the Krawczyk test proves it there.
+        CHECK((v.certificate == algvor::Certificate::ball ||
+               v.certificate == algvor::Certificate::interval));
         CHECK(std::fabs(double(y - (sx * 4 * x / 3 + 31.0L / 24))) < 1e-14);
         const long double r = x * x + y * y - 1;
         CHECK(std::fabs(double(r * r - (x * x + (y - 0.25L) * (y - 0.25L)))) < 1e-13);
