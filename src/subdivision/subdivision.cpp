@@ -589,7 +589,12 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
         // seed 1: 527 such exact leaves at eps, 22% of the instructions). Vertices closer than
         // that (cocircular points, a grid perturbed by 1e-9) are not separated, or only by
         // many levels (+57% of the time of such a 60 x 60 grid): decided exactly at eps.
-        const bool linear = family_left && count > 1;
+        // (One family again if not before: the drops above may have left one, as the pairwise
+        // test drops an l_4 site beside two points.)
+        const bool family_final =
+            family_left ||
+            (opt.linear && count > 0 && one_family(*opt.linear, &ids[it.first], count));
+        const bool linear = family_final && count > 1;
         const bool forced =
             opt.force_split &&
             opt.force_split->count({it.box.lo[0], it.box.hi[0], it.box.lo[1], it.box.hi[1]}) > 0;
@@ -743,7 +748,7 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
         lo.below_paper_leaf = hi.below_paper_leaf = it.below_paper_leaf || paper_leaf_here;
         lo.deep = hi.deep = deep || pinched;
         lo.stalled = hi.stalled = stalled;
-        lo.family = hi.family = family_left;
+        lo.family = hi.family = family_final;
         if (pool.size() < top + 2 * count) {
             pool.resize(top + 2 * count);
             ids.resize(top + 2 * count);

@@ -31,10 +31,12 @@
 #include "pipeline_support.hpp"
 #include "src/fields/field.hpp"
 #include "src/io/verify.hpp"
+#include "src/mesh/degenerate.hpp"
 #include "src/subdivision/subdivision.hpp"
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <array>
 #include <cstdio>
@@ -220,4 +222,37 @@ TEST_CASE("a linear bisector through corners beside a curved field: vertices pro
     CHECK(proved == 2);
     CHECK(d.stats.unresolved == 1);
     check_diagram_against_fields(s, d, 20000, test_seed(406));
+}
+
+TEST_CASE("a box left of one linear family by the pairwise test is decided as one", "[qa4]") {
+    // Four points on a square and an l_4 site: the bisector of the two left points is y = 0,
+    // a split line. Boxes along it hold both points and the l_4 site; where the pairwise test
+    // drops the l_4 site (its min/max bounds did not), the two points left are one linear
+    // family, and a box of them at eps that the double analysis cannot mesh goes to the exact
+    // rung, never to the uncertified fallback. (The family's flag was once taken before that
+    // drop: 8 such fallback leaves here, review of 1296284.)
+    const Scene s = algvor::parse_scene(R"({"domain": [-2, 2, -2, 2], "sites": [
+        {"type": "point", "p": [-1.0, -1.0]}, {"type": "point", "p": [-1.0, 1.0]},
+        {"type": "point", "p": [1.0, -1.0]}, {"type": "point", "p": [1.0, 1.0]},
+        {"type": "lp", "p": [-1.4333, -0.1945], "exponent": 4}]})");
+    const algvor::FieldSet fs = algvor::make_fields(s, true);
+    const algvor::LinearForms lf = algvor::linear_forms(fs);
+    algvor::SubdivisionOptions so;
+    so.eps = 0.001;
+    so.max_box = 0.05;
+    so.min_box = so.eps / 4096;
+    so.linear = &lf;
+    const algvor::Box box{2, {-2, -2, 0}, {2, 2, 0}};
+    const algvor::SubdivisionResult r = algvor::subdivide(fs, box, so);
+    int family_fallbacks = 0, exact = 0;
+    for (const algvor::LeafMesh& l : r.leaves) {
+        const bool points_only =
+            l.fields.size() > 1 &&
+            std::all_of(l.fields.begin(), l.fields.end(), [](int f) { return f < 4; });
+        family_fallbacks += l.fallback && points_only;
+        exact += l.exact;
+    }
+    INFO(r.leaf_count << " leaves, " << exact << " exact");
+    CHECK(family_fallbacks == 0);
+    CHECK(exact > 0); // the vertex of the four points, at least
 }
