@@ -85,15 +85,9 @@ double ring_area_about_first(const Ring& r) {
 
 } // namespace
 
-PointRuns::Run PointRuns::add(const Point2* pts, std::size_t n) {
-    if (blocks_.empty() || blocks_.back().capacity() - blocks_.back().size() < n) {
-        blocks_.emplace_back();
-        blocks_.back().reserve(std::max(block_points, n));
-    }
-    std::vector<Point2>& b = blocks_.back();
-    const Run r{std::uint32_t(blocks_.size() - 1), std::uint32_t(b.size()), std::uint32_t(n)};
-    b.insert(b.end(), pts, pts + n);
-    return r;
+void PointRuns::new_block(std::size_t n) {
+    const std::size_t cap = std::max(block_points, n);
+    blocks_.push_back({std::unique_ptr<Point2[]>(new Point2[cap]), 0, std::uint32_t(cap)});
 }
 
 namespace {
@@ -233,14 +227,18 @@ void MeshedLeaves::add(std::size_t leaf, const Box& box, LeafOutput& o) {
         for (std::size_t k = 0; k < n; ++k) {
             if (!keep[k] || keep[k == 0 ? n - 1 : k - 1])
                 continue;
-            chain_scratch_.clear();
-            std::size_t e = k;
-            chain_scratch_.push_back(p.pts[e]);
+            // pts[k], ..., up to the end of the chain's last stored edge: one run of the
+            // points, or two where the chain wraps around the polygon's end.
+            std::size_t e = k, len = 1;
             while (keep[e]) {
                 e = e + 1 == n ? 0 : e + 1;
-                chain_scratch_.push_back(p.pts[e]);
+                ++len;
             }
-            polygons.push_back({p.site, polygon_points.add(chain_scratch_), false});
+            const Point2* q = p.pts.data();
+            const PointRuns::Run r = k + len <= n
+                                         ? polygon_points.add(q + k, len, nullptr, 0)
+                                         : polygon_points.add(q + k, n - k, q, len - (n - k));
+            polygons.push_back({p.site, r, false});
         }
     }
     for (const ArcPolyline& a : o.arcs)
@@ -258,7 +256,7 @@ void MeshedLeaves::finish() {
         const Point2 lo = point({e.lo[0], e.lo[1]}), hi = point({e.hi[0], e.hi[1]});
         const Point2 ab[2] = {e.net > 0 ? lo : hi, e.net > 0 ? hi : lo};
         for (int c = 0; c < std::abs(e.net); ++c)
-            polygons.push_back({e.site, polygon_points.add(ab, 2), false});
+            polygons.push_back({e.site, polygon_points.add(ab, 2, nullptr, 0), false});
     }
 }
 

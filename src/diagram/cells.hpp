@@ -20,7 +20,9 @@
 #include "src/mesh/faces.hpp"
 
 #include <cstdint>
+#include <cstring>
 #include <deque>
+#include <memory>
 #include <utility>
 #include <vector>
 
@@ -34,9 +36,23 @@ class PointRuns {
     struct Run {
         std::uint32_t block = 0, offset = 0, count = 0;
     };
-    Run add(const std::vector<Point2>& pts) { return add(pts.data(), pts.size()); }
-    Run add(const Point2* pts, std::size_t n);
-    const Point2* data(Run r) const { return blocks_[r.block].data() + r.offset; }
+    Run add(const std::vector<Point2>& pts) { return add(pts.data(), pts.size(), nullptr, 0); }
+    /// The run of a's n points followed by b's m (a chain that wraps around a polygon's end).
+    Run add(const Point2* a, std::size_t n, const Point2* b, std::size_t m) {
+        const std::size_t total = n + m;
+        if (blocks_.empty() || blocks_.back().cap - blocks_.back().size < total)
+            new_block(total);
+        Block& k = blocks_.back();
+        const Run r{std::uint32_t(blocks_.size() - 1), k.size, std::uint32_t(total)};
+        Point2* to = k.p.get() + k.size;
+        if (n)
+            std::memcpy(static_cast<void*>(to), a, n * sizeof(Point2));
+        if (m)
+            std::memcpy(static_cast<void*>(to + n), b, m * sizeof(Point2));
+        k.size += std::uint32_t(total);
+        return r;
+    }
+    const Point2* data(Run r) const { return blocks_[r.block].p.get() + r.offset; }
     void clear() { blocks_.clear(); }
 
   private:
@@ -45,7 +61,14 @@ class PointRuns {
     // RSS: 1 MiB blocks 321 MB, 4 KiB 319, 2 KiB 320, 1 KiB 306, 512 B 311, 256 B 304 and
     // slower).
     static constexpr std::size_t block_points = std::size_t(1) << 6;
-    std::vector<std::vector<Point2>> blocks_;
+    // (Raw blocks, filled by memcpy: std::vector::insert of each run cost about 60
+    // instructions a call more, random point n = 800.)
+    struct Block {
+        std::unique_ptr<Point2[]> p;
+        std::uint32_t size = 0, cap = 0;
+    };
+    void new_block(std::size_t n);
+    std::vector<Block> blocks_;
 };
 
 /// The output of all meshed leaves, in leaf order (deques: no reallocation of the records).
@@ -125,7 +148,6 @@ struct MeshedLeaves {
 
   private:
     std::vector<char> keep_scratch_;
-    std::vector<Point2> chain_scratch_;
 };
 
 std::vector<Cell> assemble_cells(const MeshedLeaves& leaves, std::size_t sites);

@@ -630,10 +630,6 @@ std::string point_key(const AlgebraicPoint& p) {
     return "a:" + p.key();
 }
 
-double angle(Point2 from, Point2 to) {
-    return std::atan2(to[1] - from[1], to[0] - from[0]);
-}
-
 // Traces the faces with the cell on the left; false on inconsistency. `star`: every arc is a
 // segment from its boundary node to the vertex, and the arcs are ordered around the vertex
 // as their nodes are along the boundary (counter-clockwise: the same cyclic order as by
@@ -660,27 +656,45 @@ bool trace(const std::vector<Node>& nodes, const std::vector<int>& lab,
     }
     // (Scratch kept from leaf to leaf, as mesh_leaf's.)
     thread_local std::vector<int> at_vertex; // arcs ending at the vertex, sorted by angle there
-    thread_local std::vector<double> ang;
+    thread_local std::vector<Point2> dir;
     thread_local std::vector<char> seen;
     at_vertex.clear();
     for (std::size_t k = 0; k < arcs.size(); ++k)
         if (arcs[k].to == -1)
             at_vertex.push_back(int(k));
-    // (Read only by the sort of the arcs at the vertex.)
-    if (!at_vertex.empty())
-        ang.assign(arcs.size(), 0);
-    if (v)
-        for (int k : at_vertex) {
-            const auto& pts = arcs[std::size_t(k)].pts;
-            ang[std::size_t(k)] = angle(*v, pts[pts.size() - 2]);
-        }
     if (star)
         std::sort(at_vertex.begin(), at_vertex.end(), [&](int x, int y) {
             return arcs[std::size_t(x)].from < arcs[std::size_t(y)].from;
         });
-    else
-        std::sort(at_vertex.begin(), at_vertex.end(),
-                  [&](int x, int y) { return ang[std::size_t(x)] < ang[std::size_t(y)]; });
+    else if (!at_vertex.empty()) {
+        // By the angle of each arc's last piece at the vertex, in (-pi, pi] as atan2 gives
+        // it, compared without atan2 (4500 calls, 0.64M instructions, on random point
+        // n = 800): the lower half plane (-pi, 0) first, then [0, pi], and within one half
+        // by the sign of the cross product; where that is 0 (opposite directions along the
+        // x axis, a piece of no length), by atan2.
+        dir.assign(arcs.size(), Point2{0, 0});
+        if (v)
+            for (int k : at_vertex) {
+                const auto& pts = arcs[std::size_t(k)].pts;
+                const Point2& q = pts[pts.size() - 2];
+                dir[std::size_t(k)] = {q[0] - (*v)[0], q[1] - (*v)[1]};
+            }
+        // atan2(y, x) < 0: y < 0, or y = -0 and x < 0 (-pi).
+        auto lower = [](const Point2& d) {
+            return d[1] < 0 || (d[1] == 0 && std::signbit(d[1]) && d[0] < 0);
+        };
+        std::sort(at_vertex.begin(), at_vertex.end(), [&](int x, int y) {
+            const Point2 &a = dir[std::size_t(x)], &b = dir[std::size_t(y)];
+            const bool la = lower(a), lb = lower(b);
+            if (la != lb)
+                return la;
+            const double c = a[0] * b[1] - a[1] * b[0];
+            if (c != 0)
+                return c > 0;
+            // Collinear (or a piece of no length): atan2 itself, as before.
+            return std::atan2(a[1], a[0]) < std::atan2(b[1], b[0]);
+        });
+    }
     seen.assign(N, 0);
     // The scratch read through plain pointers: as thread_local vectors, their storage was
     // looked up again at every node.
