@@ -102,8 +102,15 @@ std::uint64_t slot_hash(int site, const std::uint64_t lo[2], const std::uint64_t
 }
 } // namespace
 
-void MeshedLeaves::SideEdges::add(int site, const std::uint64_t lo[2], const std::uint64_t hi[2],
-                                  int dir) {
+inline std::size_t MeshedLeaves::SideEdges::home(int site, const std::uint64_t lo[2],
+                                          const std::uint64_t hi[2]) const {
+    return std::size_t(slot_hash(site, lo, hi) >> shift_);
+}
+
+// (Inline in MeshedLeaves::add, its one caller: the call cost 10 instructions of 75.)
+[[gnu::always_inline]] inline void MeshedLeaves::SideEdges::add(int site,
+                                                                const std::uint64_t lo[2],
+                                                                const std::uint64_t hi[2], int dir) {
     if (2 * (count_ + 1) > mask_ + 1)
         grow();
     std::size_t i = home(site, lo, hi);
@@ -136,12 +143,7 @@ void MeshedLeaves::SideEdges::add(int site, const std::uint64_t lo[2], const std
     slots_[hole].site = -1;
 }
 
-std::size_t MeshedLeaves::SideEdges::home(int site, const std::uint64_t lo[2],
-                                          const std::uint64_t hi[2]) const {
-    return std::size_t(slot_hash(site, lo, hi) >> shift_);
-}
-
-void MeshedLeaves::SideEdges::grow() {
+[[gnu::noinline]] void MeshedLeaves::SideEdges::grow() {
     std::vector<Slot> old = std::move(slots_);
     const std::size_t size = std::max<std::size_t>(1024, 2 * old.size());
     slots_.assign(size, Slot{{0, 0}, {0, 0}, -1, 0});
@@ -190,7 +192,10 @@ void MeshedLeaves::add(std::size_t leaf, const Box& box, LeafOutput& o) {
     std::vector<char>& keep = keep_scratch_;
     for (const LabelledPolygon& p : o.polygons) {
         const std::size_t n = p.pts.size();
-        keep.assign(n, 1); // keep[k]: the edge pts[k] -> pts[k + 1 mod n] is stored
+        // keep[k]: the edge pts[k] -> pts[k + 1 mod n] is stored (each written below: no fill)
+        if (keep.size() < n)
+            keep.resize(n);
+        char* const kp = keep.data();
         bool all = true;
         // The edge's ends a -> b, each point's key and lines made once.
         PointKey ka{}, kfirst{};
@@ -207,12 +212,14 @@ void MeshedLeaves::add(std::size_t leaf, const Box& box, LeafOutput& o) {
             const unsigned ela = la;
             ka = kb, la = lb;
             if (ea == kb) { // no edge (assemble_cells skips it)
-                keep[k] = 0, all = false;
+                kp[k] = 0, all = false;
                 continue;
             }
-            if ((ela & lb) == 0)
+            if ((ela & lb) == 0) {
+                kp[k] = 1;
                 continue; // not along an inner side
-            keep[k] = 0, all = false;
+            }
+            kp[k] = 0, all = false;
             const bool forward = lt(ea, kb);
             const PointKey& lo = forward ? ea : kb;
             const PointKey& hi = forward ? kb : ea;
@@ -225,12 +232,12 @@ void MeshedLeaves::add(std::size_t leaf, const Box& box, LeafOutput& o) {
         }
         // The chains of consecutive stored edges, each from an edge after one not stored.
         for (std::size_t k = 0; k < n; ++k) {
-            if (!keep[k] || keep[k == 0 ? n - 1 : k - 1])
+            if (!kp[k] || kp[k == 0 ? n - 1 : k - 1])
                 continue;
             // pts[k], ..., up to the end of the chain's last stored edge: one run of the
             // points, or two where the chain wraps around the polygon's end.
             std::size_t e = k, len = 1;
-            while (keep[e]) {
+            while (kp[e]) {
                 e = e + 1 == n ? 0 : e + 1;
                 ++len;
             }
