@@ -194,14 +194,15 @@ void split(const Patch& p, int axis, Patch& lo, Patch& hi) {
         // The same operations, two at a time (each lane rounds as the scalar code does): the
         // lines along x are rows of three, (c0, c1) and (c1, c2) halved in one step; the lines
         // along y are columns, the first two of them side by side. M is a maximum: exact, in
-        // any order.
+        // any order. MAXPD returns its second operand where either is a NaN, so the running
+        // maximum goes second and starts at 0: a NaN coefficient is skipped, as std::max(M, x)
+        // skips it below, and never replaces the maximum of the coefficients before it.
         const __m128d half = _mm_set1_pd(0.5);
         const __m128d abs_mask = _mm_castsi128_pd(_mm_set1_epi64x(0x7fffffffffffffff));
-        __m128d mv = _mm_max_pd(_mm_and_pd(_mm_loadu_pd(in), abs_mask),
-                                _mm_and_pd(_mm_loadu_pd(in + 2), abs_mask));
-        mv = _mm_max_pd(mv, _mm_and_pd(_mm_loadu_pd(in + 4), abs_mask));
-        mv = _mm_max_pd(mv, _mm_and_pd(_mm_loadu_pd(in + 6), abs_mask));
-        mv = _mm_max_sd(mv, _mm_and_pd(_mm_load_sd(in + 8), abs_mask));
+        __m128d mv = _mm_setzero_pd();
+        for (std::size_t k = 0; k < 8; k += 2)
+            mv = _mm_max_pd(_mm_and_pd(_mm_loadu_pd(in + k), abs_mask), mv);
+        mv = _mm_max_pd(_mm_and_pd(_mm_load_sd(in + 8), abs_mask), mv); // (upper lane 0)
         const double M = std::max(_mm_cvtsd_f64(mv), _mm_cvtsd_f64(_mm_unpackhi_pd(mv, mv)));
         if (axis == 0) {
             for (std::size_t b = 0; b < 9; b += 3) {
