@@ -3,8 +3,13 @@
 #include "src/fields/difference.hpp"
 #include "src/mesh/faces.hpp"
 
+#include <flint/fmpq.h>
+#include <flint/fmpq_mpoly.h>
+
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <utility>
 
 namespace algvor {
 
@@ -228,6 +233,36 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
         return ladder_sign(fa.exact() - fb.exact(), box, -1, opt.ladder->options,
                            *opt.ladder->counts) == Sign::positive;
     };
+    // f_a - f_b = c g^2 with c > 0, exactly (FLINT's square root of the difference divided
+    // by its leading coefficient): f_a >= f_b everywhere, equal only on the zero curve of g, so
+    // the cell of f_a has no area and f_a is dropped wherever the signs leave the pair open.
+    // No box can prove it (f_a - f_b is 0 on g = 0, the box's patch mixed in sign wherever the
+    // curve crosses it), and the boxes along that curve split down to the smallest size
+    // instead: an anisotropic site with M - I of rank one at a point's location (its bisector
+    // the line of the rank one part, when not parallel to an axis) ran out of memory. Asked
+    // only at eps and below, once per pair.
+    std::map<std::pair<int, int>, bool> touching; // by the pair's ids
+    auto touches_from_above = [&](std::size_t a, std::size_t b) {
+        const int ia = ids[a], ib = ids[b];
+        const auto known_pair = touching.find({ia, ib});
+        if (known_pair != touching.end())
+            return known_pair->second;
+        bool yes = false;
+        Polynomial d = fs.fields[std::size_t(ia)]->exact() - fs.fields[std::size_t(ib)]->exact();
+        if (!d.is_zero() && fmpq_mpoly_total_degree_si(d.get(), d.ctx()) >= 2) {
+            fmpq_t lc;
+            fmpq_init(lc);
+            fmpq_mpoly_get_term_coeff_fmpq(lc, d.get(), 0, d.ctx());
+            if (fmpq_sgn(lc) > 0) {
+                fmpq_mpoly_scalar_div_fmpq(d.get(), d.get(), lc, d.ctx());
+                Polynomial g(d.nvars());
+                yes = fmpq_mpoly_sqrt(g.get(), d.get(), d.ctx()) != 0;
+            }
+            fmpq_clear(lc);
+        }
+        touching.emplace(std::make_pair(ia, ib), yes);
+        return yes;
+    };
     auto dominated = [&](const Box& box, std::size_t a, std::size_t b, DifferencesOnBox& dob) {
         // needs_enclosures: constant patches, where the mean-value form is much tighter.
         if (!polynomial[std::size_t(ids[a])] || !polynomial[std::size_t(ids[b])])
@@ -241,9 +276,9 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
                 d == Sign::positive ? Sign::negative : d == Sign::negative ? Sign::positive : d);
         }
         const Sign s = static_cast<Sign>(memo);
-        if (s != Sign::unknown || !opt.ladder || std::max(box.width(0), box.width(1)) > opt.eps)
+        if (s != Sign::unknown || std::max(box.width(0), box.width(1)) > opt.eps)
             return s == Sign::positive;
-        return ladder_dominated(box, a, b);
+        return (opt.ladder && ladder_dominated(box, a, b)) || touches_from_above(a, b);
     };
     // Moves the patch of pool[k] down to the survivors' slot w < k. The slots past the
     // survivors are dead (the children go above `top`): a small patch is copied down (a
