@@ -168,6 +168,15 @@ void SegmentStore::set(std::size_t i, const Segment& s) {
     store_envelope(i, s);
 }
 
+void SegmentStore::set_single(std::size_t i, int site) {
+    Rec& r = rec(i);
+    r.flags = certified_bit;
+    if (!ties_.empty())
+        ties_.erase(std::uint32_t(i));
+    r.ncuts = 0;
+    r.env = site;
+}
+
 void SegmentStore::store_envelope(std::size_t i, const Segment& s) {
     Rec& r = rec(i);
     const std::size_t n = s.cuts.size();
@@ -419,22 +428,35 @@ void envelope_of(Segment& s, const Sites& f, const std::vector<LeafMesh>& leaves
                  const FieldSet& fs, const std::vector<char>& polynomial,
                  const LeafLadder* ladder);
 
+// Per leaf, whether a segment on its sides may have a tie across it (tie_across is {-1, -1}
+// where neither of its leaves may): a field of the leaf is implicit, or the leaf told a pair
+// apart off a tied side (LeafMesh::side_tie: explicit fields, whose leaves drop the larger
+// field there too). Most leaves are neither, and their segments are done before any sorting
+// (made once per leaf: per segment, the loops over both leaves' fields took 1.7M of the 249M
+// instructions of random point n = 800).
+std::vector<char> tie_candidates(const std::vector<LeafMesh>& leaves,
+                                 const std::vector<char>& polynomial) {
+    std::vector<char> may(leaves.size());
+    for (std::size_t li = 0; li < leaves.size(); ++li) {
+        bool candidate = leaves[li].side_tie[0] >= 0;
+        for (const int site : leaves[li].fields)
+            candidate = candidate || !polynomial[std::size_t(site)];
+        may[li] = candidate;
+    }
+    return may;
+}
+
+bool tie_candidate(int leaf_lo, int leaf_hi, const std::vector<char>& may_tie) {
+    return leaf_lo >= 0 && leaf_hi >= 0 &&
+           (may_tie[std::size_t(leaf_lo)] || may_tie[std::size_t(leaf_hi)]);
+}
+
 // A tie across the segment: the low leaf has exactly one field a that the high one has not,
 // the high leaf one field b that the low one has not, and a, b are tied on the whole line
 // (tied_on_line). Returns {a, b} or {-1, -1}.
 std::array<int, 2> tie_across(const Segment& s, const std::vector<LeafMesh>& leaves,
-                              const FieldSet& fs, const std::vector<char>& polynomial) {
-    if (s.leaf_lo < 0 || s.leaf_hi < 0)
-        return {-1, -1};
-    // A pair with an implicit field, or one that a leaf told apart off a tied side
-    // (LeafMesh::side_tie: explicit fields, whose leaves drop the larger field there too):
-    // most segments have neither, and are done before any sorting.
-    bool candidate = leaves[std::size_t(s.leaf_lo)].side_tie[0] >= 0 ||
-                     leaves[std::size_t(s.leaf_hi)].side_tie[0] >= 0;
-    for (const int li : {s.leaf_lo, s.leaf_hi})
-        for (const int site : leaves[std::size_t(li)].fields)
-            candidate = candidate || !polynomial[std::size_t(site)];
-    if (!candidate)
+                              const FieldSet& fs, const std::vector<char>& may_tie) {
+    if (!tie_candidate(s.leaf_lo, s.leaf_hi, may_tie))
         return {-1, -1};
     const Sites L = sorted(leaves[std::size_t(s.leaf_lo)].fields),
                 R = sorted(leaves[std::size_t(s.leaf_hi)].fields);
@@ -477,14 +499,21 @@ void tie_view(SegmentMap& sm, int li) {
 
 namespace {
 
-void compute_envelope(Segment& s, const std::vector<LeafMesh>& leaves, const FieldSet& fs,
-                      const std::vector<char>& polynomial, const LeafLadder* ladder) {
-    Sites f = s.leaf_lo >= 0 && s.leaf_hi >= 0
-                  ? intersect_sorted(leaves[std::size_t(s.leaf_lo)].fields,
-                                     leaves[std::size_t(s.leaf_hi)].fields)
-                  : sorted(leaves[std::size_t(s.leaf_lo >= 0 ? s.leaf_lo : s.leaf_hi)].fields);
+// The fields active in both leaves of a segment (in its one leaf on the domain's boundary),
+// ascending.
+Sites common_fields(int leaf_lo, int leaf_hi, const std::vector<LeafMesh>& leaves) {
+    return leaf_lo >= 0 && leaf_hi >= 0
+               ? intersect_sorted(leaves[std::size_t(leaf_lo)].fields,
+                                  leaves[std::size_t(leaf_hi)].fields)
+               : sorted(leaves[std::size_t(leaf_lo >= 0 ? leaf_lo : leaf_hi)].fields);
+}
+
+// `f`: common_fields of the segment's leaves.
+void compute_envelope(Segment& s, Sites f, const std::vector<LeafMesh>& leaves, const FieldSet& fs,
+                      const std::vector<char>& polynomial, const std::vector<char>& may_tie,
+                      const LeafLadder* ladder) {
     s.tie = {-1, -1};
-    const std::array<int, 2> tie = tie_across(s, leaves, fs, polynomial);
+    const std::array<int, 2> tie = tie_across(s, leaves, fs, may_tie);
     if (tie[0] >= 0) { // the envelope of the common fields and a (equal to b on the line)
         f.push_back(tie[0]);
         std::sort(f.begin(), f.end());
@@ -509,10 +538,19 @@ void compute_envelopes(SegmentMap& sm, const std::vector<LeafMesh>& leaves, cons
     std::vector<char> polynomial(fs.fields.size());
     for (std::size_t i = 0; i < fs.fields.size(); ++i)
         polynomial[i] = fs.fields[i]->polynomial_patches();
+    const std::vector<char> may_tie = tie_candidates(leaves, polynomial);
     Segment s; // one for all segments: its small vectors keep their room
     for (std::size_t i = 0; i < sm.segments.size(); ++i) {
+        const int lo = sm.segments.leaf_lo(i), hi = sm.segments.leaf_hi(i);
+        Sites f = common_fields(lo, hi, leaves);
+        // One common field and no tie across (most segments): its one certified piece, what
+        // envelope_of and compute_envelope give it, stored without making the Segment.
+        if (f.size() == 1 && !tie_candidate(lo, hi, may_tie)) {
+            sm.segments.set_single(i, f[0]);
+            continue;
+        }
         sm.segments.get(i, s);
-        compute_envelope(s, leaves, fs, polynomial, ladder);
+        compute_envelope(s, std::move(f), leaves, fs, polynomial, may_tie, ladder);
         sm.segments.set(i, s);
     }
 }

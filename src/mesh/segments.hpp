@@ -84,6 +84,9 @@ class SegmentStore {
     void push_back(int leaf_lo, int leaf_hi, int fixed_axis);
     /// Stores the envelope of segment i (labels, cuts, pairs, tie, certified, on_ladder).
     void set(std::size_t i, const Segment& s);
+    /// set() with a certified envelope of one piece labelled `site`, off the ladder and
+    /// without a tie.
+    void set_single(std::size_t i, int site);
     /// Segment i's line, ends and envelope, read in place (the meshing reads every segment
     /// around each leaf: making the Segment was a third of the leaf boundary's cost). The
     /// pointers are valid until the next push_back or set.
