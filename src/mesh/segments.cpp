@@ -94,18 +94,6 @@ void sort_sides(std::vector<SideRecord>& rec, std::vector<SideRecord>& tmp) {
 
 } // namespace
 
-std::array<double, 3> SegmentStore::geometry(const Rec& r) const {
-    const std::size_t fixed = r.fixed_axis, free = 1 - fixed;
-    if (r.leaf_lo >= 0 && r.leaf_hi >= 0) {
-        const Box &a = (*leaves_)[std::size_t(r.leaf_lo)].box,
-                  &b = (*leaves_)[std::size_t(r.leaf_hi)].box;
-        return {a.hi[fixed], std::max(a.lo[free], b.lo[free]), std::min(a.hi[free], b.hi[free])};
-    }
-    const bool low = r.leaf_lo >= 0; // the leaf is below / left of the line
-    const Box& a = (*leaves_)[std::size_t(low ? r.leaf_lo : r.leaf_hi)].box;
-    return {low ? a.hi[fixed] : a.lo[fixed], a.lo[free], a.hi[free]};
-}
-
 Segment SegmentStore::operator[](std::size_t i) const {
     Segment s;
     get(i, s);
@@ -136,23 +124,6 @@ void SegmentStore::get(std::size_t i, Segment& s) const {
     s.cuts.assign(cuts_.data() + f, cuts_.data() + f + n);
     s.pairs.assign(pairs_.data() + f, pairs_.data() + f + n);
     s.labels.assign(labels_.data() + f + m, labels_.data() + f + m + n + 1);
-}
-
-SegmentStore::View SegmentStore::view(std::size_t i) const {
-    const Rec& r = rec(i);
-    const std::array<double, 3> g = geometry(r);
-    static const int none = -1;
-    View v{g[0], g[1], g[2], r.fixed_axis, r.ncuts, nullptr, nullptr, &none};
-    if (r.ncuts == 0) {
-        if (r.env >= 0)
-            v.labels = &r.env; // the one label
-        return v;
-    }
-    const std::size_t m = std::size_t(r.env), f = first_[m];
-    v.cuts = cuts_.data() + f;
-    v.pairs = pairs_.data() + f;
-    v.labels = labels_.data() + f + m;
-    return v;
 }
 
 void SegmentStore::push_back(int leaf_lo, int leaf_hi, int fixed_axis) {

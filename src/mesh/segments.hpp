@@ -98,7 +98,22 @@ class SegmentStore {
         const std::array<int, 2>* pairs;
         const int* labels; ///< ncuts + 1 of them (an envelope not computed yet: one, -1)
     };
-    View view(std::size_t i) const;
+    View view(std::size_t i) const { // inline: the meshing calls it twice per segment
+        const Rec& r = rec(i);
+        const std::array<double, 3> g = geometry(r);
+        static constexpr int none = -1;
+        View v{g[0], g[1], g[2], r.fixed_axis, r.ncuts, nullptr, nullptr, &none};
+        if (r.ncuts == 0) {
+            if (r.env >= 0)
+                v.labels = &r.env; // the one label
+            return v;
+        }
+        const std::size_t m = std::size_t(r.env), f = first_[m];
+        v.cuts = cuts_.data() + f;
+        v.pairs = pairs_.data() + f;
+        v.labels = labels_.data() + f + m;
+        return v;
+    }
     // Without making the Segment:
     bool certified(std::size_t i) const { return (rec(i).flags & certified_bit) != 0; }
     bool on_ladder(std::size_t i) const { return (rec(i).flags & ladder_bit) != 0; }
@@ -124,7 +139,18 @@ class SegmentStore {
     Rec& rec(std::size_t i) { return chunks_[i >> chunk_bits][i & (chunk - 1)]; }
     void store_envelope(std::size_t i, const Segment& s);
     /// c, lo, hi from the leaves' boxes.
-    std::array<double, 3> geometry(const Rec& r) const;
+    std::array<double, 3> geometry(const Rec& r) const {
+        const std::size_t fixed = r.fixed_axis, free = 1 - fixed;
+        if (r.leaf_lo >= 0 && r.leaf_hi >= 0) {
+            const Box &a = (*leaves_)[std::size_t(r.leaf_lo)].box,
+                      &b = (*leaves_)[std::size_t(r.leaf_hi)].box;
+            return {a.hi[fixed], std::max(a.lo[free], b.lo[free]),
+                    std::min(a.hi[free], b.hi[free])};
+        }
+        const bool low = r.leaf_lo >= 0; // the leaf is below / left of the line
+        const Box& a = (*leaves_)[std::size_t(low ? r.leaf_lo : r.leaf_hi)].box;
+        return {low ? a.hi[fixed] : a.lo[fixed], a.lo[free], a.hi[free]};
+    }
 
     const std::vector<LeafMesh>* leaves_ = nullptr;
     std::vector<std::vector<Rec>> chunks_;
