@@ -200,7 +200,8 @@ struct AffineDifference {
 };
 Interval affine_value(const AffineDifference& d, double x, double y) {
     UpwardRounding guard;
-    return iadd(iadd(imul(d.da, Interval::point(x)), imul(d.db, Interval::point(y))), d.dc);
+    return iops::add(iops::add(iops::mul(d.da, Interval::point(x)), iops::mul(d.db, Interval::point(y))),
+                     d.dc);
 }
 
 // The vertex of three fields of one linear family, where b_01 = f_0 - f_1 and b_02 = f_0 - f_2
@@ -215,11 +216,12 @@ Interval affine_value(const AffineDifference& d, double x, double y) {
 Krawczyk linear_vertex(const AffineDifference& p, const AffineDifference& q, const Box& box) {
     Krawczyk r;
     UpwardRounding guard;
-    const Interval det = isub(imul(p.da, q.db), imul(p.db, q.da));
+    // (iops: the inline operations of imul, isub, idiv, under the guard.)
+    const Interval det = iops::sub(iops::mul(p.da, q.db), iops::mul(p.db, q.da));
     if (det.contains_zero())
         return r;
-    const Interval x = idiv(isub(imul(p.db, q.dc), imul(p.dc, q.db)), det),
-                   y = idiv(isub(imul(p.dc, q.da), imul(p.da, q.dc)), det);
+    const Interval x = iops::div(iops::sub(iops::mul(p.db, q.dc), iops::mul(p.dc, q.db)), det),
+                   y = iops::div(iops::sub(iops::mul(p.dc, q.da), iops::mul(p.da, q.dc)), det);
     if (x.hi < box.lo[0] || x.lo > box.hi[0] || y.hi < box.lo[1] || y.lo > box.hi[1]) {
         r.result = Krawczyk::none;
     } else if (x.lo > box.lo[0] && x.hi < box.hi[0] && y.lo > box.lo[1] && y.hi < box.hi[1]) {
