@@ -126,15 +126,6 @@ void SegmentStore::get(std::size_t i, Segment& s) const {
     s.labels.assign(labels_.data() + f + m, labels_.data() + f + m + n + 1);
 }
 
-void SegmentStore::push_back(int leaf_lo, int leaf_hi, int fixed_axis) {
-    if (size_ % chunk == 0) {
-        chunks_.emplace_back();
-        chunks_.back().reserve(chunk);
-    }
-    chunks_.back().push_back({leaf_lo, leaf_hi, -1, 0, std::uint8_t(fixed_axis), certified_bit});
-    ++size_;
-}
-
 void SegmentStore::set(std::size_t i, const Segment& s) {
     store_envelope(i, s);
 }

@@ -81,7 +81,15 @@ class SegmentStore {
     /// Appends a segment between two leaves (-1: none, on the domain's boundary), certified
     /// and without an envelope: its line and ends are those that the leaves' boxes give (the
     /// side's line; the overlap of their sides, or the one leaf's).
-    void push_back(int leaf_lo, int leaf_hi, int fixed_axis);
+    void push_back(int leaf_lo, int leaf_hi, int fixed_axis) { // inline: once per segment
+        if (size_ % chunk == 0) [[unlikely]] {
+            chunks_.emplace_back();
+            chunks_.back().reserve(chunk);
+        }
+        chunks_.back().push_back(
+            {leaf_lo, leaf_hi, -1, 0, std::uint8_t(fixed_axis), certified_bit});
+        ++size_;
+    }
     /// Stores the envelope of segment i (labels, cuts, pairs, tie, certified, on_ladder).
     void set(std::size_t i, const Segment& s);
     /// set() with a certified envelope of one piece labelled `site`, off the ladder and
