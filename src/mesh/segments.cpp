@@ -22,12 +22,12 @@ namespace algvor {
 
 namespace {
 
-// 24 bytes (the side's end `hi` is read from the leaf's box): two per leaf for the lines of
+// 16 bytes (the side's ends lo and hi are read from the leaf's box: the radix sort moves
+// two words a record instead of three): two per leaf for the lines of
 // one axis at a time (the other axis' are made after: their four together beside the
 // segments were the peak of the memory, random anisotropic n = 10^4).
 struct SideRecord {
     std::uint64_t line; ///< the line's coordinate c as ordered_bits
-    double lo;
     std::uint32_t leaf;
     bool high_side; ///< the leaf lies on the high side of the line (the side is its lo side)
 };
@@ -52,7 +52,8 @@ std::uint64_t ordered_bits(double d) {
 // first (subdivision.cpp pushes the low one first). A run that is not sorted is sorted. (A
 // comparison sort of all records, 2 per leaf and axis, took 12M of the 373M instructions of
 // random point n = 800; this 5M.)
-void sort_sides(std::vector<SideRecord>& rec, std::vector<SideRecord>& tmp) {
+void sort_sides(std::vector<SideRecord>& rec, std::vector<SideRecord>& tmp,
+                const std::vector<LeafMesh>& leaves, std::size_t free) {
     const std::size_t n = rec.size();
     if (n == 0)
         return;
@@ -81,7 +82,9 @@ void sort_sides(std::vector<SideRecord>& rec, std::vector<SideRecord>& tmp) {
             rec.swap(tmp);
         }
     }
-    auto by_lo = [](const SideRecord& a, const SideRecord& b) { return a.lo < b.lo; };
+    auto by_lo = [&](const SideRecord& a, const SideRecord& b) {
+        return leaves[a.leaf].box.lo[free] < leaves[b.leaf].box.lo[free];
+    };
     for (std::size_t g = 0; g < n;) {
         std::size_t e = g + 1;
         while (e < n && rec[e].line == rec[g].line && rec[e].high_side == rec[g].high_side)
@@ -192,12 +195,13 @@ SegmentMap build_segments(const std::vector<LeafMesh>& leaves) {
         for (std::size_t i = 0; i < n; ++i) {
             const Box& b = leaves[i].box;
             const std::uint32_t li = std::uint32_t(i);
-            rec[n - 1 - i] = {ordered_bits(b.hi[fixed]), b.lo[free], li, false}; // right or top
-            rec[2 * n - 1 - i] = {ordered_bits(b.lo[fixed]), b.lo[free], li, true}; // left
+            rec[n - 1 - i] = {ordered_bits(b.hi[fixed]), li, false}; // right or top
+            rec[2 * n - 1 - i] = {ordered_bits(b.lo[fixed]), li, true}; // left or bottom
         }
         // The end of a side along its line: the leaf box's upper bound in the free axis.
         auto hi_of = [&](const SideRecord& r) { return leaves[r.leaf].box.hi[free]; };
-        sort_sides(rec, tmp);
+        auto lo_of = [&](const SideRecord& r) { return leaves[r.leaf].box.lo[free]; };
+        sort_sides(rec, tmp, leaves, free);
         tmp = std::vector<SideRecord>(); // not beside this axis' segments (SideRecord, above)
         // (The segment's c, lo and hi are those that its leaves' boxes give: SegmentStore.)
         auto emit = [&](int low_leaf, int high_leaf) {
@@ -221,7 +225,7 @@ SegmentMap build_segments(const std::vector<LeafMesh>& leaves) {
                 std::size_t a = g, b = m;
                 while (a < m && b < e) {
                     const double ha = hi_of(rec[a]), hb = hi_of(rec[b]);
-                    const double lo = std::max(rec[a].lo, rec[b].lo), hi = std::min(ha, hb);
+                    const double lo = std::max(lo_of(rec[a]), lo_of(rec[b])), hi = std::min(ha, hb);
                     if (lo < hi)
                         emit(int(rec[a].leaf), int(rec[b].leaf));
                     if (ha < hb)
