@@ -196,7 +196,7 @@ void MeshedLeaves::add(std::size_t leaf, const Box& box, LeafOutput& o) {
         if (keep.size() < n)
             keep.resize(n);
         char* const kp = keep.data();
-        bool all = true;
+        bool all = true, any = false; // all edges stored, any stored
         // The edge's ends a -> b, each point's key and lines made once.
         PointKey ka{}, kfirst{};
         unsigned la = 0, lfirst = 0;
@@ -216,7 +216,7 @@ void MeshedLeaves::add(std::size_t leaf, const Box& box, LeafOutput& o) {
                 continue;
             }
             if ((ela & lb) == 0) {
-                kp[k] = 1;
+                kp[k] = 1, any = true;
                 continue; // not along an inner side
             }
             kp[k] = 0, all = false;
@@ -230,8 +230,10 @@ void MeshedLeaves::add(std::size_t leaf, const Box& box, LeafOutput& o) {
             polygons.push_back({p.site, polygon_points.add(p.pts), true});
             continue;
         }
-        // The chains of consecutive stored edges, each from an edge after one not stored.
-        for (std::size_t k = 0; k < n; ++k) {
+        // The chains of consecutive stored edges, each from an edge after one not stored
+        // (none where every edge went to `pending` or had no length: a one-field leaf inside
+        // the domain, a third of the leaves of random point scenes).
+        for (std::size_t k = 0; any && k < n; ++k) {
             if (!kp[k] || kp[k == 0 ? n - 1 : k - 1])
                 continue;
             // pts[k], ..., up to the end of the chain's last stored edge: one run of the

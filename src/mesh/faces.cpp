@@ -1452,7 +1452,11 @@ bool mesh_leaf(const LeafMesh& leaf, int li, const SegmentMap& sm, const FieldSe
     // the leaf's zero. (With the slack, a cut outside the closed form's tight enclosure by
     // more than it failed the leaf: 028ac22.)
     thread_local std::vector<int> zero_node; // (scratch, as nodes)
-    zero_node.assign(leaf.zeros.size(), -1);
+    // (Grown only, and the first zeros.size() set inline: assign() was an out-of-line call
+    // per leaf, 0.58M instructions on random point n = 800, most leaves with no zeros.)
+    if (zero_node.size() < leaf.zeros.size())
+        zero_node.resize(leaf.zeros.size());
+    std::fill_n(zero_node.data(), leaf.zeros.size(), -1);
     // (Read once: with the call below in the loop, the sizes were read again in every step,
     // 0.5M instructions on random point n = 800.)
     const Node* const nd = nodes.data();
