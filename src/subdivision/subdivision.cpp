@@ -362,10 +362,20 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
         // where the pairwise tests drop it once 64 or fewer are left. (Measured: the bounds
         // as well cost more than they drop; more points, or references from 8 fields on,
         // gain nothing.)
-        // Whether the box's fields are of one linear family (asked once: the fields left by
-        // the filters below are some of them, of the same family).
-        const bool family_box =
-            it.family || (opt.linear && count > 0 && one_family(*opt.linear, &ids[it.first], count));
+        // Whether the box's fields are of one linear family: so if its parent's were (these
+        // are some of them), else asked of the fields left, again only after a filter below
+        // dropped some (a mixed box may leave one family: the pairwise test drops an l_4 site
+        // beside two points).
+        bool in_family = it.family;
+        std::size_t family_asked = 0; // the count it was asked at (the fields only decrease)
+        auto family_of_left = [&](std::size_t left) {
+            if (!in_family && opt.linear && left > 0 && left != family_asked) {
+                family_asked = left;
+                in_family = one_family(*opt.linear, &ids[it.first], left);
+            }
+            return in_family;
+        };
+        const bool family_box = family_of_left(count);
         const bool by_references = !opt.paper && family_box && count > 16;
         if (by_references) {
             constexpr std::size_t points = 9;
@@ -488,10 +498,7 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
                           sign_of_difference(pool[it.first + i], pool[best]) == Sign::positive;
             count = compact(it.first, count, dead.data());
         }
-        // The same for the fields left (a mixed box whose filter left one family: asked again).
-        const bool family_left =
-            family_box ||
-            (opt.linear && count > 0 && one_family(*opt.linear, &ids[it.first], count));
+        const bool family_left = family_of_left(count);
         const bool linear_many = !opt.paper && count > 4 && count <= 64 && family_left;
         if ((curved_many && count > 4 && count <= 64) || linear_many) {
             Marks dead;
@@ -624,11 +631,7 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
         // seed 1: 527 such exact leaves at eps, 22% of the instructions). Vertices closer than
         // that (cocircular points, a grid perturbed by 1e-9) are not separated, or only by
         // many levels (+57% of the time of such a 60 x 60 grid): decided exactly at eps.
-        // (One family again if not before: the drops above may have left one, as the pairwise
-        // test drops an l_4 site beside two points.)
-        const bool family_final =
-            family_left ||
-            (opt.linear && count > 0 && one_family(*opt.linear, &ids[it.first], count));
+        const bool family_final = family_of_left(count);
         const bool linear = family_final && count > 1;
         const bool forced =
             opt.force_split &&
