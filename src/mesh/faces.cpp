@@ -64,6 +64,37 @@ void boundary(const LeafMesh& leaf, int li, const SegmentMap& sm, std::vector<No
     (void)leaf;
 }
 
+// The one polygon of a leaf whose sides have no transition and whose pieces are all of one
+// site: its boundary's nodes, as mesh_leaf would trace them (see there). False, with `out` as
+// it was, otherwise.
+bool one_polygon(int li, const SegmentMap& sm, LeafOutput& out) {
+    const SideLists::Leaf sides = sm.sides[std::size_t(li)];
+    LabelledPolygon& poly = out.polygons.add();
+    poly.pts.clear();
+    int site = 0;
+    bool first = true;
+    for (int side = 0; side < 4; ++side) {
+        const bool forward = side == bottom || side == right;
+        for (int si : sides[std::size_t(side)]) {
+            const SegmentStore::View s = sm.segments.view(std::size_t(si));
+            if (s.ncuts != 0 || (!first && s.labels[0] != site)) {
+                out.polygons.pop_back();
+                return false;
+            }
+            site = s.labels[0];
+            first = false;
+            const double u = forward ? s.lo : s.hi;
+            poly.pts.push_back(s.fixed_axis == 0 ? Point2{s.c, u} : Point2{u, s.c});
+        }
+    }
+    if (first) { // no sides: left to mesh_leaf
+        out.polygons.pop_back();
+        return false;
+    }
+    poly.site = site;
+    return true;
+}
+
 // The leaf's zero of fields a < b (indices into leaf.fields) that transition n (on leaf li's
 // side) crosses, by the pair's single crossing (LeafPair::single_crossing; the argument is at
 // the matching in mesh_leaf), or -1: the pair not of a single crossing on that side's line,
@@ -1086,6 +1117,12 @@ bool two_field_star_hides_cell(const Patch& pa, const Patch& pb) {
 bool mesh_leaf(const LeafMesh& leaf, int li, const SegmentMap& sm, const FieldSet& fs, double tol,
                bool exact_vertices, LeafOutput& out) {
     out.clear();
+    // A leaf without zeros of bisectors on its sides (a third of the leaves of random point
+    // scenes: one field) and without a vertex has no visible arc: a transition on its sides
+    // would fail the matching below, and no arc can end there. It is its boundary, one
+    // polygon when the pieces agree, made without the nodes, the matching and the walk.
+    if (!leaf.fallback && !leaf.has_vertex && leaf.zeros.empty() && one_polygon(li, sm, out))
+        return true;
     // Scratch kept from leaf to leaf, storage and all (thread_local: no state between calls
     // but the capacity). With the reused LeafOutput (SlotVector, faces.hpp) mesh_leaf went
     // from 645M to 281M instructions on random point n = 10^4, most of it malloc and free.

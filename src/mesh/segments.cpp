@@ -142,6 +142,32 @@ void SegmentStore::set_single(std::size_t i, int site) {
     r.env = site;
 }
 
+void SegmentStore::set_cut(std::size_t i, int a, double cut, int b) {
+    Rec& r = rec(i);
+    r.flags = certified_bit;
+    if (!ties_.empty())
+        ties_.erase(std::uint32_t(i));
+    const std::array<int, 2> pair{std::min(a, b), std::max(a, b)};
+    if (r.ncuts == 1) { // in place
+        const std::size_t m = std::size_t(r.env), f = first_[m];
+        cuts_[f] = cut;
+        pairs_[f] = pair;
+        labels_[f + m] = a;
+        labels_[f + m + 1] = b;
+        return;
+    }
+    const std::size_t m = first_.size();
+    if (m > std::size_t(INT32_MAX) || cuts_.size() + 1 > UINT32_MAX)
+        throw std::length_error("SegmentStore: too many cuts");
+    first_.push_back(std::uint32_t(cuts_.size()));
+    cuts_.push_back(cut);
+    pairs_.push_back(pair);
+    labels_.push_back(a);
+    labels_.push_back(b);
+    r.ncuts = 1;
+    r.env = std::int32_t(m);
+}
+
 void SegmentStore::store_envelope(std::size_t i, const Segment& s) {
     Rec& r = rec(i);
     const std::size_t n = s.cuts.size();
@@ -499,11 +525,79 @@ void compute_envelope(Segment& s, Sites f, const std::vector<LeafMesh>& leaves, 
 
 } // namespace
 
+namespace {
+
+// envelope_closed_form for two fields (the usual segment of a point scene: two fields whose
+// bisector is a line through the leaves), on the segment's line c and ends lo, hi along the
+// free axis: the same operations in the same order, so the same bits, without the bookkeeping
+// of k fields (the pair arrays, the lists of roots and labels, the Segment; 734 instructions a
+// segment on random point n = 800). On success `first` (0 or 1: fi or fj) is least on the
+// segment's start, and where `cut` the other one after the cut at `at`.
+struct PairEnvelope {
+    int first = 0;
+    bool cut = false;
+    double at = 0;
+};
+
+bool pair_closed_form(const AffinePart& fi, const AffinePart& fj, int fixed_axis, double c,
+                      double lo, double hi, PairEnvelope& out) {
+    const double x0 = fixed_axis == 0 ? c : lo, y0 = fixed_axis == 0 ? lo : c;
+    const double len = hi - lo; // exact: dyadic box sides
+    bool root = false;
+    double root_lo = 0, root_hi = 0;
+    int label[2] = {0, 0}; // of the gaps before and after the root
+    {
+        UpwardRounding guard;
+        const Interval X = Interval::point(x0), Y = Interval::point(y0),
+                       L = Interval::point(len);
+        const Interval da = iops::sub(fi.a, fj.a), db = iops::sub(fi.b, fj.b),
+                       dc = iops::sub(fi.c, fj.c);
+        const Interval p = iops::add(iops::add(iops::mul(da, X), iops::mul(db, Y)), dc);
+        const Interval sl = iops::mul(fixed_axis == 0 ? db : da, L);
+        if (sl.lo > 0 || sl.hi < 0) {
+            const Interval u = iops::neg(iops::div(p, sl));
+            if (!(u.hi < 0 || u.lo > 1)) {
+                if (!(u.lo > 0 && u.hi < 1) || !(u.width_up() <= 0x1p-33))
+                    return false;
+                root = true;
+                root_lo = u.lo;
+                root_hi = u.hi;
+            }
+        } else {
+            const Interval end = iops::add(p, sl);
+            if (!((p.lo > 0 && end.lo > 0) || (p.hi < 0 && end.hi < 0)))
+                return false;
+        }
+        for (int g = 0; g <= int(root); ++g) {
+            const double a = g == 0 ? 0.0 : root_hi, b = g == int(root) ? 1.0 : root_lo;
+            const Interval u = Interval::point(0.5 * a + 0.5 * b);
+            const Interval d = iops::add(p, iops::mul(sl, u)); // f_i - f_j at u
+            // The least field by the midpoint, then certain: envelope_closed_form's test.
+            const int best = iops::neg(d).mid() < 0 ? 1 : 0;
+            if (!((best == 0 ? d : iops::neg(d)).hi < 0))
+                return false;
+            label[g] = best;
+        }
+    }
+    out.first = label[0];
+    out.cut = root && label[0] != label[1];
+    if (out.cut)
+        out.at = lo + 0.5 * (root_lo + root_hi) * len;
+    return true;
+}
+
+} // namespace
+
 void compute_envelopes(SegmentMap& sm, const std::vector<LeafMesh>& leaves, const FieldSet& fs,
                        const LeafLadder* ladder) {
     std::vector<char> polynomial(fs.fields.size());
-    for (std::size_t i = 0; i < fs.fields.size(); ++i)
+    // Per site its linear family (Field::affine), -1 for none or without polynomial patches
+    // (envelope_of takes the closed form for those only), for the test of each segment.
+    std::vector<int> family(fs.fields.size());
+    for (std::size_t i = 0; i < fs.fields.size(); ++i) {
         polynomial[i] = fs.fields[i]->polynomial_patches();
+        family[i] = polynomial[i] ? fs.fields[i]->affine().family : -1;
+    }
     const std::vector<char> may_tie = tie_candidates(leaves, polynomial);
     Segment s; // one for all segments: its small vectors keep their room
     for (std::size_t i = 0; i < sm.segments.size(); ++i) {
@@ -511,9 +605,27 @@ void compute_envelopes(SegmentMap& sm, const std::vector<LeafMesh>& leaves, cons
         Sites f = common_fields(lo, hi, leaves);
         // One common field and no tie across (most segments): its one certified piece, what
         // envelope_of and compute_envelope give it, stored without making the Segment.
-        if (f.size() == 1 && !tie_candidate(lo, hi, may_tie)) {
-            sm.segments.set_single(i, f[0]);
-            continue;
+        if (f.size() <= 2 && !tie_candidate(lo, hi, may_tie)) {
+            if (f.size() == 1) {
+                sm.segments.set_single(i, f[0]);
+                continue;
+            }
+            // Two fields of one linear family, whose closed form is clean: what envelope_of
+            // gives (compute_envelope adds nothing without a tie), stored without the Segment.
+            PairEnvelope e;
+            if (f.size() == 2 && family[std::size_t(f[0])] >= 0 &&
+                family[std::size_t(f[0])] == family[std::size_t(f[1])]) {
+                const SegmentStore::View v = sm.segments.view(i);
+                if (pair_closed_form(fs.fields[std::size_t(f[0])]->affine(),
+                                     fs.fields[std::size_t(f[1])]->affine(), v.fixed_axis, v.c,
+                                     v.lo, v.hi, e)) {
+                    if (e.cut)
+                        sm.segments.set_cut(i, f[e.first], e.at, f[1 - e.first]);
+                    else
+                        sm.segments.set_single(i, f[e.first]);
+                    continue;
+                }
+            }
         }
         sm.segments.get(i, s);
         compute_envelope(s, std::move(f), leaves, fs, polynomial, may_tie, ladder);

@@ -95,6 +95,9 @@ class SegmentStore {
     /// set() with a certified envelope of one piece labelled `site`, off the ladder and
     /// without a tie.
     void set_single(std::size_t i, int site);
+    /// set() with a certified envelope of two pieces, labelled a then b, that meet at `cut`,
+    /// off the ladder and without a tie.
+    void set_cut(std::size_t i, int a, double cut, int b);
     /// Segment i's line, ends and envelope, read in place (the meshing reads every segment
     /// around each leaf: making the Segment was a third of the leaf boundary's cost). The
     /// pointers are valid until the next push_back or set.
