@@ -94,11 +94,14 @@ namespace {
 // The edge's bits folded by multiplications by odd constants (Fibonacci hashing): the top bits
 // of the last product depend on all bits, and the table takes its index from them (the
 // coordinates' low bits are mostly 0: dyadic boxes). With four rounds of a 64-bit mix,
-// SideEdges::add took 8.4M instructions of random point n = 800, with this 6.0M.
+// SideEdges::add took 8.4M instructions of random point n = 800, with five products 6.0M.
+// hi enters by the sum of its coordinates, unfolded (the last product mixes it into the top
+// bits): a side edge is horizontal or vertical, so one site and lo have two such edges at
+// most. (Three products, and room made once per polygon: MeshedLeaves::add 18.5M -> 17.3M.)
 std::uint64_t slot_hash(int site, const std::uint64_t lo[2], const std::uint64_t hi[2]) {
-    const std::uint64_t a = (lo[0] * 0x9e3779b97f4a7c15ULL ^ lo[1]) * 0xc2b2ae3d27d4eb4fULL,
-                        b = (hi[0] * 0x165667b19e3779f9ULL ^ hi[1]) * 0xd6e8feb86659fd93ULL;
-    return ((a ^ b) + std::uint32_t(site)) * 0x9e3779b97f4a7c15ULL;
+    return ((lo[0] * 0x9e3779b97f4a7c15ULL ^ lo[1]) * 0xc2b2ae3d27d4eb4fULL ^ (hi[0] + hi[1]) ^
+            std::uint32_t(site)) *
+           0x165667b19e3779f9ULL;
 }
 } // namespace
 
@@ -107,12 +110,11 @@ inline std::size_t MeshedLeaves::SideEdges::home(int site, const std::uint64_t l
     return std::size_t(slot_hash(site, lo, hi) >> shift_);
 }
 
-// (Inline in MeshedLeaves::add, its one caller: the call cost 10 instructions of 75.)
+// (Inline in MeshedLeaves::add, its one caller: the call cost 10 instructions of 75. Room is
+// made by reserve, once per polygon: checked here it cost 9 more.)
 [[gnu::always_inline]] inline void MeshedLeaves::SideEdges::add(int site,
                                                                 const std::uint64_t lo[2],
                                                                 const std::uint64_t hi[2], int dir) {
-    if (2 * (count_ + 1) > mask_ + 1)
-        grow();
     std::size_t i = home(site, lo, hi);
     while (true) {
         Slot& s = slots_[i];
@@ -141,6 +143,11 @@ inline std::size_t MeshedLeaves::SideEdges::home(int site, const std::uint64_t l
         }
     }
     slots_[hole].site = -1;
+}
+
+void MeshedLeaves::SideEdges::reserve(std::size_t more) {
+    while (2 * (count_ + more) > mask_ + 1)
+        grow();
 }
 
 [[gnu::noinline]] void MeshedLeaves::SideEdges::grow() {
@@ -180,15 +187,10 @@ void MeshedLeaves::add(std::size_t leaf, const Box& box, LeafOutput& o) {
     // keys' bits; for a side on the domain's boundary a NaN's that no arithmetic makes, so
     // that no point is on it (comparisons of integers, without branches).
     const std::uint64_t none = ~std::uint64_t(0);
-    const std::uint64_t line[4] = {box.lo[0] > domain[0] ? bits(box.lo[0]) : none,
-                                   box.hi[0] < domain[1] ? bits(box.hi[0]) : none,
-                                   box.lo[1] > domain[2] ? bits(box.lo[1]) : none,
-                                   box.hi[1] < domain[3] ? bits(box.hi[1]) : none};
-    // Which inner side lines a point lies on (bits 0-3).
-    auto on_lines = [&](const PointKey& k) {
-        return unsigned(k.x == line[0]) | unsigned(k.x == line[1]) << 1 |
-               unsigned(k.y == line[2]) << 2 | unsigned(k.y == line[3]) << 3;
-    };
+    const std::uint64_t x0 = box.lo[0] > domain[0] ? bits(box.lo[0]) : none,
+                        x1 = box.hi[0] < domain[1] ? bits(box.hi[0]) : none,
+                        y0 = box.lo[1] > domain[2] ? bits(box.lo[1]) : none,
+                        y1 = box.hi[1] < domain[3] ? bits(box.hi[1]) : none;
     std::vector<char>& keep = keep_scratch_;
     for (const LabelledPolygon& p : o.polygons) {
         const std::size_t n = p.pts.size();
@@ -196,28 +198,27 @@ void MeshedLeaves::add(std::size_t leaf, const Box& box, LeafOutput& o) {
         if (keep.size() < n)
             keep.resize(n);
         char* const kp = keep.data();
+        pending.reserve(n);
         bool all = true, any = false; // all edges stored, any stored
-        // The edge's ends a -> b, each point's key and lines made once.
-        PointKey ka{}, kfirst{};
-        unsigned la = 0, lfirst = 0;
-        if (n > 0) {
-            kfirst = ka = key(p.pts[0]);
-            lfirst = la = on_lines(ka);
-        }
+        // The edge's ends a -> b, each point's key made once.
+        PointKey ka{};
+        if (n > 0)
+            ka = key(p.pts[0]);
+        const PointKey kfirst = ka;
         for (std::size_t k = 0; k < n; ++k) {
-            const bool last = k + 1 == n;
-            const PointKey kb = last ? kfirst : key(p.pts[k + 1]);
-            const unsigned lb = last ? lfirst : on_lines(kb);
+            const PointKey kb = k + 1 == n ? kfirst : key(p.pts[k + 1]);
             const PointKey ea = ka;
-            const unsigned ela = la;
-            ka = kb, la = lb;
+            ka = kb;
             if (ea == kb) { // no edge (assemble_cells skips it)
                 kp[k] = 0, all = false;
                 continue;
             }
-            if ((ela & lb) == 0) {
+            // Along an inner side line: both ends on one (per edge: the lines of each point
+            // cost 0.8M instructions more, random point n = 800).
+            if (!(((ea.x == kb.x) & ((ea.x == x0) | (ea.x == x1))) |
+                  ((ea.y == kb.y) & ((ea.y == y0) | (ea.y == y1))))) {
                 kp[k] = 1, any = true;
-                continue; // not along an inner side
+                continue;
             }
             kp[k] = 0, all = false;
             const bool forward = lt(ea, kb);
@@ -269,6 +270,243 @@ void MeshedLeaves::finish() {
     }
 }
 
+namespace {
+
+/// An edge of a cell's polygons, start -> end.
+struct DirectedEdge {
+    PointKey a, b;
+};
+
+/// The tables of ring tracing, reused from site to site.
+struct RingScratch {
+    std::vector<std::uint32_t> slot; ///< open addressing: edge index + 1, or 0: empty
+    std::vector<char> used;
+    std::vector<std::uint32_t> order; ///< the cycles' edges, each cycle in turn
+    struct Cycle {
+        std::uint32_t begin, size, least; ///< in `order`; least: where its least start is
+    };
+    std::vector<Cycle> cycles;
+    // general_rings only
+    struct Undirected {
+        PointKey lo, hi;
+        int net;
+    };
+    std::vector<Undirected> und;
+    std::vector<std::pair<PointKey, PointKey>> edges;
+    struct Start {
+        PointKey p;
+        std::uint32_t b, e; ///< the range of p's out-edges in `edges`; e = 0: an empty slot
+    };
+    std::vector<Start> starts;
+    Ring ring;
+};
+
+std::size_t table_size(std::size_t n) { // a power of two, at least 2n and 16
+    std::size_t size = 16;
+    while (size < 2 * n)
+        size *= 2;
+    return size;
+}
+
+/// The rings of the directed edges `in` of one site when every point starts one edge at most
+/// and ends one at most, and every end starts one: the edges are then disjoint cycles, and
+/// what general_rings makes of them is each cycle of three edges or more, from its least start
+/// point (in the order of lt), the rings in the order of those points (general_rings takes a
+/// ring from each edge in (start, end) order not yet on one; one out-edge per point is followed
+/// without the angles; a cycle of two edges is one segment there and back, cancelled). Most
+/// cells are such; sorting their edges cost half of assemble_cells (random point n = 800).
+/// False otherwise (a cell touching itself at a point, edges that cancel, open chains):
+/// `rings` is then to be made by general_rings.
+bool cycle_rings(const std::vector<DirectedEdge>& in, RingScratch& t, std::vector<Ring>& rings) {
+    // (Through raw pointers in locals: the vectors' own pointers were reloaded after each store
+    // of a flag, which may alias them.)
+    const std::size_t n = in.size(), size = table_size(n), mask = size - 1;
+    const unsigned shift = 64 - unsigned(__builtin_ctzll(size));
+    const DirectedEdge* const edge = in.data();
+    t.slot.assign(size, 0);
+    std::uint32_t* const slot = t.slot.data();
+    for (std::size_t i = 0; i < n; ++i) {
+        std::size_t h = point_hash(edge[i].a, 0, shift);
+        for (; slot[h] != 0; h = (h + 1) & mask)
+            if (edge[slot[h] - 1].a == edge[i].a)
+                return false; // two edges from one point
+        slot[h] = std::uint32_t(i + 1);
+    }
+    auto from = [&](const PointKey& p) -> std::size_t { // the edge that starts at p, or n
+        for (std::size_t h = point_hash(p, 0, shift);; h = (h + 1) & mask) {
+            const std::uint32_t v = slot[h];
+            if (v == 0)
+                return n;
+            if (edge[v - 1].a == p)
+                return v - 1;
+        }
+    };
+    t.used.assign(n, 0);
+    char* const used = t.used.data();
+    t.order.resize(n);
+    std::uint32_t* const order = t.order.data();
+    t.cycles.clear();
+    std::uint32_t w = 0; // the edges in `order` so far
+    for (std::size_t i = 0; i < n; ++i) {
+        if (used[i])
+            continue;
+        const std::uint32_t begin = w;
+        std::uint32_t least = w;
+        PointKey least_key = edge[i].a;
+        for (std::size_t e = i;;) {
+            used[e] = 1;
+            if (lt(edge[e].a, least_key))
+                least = w, least_key = edge[e].a;
+            order[w++] = std::uint32_t(e);
+            const std::size_t next = from(edge[e].b);
+            if (next == i)
+                break;
+            if (next == n || used[next])
+                return false; // an open chain, or a point that ends two edges
+            e = next;
+        }
+        if (w - begin >= 3)
+            t.cycles.push_back({begin, w - begin, least});
+    }
+    std::sort(t.cycles.begin(), t.cycles.end(),
+              [&](const RingScratch::Cycle& x, const RingScratch::Cycle& y) {
+                  return lt(edge[order[x.least]].a, edge[order[y.least]].a);
+              });
+    for (const RingScratch::Cycle& c : t.cycles) {
+        Ring r;
+        r.pts.resize(c.size + 1);
+        Point2* const p = r.pts.data();
+        for (std::uint32_t k = 0; k < c.size; ++k) {
+            std::uint32_t at = c.least + k;
+            if (at >= c.begin + c.size)
+                at -= c.size;
+            p[k] = point(edge[order[at]].a);
+        }
+        p[c.size] = p[0];
+        if (p[0] == p[c.size]) // (as general_rings: not for a NaN)
+            rings.push_back(std::move(r));
+    }
+    return true;
+}
+
+/// The rings of the directed edges `in` of one site, in any configuration: opposite edges of
+/// one segment cancelled, the rest traced.
+void general_rings(const std::vector<DirectedEdge>& in, RingScratch& t, std::vector<Ring>& rings) {
+    // Each segment, by its end points in key order, with its net count: +1 per edge lo -> hi,
+    // -1 per hi -> lo. The segments are found by a table of their ends (sorting the edges by
+    // them instead: random anisotropic n = 1000 took 25M more instructions, a sixth of
+    // assemble_cells then); `edges`, sorted below, does not depend on their order.
+    std::vector<RingScratch::Undirected>& und = t.und;
+    std::vector<std::uint32_t>& und_slot = t.slot;
+    const std::size_t und_size = table_size(in.size());
+    const unsigned und_shift = 64 - unsigned(__builtin_ctzll(und_size));
+    und.clear();
+    und_slot.assign(und_size, 0);
+    for (const DirectedEdge& d : in) {
+        const bool forward = lt(d.a, d.b);
+        const PointKey& lo = forward ? d.a : d.b;
+        const PointKey& hi = forward ? d.b : d.a;
+        std::size_t h = point_hash(lo, hi.x * 0xd6e8feb86659fd93ULL ^ hi.y, und_shift);
+        while (und_slot[h] != 0 &&
+               !(und[und_slot[h] - 1].lo == lo && und[und_slot[h] - 1].hi == hi))
+            h = (h + 1) & (und_size - 1);
+        if (und_slot[h] == 0) {
+            und.push_back({lo, hi, 0});
+            und_slot[h] = std::uint32_t(und.size());
+        }
+        und[und_slot[h] - 1].net += forward ? 1 : -1;
+    }
+    std::vector<std::pair<PointKey, PointKey>>& edges = t.edges;
+    edges.clear();
+    for (const RingScratch::Undirected& u : und)
+        for (int c = 0; c < std::abs(u.net); ++c)
+            edges.push_back(u.net > 0 ? std::pair{u.lo, u.hi} : std::pair{u.hi, u.lo});
+    if (edges.empty())
+        return;
+    // Out-edges per start point, in a deterministic order: contiguous once sorted.
+    std::sort(edges.begin(), edges.end(), [&](const auto& x, const auto& y) {
+        if (!(x.first == y.first))
+            return lt(x.first, y.first);
+        return lt(x.second, y.second);
+    });
+    // Their ranges by start point, in an open-addressing table (a binary search at each
+    // step of the rings instead: random anisotropic n = 1000 took 17M more instructions).
+    std::vector<RingScratch::Start>& starts = t.starts;
+    const std::size_t size = table_size(edges.size());
+    const unsigned shift = 64 - unsigned(__builtin_ctzll(size));
+    starts.assign(size, RingScratch::Start{{0, 0}, 0, 0});
+    for (std::size_t b = 0; b < edges.size();) {
+        std::size_t e = b + 1;
+        while (e < edges.size() && edges[e].first == edges[b].first)
+            ++e;
+        std::size_t h = point_hash(edges[b].first, 0, shift);
+        while (starts[h].e != 0)
+            h = (h + 1) & (size - 1);
+        starts[h] = {edges[b].first, std::uint32_t(b), std::uint32_t(e)};
+        b = e;
+    }
+    auto out_edges = [&](const PointKey& p) {
+        for (std::size_t h = point_hash(p, 0, shift);; h = (h + 1) & (size - 1)) {
+            const RingScratch::Start& st = starts[h];
+            if (st.e == 0 || st.p == p)
+                return std::pair<std::size_t, std::size_t>{st.b, st.e};
+        }
+    };
+    std::vector<char>& used = t.used;
+    used.assign(edges.size(), 0);
+    for (std::size_t e0 = 0; e0 < edges.size(); ++e0) {
+        if (used[e0])
+            continue;
+        Ring& r = t.ring; // (scratch: the ring is copied out at its exact size)
+        r.pts.clear();
+        std::size_t e = e0;
+        r.pts.push_back(point(edges[e].first));
+        while (true) {
+            used[e] = true;
+            const PointKey to = edges[e].second;
+            const Point2 pt = point(to);
+            r.pts.push_back(pt);
+            if (to == edges[e0].first)
+                break;
+            // Several ways on (a cell touching itself at a point): the first clockwise
+            // from the way back, which keeps each ring simple. (One way on, the usual
+            // case, is taken without the angles.)
+            const auto [cb, ce] = out_edges(to);
+            std::size_t unused = 0, only = edges.size();
+            for (std::size_t cand = cb; cand < ce && unused < 2; ++cand)
+                if (!used[cand])
+                    ++unused, only = cand;
+            if (unused == 1) {
+                e = only;
+                continue;
+            }
+            const Point2 from = point(edges[e].first);
+            const double back = std::atan2(from[1] - pt[1], from[0] - pt[0]);
+            std::size_t best = edges.size();
+            double best_turn = 0;
+            for (std::size_t cand = cb; cand < ce; ++cand) {
+                if (used[cand])
+                    continue;
+                const Point2 q = point(edges[cand].second);
+                double turn = back - std::atan2(q[1] - pt[1], q[0] - pt[0]);
+                while (turn <= 0)
+                    turn += 2 * M_PI;
+                while (turn > 2 * M_PI)
+                    turn -= 2 * M_PI;
+                if (best == edges.size() || turn < best_turn)
+                    best = cand, best_turn = turn;
+            }
+            if (best == edges.size())
+                break; // open chain: inconsistent input, keep what closes
+            e = best;
+        }
+        if (r.pts.size() >= 4 && r.pts.front() == r.pts.back())
+            rings.push_back(r);
+    }
+}
+
+} // namespace
+
 std::vector<Cell> assemble_cells(const MeshedLeaves& leaves, std::size_t sites) {
     // The polygons of each site (a counting sort by site), so that each cell is assembled
     // from its own edges: a few hundred, sorted, instead of one hash table over all edges of
@@ -284,151 +522,34 @@ std::vector<Cell> assemble_cells(const MeshedLeaves& leaves, std::size_t sites) 
         for (const MeshedLeaves::Polygon& poly : leaves.polygons)
             by_site[next[std::size_t(poly.site)]++] = &poly;
     }
-    // A segment, by its end points in key order, with its net count: +1 per edge lo -> hi,
-    // -1 per hi -> lo.
-    struct Undirected {
-        PointKey lo, hi;
-        int net;
-    };
-    std::vector<Undirected> und;
-    std::vector<std::uint32_t> und_slot; // open addressing: index in und + 1, or 0: empty
-    std::vector<std::pair<PointKey, PointKey>> edges;
-    struct Start {
-        PointKey p;
-        std::uint32_t b, e; ///< the range of p's out-edges in `edges`; e = 0: an empty slot
-    };
-    std::vector<Start> starts;
-    std::vector<char> used;
+    std::vector<DirectedEdge> site_edges;
+    RingScratch scratch;
     std::vector<Ring> rings;
-    Ring ring;
     std::vector<Cell> cells(sites);
     for (std::size_t s = 0; s < sites; ++s) {
         cells[s].site = int(s);
-        // Directed edges of the site's polygons, opposite pairs cancelled: what is left of
-        // each segment is its net count, in the direction of its sign. The segments are found
-        // by a table of their ends (sorting the edges by them instead: random anisotropic
-        // n = 1000 took 25M more instructions, a sixth of this function); `edges`, sorted
-        // below, does not depend on their order.
-        std::size_t count = 0;
-        for (std::size_t k = first[s]; k < first[s + 1]; ++k)
-            count += by_site[k]->pts.count;
-        std::size_t und_size = 16;
-        while (und_size < 2 * count)
-            und_size *= 2;
-        const unsigned und_shift = 64 - unsigned(__builtin_ctzll(und_size));
-        und.clear();
-        und_slot.assign(und_size, 0);
+        // The directed edges of the site's polygons, those of no length left out.
+        site_edges.clear();
         for (std::size_t k = first[s]; k < first[s + 1]; ++k) {
             const MeshedLeaves::Polygon& poly = *by_site[k];
             const Point2* pts = leaves.polygon_points.data(poly.pts);
             const std::size_t n = poly.pts.count;
+            if (n < 2)
+                continue; // no edge (an empty polygon of a leaf is stored whole)
+            PointKey ka = key(pts[0]);
             for (std::size_t i = 0; i + (poly.closed ? 0 : 1) < n; ++i) {
-                const Point2 a = pts[i], b = pts[i + 1 == n ? 0 : i + 1];
-                if (a == b)
-                    continue;
-                const PointKey ka = key(a), kb = key(b);
-                if (ka == kb)
-                    continue; // -0 and +0: one point
-                const bool forward = lt(ka, kb);
-                const PointKey& lo = forward ? ka : kb;
-                const PointKey& hi = forward ? kb : ka;
-                std::size_t h = point_hash(lo, hi.x * 0xd6e8feb86659fd93ULL ^ hi.y, und_shift);
-                while (und_slot[h] != 0 &&
-                       !(und[und_slot[h] - 1].lo == lo && und[und_slot[h] - 1].hi == hi))
-                    h = (h + 1) & (und_size - 1);
-                if (und_slot[h] == 0) {
-                    und.push_back({lo, hi, 0});
-                    und_slot[h] = std::uint32_t(und.size());
-                }
-                und[und_slot[h] - 1].net += forward ? 1 : -1;
+                const PointKey kb = key(pts[i + 1 == n ? 0 : i + 1]);
+                if (!(ka == kb)) // (equal keys: one point, -0 and +0 too)
+                    site_edges.push_back({ka, kb});
+                ka = kb;
             }
         }
-        edges.clear();
-        for (const Undirected& u : und)
-            for (int c = 0; c < std::abs(u.net); ++c)
-                edges.push_back(u.net > 0 ? std::pair{u.lo, u.hi} : std::pair{u.hi, u.lo});
-        if (edges.empty())
-            continue;
-        // Out-edges per start point, in a deterministic order: contiguous once sorted.
-        std::sort(edges.begin(), edges.end(), [&](const auto& x, const auto& y) {
-            if (!(x.first == y.first))
-                return lt(x.first, y.first);
-            return lt(x.second, y.second);
-        });
-        // Their ranges by start point, in an open-addressing table (a binary search at each
-        // step of the rings instead: random anisotropic n = 1000 took 17M more instructions).
-        std::size_t size = 16;
-        while (size < 2 * edges.size())
-            size *= 2;
-        const unsigned shift = 64 - unsigned(__builtin_ctzll(size));
-        starts.assign(size, Start{{0, 0}, 0, 0});
-        for (std::size_t b = 0; b < edges.size();) {
-            std::size_t e = b + 1;
-            while (e < edges.size() && edges[e].first == edges[b].first)
-                ++e;
-            std::size_t h = point_hash(edges[b].first, 0, shift);
-            while (starts[h].e != 0)
-                h = (h + 1) & (size - 1);
-            starts[h] = {edges[b].first, std::uint32_t(b), std::uint32_t(e)};
-            b = e;
-        }
-        auto out_edges = [&](const PointKey& p) {
-            for (std::size_t h = point_hash(p, 0, shift);; h = (h + 1) & (size - 1)) {
-                const Start& st = starts[h];
-                if (st.e == 0 || st.p == p)
-                    return std::pair<std::size_t, std::size_t>{st.b, st.e};
-            }
-        };
-        used.assign(edges.size(), 0);
         rings.clear();
-        for (std::size_t e0 = 0; e0 < edges.size(); ++e0) {
-            if (used[e0])
-                continue;
-            Ring& r = ring; // (scratch: the ring is copied out at its exact size)
-            r.pts.clear();
-            std::size_t e = e0;
-            r.pts.push_back(point(edges[e].first));
-            while (true) {
-                used[e] = true;
-                const PointKey to = edges[e].second;
-                const Point2 pt = point(to);
-                r.pts.push_back(pt);
-                if (to == edges[e0].first)
-                    break;
-                // Several ways on (a cell touching itself at a point): the first clockwise
-                // from the way back, which keeps each ring simple. (One way on, the usual
-                // case, is taken without the angles.)
-                const auto [cb, ce] = out_edges(to);
-                std::size_t unused = 0, only = edges.size();
-                for (std::size_t cand = cb; cand < ce && unused < 2; ++cand)
-                    if (!used[cand])
-                        ++unused, only = cand;
-                if (unused == 1) {
-                    e = only;
-                    continue;
-                }
-                const Point2 from = point(edges[e].first);
-                const double back = std::atan2(from[1] - pt[1], from[0] - pt[0]);
-                std::size_t best = edges.size();
-                double best_turn = 0;
-                for (std::size_t cand = cb; cand < ce; ++cand) {
-                    if (used[cand])
-                        continue;
-                    const Point2 q = point(edges[cand].second);
-                    double turn = back - std::atan2(q[1] - pt[1], q[0] - pt[0]);
-                    while (turn <= 0)
-                        turn += 2 * M_PI;
-                    while (turn > 2 * M_PI)
-                        turn -= 2 * M_PI;
-                    if (best == edges.size() || turn < best_turn)
-                        best = cand, best_turn = turn;
-                }
-                if (best == edges.size())
-                    break; // open chain: inconsistent input, keep what closes
-                e = best;
-            }
-            if (r.pts.size() >= 4 && r.pts.front() == r.pts.back())
-                rings.push_back(r);
+        if (site_edges.empty())
+            continue;
+        if (!cycle_rings(site_edges, scratch, rings)) {
+            rings.clear();
+            general_rings(site_edges, scratch, rings);
         }
         // Outer rings and holes.
         std::vector<Ring> outers, holes;
@@ -594,9 +715,13 @@ std::vector<Edge> assemble_edges(const MeshedLeaves& leaves, const std::vector<V
                 return e;
         }
     };
+    // end_of[2 i + back]: the slot of arc i's front (back = 0) or back end, kept for the chaining
+    // below (found again there, those lookups were a tenth of this function).
+    std::vector<std::uint32_t> end_of(2 * arcs.size());
     for (std::size_t i = 0; i < arcs.size(); ++i)
         for (const std::uint32_t back : {0u, 1u}) {
             End& e = end_slot(arcs[i].sites, back ? arcs[i].pts.back() : arcs[i].pts.front());
+            end_of[2 * i + back] = std::uint32_t(&e - ends.data());
             if (e.first == 0)
                 e.first = std::uint32_t(2 * i + back + 1);
             else if (e.second == 0)
@@ -604,15 +729,13 @@ std::vector<Edge> assemble_edges(const MeshedLeaves& leaves, const std::vector<V
             else
                 e.second = UINT32_MAX;
         }
-    std::vector<bool> used(arcs.size(), false);
+    std::vector<char> used(arcs.size(), 0); // (std::vector<bool>'s bit access: 0.4M more)
     std::vector<Edge> out;
-    // The unused arc of the same pair that continues at p, if exactly one does and p is not a
-    // vertex (edges end at vertices).
-    auto other_at = [&](std::size_t i, Point2 p) -> long {
-        if (is_vertex(p))
-            return -1;
-        const End& e = end_slot(arcs[i].sites, p);
-        if (e.second == 0 || e.second == UINT32_MAX) // (an empty slot has no second either)
+    // The unused arc of the same pair that continues at the end p of an arc, whose slot is
+    // `slot`, if exactly one does and p is not a vertex (edges end at vertices).
+    auto other_at = [&](std::uint32_t slot, Point2 p) -> long {
+        const End& e = ends[slot];
+        if (e.second == 0 || e.second == UINT32_MAX || is_vertex(p))
             return -1;
         const std::size_t v0 = (e.first - 1) >> 1, v1 = e.second - 1;
         if (!used[v0] && used[v1])
@@ -632,8 +755,9 @@ std::vector<Edge> assemble_edges(const MeshedLeaves& leaves, const std::vector<V
         ahead.clear();
         behind.clear();
         std::size_t count = arcs[i0].pts.size();
+        std::uint32_t slot = end_of[2 * i0 + 1];
         for (Point2 p = arcs[i0].pts.back();;) {
-            const long j = other_at(i0, p);
+            const long j = other_at(slot, p);
             if (j < 0)
                 break;
             used[std::size_t(j)] = true;
@@ -642,9 +766,11 @@ std::vector<Edge> assemble_edges(const MeshedLeaves& leaves, const std::vector<V
             ahead.push_back({std::size_t(j), reversed});
             count += q.size() - 1;
             p = reversed ? q.front() : q.back();
+            slot = end_of[2 * std::size_t(j) + !reversed];
         }
+        slot = end_of[2 * i0];
         for (Point2 first = arcs[i0].pts.front();;) {
-            const long j = other_at(i0, first);
+            const long j = other_at(slot, first);
             if (j < 0)
                 break;
             used[std::size_t(j)] = true;
@@ -653,6 +779,7 @@ std::vector<Edge> assemble_edges(const MeshedLeaves& leaves, const std::vector<V
             behind.push_back({std::size_t(j), reversed});
             count += q.size() - 1;
             first = reversed ? q.back() : q.front();
+            slot = end_of[2 * std::size_t(j) + reversed];
         }
         std::vector<Point2> pts;
         pts.reserve(count);

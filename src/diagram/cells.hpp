@@ -131,6 +131,8 @@ struct MeshedLeaves {
             int site; ///< -1: empty
             int net;
         };
+        /// Room for `more` edges: add() does not grow the table.
+        void reserve(std::size_t more);
         /// Adds `dir` to the edge's count; an edge whose count comes to 0 is removed.
         void add(int site, const std::uint64_t lo[2], const std::uint64_t hi[2], int dir);
         /// The edges left with a nonzero count, sorted by (site, lo, hi); empties the table.
