@@ -210,14 +210,20 @@ Diagram compute_in_order(const Scene& scene, const std::vector<const Site*>& sit
         std::vector<int> want_exact;
         // A leaf reads the segments tied along its sides in its own view (segments.hpp), and
         // the low leaf of each draws that edge.
+        // (The ties asked for only where there may be one: most diagrams have no tied
+        // segment and most leaves no side tie, and the calls for every leaf cost 0.9M
+        // instructions on random point n = 800.)
         auto mesh = [&](const LeafMesh& leaf, std::size_t i) {
-            tie_view(sm, int(i));
+            const bool tied = sm.segments.any_tied();
+            if (tied)
+                tie_view(sm, int(i));
             const bool ok = mesh_leaf(leaf, int(i), sm, fs, so.mesh_tol, exact_vertices, scratch);
-            tie_view(sm, int(i));
-            if (ok) {
+            if (tied)
+                tie_view(sm, int(i));
+            if (ok && tied)
                 tie_arcs(sm, int(i), scratch.arcs);
+            if (ok && leaf.side_tie[0] >= 0)
                 boundary_tie_arcs(sm, sub.leaves, fs, int(i), scratch.arcs);
-            }
             return ok;
         };
         // One leaf, its output left in `scratch`.
@@ -276,10 +282,17 @@ Diagram compute_in_order(const Scene& scene, const std::vector<const Site*>& sit
             // Its bisector data had no other reader (the neighbours' meshing reads a leaf's
             // box, exact and side_tie; a rerun subdivides afresh): freed at once, so
             // that they and the output do not peak together.
+            // (Moved out and destroyed where they hold a block: assigning an empty list also
+            // called the allocator for the empty temporary, and for lists that never held a
+            // block, 0.4M instructions on random point n = 800.)
             LeafMesh& leaf = sub.leaves[i];
-            leaf.pairs = LeafList<LeafPair>();
-            leaf.zeros = LeafList<LeafZero>();
-            leaf.arcs = LeafList<LeafArc>();
+            auto drop = [](auto& list) {
+                if (list.capacity() != 0)
+                    [[maybe_unused]] const auto gone = std::move(list);
+            };
+            drop(leaf.pairs);
+            drop(leaf.zeros);
+            drop(leaf.arcs);
             // Its fields too, which no later leaf reads (the envelopes are made, `linear` is
             // decided above): each leaf's small block of fields, alive between the freed
             // bisector data of the leaves made around it in the subdivision, kept those holes

@@ -602,6 +602,17 @@ void compute_envelopes(SegmentMap& sm, const std::vector<LeafMesh>& leaves, cons
     Segment s; // one for all segments: its small vectors keep their room
     for (std::size_t i = 0; i < sm.segments.size(); ++i) {
         const int lo = sm.segments.leaf_lo(i), hi = sm.segments.leaf_hi(i);
+        // Between two leaves of one and the same field: that field, the common fields' list
+        // below, without making it (0.23M instructions on random point n = 800).
+        if (lo >= 0 && hi >= 0) {
+            const std::vector<int>& fa = leaves[std::size_t(lo)].fields;
+            const std::vector<int>& fb = leaves[std::size_t(hi)].fields;
+            if (fa.size() == 1 && fb.size() == 1 && fa[0] == fb[0] &&
+                !tie_candidate(lo, hi, may_tie)) {
+                sm.segments.set_single(i, fa[0]);
+                continue;
+            }
+        }
         Sites f = common_fields(lo, hi, leaves);
         // One common field and no tie across (most segments): its one certified piece, what
         // envelope_of and compute_envelope give it, stored without making the Segment.
