@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <new>
+#include <utility>
 
 namespace algvor {
 
@@ -22,8 +23,11 @@ int side_end(int side) {
     return side == right || side == top ? 1 : 0;
 }
 
+// (min_bound and max_bound in one pass: the same values.)
 Interval bounds(const Patch& p) {
-    return {min_bound(p), max_bound(p)};
+    Interval r;
+    algvor::bounds(p, r.lo, r.hi);
+    return r;
 }
 
 // Enclosure of -n / d for d of certain sign: the slope of a graph g' = -b_x / b_y.
@@ -131,22 +135,24 @@ Krawczyk krawczyk(const Eval& F_at, const Box& box, const Interval J[2][2],
         UpwardRounding g;
         if (F_upward)
             F_at(m, F);
+        // (iops: the inline operations of iadd, isub, imul, under the guard; out of line they
+        // were a seventh of the test's instructions, random anisotropic n = 1000 179.7M ->
+        // 154.4M.)
+        using iops::add, iops::mul, iops::sub;
         if (!have_M) {
             for (int i = 0; i < 2; ++i)
                 for (int j = 0; j < 2; ++j) {
-                    const Interval s = iadd(imul(Interval::point(Y[i][0]), J[0][j]),
-                                            imul(Interval::point(Y[i][1]), J[1][j]));
-                    M[i][j] = isub(Interval::point(i == j ? 1.0 : 0.0), s);
+                    const Interval s = add(mul(Interval::point(Y[i][0]), J[0][j]),
+                                           mul(Interval::point(Y[i][1]), J[1][j]));
+                    M[i][j] = sub(Interval::point(i == j ? 1.0 : 0.0), s);
                 }
             have_M = true;
         }
-        const Interval dX[2] = {isub(X[0], Interval::point(m[0])),
-                                isub(X[1], Interval::point(m[1]))};
+        const Interval dX[2] = {sub(X[0], Interval::point(m[0])), sub(X[1], Interval::point(m[1]))};
         for (int i = 0; i < 2; ++i) {
             const Interval yf =
-                iadd(imul(Interval::point(Y[i][0]), F[0]), imul(Interval::point(Y[i][1]), F[1]));
-            K[i] = iadd(isub(Interval::point(m[i]), yf),
-                        iadd(imul(M[i][0], dX[0]), imul(M[i][1], dX[1])));
+                add(mul(Interval::point(Y[i][0]), F[0]), mul(Interval::point(Y[i][1]), F[1]));
+            K[i] = add(sub(Interval::point(m[i]), yf), add(mul(M[i][0], dX[0]), mul(M[i][1], dX[1])));
         }
     };
     Interval K[2];
@@ -204,6 +210,33 @@ Interval affine_value(const AffineDifference& d, double x, double y) {
                      d.dc);
 }
 
+// iops::div(a, b) for b of certain sign, under the guard: the same interval from the two
+// quotients that bound it instead of all eight (a division costs several cycles; a linear
+// pair takes five, a vertex two). Rounding upward is monotone, so the largest of iops::div's
+// rounded quotients is the rounding of the largest exact one, which is the one picked here
+// (b > 0: a.hi / b.lo for a.hi >= 0, else a.hi / b.hi; b < 0: a.lo over b.lo or b.hi; the
+// lower end likewise from -a.lo or -a.hi). With finite ends no quotient is NaN, and equal
+// values are the same double unless they are zeros of either sign, which iops::div's
+// std::max orders: where an end is not finite or a picked bound is zero, iops::div itself.
+[[gnu::always_inline]] inline Interval div_signed(const Interval& a, const Interval& b) {
+    if (std::isfinite(a.lo + a.hi + b.lo + b.hi)) {
+        const double na = -a.lo, nb = -a.hi;
+        double hi, nlo;
+        if (b.lo > 0) {
+            hi = a.hi / (a.hi >= 0 ? b.lo : b.hi);
+            nlo = na / (na >= 0 ? b.lo : b.hi);
+        } else if (b.hi < 0) {
+            hi = a.lo / (a.lo >= 0 ? b.lo : b.hi);
+            nlo = nb / (nb >= 0 ? b.lo : b.hi);
+        } else {
+            return iops::div(a, b);
+        }
+        if ((hi > 0 || hi < 0) && (nlo > 0 || nlo < 0))
+            return {-nlo, hi};
+    }
+    return iops::div(a, b);
+}
+
 // The vertex of three fields of one linear family, where b_01 = f_0 - f_1 and b_02 = f_0 - f_2
 // are the affine functions p and q: the solution of a 2 x 2 linear system with enclosed
 // coefficients, by Cramer's rule in interval arithmetic. Each formula evaluated on the
@@ -220,8 +253,8 @@ Krawczyk linear_vertex(const AffineDifference& p, const AffineDifference& q, con
     const Interval det = iops::sub(iops::mul(p.da, q.db), iops::mul(p.db, q.da));
     if (det.contains_zero())
         return r;
-    const Interval x = iops::div(iops::sub(iops::mul(p.db, q.dc), iops::mul(p.dc, q.db)), det),
-                   y = iops::div(iops::sub(iops::mul(p.dc, q.da), iops::mul(p.da, q.dc)), det);
+    const Interval x = div_signed(iops::sub(iops::mul(p.db, q.dc), iops::mul(p.dc, q.db)), det),
+                   y = div_signed(iops::sub(iops::mul(p.dc, q.da), iops::mul(p.da, q.dc)), det);
     if (x.hi < box.lo[0] || x.lo > box.hi[0] || y.hi < box.lo[1] || y.lo > box.hi[1]) {
         r.result = Krawczyk::none;
     } else if (x.lo > box.lo[0] && x.hi < box.hi[0] && y.lo > box.lo[1] && y.hi < box.hi[1]) {
@@ -229,6 +262,129 @@ Krawczyk linear_vertex(const AffineDifference& p, const AffineDifference& q, con
         r.x_lo = x.lo, r.x_hi = x.hi, r.y_lo = y.lo, r.y_hi = y.hi;
     }
     return r;
+}
+
+// A linear pair's zeros on one side of the box: none, one (its enclosure in closed form), or
+// left to the root isolation of the difference's patch on the side.
+enum class SideZero : unsigned char { none, one, isolate };
+
+// The bisector of two fields of one linear family on a box, in closed form: their difference
+// d (exactly da x + db y + dc), whether it is a line (da or db of certain sign), its slope
+// -da / db (or -db / da, over the axis of db's certain sign) and its zeros on the sides.
+struct LinearPair {
+    AffineDifference d;
+    bool linear = false;
+    Interval slope;
+    SideZero side_zero[4] = {SideZero::isolate, SideZero::isolate, SideZero::isolate,
+                             SideZero::isolate};
+    Interval side_at[4]; ///< of the sides with SideZero::one: the zero's free coordinate
+};
+[[gnu::always_inline]] inline void linear_pair(const AffinePart& A, const AffinePart& B,
+                                               const Box& box, LinearPair& r) {
+    // One rounding-mode switch for the difference, its slope and its zeros on the sides (each
+    // switch costs more than the arithmetic); the intervals of affine_difference and
+    // neg_quotient (div_signed: iops::div's).
+    UpwardRounding guard;
+    AffineDifference& ad = r.d;
+    ad = {iops::sub(A.a, B.a), iops::sub(A.b, B.b), iops::sub(A.c, B.c)};
+    r.linear = ad.da.lo > 0 || ad.da.hi < 0 || ad.db.lo > 0 || ad.db.hi < 0;
+    if (!r.linear)
+        return;
+    r.slope = ad.db.lo > 0 || ad.db.hi < 0 ? iops::neg(div_signed(ad.da, ad.db))
+                                           : iops::neg(div_signed(ad.db, ad.da));
+    // On the side x_fa = c the difference is exactly S t + (F c + dc) in the free coordinate
+    // t, S and F the enclosed coefficients of the free and the fixed axis (da or db). S of
+    // certain sign: the line crosses the side's line once, at t* = -(F c + dc) / S, enclosed
+    // here for every choice of the coefficients in their enclosures, so the enclosure holds
+    // the one zero of the exact difference on the line. Inside the open side: that zero, the
+    // only one on the closed side; off the closed side: none there. Anything else (S
+    // enclosing 0, the enclosure touching a corner) is left to the patch's isolation.
+    for (int side = 0; side < 4; ++side) {
+        const std::size_t fa = std::size_t(fixed_axis(side)), fr = 1 - fa;
+        const Interval& S = fr == 0 ? ad.da : ad.db;
+        if (!(S.lo > 0 || S.hi < 0))
+            continue;
+        const Interval& F = fa == 0 ? ad.da : ad.db;
+        const double c = side_end(side) ? box.hi[fa] : box.lo[fa];
+        const Interval t = iops::neg(div_signed(iops::add(iops::mul_point(F, c), ad.dc), S));
+        if (t.hi < box.lo[fr] || t.lo > box.hi[fr])
+            r.side_zero[side] = SideZero::none;
+        else if (t.lo > box.lo[fr] && t.hi < box.hi[fr]) {
+            r.side_zero[side] = SideZero::one;
+            r.side_at[side] = t;
+        }
+    }
+}
+
+// Orders one bisector's zeros on the sides along its graph axis and tells whether they pair
+// consecutively into arcs: arcs of a graph occupy disjoint ranges of the axis, so the
+// enclosures there (a side's fixed coordinate, or the zero's along the side) must be disjoint
+// and their number even. (Sorted by insertion: a few zeros. Where they pass, the order by lower
+// ends is the one strictly increasing order, whichever sort made it.)
+bool order_along_axis(LeafZero* zs, std::size_t n, int axis, const Box& box) {
+    auto coord = [&](const LeafZero& z) -> Interval {
+        const int fa = fixed_axis(z.side);
+        if (fa == axis) {
+            const double c = side_end(z.side) ? box.hi[std::size_t(fa)] : box.lo[std::size_t(fa)];
+            return {c, c};
+        }
+        return {z.u_lo, z.u_hi};
+    };
+    if (n % 2)
+        return false;
+    if (n == 2) { // one arc (most bisectors in most leaves): the insertion sort's one step
+        Interval a = coord(zs[0]), b = coord(zs[1]);
+        if (b.lo < a.lo) {
+            std::swap(zs[0], zs[1]);
+            std::swap(a, b);
+        }
+        return a.hi < b.lo;
+    }
+    for (std::size_t t = 1; t < n; ++t) {
+        const LeafZero z = zs[t];
+        const double lo = coord(z).lo;
+        std::size_t u = t;
+        for (; u > 0 && lo < coord(zs[u - 1]).lo; --u)
+            zs[u] = zs[u - 1];
+        zs[u] = z;
+    }
+    for (std::size_t t = 1; t < n; ++t)
+        if (!(coord(zs[t - 1]).hi < coord(zs[t]).lo))
+            return false;
+    return true;
+}
+
+// On each of the three bisectors the vertex (kr, unique) splits the one arc whose graph-axis
+// range holds it into two halves that end there (z1 = -1); the other arcs stay. False when
+// the vertex is too close to an arc's end to tell, or a bisector does not pass through it
+// exactly once.
+bool split_at_vertex(const Krawczyk& kr, const Box& box, const LeafPair* pairs,
+                     const LeafZero* zeros, const LeafArc* arcs_in, std::size_t n_arcs,
+                     SmallVector<LeafArc, 8>& arcs) {
+    int halves[3] = {0, 0, 0}; // by pair (arcs_in has none)
+    for (std::size_t t = 0; t < n_arcs; ++t) {
+        const LeafArc& a = arcs_in[t];
+        const LeafPair& lp = pairs[std::size_t(a.pair)];
+        const double vlo = lp.axis == 0 ? kr.x_lo : kr.y_lo, vhi = lp.axis == 0 ? kr.x_hi : kr.y_hi;
+        auto coord = [&](const LeafZero& z, bool upper) {
+            const int fa = fixed_axis(z.side);
+            if (fa == lp.axis)
+                return side_end(z.side) ? box.hi[std::size_t(fa)] : box.lo[std::size_t(fa)];
+            return upper ? z.u_hi : z.u_lo;
+        };
+        const LeafZero &z0 = zeros[std::size_t(a.z0)], &z1 = zeros[std::size_t(a.z1)];
+        const double lo = coord(z0, true), hi = coord(z1, false);
+        if (vlo > lo && vhi < hi) {
+            arcs.push_back({a.pair, a.z0, -1});
+            arcs.push_back({a.pair, a.z1, -1});
+            halves[a.pair] += 2;
+        } else if (vhi < coord(z0, false) || vlo > coord(z1, true)) {
+            arcs.push_back(a);
+        } else {
+            return false;
+        }
+    }
+    return halves[0] == 2 && halves[1] == 2 && halves[2] == 2;
 }
 
 // Whether every coefficient of the 2-variable patch p on a side (the row that
@@ -434,12 +590,160 @@ bool above_envelope(const Field& d, const std::vector<const Field*>& others, con
     return true;
 }
 
+// Drops the fields that are never minimal in the box: f_i - f_j > 0 on the whole box drops i
+// (sgn[i][j], i < j, is the sign of f_i - f_j; the one of a dropped field no longer counts).
+template <class Signs> void drop_dominated(std::size_t k, const Signs& sgn, unsigned char* alive) {
+    for (std::size_t i = 0; i < k; ++i)
+        for (std::size_t j = 0; j < k; ++j) {
+            if (i == j || !alive[i] || !alive[j])
+                continue;
+            const Sign s = i < j ? sgn[i][j] : sgn[j][i];
+            // f_i - f_j > 0 (i < j: s positive; i > j: s negative means f_j - f_i < 0).
+            if ((i < j && s == Sign::positive) || (i > j && s == Sign::negative))
+                alive[i] = false;
+        }
+}
+
+// The analysis of a leaf of two or three explicit fields of one linear family (points, power
+// sites, Moebius sites of equal v: random point scenes have nearly only such leaves), in
+// closed form: the decisions that analyze_leaf's general path takes for them, from the same
+// numbers, so the same leaf, without what that path builds for other pairs (tables of
+// patches, patch differences, enclosures; the leaf's lists grown one push at a time, its arcs
+// stored twice at a vertex): random point n = 800, analyze_leaf 35.2M -> 19.5M instructions.
+// Signs by the patches' corners (sign_of_affine_difference), each bisector a line with its
+// slope and its zeros on the sides in closed form (linear_pair), the vertex by Cramer's rule
+// (linear_vertex). `general` wherever the general path would leave the closed form: a sign
+// left undecided where a ladder is given, a difference whose gradient encloses 0, a zero that
+// the closed form leaves to the root isolation, a slope wide enough to keep derivative
+// patches, a vertex that Cramer's rule leaves undecided; the caller then runs the general
+// path from the start (nothing here has counted or cached anything, and it resets `out`).
+enum class LinearLeaf { proved, split, general };
+LinearLeaf linear_leaf(const Box& box, const std::vector<int>& fields,
+                       const std::vector<const Patch*>& patches, const FieldSet& fs,
+                       LeafMesh& out, bool ladder) {
+    const std::size_t k0 = fields.size();
+    if (k0 < 2 || k0 > 3)
+        return LinearLeaf::general;
+    const Field* f[3];
+    for (std::size_t i = 0; i < k0; ++i)
+        f[i] = fs.fields[std::size_t(fields[i])].get();
+    const int fam = f[0]->affine().family;
+    if (fam < 0)
+        return LinearLeaf::general;
+    Corners c[3];
+    for (std::size_t i = 0; i < k0; ++i) {
+        if (f[i]->affine().family != fam || !f[i]->polynomial_patches() || patches[i]->nvars != 2)
+            return LinearLeaf::general;
+        c[i] = corners(*patches[i]);
+    }
+    Sign sgn[3][3];
+    for (std::size_t i = 0; i < k0; ++i)
+        for (std::size_t j = i + 1; j < k0; ++j) {
+            sgn[i][j] = sign_of_affine_difference(c[i], c[j]);
+            if (sgn[i][j] == Sign::unknown && ladder)
+                return LinearLeaf::general;
+        }
+    unsigned char alive[3] = {1, 1, 1};
+    drop_dominated(k0, sgn, alive);
+    out = LeafMesh{};
+    out.box = box;
+    std::size_t keep[3], k = 0;
+    int ids[3];
+    for (std::size_t i = 0; i < k0; ++i)
+        if (alive[i]) {
+            ids[k] = fields[i];
+            keep[k++] = i;
+        }
+    out.fields.assign(ids, ids + k);
+    if (k <= 1)
+        return LinearLeaf::proved;
+
+    // First every bisector's closed form and what sends the leaf to the general path, then
+    // the leaf's lists, each allocated once at its size.
+    // (Made as the pairs are found: most leaves have one, and three made up front, zeroed,
+    // were a twentieth of this function.)
+    union Slot {
+        Slot() {}
+        LinearPair p;
+    } lin[3];
+    std::size_t pair_ab[3][2], n_pairs = 0, n_zeros = 0;
+    for (std::size_t ia = 0; ia < k; ++ia)
+        for (std::size_t ib = ia + 1; ib < k; ++ib) {
+            const std::size_t i = keep[ia], j = keep[ib];
+            if (sgn[i][j] != Sign::unknown)
+                continue; // no zero in the box
+            LinearPair& L = *new (&lin[n_pairs].p) LinearPair;
+            linear_pair(f[i]->affine(), f[j]->affine(), box, L);
+            if (!L.linear)
+                return LinearLeaf::general;
+            for (int side = 0; side < 4; ++side) {
+                if (L.side_zero[side] == SideZero::isolate)
+                    return LinearLeaf::general;
+                n_zeros += L.side_zero[side] == SideZero::one;
+            }
+            pair_ab[n_pairs][0] = ia;
+            pair_ab[n_pairs][1] = ib;
+            ++n_pairs;
+        }
+    out.pairs.reserve(n_pairs);
+    out.zeros.reserve(n_zeros);
+    LeafArc arcs[6]; // at most two a pair (a zero on each side)
+    std::size_t n_arcs = 0;
+    for (std::size_t p = 0; p < n_pairs; ++p) {
+        const LinearPair& L = lin[p].p;
+        const AffineDifference& ad = L.d;
+        const bool db_signed = ad.db.lo > 0 || ad.db.hi < 0, da_signed = ad.da.lo > 0 || ad.da.hi < 0;
+        LeafPair lp;
+        lp.a = int(pair_ab[p][0]);
+        lp.b = int(pair_ab[p][1]);
+        lp.axis = db_signed ? 0 : 1;
+        lp.slope_width = L.slope.width_up();
+        lp.single_crossing = (db_signed ? 1 : 0) | (da_signed ? 2 : 0);
+        if (lp.slope_width > 0x1p-20 * std::max(1.0, std::fabs(L.slope.mid())))
+            return LinearLeaf::general; // its derivative patches are kept (LeafPair)
+        out.pairs.push_back(lp);
+        const std::size_t first = out.zeros.size();
+        for (int side = 0; side < 4; ++side)
+            if (L.side_zero[side] == SideZero::one)
+                out.zeros.push_back({int(p), side, L.side_at[side].lo, L.side_at[side].hi});
+        const std::size_t n = out.zeros.size() - first;
+        if (!order_along_axis(out.zeros.data() + first, n, lp.axis, box))
+            return LinearLeaf::split;
+        for (std::size_t t = 0; t < n; t += 2)
+            arcs[n_arcs++] = {int(p), int(first + t), int(first + t + 1)};
+    }
+    if (k == 3 && n_pairs == 3) {
+        const Krawczyk kr = linear_vertex(lin[0].p.d, lin[1].p.d, box);
+        if (kr.result == Krawczyk::undecided)
+            return LinearLeaf::general; // the Krawczyk test's (analyze_leaf)
+        if (kr.result == Krawczyk::unique) {
+            out.has_vertex = true;
+            out.vertex = {0.5 * (kr.x_lo + kr.x_hi), 0.5 * (kr.y_lo + kr.y_hi)};
+            SmallVector<LeafArc, 8> split;
+            if (!split_at_vertex(kr, box, out.pairs.data(), out.zeros.data(), arcs, n_arcs, split))
+                return LinearLeaf::split;
+            out.arcs.assign(split.begin(), split.end());
+            return LinearLeaf::proved;
+        }
+    }
+    out.arcs.assign(arcs, arcs + n_arcs);
+    return LinearLeaf::proved;
+}
+
 } // namespace
 
 bool analyze_leaf(const Box& box, const std::vector<int>& fields,
                   const std::vector<const Patch*>& patches, const FieldSet& fs, LeafMesh& out,
                   const LeafLadder* ladder, bool grown_vertex_test,
                   const LeafLadder* vertex_ladder) {
+    switch (linear_leaf(box, fields, patches, fs, out, ladder != nullptr)) {
+    case LinearLeaf::proved:
+        return true;
+    case LinearLeaf::split:
+        return false;
+    case LinearLeaf::general:
+        break;
+    }
     auto field = [&](std::size_t i) -> const Field& { return *fs.fields[std::size_t(fields[i])]; };
     const std::size_t k0 = fields.size();
     // Pairs with an implicit field are tracked through range and gradient enclosures
@@ -519,15 +823,7 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields,
         if (out.side_tie[0] < 0)
             out.side_tie = {fields[i], fields[j]};
     }
-    for (std::size_t i = 0; i < k0; ++i)
-        for (std::size_t j = 0; j < k0; ++j) {
-            if (i == j || !alive[i] || !alive[j])
-                continue;
-            const Sign s = i < j ? sgn[i][j] : sgn[j][i];
-            // f_i - f_j > 0 (i < j: s positive; i > j: s negative means f_j - f_i < 0).
-            if ((i < j && s == Sign::positive) || (i > j && s == Sign::negative))
-                alive[i] = false;
-        }
+    drop_dominated(k0, sgn, alive.data());
     // More than three fields left at the last size (where the caller passes vertex_ladder):
     // one may still be above the envelope of the others without being above any one of
     // them on the whole box; shown on sub-boxes (explicit fields), it is dropped too.
@@ -589,54 +885,18 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields,
                 continue; // no zero in the box (zero: identical fields, excluded upstream)
             const bool generic = by_enclosures(i, j);
             // A pair of one linear family: its gradient is (da, db) exactly, its zeros on the
-            // sides and its values in closed form (below, and F_at); a gradient of no certain
-            // sign (nearly identical sites) is left to the patches.
-            bool linear = !generic && field(i).affine().family >= 0 &&
-                          field(i).affine().family == field(j).affine().family;
-            AffineDifference ad;
-            Interval linear_slope; // of a linear pair: neg_quotient below, with ad's guard
-            // A linear pair's zeros on the sides in closed form (side_zero below), by side.
-            enum class SideZero : unsigned char { none, one, isolate };
-            SideZero side_zero[4] = {SideZero::isolate, SideZero::isolate, SideZero::isolate,
-                                     SideZero::isolate};
-            Interval side_at[4];
-            if (linear) {
-                // One rounding-mode switch for the difference, its slope and its zeros on the
-                // sides (each switch costs more than the arithmetic); the same operations as
-                // affine_difference and neg_quotient.
-                UpwardRounding guard;
-                const AffinePart &A = field(i).affine(), &B = field(j).affine();
-                ad = {isub(A.a, B.a), isub(A.b, B.b), isub(A.c, B.c)};
-                linear = ad.da.lo > 0 || ad.da.hi < 0 || ad.db.lo > 0 || ad.db.hi < 0;
-                if (linear)
-                    linear_slope = ad.db.lo > 0 || ad.db.hi < 0 ? ineg(idiv(ad.da, ad.db))
-                                                                : ineg(idiv(ad.db, ad.da));
-                // On the side x_fa = c the difference is exactly S t + (F c + dc) in the free
-                // coordinate t, S and F the enclosed coefficients of the free and the fixed
-                // axis (da or db). S of certain sign: the line crosses the side's line once,
-                // at t* = -(F c + dc) / S, enclosed here for every choice of the coefficients
-                // in their enclosures, so the enclosure holds the one zero of the exact
-                // difference on the line. Inside the open side: that zero, the only one on the
-                // closed side; off the closed side: none there. Anything else (S enclosing 0,
-                // the enclosure touching a corner) is left to the patch's isolation below.
-                if (linear)
-                    for (int side = 0; side < 4; ++side) {
-                        const std::size_t fa = std::size_t(fixed_axis(side)), fr = 1 - fa;
-                        const Interval& S = fr == 0 ? ad.da : ad.db;
-                        if (!(S.lo > 0 || S.hi < 0))
-                            continue;
-                        const Interval& F = fa == 0 ? ad.da : ad.db;
-                        const double c = side_end(side) ? box.hi[fa] : box.lo[fa];
-                        const Interval t =
-                            iops::neg(iops::div(iops::add(iops::mul_point(F, c), ad.dc), S));
-                        if (t.hi < box.lo[fr] || t.lo > box.hi[fr])
-                            side_zero[side] = SideZero::none;
-                        else if (t.lo > box.lo[fr] && t.hi < box.hi[fr]) {
-                            side_zero[side] = SideZero::one;
-                            side_at[side] = t;
-                        }
-                    }
-            }
+            // sides and its values in closed form (linear_pair, and F_at); a gradient of no
+            // certain sign (nearly identical sites) is left to the patches.
+            const bool family = !generic && field(i).affine().family >= 0 &&
+                                field(i).affine().family == field(j).affine().family;
+            LinearPair lin;
+            if (family)
+                linear_pair(field(i).affine(), field(j).affine(), box, lin);
+            const bool linear = lin.linear;
+            const AffineDifference& ad = lin.d;
+            const Interval& linear_slope = lin.slope;
+            const SideZero* side_zero = lin.side_zero;
+            const Interval* side_at = lin.side_at;
             Patch dx, dy;
             Interval gx, gy;
             if (generic) {
@@ -701,7 +961,7 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields,
             grad[1].push_back(gy);
             affine.push_back({linear, ad});
             // Zeros on the four sides: a linear pair's in closed form where that is clean
-            // (above), else by root isolation of the difference's side patch. (The closed
+            // (linear_pair), else by root isolation of the difference's side patch. (The closed
             // form's enclosures are tighter than the segments' cuts need for the slack by
             // which the meshing once matched them: 028ac22; the meshing now takes a linear
             // pair's one zero on a side without it, LeafPair::single_crossing.)
@@ -749,24 +1009,7 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields,
             }
             for (int c = 0; c < n_closed; ++c)
                 zs.push_back(closed[c]);
-            // Pair the zeros consecutively along the graph axis: arcs of a graph occupy
-            // disjoint ranges of it.
-            auto coord = [&](const LeafZero& z) -> Interval {
-                const int fa = fixed_axis(z.side);
-                if (fa == lp.axis) {
-                    const double c =
-                        side_end(z.side) ? box.hi[std::size_t(fa)] : box.lo[std::size_t(fa)];
-                    return {c, c};
-                }
-                return {z.u_lo, z.u_hi};
-            };
-            std::sort(zs.begin(), zs.end(), [&](const LeafZero& x, const LeafZero& y) {
-                return coord(x).lo < coord(y).lo;
-            });
-            for (std::size_t t = 1; t < zs.size(); ++t)
-                if (!(coord(zs[t - 1]).hi < coord(zs[t]).lo))
-                    return false;
-            if (zs.size() % 2)
+            if (!order_along_axis(zs.data(), zs.size(), lp.axis, box))
                 return false;
             const int base = int(zeros.size());
             for (const LeafZero& z : zs)
@@ -836,38 +1079,10 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields,
         if (kr.result == Krawczyk::unique) {
             out.has_vertex = true;
             out.vertex = {0.5 * (kr.x_lo + kr.x_hi), 0.5 * (kr.y_lo + kr.y_hi)};
-            // On each bisector the vertex splits the one arc whose graph-axis range holds it.
             SmallVector<LeafArc, 8> arcs;
-            for (const LeafArc& a : out.arcs) {
-                const LeafPair& lp = out.pairs[std::size_t(a.pair)];
-                const double vlo = lp.axis == 0 ? kr.x_lo : kr.y_lo,
-                             vhi = lp.axis == 0 ? kr.x_hi : kr.y_hi;
-                auto coord = [&](const LeafZero& z, bool upper) {
-                    const int fa = fixed_axis(z.side);
-                    if (fa == lp.axis)
-                        return side_end(z.side) ? box.hi[std::size_t(fa)] : box.lo[std::size_t(fa)];
-                    return upper ? z.u_hi : z.u_lo;
-                };
-                const LeafZero &z0 = out.zeros[std::size_t(a.z0)],
-                               &z1 = out.zeros[std::size_t(a.z1)];
-                const double lo = coord(z0, true), hi = coord(z1, false);
-                if (vlo > lo && vhi < hi) {
-                    arcs.push_back({a.pair, a.z0, -1});
-                    arcs.push_back({a.pair, a.z1, -1});
-                } else if (vhi < coord(z0, false) || vlo > coord(z1, true)) {
-                    arcs.push_back(a);
-                } else {
-                    return false; // the vertex is too close to an arc's end to tell
-                }
-            }
-            // Each bisector must pass through the vertex exactly once.
-            for (std::size_t p = 0; p < 3; ++p) {
-                int halves = 0;
-                for (const LeafArc& a : arcs)
-                    halves += a.pair == int(p) && a.z1 == -1;
-                if (halves != 2)
-                    return false;
-            }
+            if (!split_at_vertex(kr, box, out.pairs.data(), out.zeros.data(), out.arcs.data(),
+                                 out.arcs.size(), arcs))
+                return false;
             out.arcs.assign(arcs.begin(), arcs.end());
         }
     }

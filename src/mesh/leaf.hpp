@@ -93,9 +93,7 @@ template <class T> class LeafList {
     void reserve(std::size_t n) {
         if (n <= cap_)
             return;
-        if (n > UINT32_MAX)
-            throw std::length_error("LeafList: too many elements");
-        T* q = static_cast<T*>(::operator new(n * sizeof(T)));
+        T* q = allocate(n);
         for (std::uint32_t i = 0; i < n_; ++i) {
             new (q + i) T(std::move(p_[i]));
             p_[i].~T();
@@ -124,8 +122,11 @@ template <class T> class LeafList {
         clear();
         const std::size_t n = std::size_t(std::distance(first, last));
         if (n > cap_) {
-            release();
-            reserve(n);
+            // A new block, nothing to move into it (reserve would move the cleared elements).
+            T* q = allocate(n);
+            deallocate();
+            p_ = q;
+            cap_ = std::uint32_t(n);
         }
         for (; first != last; ++first)
             new (p_ + n_++) T(*first);
@@ -138,10 +139,19 @@ template <class T> class LeafList {
         p_ = nullptr;
         cap_ = 0;
     }
+    static T* allocate(std::size_t n) {
+        if (n > UINT32_MAX)
+            throw std::length_error("LeafList: too many elements");
+        return static_cast<T*>(::operator new(n * sizeof(T)));
+    }
     // With the size: jemalloc (the executables' allocator) frees a block of known size without
     // looking it up (random point n = 800: 346M -> 334M instructions; its free without the
-    // size, about 44 instructions a call, had been 4.5% of them).
-    void deallocate() { ::operator delete(p_, std::size_t(cap_) * sizeof(T)); }
+    // size, about 44 instructions a call, had been 4.5% of them). Not called for no block (the
+    // lists of most moved-from leaves).
+    void deallocate() {
+        if (p_)
+            ::operator delete(p_, std::size_t(cap_) * sizeof(T));
+    }
     T* p_ = nullptr;
     std::uint32_t n_ = 0, cap_ = 0;
 };
