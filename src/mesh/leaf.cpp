@@ -693,15 +693,15 @@ LinearLeaf linear_leaf(const Box& box, const std::vector<int>& fields,
         const LinearPair& L = lin[p].p;
         const AffineDifference& ad = L.d;
         const bool db_signed = ad.db.lo > 0 || ad.db.hi < 0, da_signed = ad.da.lo > 0 || ad.da.hi < 0;
-        LeafPair lp;
+        const double slope_width = L.slope.width_up();
+        if (slope_width > 0x1p-20 * std::max(1.0, std::fabs(L.slope.mid())))
+            return LinearLeaf::general; // its derivative patches are kept (LeafPair)
+        LeafPair& lp = out.pairs.emplace_back();
         lp.a = int(pair_ab[p][0]);
         lp.b = int(pair_ab[p][1]);
         lp.axis = db_signed ? 0 : 1;
-        lp.slope_width = L.slope.width_up();
+        lp.slope_width = slope_width;
         lp.single_crossing = (db_signed ? 1 : 0) | (da_signed ? 2 : 0);
-        if (lp.slope_width > 0x1p-20 * std::max(1.0, std::fabs(L.slope.mid())))
-            return LinearLeaf::general; // its derivative patches are kept (LeafPair)
-        out.pairs.push_back(lp);
         const std::size_t first = out.zeros.size();
         for (int side = 0; side < 4; ++side)
             if (L.side_zero[side] == SideZero::one)
@@ -955,7 +955,7 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields,
                     std::array<Patch, 2>{std::move(dx), std::move(dy)});
             }
             const int pair = int(out.pairs.size());
-            out.pairs.push_back(lp);
+            out.pairs.emplace_back() = std::move(lp); // (its derivatives not counted twice)
             bis.push_back({i, j});
             grad[0].push_back(gx);
             grad[1].push_back(gy);
@@ -1009,7 +1009,7 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields,
             }
             for (int c = 0; c < n_closed; ++c)
                 zs.push_back(closed[c]);
-            if (!order_along_axis(zs.data(), zs.size(), lp.axis, box))
+            if (!order_along_axis(zs.data(), zs.size(), out.pairs[std::size_t(pair)].axis, box))
                 return false;
             const int base = int(zeros.size());
             for (const LeafZero& z : zs)

@@ -112,6 +112,12 @@ template <class T> class LeafList {
         }
         ++n_;
     }
+    /// Appends T() in place and returns it (no copy of a T with a shared_ptr to count).
+    T& emplace_back() {
+        if (n_ == cap_)
+            reserve(cap_ ? 2 * std::size_t(cap_) : 1);
+        return *new (p_ + n_++) T();
+    }
     void clear() {
         for (std::uint32_t i = 0; i < n_; ++i)
             p_[i].~T();
