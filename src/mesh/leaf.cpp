@@ -299,6 +299,8 @@ struct LinearPair {
     // the one zero of the exact difference on the line. Inside the open side: that zero, the
     // only one on the closed side; off the closed side: none there. Anything else (S
     // enclosing 0, the enclosure touching a corner) is left to the patch's isolation.
+    // (Unrolled: each side's axis and end known when compiled.)
+#pragma GCC unroll 4
     for (int side = 0; side < 4; ++side) {
         const std::size_t fa = std::size_t(fixed_axis(side)), fr = 1 - fa;
         const Interval& S = fr == 0 ? ad.da : ad.db;
