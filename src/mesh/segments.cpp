@@ -42,18 +42,17 @@ std::uint64_t ordered_bits(double d) {
     return u & half ? half - magnitude : half + magnitude;
 }
 
-// Sorts the records by line, the low side's before the high side's on each line, and by lo
-// along it (the order of a comparison sort on (c, high_side, lo), which is total: two sides
-// on one side of a line with the same lo would overlap). `rec` holds the low sides first,
-// then the high sides, each in the reverse of the leaves' order. A stable radix sort by the
-// line's bits keeps that order on each line (only the bits in which the lines differ: about
-// 30 on dyadic boxes), and that is the order by lo: two leaves on one side of a line are told
-// apart by a split in the other axis, and the depth-first subdivision pops the high child
-// first (subdivision.cpp pushes the low one first). A run that is not sorted is sorted. (A
+// Sorts the records by line, the low side's before the high side's on each line (and
+// build_segments then by lo along it: the order of a comparison sort on (c, high_side, lo),
+// which is total: two sides on one side of a line with the same lo would overlap). `rec`
+// holds the low sides first, then the high sides, each in the reverse of the leaves' order.
+// A stable radix sort by the line's bits keeps that order on each line (only the bits in
+// which the lines differ: about 30 on dyadic boxes), and that is the order by lo: two leaves
+// on one side of a line are told apart by a split in the other axis, and the depth-first
+// subdivision pops the high child first (subdivision.cpp pushes the low one first). (A
 // comparison sort of all records, 2 per leaf and axis, took 12M of the 373M instructions of
 // random point n = 800; this 5M.)
-void sort_sides(std::vector<SideRecord>& rec, std::vector<SideRecord>& tmp,
-                const std::vector<LeafMesh>& leaves, std::size_t free) {
+void sort_sides(std::vector<SideRecord>& rec, std::vector<SideRecord>& tmp) {
     const std::size_t n = rec.size();
     if (n == 0)
         return;
@@ -81,17 +80,6 @@ void sort_sides(std::vector<SideRecord>& rec, std::vector<SideRecord>& tmp,
                 tmp[count[std::size_t(d)][digit(r, d)]++] = r;
             rec.swap(tmp);
         }
-    }
-    auto by_lo = [&](const SideRecord& a, const SideRecord& b) {
-        return leaves[a.leaf].box.lo[free] < leaves[b.leaf].box.lo[free];
-    };
-    for (std::size_t g = 0; g < n;) {
-        std::size_t e = g + 1;
-        while (e < n && rec[e].line == rec[g].line && rec[e].high_side == rec[g].high_side)
-            ++e;
-        if (!std::is_sorted(rec.begin() + long(g), rec.begin() + long(e), by_lo))
-            std::sort(rec.begin() + long(g), rec.begin() + long(e), by_lo);
-        g = e;
     }
 }
 
@@ -227,7 +215,7 @@ SegmentMap build_segments(const std::vector<LeafMesh>& leaves) {
         // The end of a side along its line: the leaf box's upper bound in the free axis.
         auto hi_of = [&](const SideRecord& r) { return leaves[r.leaf].box.hi[free]; };
         auto lo_of = [&](const SideRecord& r) { return leaves[r.leaf].box.lo[free]; };
-        sort_sides(rec, tmp, leaves, free);
+        sort_sides(rec, tmp);
         tmp = std::vector<SideRecord>(); // not beside this axis' segments (SideRecord, above)
         // (The segment's c, lo and hi are those that its leaves' boxes give: SegmentStore.)
         auto emit = [&](int low_leaf, int high_leaf) {
@@ -240,6 +228,15 @@ SegmentMap build_segments(const std::vector<LeafMesh>& leaves) {
             std::size_t m = g;
             while (m < e && !rec[m].high_side)
                 ++m;
+            // Each side's run by lo: a run that is not sorted (sort_sides) is sorted. (Here,
+            // not after the radix sort: one walk over the records fewer, 0.7M instructions on
+            // random point n = 800.)
+            auto by_lo = [&](const SideRecord& a, const SideRecord& b) {
+                return leaves[a.leaf].box.lo[free] < leaves[b.leaf].box.lo[free];
+            };
+            for (const auto& [from, to] : {std::pair{g, m}, std::pair{m, e}})
+                if (!std::is_sorted(rec.begin() + long(from), rec.begin() + long(to), by_lo))
+                    std::sort(rec.begin() + long(from), rec.begin() + long(to), by_lo);
             // [g, m): leaves below/left of the line; [m, e): above/right, each sorted by lo and
             // pairwise disjoint. Inside the domain both cover the same stretch of the line (a
             // point just left of it and one just right lie in leaves that end and start there);
