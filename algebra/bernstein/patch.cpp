@@ -13,9 +13,6 @@
 #include <cmath>
 #include <stdexcept>
 
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
 
 namespace algvor {
 
@@ -45,8 +42,10 @@ double max_abs(const GridStorage<double>& c) {
     return m;
 }
 
-// (1 + 5u)^n - 1 <= 5.01 n u for n <= max_degree: the growth of M through n levels.
-constexpr double growth = 1.0 + 1e-12;
+using patch_detail::growth;
+using patch_detail::half_radius22;
+using patch_detail::is_quadratic;
+using patch_detail::split22;
 
 Patch from_intervals(const Grid<Interval>& g) {
     Patch p(g.nvars, g.deg);
@@ -175,90 +174,20 @@ Patch from_power(const Polynomial& p, const Box& box, std::array<int, max_vars> 
 }
 
 void split(const Patch& p, int axis, Patch& lo, Patch& hi) {
-    // Per level: fl((a + b) / 2) errs by at most u |result| + eta/2 (the halving of a
-    // subnormal); the inherited radius is carried unchanged (convex weights).
     if (p.nvars == 2 && p.deg[0] == 2 && p.deg[1] == 2 && (axis == 0 || axis == 1)) {
-        // The quadratic fields' patches (most of the subdivision's splits): the kernel's
-        // unrolled midpoint split, the same operations, without its line walk.
-        // (A pool's patches are of that shape already: told from the degrees alone.)
-        auto shape = [&](Patch& q) {
-            if (!(q.nvars == 2 && q.same_degrees(p.deg) && q.c.size() == 9))
-                q.reshape(2, p.deg);
-        };
-        shape(lo);
-        shape(hi);
-        const double* in = p.c.data();
-        double* l = lo.c.data();
-        double* h = hi.c.data();
-#if defined(__SSE2__)
-        // The same operations, two at a time (each lane rounds as the scalar code does): the
-        // lines along x are rows of three, (c0, c1) and (c1, c2) halved in one step; the lines
-        // along y are columns, the first two of them side by side. M is a maximum: exact, in
-        // any order. MAXPD returns its second operand where either is a NaN, so the running
-        // maximum goes second and starts at 0: a NaN coefficient is skipped, as std::max(M, x)
-        // skips it below, and never replaces the maximum of the coefficients before it.
-        const __m128d half = _mm_set1_pd(0.5);
-        const __m128d abs_mask = _mm_castsi128_pd(_mm_set1_epi64x(0x7fffffffffffffff));
-        __m128d mv = _mm_setzero_pd();
-        for (std::size_t k = 0; k < 8; k += 2)
-            mv = _mm_max_pd(_mm_and_pd(_mm_loadu_pd(in + k), abs_mask), mv);
-        mv = _mm_max_pd(_mm_and_pd(_mm_load_sd(in + 8), abs_mask), mv); // (upper lane 0)
-        const double M = std::max(_mm_cvtsd_f64(mv), _mm_cvtsd_f64(_mm_unpackhi_pd(mv, mv)));
-        if (axis == 0) {
-            for (std::size_t b = 0; b < 9; b += 3) {
-                const __m128d c01 = _mm_loadu_pd(in + b), c12 = _mm_loadu_pd(in + b + 1);
-                const __m128d lm = _mm_mul_pd(_mm_add_pd(c01, c12), half); // (l1, m)
-                const __m128d l2 = _mm_mul_sd(_mm_add_sd(lm, _mm_unpackhi_pd(lm, lm)), half);
-                _mm_storeu_pd(l + b, _mm_unpacklo_pd(c01, lm)); // (c0, l1)
-                _mm_store_sd(l + b + 2, l2);
-                _mm_store_sd(h + b, l2);
-                _mm_storeu_pd(h + b + 1, _mm_unpackhi_pd(lm, c12)); // (m, c2)
-            }
-        } else {
-            const __m128d c0 = _mm_loadu_pd(in), c1 = _mm_loadu_pd(in + 3),
-                          c2 = _mm_loadu_pd(in + 6);
-            const __m128d l1 = _mm_mul_pd(_mm_add_pd(c0, c1), half),
-                          m = _mm_mul_pd(_mm_add_pd(c1, c2), half),
-                          l2 = _mm_mul_pd(_mm_add_pd(l1, m), half);
-            _mm_storeu_pd(l, c0);
-            _mm_storeu_pd(l + 3, l1);
-            _mm_storeu_pd(l + 6, l2);
-            _mm_storeu_pd(h, l2);
-            _mm_storeu_pd(h + 3, m);
-            _mm_storeu_pd(h + 6, c2);
-            const double d0 = in[2], d1 = in[5], d2 = in[8];
-            const double e1 = (d0 + d1) * 0.5, em = (d1 + d2) * 0.5, e2 = (e1 + em) * 0.5;
-            l[2] = d0;
-            l[5] = e1;
-            l[8] = e2;
-            h[2] = e2;
-            h[5] = em;
-            h[8] = d2;
-        }
-#else
-        const std::size_t st = axis == 0 ? 1 : 3, step = axis == 0 ? 3 : 1;
-        double M = 0; // max_abs(p.c), in the same pass
-        for (std::size_t line = 0; line < 3; ++line) {
-            const std::size_t b = line * step;
-            const double c0 = in[b], c1 = in[b + st], c2 = in[b + 2 * st];
-            M = std::max(M, std::fabs(c0));
-            M = std::max(M, std::fabs(c1));
-            M = std::max(M, std::fabs(c2));
-            const double l1 = (c0 + c1) * 0.5, m = (c1 + c2) * 0.5, l2 = (l1 + m) * 0.5;
-            l[b] = c0;
-            l[b + st] = l1;
-            l[b + 2 * st] = l2;
-            h[b] = l2;
-            h[b + st] = m;
-            h[b + 2 * st] = c2;
-        }
-#endif
-        const double e = up(up(2.0 * unit_roundoff * M) * growth) + 2.0 * eta;
-        lo.rad = hi.rad = up(p.rad + e);
+        // The quadratic fields' patches (most of the subdivision's splits). (A pool's patches
+        // are of that shape already: told from the degrees alone.)
+        if (!is_quadratic(lo))
+            lo.reshape(2, p.deg);
+        if (!is_quadratic(hi))
+            hi.reshape(2, p.deg);
+        split22<true, true>(p.c.data(), axis, lo.c.data(), hi.c.data());
+        lo.rad = hi.rad = half_radius22(p);
         return;
-    } else {
-        kernel::split(DoubleArith{}, p, axis, nullptr, nullptr, lo, hi);
     }
+    // Per level: fl((a + b) / 2) errs by at most u |result| + eta/2; the inherited radius is
+    // carried unchanged.
+    kernel::split(DoubleArith{}, p, axis, nullptr, nullptr, lo, hi);
     const double n = p.deg[std::size_t(axis)];
     const double e = up(up(n * unit_roundoff * max_abs(p.c)) * growth) + n * eta;
     lo.rad = hi.rad = up(p.rad + e);

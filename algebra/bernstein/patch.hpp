@@ -23,6 +23,10 @@
 #include <algorithm>
 #include <cmath>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace algvor {
 
 enum class Sign { negative, zero, positive, unknown };
@@ -111,6 +115,151 @@ struct Corners {
     const double* c = p.c.data();
     return {{c[0], c[r - 1], c[r * std::size_t(p.deg[1])], c[p.c.size() - 1]}, p.rad};
 }
+namespace patch_detail {
+
+// (1 + 5u)^n - 1 <= 5.01 n u for n <= max_degree: the growth of M through n levels.
+inline constexpr double growth = 1.0 + 1e-12;
+
+// The largest |c_k| of a degree-(2, 2) patch's nine coefficients. SSE2: two at a time. M is a
+// maximum: exact, in any order. MAXPD returns its second operand where either is a NaN, so
+// the running maximum goes second and starts at 0: a NaN coefficient is skipped, as
+// std::max(M, x) skips it in the scalar code, and never replaces the maximum of the
+// coefficients before it.
+[[gnu::always_inline]] inline double max_abs9(const double* in) {
+#if defined(__SSE2__)
+    const __m128d abs_mask = _mm_castsi128_pd(_mm_set1_epi64x(0x7fffffffffffffff));
+    __m128d mv = _mm_setzero_pd();
+    for (std::size_t k = 0; k < 8; k += 2)
+        mv = _mm_max_pd(_mm_and_pd(_mm_loadu_pd(in + k), abs_mask), mv);
+    mv = _mm_max_pd(_mm_and_pd(_mm_load_sd(in + 8), abs_mask), mv); // (upper lane 0)
+    return std::max(_mm_cvtsd_f64(mv), _mm_cvtsd_f64(_mm_unpackhi_pd(mv, mv)));
+#else
+    double M = 0;
+    for (std::size_t k = 0; k < 9; ++k)
+        M = std::max(M, std::fabs(in[k]));
+    return M;
+#endif
+}
+
+// The radius of both halves of a degree-(2, 2) midpoint split: two levels, each
+// fl((a + b) / 2) erring by at most u |result| + eta/2 (the halving of a subnormal); the
+// inherited radius is carried unchanged (convex weights).
+[[gnu::always_inline]] inline double half_radius22(const Patch& p) {
+    const double e = up(up(2.0 * unit_roundoff * max_abs9(p.c.data())) * growth) + 2.0 * eta;
+    return up(p.rad + e);
+}
+
+// The kernel's unrolled midpoint split of a degree-(2, 2) grid, the same operations, without
+// its line walk: the coefficients of the lower half into l and of the upper half into h, each
+// only where asked for (lo, hi). Per line (c0, c1, c2): l1 = (c0 + c1) / 2, m = (c1 + c2) / 2,
+// l2 = (l1 + m) / 2; lo gets (c0, l1, l2), hi (l2, m, c2).
+template <bool lo, bool hi>
+[[gnu::always_inline]] inline void split22(const double* in, int axis, double* l, double* h) {
+#if defined(__SSE2__)
+    // The same operations, two at a time (each lane rounds as the scalar code does): the
+    // lines along x are rows of three, (c0, c1) and (c1, c2) halved in one step; the lines
+    // along y are columns, the first two of them side by side.
+    const __m128d half = _mm_set1_pd(0.5);
+    if (axis == 0) {
+        for (std::size_t b = 0; b < 9; b += 3) {
+            const __m128d c01 = _mm_loadu_pd(in + b), c12 = _mm_loadu_pd(in + b + 1);
+            const __m128d lm = _mm_mul_pd(_mm_add_pd(c01, c12), half); // (l1, m)
+            const __m128d l2 = _mm_mul_sd(_mm_add_sd(lm, _mm_unpackhi_pd(lm, lm)), half);
+            if constexpr (lo) {
+                _mm_storeu_pd(l + b, _mm_unpacklo_pd(c01, lm)); // (c0, l1)
+                _mm_store_sd(l + b + 2, l2);
+            }
+            if constexpr (hi) {
+                _mm_store_sd(h + b, l2);
+                _mm_storeu_pd(h + b + 1, _mm_unpackhi_pd(lm, c12)); // (m, c2)
+            }
+        }
+        return;
+    }
+    const __m128d c0 = _mm_loadu_pd(in), c1 = _mm_loadu_pd(in + 3), c2 = _mm_loadu_pd(in + 6);
+    const __m128d l1 = _mm_mul_pd(_mm_add_pd(c0, c1), half),
+                  m = _mm_mul_pd(_mm_add_pd(c1, c2), half),
+                  l2 = _mm_mul_pd(_mm_add_pd(l1, m), half);
+    const double d0 = in[2], d1 = in[5], d2 = in[8];
+    const double e1 = (d0 + d1) * 0.5, em = (d1 + d2) * 0.5, e2 = (e1 + em) * 0.5;
+    if constexpr (lo) {
+        _mm_storeu_pd(l, c0);
+        _mm_storeu_pd(l + 3, l1);
+        _mm_storeu_pd(l + 6, l2);
+        l[2] = d0;
+        l[5] = e1;
+        l[8] = e2;
+    }
+    if constexpr (hi) {
+        _mm_storeu_pd(h, l2);
+        _mm_storeu_pd(h + 3, m);
+        _mm_storeu_pd(h + 6, c2);
+        h[2] = e2;
+        h[5] = em;
+        h[8] = d2;
+    }
+#else
+    const std::size_t st = axis == 0 ? 1 : 3, step = axis == 0 ? 3 : 1;
+    for (std::size_t line = 0; line < 3; ++line) {
+        const std::size_t b = line * step;
+        const double c0 = in[b], c1 = in[b + st], c2 = in[b + 2 * st];
+        const double l1 = (c0 + c1) * 0.5, m = (c1 + c2) * 0.5, l2 = (l1 + m) * 0.5;
+        if constexpr (lo) {
+            l[b] = c0;
+            l[b + st] = l1;
+            l[b + 2 * st] = l2;
+        }
+        if constexpr (hi) {
+            h[b] = l2;
+            h[b + st] = m;
+            h[b + 2 * st] = c2;
+        }
+    }
+#endif
+}
+
+[[gnu::always_inline]] inline bool is_quadratic(const Grid<double>& q) {
+    return q.nvars == 2 && q.deg[0] == 2 && q.deg[1] == 2 && q.c.size() == 9;
+}
+
+} // namespace patch_detail
+
+/// For a 2-variable patch of degrees (2, 2) and axis 0 or 1: corners(lo) and corners(hi) of
+/// split(p, axis, lo, hi), the same values and radius, without the split (a box's children
+/// are filtered on their corners; only the fields they keep are split, by split_half).
+[[gnu::always_inline]] inline void split_corners(const Patch& p, int axis, Corners& lo,
+                                                 Corners& hi) {
+    const double* c = p.c.data();
+    // The last value of a line's de Casteljau triangle, as split22 computes it.
+    auto l2 = [](double c0, double c1, double c2) {
+        return ((c0 + c1) * 0.5 + (c1 + c2) * 0.5) * 0.5;
+    };
+    if (axis == 0) {
+        const double b = l2(c[0], c[1], c[2]), t = l2(c[6], c[7], c[8]);
+        lo = {{c[0], b, c[6], t}, 0};
+        hi = {{b, c[2], t, c[8]}, 0};
+    } else {
+        const double l = l2(c[0], c[3], c[6]), r = l2(c[2], c[5], c[8]);
+        lo = {{c[0], c[2], l, r}, 0};
+        hi = {{l, r, c[6], c[8]}, 0};
+    }
+    lo.rad = hi.rad = patch_detail::half_radius22(p);
+}
+
+/// The same p and axis: the lower (side 0) or upper (side 1) half of split(p, axis, lo, hi),
+/// its coefficients computed alike, its radius `rad` (split_corners' radius of that half).
+/// `out` (not p) keeps its storage when already of that shape.
+[[gnu::always_inline]] inline void split_half(const Patch& p, int axis, int side, double rad,
+                                              Patch& out) {
+    if (!patch_detail::is_quadratic(out))
+        out.reshape(2, p.deg);
+    if (side == 0)
+        patch_detail::split22<true, false>(p.c.data(), axis, out.c.data(), nullptr);
+    else
+        patch_detail::split22<false, true>(p.c.data(), axis, nullptr, out.c.data());
+    out.rad = rad;
+}
+
 /// sign_of_affine_difference(a, b) from corners(a) and corners(b) (2-variable patches).
 [[gnu::always_inline]] inline Sign sign_of_affine_difference(const Corners& a, const Corners& b) {
     const double d0 = a.v[0] - b.v[0], d1 = a.v[1] - b.v[1], d2 = a.v[2] - b.v[2],

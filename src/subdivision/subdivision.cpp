@@ -28,6 +28,12 @@ struct Item {
     int stalled = 0;
     /// The box's fields are of one linear family (its parent's were: these are some of them).
     bool family = false;
+    /// -1: the box's patches are in pool[first, first + count). Otherwise they are not split
+    /// yet: they are the lower (or, with `upper`, the upper) halves along this axis of the
+    /// parent's pool[from, from + count), their corners in cpool[first, first + count).
+    int split_axis = -1;
+    bool upper = false;
+    std::size_t from = 0;
 };
 
 // How far below the radius a difference must stay, on every control coefficient, to count as
@@ -203,6 +209,15 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
         split_patch[k] = polynomial[k] && !fs.fields[k]->fresh_patches();
         family[k] = fs.fields[k]->affine().family;
     }
+    // Per field of the box: whether its patches are split into halves of degrees (2, 2) in two
+    // variables (split_corners and split_half take them: points, power sites). Splitting keeps
+    // the degrees, so the root's patch tells.
+    std::vector<unsigned char> quadratic(fs.fields.size());
+    for (std::size_t k = 0; k < n; ++k) {
+        const Patch& p = pool[k];
+        quadratic[std::size_t(ids[k])] = split_patch[std::size_t(ids[k])] && p.nvars == 2 &&
+                                         p.deg[0] == 2 && p.deg[1] == 2 && p.c.size() == 9;
+    }
     std::vector<Item> stack;
     stack.push_back({domain, 0, 0, n, false});
     res.boxes = 1;
@@ -283,16 +298,18 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
     // Moves the patch of pool[k] down to the survivors' slot w < k. The slots past the
     // survivors are dead (the children go above `top`): a small patch is copied down (a
     // swap moved three), a large one swapped (its storage stays in the pool).
-    auto move_down = [&](std::size_t w, std::size_t k) {
+    auto move_patch = [&](std::size_t w, std::size_t k) {
         if (pool[k].c.size() <= 9)
             pool[w] = pool[k];
         else
             std::swap(pool[w], pool[k]);
+    };
+    auto move_down = [&](std::size_t w, std::size_t k) {
+        move_patch(w, k);
         ids[w] = ids[k];
     };
     // Drops the fields marked dead (dead[i] for pool[first + i]) from pool[first, first +
     // count), keeping the order of the others; returns how many are left.
-    using Marks = SmallVector<unsigned char, 8>; // per field of a box: dropped
     auto compact = [&](std::size_t first, std::size_t count, const unsigned char* dead) {
         std::size_t w = first;
         for (std::size_t i = 0; i < count; ++i) {
@@ -307,12 +324,26 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
     // Nearly coincident sites: a box about to be split where some pair's difference is hidden
     // by the radius (splitting cannot reveal it) has those pairs decided on the ladder, at any
     // size; the fields found dominated are dropped in place. Returns the new count.
-    auto separate = [&](const Item& it, std::size_t count) {
+    // `c`: the fields' corners (cpool, below), or nullptr; where given, hidden_by_radius's
+    // first test (a corner difference beyond the bound: not hidden) is made on them for
+    // 2-variable patches (the same values), without the patches' index arithmetic.
+    auto separate = [&](const Item& it, std::size_t count, const Corners* c) {
         std::array<unsigned char, 4> dead{}; // (count <= 4)
+        bool any = false;
         for (std::size_t i = 0; i < count; ++i)
             for (std::size_t j = i + 1; j < count; ++j) {
                 const std::size_t a = it.first + i, b = it.first + j;
-                if (dead[i] || dead[j] || !hidden_by_radius(pool[a], pool[b]))
+                if (dead[i] || dead[j])
+                    continue;
+                if (c && pool[a].nvars == 2 && pool[b].nvars == 2) {
+                    const double bound = hidden_factor * (c[i].rad + c[j].rad);
+                    if (!(std::fabs(c[i].v[0] - c[j].v[0]) <= bound &&
+                          std::fabs(c[i].v[1] - c[j].v[1]) <= bound &&
+                          std::fabs(c[i].v[2] - c[j].v[2]) <= bound &&
+                          std::fabs(c[i].v[3] - c[j].v[3]) <= bound))
+                        continue;
+                }
+                if (!hidden_by_radius(pool[a], pool[b]))
                     continue;
                 const Polynomial &fa = fs.fields[std::size_t(ids[a])]->exact(),
                                  &fb = fs.fields[std::size_t(ids[b])]->exact();
@@ -321,16 +352,24 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
                 const Sign s = ladder_sign(fa - fb, it.box, -1, opt.separation->options,
                                            *opt.separation->counts);
                 if (s == Sign::positive)
-                    dead[i] = true;
+                    dead[i] = any = true;
                 else if (s == Sign::negative)
-                    dead[j] = true;
+                    dead[j] = any = true;
             }
-        return compact(it.first, count, dead.data());
+        return any ? compact(it.first, count, dead.data()) : count;
     };
     std::vector<const Patch*> leaf_patches;
     std::vector<int> leaf_fields;
     std::vector<double> mins; // the filter's least bounds, per field of the box
-    std::vector<Corners> cv;  // the corners of a box's patches (one linear family)
+    // The corners of the patches, by pool slot, where a box's filters read only those (one
+    // linear family, default mode): for the children of such a box, computed from the parent's
+    // patches (split_corners) before the filters, which then drop fields without their patches
+    // being split (on random point n = 800, 29% of the children's fields, and the patch of
+    // each leaf of one field); the fields left are split (split_half) after them.
+    std::vector<Corners> cpool(n);
+    std::vector<std::size_t> src; // per field of such a box: the pool slot of its patch (or of
+                                  // the parent's patch it is a half of)
+    std::vector<unsigned char> marks; // per field of a box: dropped
     std::vector<unsigned char> is_ref; // by position in the box: a reference (all 0 between boxes)
     // A stopped box's leaf, made afresh where it stops (analyze_leaf makes its own) and moved
     // into res.leaves: one LeafMesh for all boxes, not one made and destroyed per box.
@@ -344,7 +383,75 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
 
         // Algorithm 2: the min/max filter, compacting the survivors in place.
         std::size_t count = it.count;
+        // The box filtered on its corners: cpool[it.first + i] holds the corners of field i,
+        // whose patch is pool[src[i]] (pending: the parent's patch that it is a half of), and
+        // the fields dropped are compacted out of cpool, src and ids only; materialize() puts
+        // the patches of the fields left in pool[it.first, it.first + count) before anything
+        // reads them there.
+        bool pending = it.split_axis >= 0;
+        bool corner_box = pending;
+        if (src.size() < count)
+            src.resize(count);
+        if (pending)
+            for (std::size_t k = 0; k < count; ++k)
+                src[k] = it.from + k;
+        auto use_corners = [&]() {
+            if (corner_box)
+                return;
+            corner_box = true;
+            for (std::size_t k = 0; k < count; ++k) {
+                cpool[it.first + k] = corners(pool[it.first + k]);
+                src[k] = it.first + k;
+            }
+        };
+        auto materialize = [&]() {
+            if (!corner_box)
+                return;
+            const std::size_t f = it.first;
+            if (pending) {
+                // (Local pointers: the stores into the patches would otherwise reload them.)
+                const int axis = it.split_axis, side = it.upper ? 1 : 0;
+                Patch* const P = pool.data();
+                const Corners* const C = cpool.data() + f;
+                std::size_t* const S = src.data();
+                const std::size_t n_left = count;
+                for (std::size_t k = 0; k < n_left; ++k) {
+                    split_half(P[S[k]], axis, side, C[k].rad, P[f + k]);
+                    S[k] = f + k;
+                }
+                pending = false;
+                return;
+            }
+            for (std::size_t k = 0; k < count; ++k)
+                if (src[k] != f + k) {
+                    move_patch(f + k, src[k]);
+                    src[k] = f + k;
+                }
+        };
+        // Drops the fields marked (dead[i] for field i), keeping the order of the others.
+        auto drop = [&](const unsigned char* dead) {
+            if (!corner_box) {
+                count = compact(it.first, count, dead);
+                return;
+            }
+            std::size_t w = 0;
+            for (std::size_t k = 0; k < count; ++k) {
+                if (dead[k])
+                    continue;
+                if (w != k) {
+                    cpool[it.first + w] = cpool[it.first + k];
+                    src[w] = src[k];
+                    ids[it.first + w] = ids[it.first + k];
+                }
+                ++w;
+            }
+            count = w;
+        };
         known_valid = false;
+        // Whether some pair of the fields left may cross (its sign unknown), where the
+        // pairwise test of four or fewer fields by their corners found it (for the
+        // statistics), or -1.
+        int crossed_known = -1;
         // Default mode, more than 16 fields of one linear family (points, power sites: the
         // boxes near the root): instead of the min/max bounds, each field is dropped where
         // one of a few references is below it on the whole box, the affine difference signed
@@ -382,11 +489,10 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
             std::array<double, points> least;
             least.fill(INFINITY);
             std::array<std::size_t, points> least_at{};
-            if (cv.size() < count)
-                cv.resize(count);
+            use_corners();
+            const Corners* cv = &cpool[it.first];
             for (std::size_t k = 0; k < count; ++k) {
-                const Corners c = corners(pool[it.first + k]);
-                cv[k] = c;
+                const Corners c = cv[k];
                 // c.v: the values at (lo, lo), (hi, lo), (lo, hi), (hi, hi).
                 const std::array<double, points> at = {
                     (c.v[0] + c.v[1]) + (c.v[2] + c.v[3]),
@@ -420,17 +526,12 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
                         return true;
                 return false;
             };
-            std::size_t w = it.first;
-            for (std::size_t k = 0; k < count; ++k) {
-                if (above_a_reference(k))
-                    continue;
-                if (w != it.first + k)
-                    move_down(w, it.first + k);
-                ++w;
-            }
-            count = w - it.first;
+            marks.resize(count);
+            for (std::size_t k = 0; k < count; ++k)
+                marks[k] = above_a_reference(k);
             for (std::size_t r = 0; r < nrefs; ++r)
                 is_ref[refs[r]] = 0;
+            drop(marks.data());
         } else if (count > 1 && !(family_box && !opt.paper)) {
             // Default mode, one linear family: no bounds. The pairwise corner tests below
             // (more than four fields, then four or fewer) drop every field that they drop: a
@@ -483,6 +584,7 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
                 return polynomial[std::size_t(id)] != 0;
             });
         if (curved_many && count > 64) {
+            materialize();
             std::size_t best = it.first;
             double U = INFINITY;
             for (std::size_t k = it.first; k < it.first + count; ++k) {
@@ -491,18 +593,17 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
                 if (hi < U)
                     U = hi, best = k;
             }
-            Marks dead;
-            dead.resize(count);
+            marks.resize(count);
             for (std::size_t i = 0; i < count; ++i)
-                dead[i] = it.first + i != best &&
-                          sign_of_difference(pool[it.first + i], pool[best]) == Sign::positive;
-            count = compact(it.first, count, dead.data());
+                marks[i] = it.first + i != best &&
+                           sign_of_difference(pool[it.first + i], pool[best]) == Sign::positive;
+            drop(marks.data());
         }
         const bool family_left = family_of_left(count);
         const bool linear_many = !opt.paper && count > 4 && count <= 64 && family_left;
         if ((curved_many && count > 4 && count <= 64) || linear_many) {
-            Marks dead;
-            dead.resize(count);
+            marks.assign(count, 0);
+            unsigned char* dead = marks.data();
             // Drops each field that another is below on the whole box (above(i, j): f_i > f_j),
             // except those that `undominated` shows above none.
             auto drop_dominated = [&](auto above, auto undominated) {
@@ -516,12 +617,11 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
             };
             if (linear_many) {
                 // Affine differences: each field's corners read once (sign_of_affine_difference).
-                if (cv.size() < count)
-                    cv.resize(count);
+                use_corners();
+                const Corners* cv = &cpool[it.first];
                 std::array<double, 4> least;
                 least.fill(INFINITY);
                 for (std::size_t i = 0; i < count; ++i) {
-                    cv[i] = corners(pool[it.first + i]);
                     for (std::size_t q = 0; q < 4; ++q)
                         least[q] = cv[i].v[q] < least[q] ? cv[i].v[q] : least[q];
                 }
@@ -539,6 +639,7 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
                     [&](std::size_t i, std::size_t j) { return above_on_box(cv[i], cv[j]); },
                     least_at_a_corner);
             } else {
+                materialize();
                 drop_dominated(
                     [&](std::size_t i, std::size_t j) {
                         return sign_of_difference(pool[it.first + i], pool[it.first + j]) ==
@@ -546,76 +647,108 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
                     },
                     [](std::size_t) { return false; });
             }
-            count = compact(it.first, count, dead.data());
+            drop(dead);
         }
         // Default mode: drop dominated fields when few remain.
         if (!opt.paper && count > 1 && count <= 4) {
             std::array<unsigned char, 4> dead{};
-            DifferencesOnBox dob(fs, it.box);
-            known.fill(not_yet);
-            known_first = it.first;
-            known_count = count;
             // Fields of one family (Field::affine, as pair_sign asks) with 2-variable
             // polynomial patches (points, power sites): the same tests in the same order, each
             // pair's sign_of_affine_difference (pair_sign) from the corners read once per field.
             const int fam = family[std::size_t(ids[it.first])];
             bool by_corners = fam >= 0;
-            std::array<Corners, 4> c4;
+            // (The fields of a box made of halves are quadratic polynomials.)
             for (std::size_t i = 0; i < count && by_corners; ++i) {
-                const Patch& p = pool[it.first + i];
                 const std::size_t id = std::size_t(ids[it.first + i]);
-                by_corners = family[id] == fam && p.nvars == 2 && polynomial[id];
-                c4[i] = corners(p);
+                const Patch& p = pool[corner_box ? src[i] : it.first + i];
+                by_corners = family[id] == fam &&
+                             (it.split_axis >= 0 || (p.nvars == 2 && polynomial[id]));
             }
+            if (by_corners)
+                use_corners();
+            else
+                materialize();
+            const Corners* c4 = &cpool[it.first];
             if (by_corners) {
                 const bool ladder_here =
                     opt.ladder && std::max(it.box.width(0), it.box.width(1)) <= opt.eps;
-                // Every pair's sign at once (the loop below reads some of them; the
-                // statistics read the survivors' pairs, which they would compute alike).
+                if (ladder_here)
+                    materialize();
+                // Every pair's sign at once, as bit masks by position: above[i] has bit j where
+                // f_i - f_j is positive, open[i] where its sign is unknown (the loop below reads
+                // some of them; the statistics read the survivors' pairs, which they would
+                // compute alike).
+                std::array<unsigned, 4> above{}, open{};
                 for (std::size_t i = 0; i < count; ++i)
                     for (std::size_t j = i + 1; j < count; ++j) {
                         const Sign d = sign_of_affine_difference(c4[i], c4[j]);
-                        known[i * count + j] = static_cast<unsigned char>(d);
-                        known[j * count + i] = static_cast<unsigned char>(
-                            d == Sign::positive   ? Sign::negative
-                            : d == Sign::negative ? Sign::positive
-                                                  : d);
+                        if (d == Sign::positive)
+                            above[i] |= 1u << j;
+                        else if (d == Sign::negative)
+                            above[j] |= 1u << i;
+                        else if (d == Sign::unknown)
+                            open[i] |= 1u << j, open[j] |= 1u << i;
                     }
-                for (std::size_t i = 0; i < count; ++i)
-                    for (std::size_t j = 0; j < count && !dead[i]; ++j) {
-                        if (i == j || dead[j])
+                // Field i is dropped where it is above a field not dropped before it (those
+                // after it are not dropped yet); with the ladder, the pairs in that order, an
+                // open one asked of the ladder until one drops it.
+                unsigned dropped = 0;
+                for (std::size_t i = 0; i < count; ++i) {
+                    if (!ladder_here) {
+                        if (above[i] & ~dropped)
+                            dropped |= 1u << i;
+                        continue;
+                    }
+                    for (std::size_t j = 0; j < count; ++j) {
+                        const unsigned bit = 1u << j;
+                        if (i == j || (dropped & bit))
                             continue;
-                        const Sign sg = static_cast<Sign>(known[i * count + j]);
-                        if (sg == Sign::positive ||
-                            (sg == Sign::unknown && ladder_here &&
-                             ladder_dominated(it.box, it.first + i, it.first + j)))
-                            dead[i] = true;
+                        if ((above[i] & bit) ||
+                            ((open[i] & bit) &&
+                             ladder_dominated(it.box, it.first + i, it.first + j))) {
+                            dropped |= 1u << i;
+                            break;
+                        }
                     }
+                }
+                crossed_known = 0;
+                for (std::size_t i = 0; i < count; ++i)
+                    if (!(dropped & (1u << i)) && (open[i] & ~dropped))
+                        crossed_known = 1;
+                if (dropped) {
+                    for (std::size_t i = 0; i < count; ++i)
+                        dead[i] = (dropped >> i) & 1u;
+                    drop(dead.data());
+                }
             } else {
+                DifferencesOnBox dob(fs, it.box);
+                known.fill(not_yet);
+                known_first = it.first;
+                known_count = count;
                 for (std::size_t i = 0; i < count; ++i)
                     for (std::size_t j = 0; j < count && !dead[i]; ++j)
                         if (i != j && !dead[j] &&
                             dominated(it.box, it.first + i, it.first + j, dob))
                             dead[i] = true;
+                // The signs known, moved to the survivors' positions (the statistics below
+                // read them).
+                std::array<std::size_t, 4> kept{};
+                std::size_t left = 0;
+                for (std::size_t i = 0; i < count; ++i)
+                    if (!dead[i])
+                        kept[left++] = i;
+                if (left < count) {
+                    std::array<unsigned char, 16> moved;
+                    moved.fill(not_yet);
+                    for (std::size_t i = 0; i < left; ++i)
+                        for (std::size_t j = 0; j < left; ++j)
+                            moved[i * left + j] = known[kept[i] * count + kept[j]];
+                    known = moved;
+                    known_count = left;
+                    drop(dead.data());
+                }
+                known_valid = true;
             }
-            // The signs known, moved to the survivors' positions (the statistics below read
-            // them).
-            std::array<std::size_t, 4> kept{};
-            std::size_t left = 0;
-            for (std::size_t i = 0; i < count; ++i)
-                if (!dead[i])
-                    kept[left++] = i;
-            if (left < count) {
-                std::array<unsigned char, 16> moved;
-                moved.fill(not_yet);
-                for (std::size_t i = 0; i < left; ++i)
-                    for (std::size_t j = 0; j < left; ++j)
-                        moved[i * left + j] = known[kept[i] * count + kept[j]];
-                known = moved;
-                known_count = left;
-                count = compact(it.first, count, dead.data());
-            }
-            known_valid = true;
         }
 
         const double size = std::max(it.box.width(0), it.box.width(1));
@@ -659,6 +792,9 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
             opt.force_exact->count({it.box.lo[0], it.box.hi[0], it.box.lo[1], it.box.hi[1]}) > 0;
         if (exact_forced)
             stop = true;
+        // The patches of the fields left, read from here on (a leaf of one field reads none).
+        if (!(stop && count == 1))
+            materialize();
         const bool paper_leaf_here = opt.paper && !it.below_paper_leaf && stop;
         bool is_leaf = false;
         // A two-field box at eps whose fallback star would pinch its cells (faces.hpp) goes
@@ -732,11 +868,12 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
         // (In paper mode only below the paper's leaves, which its statistics count as they are.)
         if (!is_leaf && opt.separation && count > 1 && count <= 4 && !it.separated &&
             (!opt.paper || it.below_paper_leaf)) {
-            const std::size_t left = separate(it, count);
+            const std::size_t left = separate(it, count, corner_box ? &cpool[it.first] : nullptr);
             if (left < count) { // the same box again, with fewer fields
                 Item again = it;
                 again.count = left;
                 again.separated = true;
+                again.split_axis = -1; // (its patches are in place)
                 stack.push_back(again);
                 continue;
             }
@@ -749,9 +886,9 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
                 ++res.graph_boxes;
             // Bisector boxes: some difference of two active fields may vanish in the box (the
             // boxes that the paper's Algorithm 3 meshes; its Table 1 may count these).
-            bool crossed = false;
+            bool crossed = crossed_known == 1;
             const bool memo = known_valid && known_count == count;
-            for (std::size_t i = 0; i < count && !crossed; ++i)
+            for (std::size_t i = 0; i < count && !crossed && crossed_known < 0; ++i)
                 for (std::size_t j = i + 1; j < count && !crossed; ++j) {
                     const unsigned char k = memo ? known[i * count + j] : not_yet;
                     crossed = (k == not_yet ? pair_sign(it.first + i, it.first + j)
@@ -790,8 +927,23 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
         if (pool.size() < top + 2 * count) {
             pool.resize(top + 2 * count);
             ids.resize(top + 2 * count);
+            cpool.resize(top + 2 * count);
         }
-        for (std::size_t k = 0; k < count; ++k) {
+        // Children filtered on their corners (default mode, one linear family): only their
+        // corners now, the halves of the fields that they keep when they are taken. (The
+        // fields of a box made so are quadratic: some of its parent's.)
+        bool halves = !opt.paper && family_final;
+        for (std::size_t k = 0; k < count && halves && it.split_axis < 0; ++k)
+            halves = quadratic[std::size_t(ids[it.first + k])] != 0;
+        lo.split_axis = hi.split_axis = halves ? axis : -1;
+        lo.from = hi.from = it.first;
+        lo.upper = false;
+        hi.upper = true;
+        for (std::size_t k = 0; k < count && halves; ++k) {
+            split_corners(pool[it.first + k], axis, cpool[lo.first + k], cpool[hi.first + k]);
+            ids[lo.first + k] = ids[hi.first + k] = ids[it.first + k];
+        }
+        for (std::size_t k = 0; k < count && !halves; ++k) {
             const Field& f = *fs.fields[std::size_t(ids[it.first + k])];
             if (split_patch[std::size_t(ids[it.first + k])]) {
                 split(pool[it.first + k], axis, pool[lo.first + k], pool[hi.first + k]);
