@@ -1061,6 +1061,133 @@ int bisector_two_arcs(const LeafMesh& leaf, const FieldSet& fs, const std::array
     return -1;
 }
 
+// The two polygons and the arc of a leaf without a vertex whose sides hold exactly two
+// transitions, matched by the slack (as in mesh_leaf) with the leaf's two zeros, which its one
+// arc joins: as mesh_leaf makes them through the nodes and trace, here without them. Node 0
+// (the start of the first segment) is no transition, so the walk from it gives polygon A:
+// the nodes up to the first transition t0, the arc from t0 to the second t1, the nodes from
+// t1 on; then polygon B from t0: the nodes up to t1 and the arc back. The labels are checked
+// as trace checks them. The arc is refined as mesh_leaf refines it (same direction). False,
+// with `out` emptied, on anything else (the general path decides: it may also fail the leaf).
+bool one_arc(const LeafMesh& leaf, int li, const SegmentMap& sm, const FieldSet& fs, double tol,
+             LeafOutput& out) {
+    const LeafArc& la = leaf.arcs[0];
+    if (la.z1 < 0)
+        return false;
+    out.polygons.add();
+    out.polygons.add();
+    LabelledPolygon& A = out.polygons[0];
+    LabelledPolygon& B = out.polygons[1];
+    A.pts.clear();
+    B.pts.clear();
+    const Box& box = leaf.box;
+    const double slack = 1e-9 * std::max(box.width(0), box.width(1));
+    const std::size_t n_fields = leaf.fields.size(), n_zeros = leaf.zeros.size();
+    const int* const lf = leaf.fields.data();
+    const LeafZero* const lzs = leaf.zeros.data();
+    const LeafPair* const lps = leaf.pairs.data();
+    // The zero a transition matches by the slack (the last, as mesh_leaf's loop), or -1.
+    auto zero_of = [&](int side, const std::array<int, 2>& pair, double u) -> int {
+        int a = -1, b = -1;
+        for (std::size_t i = 0; i < n_fields; ++i) {
+            if (lf[i] == pair[0])
+                a = int(i);
+            if (lf[i] == pair[1])
+                b = int(i);
+        }
+        if (a < 0 || b < 0)
+            return -1;
+        if (a > b)
+            std::swap(a, b);
+        int best = -1;
+        for (std::size_t z = 0; z < n_zeros; ++z) {
+            const LeafZero& lz = lzs[z];
+            const LeafPair& lp = lps[std::size_t(lz.pair)];
+            if (lp.a != a || lp.b != b || lz.side != side)
+                continue;
+            if (u >= lz.u_lo - slack && u <= lz.u_hi + slack)
+                best = int(z);
+        }
+        return best;
+    };
+    const SideLists::Leaf sides = sm.sides[std::size_t(li)];
+    int phase = 0; // 0: before t0 (into A), 1: from t0 to t1 (B), 2: after t1 (A)
+    int want = 0;  // the label the next piece must have
+    bool first = true;
+    Point2 tp[2];
+    int tz[2] = {-1, -1};
+    for (int side = 0; side < 4; ++side) {
+        const bool forward = side == bottom || side == right;
+        for (int si : sides[std::size_t(side)]) {
+            const SegmentStore::View s = sm.segments.view(std::size_t(si));
+            auto point = [&](double u) -> Point2 {
+                return s.fixed_axis == 0 ? Point2{s.c, u} : Point2{u, s.c};
+            };
+            const std::size_t n = s.ncuts;
+            const int l0 = s.labels[forward ? 0 : n];
+            if (first) {
+                A.site = want = l0;
+                first = false;
+            } else if (l0 != want) {
+                out.clear();
+                return false;
+            }
+            (phase == 1 ? B : A).pts.push_back(point(forward ? s.lo : s.hi));
+            for (std::size_t k = 0; k < n; ++k) {
+                const std::size_t i = forward ? k : n - 1 - k;
+                const int l = forward ? s.labels[i + 1] : s.labels[i];
+                const Point2 p = point(s.cuts[i]);
+                const int z = phase < 2 ? zero_of(side, s.pairs[i], s.cuts[i]) : -1;
+                if (z < 0 || (phase == 1 && z == tz[0])) {
+                    out.clear();
+                    return false;
+                }
+                tz[phase] = z;
+                tp[phase] = p;
+                if (phase == 0) {
+                    A.pts.push_back(p);
+                    B.pts.push_back(p);
+                    B.site = want = l;
+                    phase = 1;
+                    continue;
+                }
+                // t1: the arc, from the node of its zero z0 to that of z1.
+                const int from = la.z0 == tz[0] ? 0 : la.z0 == tz[1] ? 1 : -1;
+                if (from < 0 || la.z1 != tz[1 - from] || l != A.site) {
+                    out.clear();
+                    return false;
+                }
+                const LeafPair& lp = leaf.pairs[std::size_t(la.pair)];
+                const int sa = leaf.fields[std::size_t(lp.a)], sb = leaf.fields[std::size_t(lp.b)];
+                BisectorDerivatives derivatives(fs, sa, sb, lp, box);
+                ArcPolyline& o = out.arcs.add();
+                o.sites = {std::min(sa, sb), std::max(sa, sb)};
+                o.pts.clear();
+                o.pts.push_back(tp[from]);
+                refine(fs, sa, sb, lp, derivatives, box, tol, tp[from], tp[1 - from], 0, o.pts);
+                o.pts.back() = tp[1 - from];
+                B.pts.push_back(p);
+                const std::size_t m = o.pts.size();
+                // A runs along the arc from t0 to t1, B back from t1 to t0.
+                LabelledPolygon& fwd = from == 0 ? A : B;
+                LabelledPolygon& bwd = from == 0 ? B : A;
+                for (std::size_t j = 1; j + 1 < m; ++j)
+                    fwd.pts.push_back(o.pts[j]);
+                for (std::size_t j = m - 2; j >= 1 && j + 1 < m; --j)
+                    bwd.pts.push_back(o.pts[j]);
+                A.pts.push_back(p);
+                want = A.site;
+                phase = 2;
+            }
+        }
+    }
+    if (phase != 2) {
+        out.clear();
+        return false;
+    }
+    return true;
+}
+
 } // namespace
 
 bool two_field_star_pinches(const Box& box, const Field& a, const Field& b, const Patch& pa,
@@ -1122,6 +1249,11 @@ bool mesh_leaf(const LeafMesh& leaf, int li, const SegmentMap& sm, const FieldSe
     // would fail the matching below, and no arc can end there. It is its boundary, one
     // polygon when the pieces agree, made without the nodes, the matching and the walk.
     if (!leaf.fallback && !leaf.has_vertex && leaf.zeros.empty() && one_polygon(li, sm, out))
+        return true;
+    // A leaf with one arc across it between two transitions (a bisector crossing a leaf of two
+    // fields: most of the others) likewise: its two polygons and the arc made in one pass.
+    if (!leaf.fallback && !leaf.has_vertex && leaf.zeros.size() == 2 && leaf.arcs.size() == 1 &&
+        !sm.segments.any_tied() && one_arc(leaf, li, sm, fs, tol, out))
         return true;
     // Scratch kept from leaf to leaf, storage and all (thread_local: no state between calls
     // but the capacity). With the reused LeafOutput (SlotVector, faces.hpp) mesh_leaf went
