@@ -95,6 +95,51 @@ bool one_polygon(int li, const SegmentMap& sm, LeafOutput& out) {
     return true;
 }
 
+// A leaf's fields, zeros and pairs, read once per leaf: the matching's loops below call out
+// of line, and reading the sizes through the leaf again in every step cost 0.5M instructions
+// on random point n = 800.
+struct LeafZeros {
+    const int* fields;
+    std::size_t n_fields;
+    const LeafZero* zeros;
+    std::size_t n_zeros;
+    const LeafPair* pairs;
+    explicit LeafZeros(const LeafMesh& leaf)
+        : fields(leaf.fields.data()), n_fields(leaf.fields.size()), zeros(leaf.zeros.data()),
+          n_zeros(leaf.zeros.size()), pairs(leaf.pairs.data()) {}
+
+    // The zero of the pair of sites `pair` on `side` that a transition at u there matches
+    // within the slack (the last such in the leaf's order of zeros), or -1; a < b get the
+    // pair's indices into the leaf's fields, both -1 when one of the sites is not the leaf's.
+    // (One rule for mesh_leaf's matching and one_arc's, which must agree.)
+    [[gnu::always_inline]] int by_slack(int side, const std::array<int, 2>& pair, double u,
+                                        double slack, int& a, int& b) const {
+        a = -1, b = -1;
+        for (std::size_t i = 0; i < n_fields; ++i) {
+            if (fields[i] == pair[0])
+                a = int(i);
+            if (fields[i] == pair[1])
+                b = int(i);
+        }
+        if (a < 0 || b < 0) {
+            a = b = -1;
+            return -1;
+        }
+        if (a > b)
+            std::swap(a, b);
+        int best = -1;
+        for (std::size_t z = 0; z < n_zeros; ++z) {
+            const LeafZero& lz = zeros[z];
+            const LeafPair& lp = pairs[std::size_t(lz.pair)];
+            if (lp.a != a || lp.b != b || lz.side != side)
+                continue;
+            if (u >= lz.u_lo - slack && u <= lz.u_hi + slack)
+                best = int(z);
+        }
+        return best;
+    }
+};
+
 // The leaf's zero of fields a < b (indices into leaf.fields) that transition n (on leaf li's
 // side) crosses, by the pair's single crossing (LeafPair::single_crossing; the argument is at
 // the matching in mesh_leaf), or -1: the pair not of a single crossing on that side's line,
@@ -1082,33 +1127,11 @@ bool one_arc(const LeafMesh& leaf, int li, const SegmentMap& sm, const FieldSet&
     B.pts.clear();
     const Box& box = leaf.box;
     const double slack = 1e-9 * std::max(box.width(0), box.width(1));
-    const std::size_t n_fields = leaf.fields.size(), n_zeros = leaf.zeros.size();
-    const int* const lf = leaf.fields.data();
-    const LeafZero* const lzs = leaf.zeros.data();
-    const LeafPair* const lps = leaf.pairs.data();
     // The zero a transition matches by the slack (the last, as mesh_leaf's loop), or -1.
+    const LeafZeros zt(leaf);
     auto zero_of = [&](int side, const std::array<int, 2>& pair, double u) -> int {
-        int a = -1, b = -1;
-        for (std::size_t i = 0; i < n_fields; ++i) {
-            if (lf[i] == pair[0])
-                a = int(i);
-            if (lf[i] == pair[1])
-                b = int(i);
-        }
-        if (a < 0 || b < 0)
-            return -1;
-        if (a > b)
-            std::swap(a, b);
-        int best = -1;
-        for (std::size_t z = 0; z < n_zeros; ++z) {
-            const LeafZero& lz = lzs[z];
-            const LeafPair& lp = lps[std::size_t(lz.pair)];
-            if (lp.a != a || lp.b != b || lz.side != side)
-                continue;
-            if (u >= lz.u_lo - slack && u <= lz.u_hi + slack)
-                best = int(z);
-        }
-        return best;
+        int a, b;
+        return zt.by_slack(side, pair, u, slack, a, b);
     };
     const SideLists::Leaf sides = sm.sides[std::size_t(li)];
     int phase = 0; // 0: before t0 (into A), 1: from t0 to t1 (B), 2: after t1 (A)
@@ -1626,39 +1649,18 @@ bool mesh_leaf(const LeafMesh& leaf, int li, const SegmentMap& sm, const FieldSe
     if (zero_node.size() < leaf.zeros.size())
         zero_node.resize(leaf.zeros.size());
     std::fill_n(zero_node.data(), leaf.zeros.size(), -1);
-    // (Read once: with the call below in the loop, the sizes were read again in every step,
-    // 0.5M instructions on random point n = 800.)
     const Node* const nd = nodes.data();
-    const std::size_t n_nodes = nodes.size(), n_fields = leaf.fields.size(),
-                      n_zeros = leaf.zeros.size();
-    const int* const lf = leaf.fields.data();
-    const LeafZero* const lzs = leaf.zeros.data();
-    const LeafPair* const lps = leaf.pairs.data();
+    const std::size_t n_nodes = nodes.size();
+    const LeafZeros zt(leaf);
     const double slack = 1e-9 * std::max(box.width(0), box.width(1));
     for (std::size_t k = 0; k < n_nodes; ++k) {
         const Node& n = nd[k];
         if (!n.transition)
             continue;
-        int a = -1, b = -1;
-        for (std::size_t i = 0; i < n_fields; ++i) {
-            if (lf[i] == n.pair[0])
-                a = int(i);
-            if (lf[i] == n.pair[1])
-                b = int(i);
-        }
-        if (a < 0 || b < 0)
+        int a, b;
+        int best = zt.by_slack(n.side, n.pair, n.u, slack, a, b);
+        if (a < 0)
             return false;
-        if (a > b)
-            std::swap(a, b);
-        int best = -1;
-        for (std::size_t z = 0; z < n_zeros; ++z) {
-            const LeafZero& lz = lzs[z];
-            const LeafPair& lp = lps[std::size_t(lz.pair)];
-            if (lp.a != a || lp.b != b || lz.side != n.side)
-                continue;
-            if (n.u >= lz.u_lo - slack && n.u <= lz.u_hi + slack)
-                best = int(z);
-        }
         // Where the slack finds the zero and the pair has only one there, that is the same
         // one: the rule above is asked only where the slack fails.
         if (best < 0) [[unlikely]]
