@@ -24,7 +24,7 @@ Rational eval(const Line& h, const QPoint& p) {
 }
 // l_i - l_j: <= 0 where site i is at most as far as site j.
 Line bisector(const LinearForms& lf, int i, int j) {
-    const auto &u = lf.l[std::size_t(i)], &v = lf.l[std::size_t(j)];
+    const auto &u = lf.l(i), &v = lf.l(j);
     return {u[1] - v[1], u[2] - v[2], u[0] - v[0]};
 }
 
@@ -94,11 +94,14 @@ struct ExactBox {
 LinearForms linear_forms(const FieldSet& fs) {
     LinearForms lf;
     const std::size_t n = fs.fields.size();
+    lf.fields_ = &fs;
     lf.family.assign(n, -1);
-    lf.l.resize(n);
+    lf.l_.resize(n);
+    lf.known_.assign(n, 0);
     // make_fields numbered the families of its fields already, by the same key in the same
-    // order (Field::affine): taken from there when every explicit field has one, with the
-    // affine parts read from the terms (random point n = 10^4: 135M -> 13M instructions).
+    // order (Field::affine): taken from there when every explicit field has one, the affine
+    // parts read from the terms when asked for (random point n = 10^4: 135M -> 13M
+    // instructions, and 13M -> 0 for the parts).
     const bool numbered = std::all_of(fs.fields.begin(), fs.fields.end(), [](const auto& f) {
         return f->exact().nvars() != 2 || f->affine().family >= 0;
     });
@@ -107,20 +110,30 @@ LinearForms linear_forms(const FieldSet& fs) {
         const Polynomial& f = fs.fields[s]->exact();
         if (f.nvars() != 2) { // an implicit field's g(x, y, z): a family of its own
             lf.family[s] = -1 - int(s);
-            lf.l[s] = {Rational(0), Rational(0), Rational(0)};
+            lf.l_[s] = {Rational(0), Rational(0), Rational(0)};
+            lf.known_[s] = 1;
             continue;
         }
         if (numbered) {
             lf.family[s] = fs.fields[s]->affine().family;
-            lf.l[s] = exact_affine_coefficients(f);
             continue;
         }
         const Grid<Rational> q = f.dense({1, 1, 0});
         const auto it = ids.emplace(linear_family_key(q), int(ids.size())).first;
         lf.family[s] = it->second;
-        lf.l[s] = {q.at(0, 0), q.at(1, 0), q.at(0, 1)};
+        lf.l_[s] = {q.at(0, 0), q.at(1, 0), q.at(0, 1)};
+        lf.known_[s] = 1;
     }
     return lf;
+}
+
+const std::array<Rational, 3>& LinearForms::l(int s) const {
+    const std::size_t i = std::size_t(s);
+    if (!known_[i]) {
+        l_[i] = exact_affine_coefficients(fields_->fields[i]->exact());
+        known_[i] = 1;
+    }
+    return l_[i];
 }
 
 bool one_family(const LinearForms& lf, const int* sites, std::size_t count) {

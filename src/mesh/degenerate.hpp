@@ -41,8 +41,17 @@ namespace algvor {
 
 struct LinearForms {
     std::vector<int> family; ///< per site: family id (>= 0)
-    std::vector<std::array<Rational, 3>>
-        l; ///< per site: (c, a, b) of the affine part c + a x + b y
+    /// Site s's (c, a, b), the affine part c + a x + b y of its exact polynomial: read from
+    /// its terms at the first call (only exact leaves and boxes of four or more fields of one
+    /// family ask; the rationals of all sites cost 2.5M instructions, 1.6% of random point
+    /// n = 800, where a few dozen are read).
+    const std::array<Rational, 3>& l(int s) const;
+
+  private:
+    friend LinearForms linear_forms(const FieldSet& fields);
+    const FieldSet* fields_ = nullptr;
+    mutable std::vector<std::array<Rational, 3>> l_;
+    mutable std::vector<unsigned char> known_; ///< per site: l_ holds its affine part
 };
 
 LinearForms linear_forms(const FieldSet& fields);

@@ -103,7 +103,7 @@ double vertex_spread(const LinearForms& lf, const int* f, std::size_t count) {
     std::array<std::array<double, 3>, 6> l; // (c, a, b) of each affine part
     for (std::size_t i = 0; i < count; ++i)
         for (std::size_t k = 0; k < 3; ++k)
-            l[i][k] = lf.l[std::size_t(f[i])][k].to_double_down();
+            l[i][k] = lf.l(f[i])[k].to_double_down();
     std::array<std::array<double, 2>, 20> p;
     std::size_t n = 0;
     for (std::size_t i = 0; i < count; ++i)
