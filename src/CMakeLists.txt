@@ -44,6 +44,11 @@ algvor_library(NAME algvor_core EXPORT_NAME core
 # algebra/numeric/interval_ops.hpp instead of a call per operation.
 set_source_files_properties(mesh/segments.cpp mesh/leaf.cpp PROPERTIES
     COMPILE_OPTIONS "-frounding-math;-ffp-contract=off")
+# The subdivision splits degree-(2, 2) patches by patch.hpp's inline kernels (split_corners,
+# split_half), which must round as split() in algebra/ does: no contraction into fused
+# multiply-adds where the target has them (-march builds), or their corners would differ.
+set_source_files_properties(subdivision/subdivision.cpp PROPERTIES
+    COMPILE_OPTIONS "-ffp-contract=off")
 # The GeoJSON writer states the version in its "algvor" member (FORMATS.md).
 target_compile_definitions(algvor_core PRIVATE ALGVOR_VERSION="${PROJECT_VERSION}")
 

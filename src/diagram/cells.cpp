@@ -174,7 +174,7 @@ std::vector<MeshedLeaves::SideEdges::Slot> MeshedLeaves::SideEdges::take() {
             left.push_back(s);
     slots_ = std::vector<Slot>();
     count_ = 0;
-    mask_ = std::size_t(-1); // (grows at the next add)
+    mask_ = std::size_t(-1); // (empty: the next reserve() grows it before any add)
     std::sort(left.begin(), left.end(), [](const Slot& x, const Slot& y) {
         return std::tie(x.site, x.lo[0], x.lo[1], x.hi[0], x.hi[1]) <
                std::tie(y.site, y.lo[0], y.lo[1], y.hi[0], y.hi[1]);

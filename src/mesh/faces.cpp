@@ -715,8 +715,9 @@ bool trace(const std::vector<Node>& nodes, const std::vector<int>& lab,
            LeafOutput& out) {
     const std::size_t N = nodes.size();
     // Without arcs (every transition has one) the boundary is one polygon when its labels
-    // agree, and the walk below would fail otherwise: a leaf of one field, a third of the
-    // leaves of random point scenes, is made without the walk's bookkeeping.
+    // agree, and the walk below would fail otherwise: made without the walk's bookkeeping.
+    // (Leaves of one field come here only as fallback leaves, or with their zeros hidden:
+    // mesh_leaf makes the others by one_polygon before the nodes.)
     if (arcs.empty()) {
         if (N == 0)
             return true;

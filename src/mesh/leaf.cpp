@@ -282,8 +282,8 @@ struct LinearPair {
 [[gnu::always_inline]] inline void linear_pair(const AffinePart& A, const AffinePart& B,
                                                const Box& box, LinearPair& r) {
     // One rounding-mode switch for the difference, its slope and its zeros on the sides (each
-    // switch costs more than the arithmetic); the intervals of affine_difference and
-    // neg_quotient (div_signed: iops::div's).
+    // switch costs more than the arithmetic); the differences' intervals as iops::sub makes
+    // them, the zeros' quotients as iops::div (div_signed).
     UpwardRounding guard;
     AffineDifference& ad = r.d;
     ad = {iops::sub(A.a, B.a), iops::sub(A.b, B.b), iops::sub(A.c, B.c)};

@@ -158,5 +158,5 @@ TEST_CASE("linear families: one numbering for make_fields and linear_forms, by e
     CHECK(b.family == want);
     for (std::size_t k = 0; k < want.size(); ++k)
         for (int t = 0; t < 3; ++t)
-            CHECK(a.l[k][std::size_t(t)] == b.l[k][std::size_t(t)]);
+            CHECK(a.l(int(k))[std::size_t(t)] == b.l(int(k))[std::size_t(t)]);
 }
