@@ -105,19 +105,30 @@ std::uint64_t slot_hash(int site, const std::uint64_t lo[2], const std::uint64_t
 }
 } // namespace
 
-inline std::size_t MeshedLeaves::SideEdges::home(int site, const std::uint64_t lo[2],
-                                          const std::uint64_t hi[2]) const {
-    return std::size_t(slot_hash(site, lo, hi) >> shift_);
+namespace {
+std::size_t slot_home(unsigned shift, int site, const std::uint64_t lo[2],
+                      const std::uint64_t hi[2]) {
+    return std::size_t(slot_hash(site, lo, hi) >> shift);
+}
+} // namespace
+
+inline MeshedLeaves::SideEdges::Adder::Adder(SideEdges& t, std::size_t more) : t_(t) {
+    t.reserve(more);
+    slots_ = t.slots_.data();
+    mask_ = t.mask_;
+    count_ = t.count_;
+    shift_ = t.shift_;
 }
 
-// (Inline in MeshedLeaves::add, its one caller: the call cost 10 instructions of 75. Room is
-// made by reserve, once per polygon: checked here it cost 9 more.)
-[[gnu::always_inline]] inline void MeshedLeaves::SideEdges::add(int site,
-                                                                const std::uint64_t lo[2],
-                                                                const std::uint64_t hi[2], int dir) {
-    std::size_t i = home(site, lo, hi);
+// (Inline in MeshedLeaves::add, its one caller: the call cost 10 instructions of 75.)
+[[gnu::always_inline]] inline void
+MeshedLeaves::SideEdges::Adder::add(int site, const std::uint64_t lo[2], const std::uint64_t hi[2],
+                                    int dir) {
+    Slot* const slots = slots_;
+    const std::size_t mask = mask_;
+    std::size_t i = slot_home(shift_, site, lo, hi);
     while (true) {
-        Slot& s = slots_[i];
+        Slot& s = slots[i];
         if (s.site < 0) {
             s = {{lo[0], lo[1]}, {hi[0], hi[1]}, site, dir};
             ++count_;
@@ -126,23 +137,23 @@ inline std::size_t MeshedLeaves::SideEdges::home(int site, const std::uint64_t l
         if (s.site == site && s.lo[0] == lo[0] && s.lo[1] == lo[1] && s.hi[0] == hi[0] &&
             s.hi[1] == hi[1])
             break;
-        i = (i + 1) & mask_;
+        i = (i + 1) & mask;
     }
-    if ((slots_[i].net += dir) != 0)
+    if ((slots[i].net += dir) != 0)
         return;
     // Removal by backward shift: each entry after the hole that may fill it moves up.
     --count_;
     std::size_t hole = i;
-    for (std::size_t j = (i + 1) & mask_; slots_[j].site >= 0; j = (j + 1) & mask_) {
-        const std::size_t h = home(slots_[j].site, slots_[j].lo, slots_[j].hi);
+    for (std::size_t j = (i + 1) & mask; slots[j].site >= 0; j = (j + 1) & mask) {
+        const std::size_t h = slot_home(shift_, slots[j].site, slots[j].lo, slots[j].hi);
         // j may move to the hole when its home is not in (hole, j] cyclically.
         const bool stays = hole <= j ? (hole < h && h <= j) : (hole < h || h <= j);
         if (!stays) {
-            slots_[hole] = slots_[j];
+            slots[hole] = slots[j];
             hole = j;
         }
     }
-    slots_[hole].site = -1;
+    slots[hole].site = -1;
 }
 
 void MeshedLeaves::SideEdges::reserve(std::size_t more) {
@@ -159,7 +170,7 @@ void MeshedLeaves::SideEdges::reserve(std::size_t more) {
     count_ = 0;
     for (const Slot& s : old)
         if (s.site >= 0) {
-            std::size_t i = home(s.site, s.lo, s.hi);
+            std::size_t i = slot_home(shift_, s.site, s.lo, s.hi);
             while (slots_[i].site >= 0)
                 i = (i + 1) & mask_;
             slots_[i] = s;
@@ -191,63 +202,72 @@ void MeshedLeaves::add(std::size_t leaf, const Box& box, LeafOutput& o) {
                         x1 = box.hi[0] < domain[1] ? bits(box.hi[0]) : none,
                         y0 = box.lo[1] > domain[2] ? bits(box.lo[1]) : none,
                         y1 = box.hi[1] < domain[3] ? bits(box.hi[1]) : none;
-    std::vector<char>& keep = keep_scratch_;
+    std::vector<std::uint32_t>& stored = stored_scratch_;
+    std::size_t edges = 0; // room in `pending` for all the leaf's edges, made once
+    for (const LabelledPolygon& p : o.polygons)
+        edges += p.pts.size();
+    SideEdges::Adder side(pending, edges);
     for (const LabelledPolygon& p : o.polygons) {
         const std::size_t n = p.pts.size();
-        // keep[k]: the edge pts[k] -> pts[k + 1 mod n] is stored (each written below: no fill)
-        if (keep.size() < n)
-            keep.resize(n);
-        char* const kp = keep.data();
-        pending.reserve(n);
-        bool all = true, any = false; // all edges stored, any stored
+        const Point2* const q = p.pts.data();
+        // stored[0, m): the edges pts[k] -> pts[k + 1 mod n] that are stored, ascending (a
+        // flag per edge and a second pass over all of them for the chains cost 1.6M
+        // instructions, random point n = 800).
+        if (stored.size() < n)
+            stored.resize(n);
+        std::uint32_t* const st = stored.data();
+        std::size_t m = 0;
         // The edge's ends a -> b, each point's key made once.
         PointKey ka{};
         if (n > 0)
-            ka = key(p.pts[0]);
+            ka = key(q[0]);
         const PointKey kfirst = ka;
         for (std::size_t k = 0; k < n; ++k) {
-            const PointKey kb = k + 1 == n ? kfirst : key(p.pts[k + 1]);
+            const PointKey kb = k + 1 == n ? kfirst : key(q[k + 1]);
             const PointKey ea = ka;
             ka = kb;
-            if (ea == kb) { // no edge (assemble_cells skips it)
-                kp[k] = 0, all = false;
+            if (ea == kb) // no edge (assemble_cells skips it)
                 continue;
-            }
             // Along an inner side line: both ends on one (per edge: the lines of each point
             // cost 0.8M instructions more, random point n = 800).
             if (!(((ea.x == kb.x) & ((ea.x == x0) | (ea.x == x1))) |
                   ((ea.y == kb.y) & ((ea.y == y0) | (ea.y == y1))))) {
-                kp[k] = 1, any = true;
+                st[m++] = std::uint32_t(k);
                 continue;
             }
-            kp[k] = 0, all = false;
             const bool forward = lt(ea, kb);
             const PointKey& lo = forward ? ea : kb;
             const PointKey& hi = forward ? kb : ea;
             const std::uint64_t l[2] = {lo.x, lo.y}, h[2] = {hi.x, hi.y};
-            pending.add(p.site, l, h, forward ? 1 : -1);
+            side.add(p.site, l, h, forward ? 1 : -1);
         }
-        if (all) {
+        if (m == n) { // all edges stored
             polygons.push_back({p.site, polygon_points.add(p.pts), true});
             continue;
         }
-        // The chains of consecutive stored edges, each from an edge after one not stored
-        // (none where every edge went to `pending` or had no length: a one-field leaf inside
-        // the domain, a third of the leaves of random point scenes).
-        for (std::size_t k = 0; any && k < n; ++k) {
-            if (!kp[k] || kp[k == 0 ? n - 1 : k - 1])
-                continue;
-            // pts[k], ..., up to the end of the chain's last stored edge: one run of the
-            // points, or two where the chain wraps around the polygon's end.
-            std::size_t e = k, len = 1;
-            while (kp[e]) {
-                e = e + 1 == n ? 0 : e + 1;
-                ++len;
-            }
-            const Point2* q = p.pts.data();
-            const PointRuns::Run r = k + len <= n
-                                         ? polygon_points.add(q + k, len, nullptr, 0)
-                                         : polygon_points.add(q + k, n - k, q, len - (n - k));
+        // The chains of consecutive stored edges, each as the points from its first edge's
+        // start to its last edge's end, in the order of their first edges (none where every
+        // edge went to `pending` or had no length: a one-field leaf inside the domain, a third
+        // of the leaves of random point scenes). A run of edges up to n - 1 continues with the
+        // one from edge 0, if any, into one chain, whose points wrap around the polygon's end.
+        const bool wraps = m > 0 && st[m - 1] == n - 1 && st[0] == 0;
+        std::size_t j = 0, e0 = 0; // e0: one past the last edge of the run from edge 0
+        if (wraps) {
+            while (j + 1 < m && st[j + 1] == st[j] + 1)
+                ++j;
+            e0 = st[j] + 1;
+            ++j;
+        }
+        while (j < m) {
+            const std::size_t b = st[j];
+            while (j + 1 < m && st[j + 1] == st[j] + 1)
+                ++j;
+            const std::size_t e = std::size_t(st[j]) + 1; // one past the run's last edge
+            ++j;
+            // Edges b, ..., e - 1: points b, ..., e, the last one pts[0] where e = n (then
+            // also edges 0, ..., e0 - 1: points 1, ..., e0).
+            const PointRuns::Run r = e < n ? polygon_points.add(q + b, e - b + 1, nullptr, 0)
+                                           : polygon_points.add(q + b, n - b, q, e0 + 1);
             polygons.push_back({p.site, r, false});
         }
     }
@@ -512,15 +532,16 @@ std::vector<Cell> assemble_cells(const MeshedLeaves& leaves, std::size_t sites) 
     // from its own edges: a few hundred, sorted, instead of one hash table over all edges of
     // the diagram (whose nodes were a tenth of the run time).
     std::vector<std::size_t> first(sites + 1, 0);
-    for (const MeshedLeaves::Polygon& poly : leaves.polygons)
-        ++first[std::size_t(poly.site) + 1];
+    leaves.polygons.for_each(
+        [&](const MeshedLeaves::Polygon& poly) { ++first[std::size_t(poly.site) + 1]; });
     for (std::size_t s = 0; s < sites; ++s)
         first[s + 1] += first[s];
     std::vector<const MeshedLeaves::Polygon*> by_site(first[sites]);
     {
         std::vector<std::size_t> next(first.begin(), first.end() - 1);
-        for (const MeshedLeaves::Polygon& poly : leaves.polygons)
+        leaves.polygons.for_each([&](const MeshedLeaves::Polygon& poly) {
             by_site[next[std::size_t(poly.site)]++] = &poly;
+        });
     }
     std::vector<DirectedEdge> site_edges;
     RingScratch scratch;
@@ -611,11 +632,12 @@ std::vector<Edge> assemble_edges(const MeshedLeaves& leaves, const std::vector<V
         PointSpan pts;
     };
     std::vector<A> arcs;
-    for (const MeshedLeaves::Arc& a : leaves.arcs) {
+    arcs.reserve(leaves.arcs.size());
+    leaves.arcs.for_each([&](const MeshedLeaves::Arc& a) {
         const PointSpan sp{leaves.arc_points.data(a.pts), a.pts.count};
         if (sp.size() >= 2 && sp.front() != sp.back())
             arcs.push_back({a.sites, sp});
-    }
+    });
     // The same arc twice (a fallback star whose boundary holds one point as two nodes, both
     // taken as transitions) is one piece of bisector: kept once, so that the pieces meeting at
     // its ends still chain into one edge. Found by hashing (sites, points from the lesser end)
@@ -801,13 +823,28 @@ std::vector<Edge> assemble_edges(const MeshedLeaves& leaves, const std::vector<V
         }
         out.push_back({arcs[i0].sites, std::move(pts)});
     }
-    std::sort(out.begin(), out.end(), [](const Edge& a, const Edge& b) {
-        const std::uint64_t ka = pair_key(a.sites), kb = pair_key(b.sites);
-        if (ka != kb)
-            return ka < kb;
-        return a.pts.front() < b.pts.front();
+    // Sorted by (pair, first point): records of those, sorted by the same comparisons (so the
+    // same permutation), then the edges moved into their order. (Sorting the edges themselves,
+    // their pair keys made again at each comparison and the vectors moved at each step, cost
+    // 1.5M instructions of random point n = 800.)
+    struct Order {
+        std::uint64_t key;
+        Point2 front;
+        std::size_t index;
+    };
+    std::vector<Order> order(out.size());
+    for (std::size_t i = 0; i < out.size(); ++i)
+        order[i] = {pair_key(out[i].sites), out[i].pts.front(), i};
+    std::sort(order.begin(), order.end(), [](const Order& a, const Order& b) {
+        if (a.key != b.key)
+            return a.key < b.key;
+        // a.front < b.front, as std::array's (no NaN's are equal, none is less)
+        return a.front[0] < b.front[0] || (a.front[0] == b.front[0] && a.front[1] < b.front[1]);
     });
-    return out;
+    std::vector<Edge> sorted(out.size());
+    for (std::size_t i = 0; i < out.size(); ++i)
+        sorted[i] = std::move(out[order[i].index]);
+    return sorted;
 }
 
 } // namespace algvor

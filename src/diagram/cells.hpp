@@ -45,10 +45,8 @@ class PointRuns {
         Block& k = blocks_.back();
         const Run r{std::uint32_t(blocks_.size() - 1), k.size, std::uint32_t(total)};
         Point2* to = k.p.get() + k.size;
-        if (n)
-            std::memcpy(static_cast<void*>(to), a, n * sizeof(Point2));
-        if (m)
-            std::memcpy(static_cast<void*>(to + n), b, m * sizeof(Point2));
+        copy(to, a, n);
+        copy(to + n, b, m);
         k.size += std::uint32_t(total);
         return r;
     }
@@ -56,6 +54,28 @@ class PointRuns {
     void clear() { blocks_.clear(); }
 
   private:
+    // Runs of up to 4 points (most are) copied in place, longer ones by memcpy (its call for
+    // each run of 1 or 2 points: 0.5M instructions, random point n = 800).
+    static void copy(Point2* to, const Point2* from, std::size_t n) {
+        switch (n) {
+        case 4:
+            to[3] = from[3];
+            [[fallthrough]];
+        case 3:
+            to[2] = from[2];
+            [[fallthrough]];
+        case 2:
+            to[1] = from[1];
+            [[fallthrough]];
+        case 1:
+            to[0] = from[0];
+            [[fallthrough]];
+        case 0:
+            return;
+        default:
+            std::memcpy(static_cast<void*>(to), from, n * sizeof(Point2));
+        }
+    }
     // Blocks of 1 KiB, small enough to reuse the holes that the leaves' bisector data leave
     // in the heap as they are freed during the meshing (random anisotropic n = 10^4, peak
     // RSS: 1 MiB blocks 321 MB, 4 KiB 319, 2 KiB 320, 1 KiB 306, 512 B 311, 256 B 304 and
@@ -71,7 +91,42 @@ class PointRuns {
     std::vector<Block> blocks_;
 };
 
-/// The output of all meshed leaves, in leaf order (deques: no reallocation of the records).
+/// Records appended in chunks of a fixed count that never move (as a deque, whose
+/// out-of-line push_back cost 45 instructions a polygon, random point n = 800), read in order.
+template <class T> class Chunks {
+  public:
+    void push_back(const T& v) {
+        if (left_ == 0)
+            new_chunk();
+        *next_++ = v;
+        --left_;
+        ++size_;
+    }
+    std::size_t size() const { return size_; }
+    /// f(record) for each record in order.
+    template <class F> void for_each(F&& f) const {
+        std::size_t left = size_;
+        for (const std::unique_ptr<T[]>& c : chunks_) {
+            const std::size_t k = left < chunk ? left : chunk;
+            for (std::size_t i = 0; i < k; ++i)
+                f(c[i]);
+            left -= k;
+        }
+    }
+
+  private:
+    static constexpr std::size_t chunk = 256;
+    void new_chunk() {
+        chunks_.emplace_back(new T[chunk]);
+        next_ = chunks_.back().get();
+        left_ = chunk;
+    }
+    std::vector<std::unique_ptr<T[]>> chunks_;
+    T* next_ = nullptr;
+    std::size_t left_ = 0, size_ = 0;
+};
+
+/// The output of all meshed leaves, in leaf order (chunks: no reallocation of the records).
 ///
 /// The polygons' edges along a leaf's side inside the domain are met again, reversed, in the
 /// polygon of the same site in the leaf beyond (both read the side's envelope: segments.hpp),
@@ -93,8 +148,8 @@ struct MeshedLeaves {
         PointRuns::Run pts;
     };
     PointRuns polygon_points, arc_points;
-    std::deque<Polygon> polygons;
-    std::deque<Arc> arcs;
+    Chunks<Polygon> polygons;
+    Chunks<Arc> arcs;
     std::vector<std::pair<std::size_t, Vertex>> vertices; ///< (leaf, the leaf's vertex)
     std::vector<ExactIncidence> incidences;
     long exact_searches = 0;
@@ -113,11 +168,11 @@ struct MeshedLeaves {
         domain = d;
     }
     void release_polygons() {
-        polygons = std::deque<Polygon>(); // (not `= {}`: that keeps the storage)
+        polygons = Chunks<Polygon>();
         polygon_points.clear();
     }
     void release_arcs() {
-        arcs = std::deque<Arc>();
+        arcs = Chunks<Arc>();
         arc_points.clear();
     }
 
@@ -131,16 +186,30 @@ struct MeshedLeaves {
             int site; ///< -1: empty
             int net;
         };
-        /// Room for `more` edges: add() does not grow the table.
-        void reserve(std::size_t more);
-        /// Adds `dir` to the edge's count; an edge whose count comes to 0 is removed.
-        void add(int site, const std::uint64_t lo[2], const std::uint64_t hi[2], int dir);
+        /// Adds to the table, room made for `more` edges up front: the table's fields in
+        /// locals while it lives (read from the table at each edge, the stores to the slots
+        /// may have changed them), its count stored back when it goes.
+        class Adder {
+          public:
+            Adder(SideEdges& t, std::size_t more);
+            ~Adder() { t_.count_ = count_; }
+            Adder(const Adder&) = delete;
+            Adder& operator=(const Adder&) = delete;
+            /// Adds `dir` to the edge's count; an edge whose count comes to 0 is removed.
+            void add(int site, const std::uint64_t lo[2], const std::uint64_t hi[2], int dir);
+
+          private:
+            SideEdges& t_;
+            Slot* slots_;
+            std::size_t mask_, count_;
+            unsigned shift_;
+        };
         /// The edges left with a nonzero count, sorted by (site, lo, hi); empties the table.
         std::vector<Slot> take();
 
       private:
+        void reserve(std::size_t more); ///< room for `more` edges (Adder does not grow it)
         void grow();
-        std::size_t home(int site, const std::uint64_t lo[2], const std::uint64_t hi[2]) const;
         std::vector<Slot> slots_;
         std::size_t count_ = 0;
         std::size_t mask_ = std::size_t(-1); ///< slots_.size() - 1
@@ -149,7 +218,7 @@ struct MeshedLeaves {
     SideEdges pending;
 
   private:
-    std::vector<char> keep_scratch_;
+    std::vector<std::uint32_t> stored_scratch_;
 };
 
 std::vector<Cell> assemble_cells(const MeshedLeaves& leaves, std::size_t sites);
