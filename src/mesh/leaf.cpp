@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <new>
+#include <type_traits>
 #include <utility>
 
 namespace algvor {
@@ -264,20 +265,19 @@ Krawczyk linear_vertex(const AffineDifference& p, const AffineDifference& q, con
     return r;
 }
 
-// A linear pair's zeros on one side of the box: none, one (its enclosure in closed form), or
-// left to the root isolation of the difference's patch on the side.
-enum class SideZero : unsigned char { none, one, isolate };
-
 // The bisector of two fields of one linear family on a box, in closed form: their difference
 // d (exactly da x + db y + dc), whether it is a line (da or db of certain sign), its slope
-// -da / db (or -db / da, over the axis of db's certain sign) and its zeros on the sides.
+// -da / db (or -db / da, over the axis of db's certain sign) and its zeros on the sides: on
+// each side none, one (its enclosure in closed form), or left to the root isolation of the
+// difference's patch on the side.
 struct LinearPair {
     AffineDifference d;
     bool linear = false;
     Interval slope;
-    SideZero side_zero[4] = {SideZero::isolate, SideZero::isolate, SideZero::isolate,
-                             SideZero::isolate};
-    Interval side_at[4]; ///< of the sides with SideZero::one: the zero's free coordinate
+    Interval side_at[4]; ///< of the sides in `ones`: the zero's free coordinate
+    /// Bit `side` set: one zero there, in closed form (ones); left to the isolation
+    /// (isolates); in neither: none. (Not a line: all left to the isolation.)
+    unsigned char ones = 0, isolates = 15;
 };
 [[gnu::always_inline]] inline void linear_pair(const AffinePart& A, const AffinePart& B,
                                                const Box& box, LinearPair& r) {
@@ -287,11 +287,11 @@ struct LinearPair {
     UpwardRounding guard;
     AffineDifference& ad = r.d;
     ad = {iops::sub(A.a, B.a), iops::sub(A.b, B.b), iops::sub(A.c, B.c)};
-    r.linear = ad.da.lo > 0 || ad.da.hi < 0 || ad.db.lo > 0 || ad.db.hi < 0;
+    const bool a_signed = ad.da.lo > 0 || ad.da.hi < 0, b_signed = ad.db.lo > 0 || ad.db.hi < 0;
+    r.linear = a_signed || b_signed;
     if (!r.linear)
         return;
-    r.slope = ad.db.lo > 0 || ad.db.hi < 0 ? iops::neg(div_signed(ad.da, ad.db))
-                                           : iops::neg(div_signed(ad.db, ad.da));
+    r.slope = b_signed ? iops::neg(div_signed(ad.da, ad.db)) : iops::neg(div_signed(ad.db, ad.da));
     // On the side x_fa = c the difference is exactly S t + (F c + dc) in the free coordinate
     // t, S and F the enclosed coefficients of the free and the fixed axis (da or db). S of
     // certain sign: the line crosses the side's line once, at t* = -(F c + dc) / S, enclosed
@@ -299,23 +299,29 @@ struct LinearPair {
     // the one zero of the exact difference on the line. Inside the open side: that zero, the
     // only one on the closed side; off the closed side: none there. Anything else (S
     // enclosing 0, the enclosure touching a corner) is left to the patch's isolation.
-    // (Unrolled: each side's axis and end known when compiled.)
-#pragma GCC unroll 4
-    for (int side = 0; side < 4; ++side) {
-        const std::size_t fa = std::size_t(fixed_axis(side)), fr = 1 - fa;
-        const Interval& S = fr == 0 ? ad.da : ad.db;
-        if (!(S.lo > 0 || S.hi < 0))
-            continue;
-        const Interval& F = fa == 0 ? ad.da : ad.db;
-        const double c = side_end(side) ? box.hi[fa] : box.lo[fa];
+    // (The sides by the axis of S: bottom and top have S = da, right and left S = db.)
+    unsigned ones = 0, isolates = 15;
+    auto on_side = [&](int side, const Interval& S, const Interval& F, double c,
+                       std::size_t fr) {
         const Interval t = iops::neg(div_signed(iops::add(iops::mul_point(F, c), ad.dc), S));
-        if (t.hi < box.lo[fr] || t.lo > box.hi[fr])
-            r.side_zero[side] = SideZero::none;
-        else if (t.lo > box.lo[fr] && t.hi < box.hi[fr]) {
-            r.side_zero[side] = SideZero::one;
+        if (t.hi < box.lo[fr] || t.lo > box.hi[fr]) {
+            isolates &= ~(1u << side);
+        } else if (t.lo > box.lo[fr] && t.hi < box.hi[fr]) {
             r.side_at[side] = t;
+            ones |= 1u << side;
+            isolates &= ~(1u << side);
         }
+    };
+    if (a_signed) {
+        on_side(bottom, ad.da, ad.db, box.lo[1], 0);
+        on_side(top, ad.da, ad.db, box.hi[1], 0);
     }
+    if (b_signed) {
+        on_side(right, ad.db, ad.da, box.hi[0], 1);
+        on_side(left, ad.db, ad.da, box.lo[0], 1);
+    }
+    r.ones = (unsigned char)ones;
+    r.isolates = (unsigned char)isolates;
 }
 
 // Orders one bisector's zeros on the sides along its graph axis and tells whether they pair
@@ -606,6 +612,55 @@ template <class Signs> void drop_dominated(std::size_t k, const Signs& sgn, unsi
         }
 }
 
+// Room for up to N objects of T, none made: the caller makes them in place (placement new),
+// and those of a T with a destructor up to `made` are destroyed here.
+template <class T, std::size_t N> struct Slots {
+    Slots() {}
+    ~Slots() {
+        if constexpr (!std::is_trivially_destructible_v<T>)
+            for (std::size_t i = 0; i < made; ++i)
+                data()[i].~T();
+    }
+    Slots(const Slots&) = delete;
+    Slots& operator=(const Slots&) = delete;
+    T* data() { return std::launder(reinterpret_cast<T*>(raw)); }
+    alignas(T) unsigned char raw[N * sizeof(T)];
+    std::size_t made = 0;
+};
+
+// order_along_axis for two zeros (one arc: most bisectors in most leaves), inline: the same
+// order and answer.
+[[gnu::always_inline]] inline bool order_two(LeafZero* zs, int axis, const Box& box) {
+    auto coord = [&](const LeafZero& z) -> Interval {
+        const int fa = fixed_axis(z.side);
+        if (fa == axis) {
+            const double c = side_end(z.side) ? box.hi[std::size_t(fa)] : box.lo[std::size_t(fa)];
+            return {c, c};
+        }
+        return {z.u_lo, z.u_hi};
+    };
+    Interval a = coord(zs[0]), b = coord(zs[1]);
+    if (b.lo < a.lo) {
+        std::swap(zs[0], zs[1]);
+        std::swap(a, b);
+    }
+    return a.hi < b.lo;
+}
+
+// out = LeafMesh{} with its box (what analyze_leaf starts from), without the temporary's
+// construction and move: its lists released, its fields' block kept for the next ones.
+void reset_leaf(LeafMesh& out, const Box& box) {
+    static_assert(sizeof(LeafMesh) == 160, "LeafMesh changed: reset its new members here");
+    out.box = box;
+    out.fields.clear();
+    out.pairs = LeafList<LeafPair>();
+    out.zeros = LeafList<LeafZero>();
+    out.arcs = LeafList<LeafArc>();
+    out.vertex = {0, 0};
+    out.has_vertex = out.fallback = out.exact = out.ball_vertex = false;
+    out.side_tie = {-1, -1};
+}
+
 // The analysis of a leaf of two or three explicit fields of one linear family (points, power
 // sites, Moebius sites of equal v: random point scenes have nearly only such leaves), in
 // closed form: the decisions that analyze_leaf's general path takes for them, from the same
@@ -646,9 +701,15 @@ LinearLeaf linear_leaf(const Box& box, const std::vector<int>& fields,
                 return LinearLeaf::general;
         }
     unsigned char alive[3] = {1, 1, 1};
-    drop_dominated(k0, sgn, alive);
-    out = LeafMesh{};
-    out.box = box;
+    if (k0 == 2) { // drop_dominated's answer for two fields
+        if (sgn[0][1] == Sign::positive)
+            alive[0] = 0;
+        else if (sgn[0][1] == Sign::negative)
+            alive[1] = 0;
+    } else {
+        drop_dominated(k0, sgn, alive);
+    }
+    reset_leaf(out, box);
     std::size_t keep[3], k = 0;
     int ids[3];
     for (std::size_t i = 0; i < k0; ++i)
@@ -661,14 +722,15 @@ LinearLeaf linear_leaf(const Box& box, const std::vector<int>& fields,
         return LinearLeaf::proved;
 
     // First every bisector's closed form and what sends the leaf to the general path, then
-    // the leaf's lists, each allocated once at its size.
+    // the leaf's pairs, zeros and arcs, gathered here and stored in one block at the end
+    // (SharedBlock: one allocation and one free for the three lists instead of three).
     // (Made as the pairs are found: most leaves have one, and three made up front, zeroed,
     // were a twentieth of this function.)
     union Slot {
         Slot() {}
         LinearPair p;
     } lin[3];
-    std::size_t pair_ab[3][2], n_pairs = 0, n_zeros = 0;
+    std::size_t pair_ab[3][2], n_pairs = 0;
     for (std::size_t ia = 0; ia < k; ++ia)
         for (std::size_t ib = ia + 1; ib < k; ++ib) {
             const std::size_t i = keep[ia], j = keep[ib];
@@ -676,21 +738,20 @@ LinearLeaf linear_leaf(const Box& box, const std::vector<int>& fields,
                 continue; // no zero in the box
             LinearPair& L = *new (&lin[n_pairs].p) LinearPair;
             linear_pair(f[i]->affine(), f[j]->affine(), box, L);
-            if (!L.linear)
+            if (!L.linear || L.isolates)
                 return LinearLeaf::general;
-            for (int side = 0; side < 4; ++side) {
-                if (L.side_zero[side] == SideZero::isolate)
-                    return LinearLeaf::general;
-                n_zeros += L.side_zero[side] == SideZero::one;
-            }
             pair_ab[n_pairs][0] = ia;
             pair_ab[n_pairs][1] = ib;
             ++n_pairs;
         }
-    out.pairs.reserve(n_pairs);
-    out.zeros.reserve(n_zeros);
-    LeafArc arcs[6]; // at most two a pair (a zero on each side)
-    std::size_t n_arcs = 0;
+    // (Not initialised: zeroing them was a twentieth of this function.)
+    Slots<LeafPair, 3> pair_slots;
+    Slots<LeafZero, 12> zero_slots; // at most four a pair
+    Slots<LeafArc, 6> arc_slots;    // at most two a pair (a zero on each side)
+    LeafPair* const pairs = pair_slots.data();
+    LeafZero* const zeros = zero_slots.data();
+    LeafArc* const arcs = arc_slots.data();
+    std::size_t n_zeros = 0, n_arcs = 0;
     for (std::size_t p = 0; p < n_pairs; ++p) {
         const LinearPair& L = lin[p].p;
         const AffineDifference& ad = L.d;
@@ -698,21 +759,23 @@ LinearLeaf linear_leaf(const Box& box, const std::vector<int>& fields,
         const double slope_width = L.slope.width_up();
         if (slope_width > 0x1p-20 * std::max(1.0, std::fabs(L.slope.mid())))
             return LinearLeaf::general; // its derivative patches are kept (LeafPair)
-        LeafPair& lp = out.pairs.emplace_back();
+        LeafPair& lp = *new (pairs + p) LeafPair;
+        pair_slots.made = p + 1;
         lp.a = int(pair_ab[p][0]);
         lp.b = int(pair_ab[p][1]);
         lp.axis = db_signed ? 0 : 1;
         lp.slope_width = slope_width;
-        lp.single_crossing = (db_signed ? 1 : 0) | (da_signed ? 2 : 0);
-        const std::size_t first = out.zeros.size();
+        lp.single_crossing = (unsigned char)((db_signed ? 1 : 0) | (da_signed ? 2 : 0));
+        const std::size_t first = n_zeros;
         for (int side = 0; side < 4; ++side)
-            if (L.side_zero[side] == SideZero::one)
-                out.zeros.push_back({int(p), side, L.side_at[side].lo, L.side_at[side].hi});
-        const std::size_t n = out.zeros.size() - first;
-        if (!order_along_axis(out.zeros.data() + first, n, lp.axis, box))
+            if (L.ones & (1u << side))
+                new (zeros + n_zeros++) LeafZero{int(p), side, L.side_at[side].lo, L.side_at[side].hi};
+        const std::size_t n = n_zeros - first;
+        if (!(n == 2 ? order_two(zeros + first, lp.axis, box)
+                     : order_along_axis(zeros + first, n, lp.axis, box)))
             return LinearLeaf::split;
         for (std::size_t t = 0; t < n; t += 2)
-            arcs[n_arcs++] = {int(p), int(first + t), int(first + t + 1)};
+            new (arcs + n_arcs++) LeafArc{int(p), int(first + t), int(first + t + 1)};
     }
     if (k == 3 && n_pairs == 3) {
         const Krawczyk kr = linear_vertex(lin[0].p.d, lin[1].p.d, box);
@@ -722,30 +785,29 @@ LinearLeaf linear_leaf(const Box& box, const std::vector<int>& fields,
             out.has_vertex = true;
             out.vertex = {0.5 * (kr.x_lo + kr.x_hi), 0.5 * (kr.y_lo + kr.y_hi)};
             SmallVector<LeafArc, 8> split;
-            if (!split_at_vertex(kr, box, out.pairs.data(), out.zeros.data(), arcs, n_arcs, split))
+            if (!split_at_vertex(kr, box, pairs, zeros, arcs, n_arcs, split))
                 return LinearLeaf::split;
-            out.arcs.assign(split.begin(), split.end());
+            SharedBlock<LeafPair, LeafZero, LeafArc>::fill(out.pairs, pairs, n_pairs, out.zeros,
+                                                           zeros, n_zeros, out.arcs, split.data(),
+                                                           split.size());
             return LinearLeaf::proved;
         }
     }
-    out.arcs.assign(arcs, arcs + n_arcs);
+    SharedBlock<LeafPair, LeafZero, LeafArc>::fill(out.pairs, pairs, n_pairs, out.zeros, zeros,
+                                                   n_zeros, out.arcs, arcs, n_arcs);
     return LinearLeaf::proved;
 }
 
 } // namespace
 
-bool analyze_leaf(const Box& box, const std::vector<int>& fields,
-                  const std::vector<const Patch*>& patches, const FieldSet& fs, LeafMesh& out,
-                  const LeafLadder* ladder, bool grown_vertex_test,
-                  const LeafLadder* vertex_ladder) {
-    switch (linear_leaf(box, fields, patches, fs, out, ladder != nullptr)) {
-    case LinearLeaf::proved:
-        return true;
-    case LinearLeaf::split:
-        return false;
-    case LinearLeaf::general:
-        break;
-    }
+namespace {
+
+// analyze_leaf's general path (analyze_leaf itself is the dispatch: most leaves take the
+// closed form, without this function's frame).
+[[gnu::noinline]] bool general_leaf(const Box& box, const std::vector<int>& fields,
+                                    const std::vector<const Patch*>& patches,
+                                    const FieldSet& fs, LeafMesh& out, const LeafLadder* ladder,
+                                    bool grown_vertex_test, const LeafLadder* vertex_ladder) {
     auto field = [&](std::size_t i) -> const Field& { return *fs.fields[std::size_t(fields[i])]; };
     const std::size_t k0 = fields.size();
     // Pairs with an implicit field are tracked through range and gradient enclosures
@@ -897,7 +959,6 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields,
             const bool linear = lin.linear;
             const AffineDifference& ad = lin.d;
             const Interval& linear_slope = lin.slope;
-            const SideZero* side_zero = lin.side_zero;
             const Interval* side_at = lin.side_at;
             Patch dx, dy;
             Interval gx, gy;
@@ -972,11 +1033,11 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields,
             int n_closed = 0;
             for (int side = 0; side < 4; ++side) {
                 const int fa = fixed_axis(side), free = 1 - fa;
-                if (side_zero[side] == SideZero::one) {
+                if (lin.ones & (1u << side)) {
                     closed[n_closed++] = {pair, side, side_at[side].lo, side_at[side].hi};
                     continue;
                 }
-                if (side_zero[side] == SideZero::none)
+                if (!(lin.isolates & (1u << side))) // none there
                     continue;
                 if (generic) {
                     const std::vector<RootInterval> r = difference_roots(
@@ -1089,6 +1150,23 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields,
         }
     }
     return true;
+}
+
+} // namespace
+
+bool analyze_leaf(const Box& box, const std::vector<int>& fields,
+                  const std::vector<const Patch*>& patches, const FieldSet& fs, LeafMesh& out,
+                  const LeafLadder* ladder, bool grown_vertex_test,
+                  const LeafLadder* vertex_ladder) {
+    switch (linear_leaf(box, fields, patches, fs, out, ladder != nullptr)) {
+    case LinearLeaf::proved:
+        return true;
+    case LinearLeaf::split:
+        return false;
+    case LinearLeaf::general:
+        break;
+    }
+    return general_leaf(box, fields, patches, fs, out, ladder, grown_vertex_test, vertex_ladder);
 }
 
 } // namespace algvor

@@ -45,6 +45,13 @@ namespace algvor {
 /// analysis and the meshing use, in 16 bytes (a pointer and two 32-bit counts) instead of 24.
 /// A diagram holds millions of leaves, all alive between the subdivision and the meshing,
 /// with three of these each (random anisotropic n = 10^5: 2.3M leaves).
+///
+/// A list either owns its block (capacity cap_) or holds a share of a block made for several
+/// lists at once (share_block, below: a leaf's pairs, zeros and arcs in one allocation, one
+/// free instead of three). A shared list has no spare room (its capacity is its size): it is
+/// copied into a block of its own when it grows, and the block is freed when the last list
+/// holding a share of it lets go (destroyed, assigned, grown, or moved from into one that
+/// then does), in whatever order; each list reads only its own part of the block.
 template <class T> class LeafList {
   public:
     using value_type = T;
@@ -75,7 +82,7 @@ template <class T> class LeafList {
     }
 
     std::size_t size() const { return n_; }
-    std::size_t capacity() const { return cap_; }
+    std::size_t capacity() const { return shared() ? n_ : cap_; }
     bool empty() const { return n_ == 0; }
     T* data() { return p_; }
     const T* data() const { return p_; }
@@ -91,7 +98,7 @@ template <class T> class LeafList {
     const T& back() const { return p_[n_ - 1]; }
 
     void reserve(std::size_t n) {
-        if (n <= cap_)
+        if (n <= capacity())
             return;
         T* q = allocate(n);
         for (std::uint32_t i = 0; i < n_; ++i) {
@@ -103,9 +110,9 @@ template <class T> class LeafList {
         cap_ = std::uint32_t(n);
     }
     void push_back(const T& v) {
-        if (n_ == cap_) {
+        if (n_ == capacity()) {
             const T copy = v; // v may live in this list
-            reserve(cap_ ? 2 * std::size_t(cap_) : 1);
+            reserve(n_ ? 2 * std::size_t(n_) : 1);
             new (p_ + n_) T(copy);
         } else {
             new (p_ + n_) T(v);
@@ -114,8 +121,8 @@ template <class T> class LeafList {
     }
     /// Appends T() in place and returns it (no copy of a T with a shared_ptr to count).
     T& emplace_back() {
-        if (n_ == cap_)
-            reserve(cap_ ? 2 * std::size_t(cap_) : 1);
+        if (n_ == capacity())
+            reserve(n_ ? 2 * std::size_t(n_) : 1);
         return *new (p_ + n_++) T();
     }
     void clear() {
@@ -127,7 +134,7 @@ template <class T> class LeafList {
     template <class It> void assign(It first, It last) {
         clear();
         const std::size_t n = std::size_t(std::distance(first, last));
-        if (n > cap_) {
+        if (n > capacity()) {
             // A new block, nothing to move into it (reserve would move the cleared elements).
             T* q = allocate(n);
             deallocate();
@@ -139,6 +146,10 @@ template <class T> class LeafList {
     }
 
   private:
+    template <class A, class B, class C> friend class SharedBlock;
+    // cap_ of a shared list: this bit, and the offset of p_ from the block's start in bytes.
+    static constexpr std::uint32_t shared_bit = 0x80000000u;
+    bool shared() const { return (cap_ & shared_bit) != 0; }
     void release() {
         clear();
         deallocate();
@@ -146,20 +157,77 @@ template <class T> class LeafList {
         cap_ = 0;
     }
     static T* allocate(std::size_t n) {
-        if (n > UINT32_MAX)
+        if (n >= shared_bit)
             throw std::length_error("LeafList: too many elements");
         return static_cast<T*>(::operator new(n * sizeof(T)));
     }
     // With the size: jemalloc (the executables' allocator) frees a block of known size without
     // looking it up (random point n = 800: 346M -> 334M instructions; its free without the
     // size, about 44 instructions a call, had been 4.5% of them). Not called for no block (the
-    // lists of most moved-from leaves).
+    // lists of most moved-from leaves). A share: the block's count of holders goes down, and
+    // the last one frees it (its size in its header).
     void deallocate() {
-        if (p_)
+        if (shared()) {
+            unsigned char* block = reinterpret_cast<unsigned char*>(p_) - (cap_ & ~shared_bit);
+            std::uint32_t* head = reinterpret_cast<std::uint32_t*>(block);
+            if (--head[0] == 0)
+                ::operator delete(block, std::size_t(head[1]));
+        } else if (p_) {
             ::operator delete(p_, std::size_t(cap_) * sizeof(T));
+        }
     }
     T* p_ = nullptr;
     std::uint32_t n_ = 0, cap_ = 0;
+};
+
+/// One allocation for three lists (a leaf's pairs, zeros and arcs): `fill` replaces the
+/// lists' contents with the given elements, copied into one block of a header (the count of
+/// lists holding a share, the block's size) and the three parts, each list then holding a
+/// share of it (LeafList). Lists left empty hold no share.
+template <class A, class B, class C> class SharedBlock {
+  public:
+    /// (The elements are moved from.)
+    [[gnu::always_inline]] static void fill(LeafList<A>& la, A* a, std::size_t na,
+                                            LeafList<B>& lb, B* b, std::size_t nb,
+                                            LeafList<C>& lc, C* c, std::size_t nc) {
+        static_assert(alignof(A) <= header && alignof(B) <= header && alignof(C) <= header);
+        if (la.p_)
+            la.release();
+        if (lb.p_)
+            lb.release();
+        if (lc.p_)
+            lc.release();
+        const std::size_t oa = header, ob = round(oa + na * sizeof(A)),
+                          oc = round(ob + nb * sizeof(B)), bytes = round(oc + nc * sizeof(C));
+        const std::uint32_t holders = std::uint32_t(na > 0) + (nb > 0) + (nc > 0);
+        if (holders == 0)
+            return;
+        if (bytes >= LeafList<A>::shared_bit)
+            throw std::length_error("LeafList: too many elements");
+        unsigned char* block = static_cast<unsigned char*>(::operator new(bytes));
+        std::uint32_t* head = reinterpret_cast<std::uint32_t*>(block);
+        head[0] = holders;
+        head[1] = std::uint32_t(bytes);
+        put(la, block, oa, a, na);
+        put(lb, block, ob, b, nb);
+        put(lc, block, oc, c, nc);
+    }
+
+  private:
+    static constexpr std::size_t header = 8;
+    static std::size_t round(std::size_t n) { return (n + header - 1) & ~(header - 1); }
+    template <class T>
+    [[gnu::always_inline]] static void put(LeafList<T>& l, unsigned char* block,
+                                           std::size_t off, T* v, std::size_t n) {
+        if (n == 0)
+            return;
+        T* p = reinterpret_cast<T*>(block + off);
+        for (std::size_t i = 0; i < n; ++i)
+            new (p + i) T(std::move(v[i]));
+        l.p_ = p;
+        l.n_ = std::uint32_t(n);
+        l.cap_ = LeafList<T>::shared_bit | std::uint32_t(off);
+    }
 };
 
 /// Sides of a box in counter-clockwise order.
