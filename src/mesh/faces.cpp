@@ -43,51 +43,38 @@ struct Arc {
 // The leaf boundary, counter-clockwise, with the label of each piece (node k to node k+1).
 void boundary(const LeafMesh& leaf, int li, const SegmentMap& sm, std::vector<Node>& nodes,
               std::vector<int>& lab) {
-    for (int side = 0; side < 4; ++side) {
-        const bool forward = side == bottom || side == right;
-        for (int si : sm.sides[std::size_t(li)][std::size_t(side)]) {
-            const SegmentStore::View s = sm.segments.view(std::size_t(si));
-            auto point = [&](double u) -> Point2 {
-                return s.fixed_axis == 0 ? Point2{s.c, u} : Point2{u, s.c};
-            };
-            const double start = forward ? s.lo : s.hi;
-            nodes.push_back({point(start), side, false, {0, 0}, start, -1});
-            const std::size_t n = s.ncuts;
-            lab.push_back(s.labels[forward ? 0 : n]);
-            for (std::size_t k = 0; k < n; ++k) {
-                const std::size_t i = forward ? k : n - 1 - k;
-                nodes.push_back({point(s.cuts[i]), side, true, s.pairs[i], s.cuts[i], -1});
-                lab.push_back(forward ? s.labels[i + 1] : s.labels[i]);
-            }
-        }
-    }
-    (void)leaf;
+    walk_sides(sm, std::size_t(li), leaf.box,
+               [&](auto side, double c, int, const SegmentStore::SideSegment& s) {
+                   using S = decltype(side);
+                   nodes.push_back({S::point(c, s.start), S::side, false, {0, 0}, s.start, -1});
+                   const std::size_t n = s.ncuts;
+                   lab.push_back(s.labels[S::forward ? 0 : n]);
+                   for (std::size_t k = 0; k < n; ++k) {
+                       const std::size_t i = S::forward ? k : n - 1 - k;
+                       nodes.push_back(
+                           {S::point(c, s.cuts[i]), S::side, true, s.pairs[i], s.cuts[i], -1});
+                       lab.push_back(S::forward ? s.labels[i + 1] : s.labels[i]);
+                   }
+                   return true;
+               });
 }
 
 // The one polygon of a leaf whose sides have no transition and whose pieces are all of one
 // site: its boundary's nodes, as mesh_leaf would trace them (see there). False, with `out` as
 // it was, otherwise.
-bool one_polygon(int li, const SegmentMap& sm, LeafOutput& out) {
-    const SideLists::Leaf sides = sm.sides[std::size_t(li)];
+bool one_polygon(const LeafMesh& leaf, int li, const SegmentMap& sm, LeafOutput& out) {
     LabelledPolygon& poly = out.polygons.add();
     poly.pts.clear();
-    int site = 0;
-    bool first = true;
-    for (int side = 0; side < 4; ++side) {
-        const bool forward = side == bottom || side == right;
-        for (int si : sides[std::size_t(side)]) {
-            const SegmentStore::View s = sm.segments.view(std::size_t(si));
-            if (s.ncuts != 0 || (!first && s.labels[0] != site)) {
-                out.polygons.pop_back();
-                return false;
-            }
-            site = s.labels[0];
-            first = false;
-            const double u = forward ? s.lo : s.hi;
-            poly.pts.push_back(s.fixed_axis == 0 ? Point2{s.c, u} : Point2{u, s.c});
-        }
-    }
-    if (first) { // no sides: left to mesh_leaf
+    int site = -2; // none yet (labels are sites or -1)
+    const bool ok = walk_sides(sm, std::size_t(li), leaf.box,
+                               [&](auto side, double c, int, const SegmentStore::SideSegment& s) {
+                                   if (s.ncuts != 0 || (site != -2 && s.labels[0] != site))
+                                       return false;
+                                   site = s.labels[0];
+                                   poly.pts.push_back(decltype(side)::point(c, s.start));
+                                   return true;
+                               });
+    if (!ok || site == -2) { // (no sides: left to mesh_leaf)
         out.polygons.pop_back();
         return false;
     }
@@ -1134,76 +1121,77 @@ bool one_arc(const LeafMesh& leaf, int li, const SegmentMap& sm, const FieldSet&
         int a, b;
         return zt.by_slack(side, pair, u, slack, a, b);
     };
-    const SideLists::Leaf sides = sm.sides[std::size_t(li)];
     int phase = 0; // 0: before t0 (into A), 1: from t0 to t1 (B), 2: after t1 (A)
     int want = 0;  // the label the next piece must have
     bool first = true;
     Point2 tp[2];
     int tz[2] = {-1, -1};
-    for (int side = 0; side < 4; ++side) {
-        const bool forward = side == bottom || side == right;
-        for (int si : sides[std::size_t(side)]) {
-            const SegmentStore::View s = sm.segments.view(std::size_t(si));
-            auto point = [&](double u) -> Point2 {
-                return s.fixed_axis == 0 ? Point2{s.c, u} : Point2{u, s.c};
-            };
-            const std::size_t n = s.ncuts;
-            const int l0 = s.labels[forward ? 0 : n];
-            if (first) {
-                A.site = want = l0;
-                first = false;
-            } else if (l0 != want) {
-                out.clear();
-                return false;
-            }
-            (phase == 1 ? B : A).pts.push_back(point(forward ? s.lo : s.hi));
-            for (std::size_t k = 0; k < n; ++k) {
-                const std::size_t i = forward ? k : n - 1 - k;
-                const int l = forward ? s.labels[i + 1] : s.labels[i];
-                const Point2 p = point(s.cuts[i]);
-                const int z = phase < 2 ? zero_of(side, s.pairs[i], s.cuts[i]) : -1;
-                if (z < 0 || (phase == 1 && z == tz[0])) {
-                    out.clear();
-                    return false;
-                }
-                tz[phase] = z;
-                tp[phase] = p;
-                if (phase == 0) {
-                    A.pts.push_back(p);
-                    B.pts.push_back(p);
-                    B.site = want = l;
-                    phase = 1;
-                    continue;
-                }
-                // t1: the arc, from the node of its zero z0 to that of z1.
-                const int from = la.z0 == tz[0] ? 0 : la.z0 == tz[1] ? 1 : -1;
-                if (from < 0 || la.z1 != tz[1 - from] || l != A.site) {
-                    out.clear();
-                    return false;
-                }
-                const LeafPair& lp = leaf.pairs[std::size_t(la.pair)];
-                const int sa = leaf.fields[std::size_t(lp.a)], sb = leaf.fields[std::size_t(lp.b)];
-                BisectorDerivatives derivatives(fs, sa, sb, lp, box);
-                ArcPolyline& o = out.arcs.add();
-                o.sites = {std::min(sa, sb), std::max(sa, sb)};
-                o.pts.clear();
-                o.pts.push_back(tp[from]);
-                refine(fs, sa, sb, lp, derivatives, box, tol, tp[from], tp[1 - from], 0, o.pts);
-                o.pts.back() = tp[1 - from];
-                B.pts.push_back(p);
-                const std::size_t m = o.pts.size();
-                // A runs along the arc from t0 to t1, B back from t1 to t0.
-                LabelledPolygon& fwd = from == 0 ? A : B;
-                LabelledPolygon& bwd = from == 0 ? B : A;
-                for (std::size_t j = 1; j + 1 < m; ++j)
-                    fwd.pts.push_back(o.pts[j]);
-                for (std::size_t j = m - 2; j >= 1 && j + 1 < m; --j)
-                    bwd.pts.push_back(o.pts[j]);
-                A.pts.push_back(p);
-                want = A.site;
-                phase = 2;
-            }
+    // A transition at u (point p) between the pieces before and after it, the latter
+    // labelled l: false fails the leaf. (Out of line: not in each of the walk's four copies.)
+    auto transition = [&](int side, Point2 p, int l, const std::array<int, 2>& pair,
+                          double u) {
+        const int z = phase < 2 ? zero_of(side, pair, u) : -1;
+        if (z < 0 || (phase == 1 && z == tz[0]))
+            return false;
+        tz[phase] = z;
+        tp[phase] = p;
+        if (phase == 0) {
+            A.pts.push_back(p);
+            B.pts.push_back(p);
+            B.site = want = l;
+            phase = 1;
+            return true;
         }
+        // t1: the arc, from the node of its zero z0 to that of z1.
+        const int from = la.z0 == tz[0] ? 0 : la.z0 == tz[1] ? 1 : -1;
+        if (from < 0 || la.z1 != tz[1 - from] || l != A.site)
+            return false;
+        const LeafPair& lp = leaf.pairs[std::size_t(la.pair)];
+        const int sa = leaf.fields[std::size_t(lp.a)], sb = leaf.fields[std::size_t(lp.b)];
+        BisectorDerivatives derivatives(fs, sa, sb, lp, box);
+        ArcPolyline& o = out.arcs.add();
+        o.sites = {std::min(sa, sb), std::max(sa, sb)};
+        o.pts.clear();
+        o.pts.push_back(tp[from]);
+        refine(fs, sa, sb, lp, derivatives, box, tol, tp[from], tp[1 - from], 0, o.pts);
+        o.pts.back() = tp[1 - from];
+        B.pts.push_back(p);
+        const std::size_t m = o.pts.size();
+        // A runs along the arc from t0 to t1, B back from t1 to t0.
+        LabelledPolygon& fwd = from == 0 ? A : B;
+        LabelledPolygon& bwd = from == 0 ? B : A;
+        for (std::size_t j = 1; j + 1 < m; ++j)
+            fwd.pts.push_back(o.pts[j]);
+        for (std::size_t j = m - 2; j >= 1 && j + 1 < m; --j)
+            bwd.pts.push_back(o.pts[j]);
+        A.pts.push_back(p);
+        want = A.site;
+        phase = 2;
+        return true;
+    };
+    const bool ok = walk_sides(sm, std::size_t(li), box, [&](auto side, double c, int,
+                                                          const SegmentStore::SideSegment& s) {
+        using S = decltype(side);
+        const std::size_t n = s.ncuts;
+        const int l0 = s.labels[S::forward ? 0 : n];
+        if (first) {
+            A.site = want = l0;
+            first = false;
+        } else if (l0 != want) {
+            return false;
+        }
+        (phase == 1 ? B : A).pts.push_back(S::point(c, s.start));
+        for (std::size_t k = 0; k < n; ++k) {
+            const std::size_t i = S::forward ? k : n - 1 - k;
+            if (!transition(S::side, S::point(c, s.cuts[i]),
+                            S::forward ? s.labels[i + 1] : s.labels[i], s.pairs[i], s.cuts[i]))
+                return false;
+        }
+        return true;
+    });
+    if (!ok) {
+        out.clear();
+        return false;
     }
     if (phase != 2) {
         out.clear();
@@ -1272,7 +1260,7 @@ bool mesh_leaf(const LeafMesh& leaf, int li, const SegmentMap& sm, const FieldSe
     // scenes: one field) and without a vertex has no visible arc: a transition on its sides
     // would fail the matching below, and no arc can end there. It is its boundary, one
     // polygon when the pieces agree, made without the nodes, the matching and the walk.
-    if (!leaf.fallback && !leaf.has_vertex && leaf.zeros.empty() && one_polygon(li, sm, out))
+    if (!leaf.fallback && !leaf.has_vertex && leaf.zeros.empty() && one_polygon(leaf, li, sm, out))
         return true;
     // A leaf with one arc across it between two transitions (a bisector crossing a leaf of two
     // fields: most of the others) likewise: its two polygons and the arc made in one pass.

@@ -198,10 +198,9 @@ SegmentMap build_segments(const std::vector<LeafMesh>& leaves) {
     SegmentMap out;
     out.segments = SegmentStore(&leaves);
     std::vector<SideRecord> rec, tmp;
-    std::size_t first_horizontal = 0;
+    std::vector<std::uint32_t>& range = out.sides.range_;
+    range.assign(8 * leaves.size(), 0); // every side empty
     for (int axis = 0; axis < 2; ++axis) {
-        if (axis == 1)
-            first_horizontal = out.segments.size();
         // Sides on the lines x = c (axis 0: the leaves' left and right sides) or y = c.
         rec.resize(2 * leaves.size());
         const std::size_t fixed = std::size_t(axis), free = std::size_t(1 - axis);
@@ -218,8 +217,25 @@ SegmentMap build_segments(const std::vector<LeafMesh>& leaves) {
         sort_sides(rec, tmp);
         tmp = std::vector<SideRecord>(); // not beside this axis' segments (SideRecord, above)
         // (The segment's c, lo and hi are those that its leaves' boxes give: SegmentStore.)
+        // Each new segment extends the ranges of its leaves' sides (SideLists): the sides of
+        // the low leaf on a segment's line are its right (axis 0) or top (axis 1) side; of the
+        // high leaf, its left or bottom side.
+        const std::size_t low_side = axis == 0 ? right : top, high_side = axis == 0 ? left : bottom;
+        auto extend = [&](int leaf, std::size_t side, std::uint32_t id) {
+            std::uint32_t* r = range.data() + 8 * std::size_t(leaf) + 2 * side;
+            if (r[1] != id) // the side's first segment
+                r[0] = id;
+            r[1] = id + 1;
+        };
         auto emit = [&](int low_leaf, int high_leaf) {
+            const std::size_t id = out.segments.size();
+            if (id >= std::size_t(INT32_MAX))
+                throw std::length_error("build_segments: too many segments");
             out.segments.push_back(low_leaf, high_leaf, axis);
+            if (low_leaf >= 0)
+                extend(low_leaf, low_side, std::uint32_t(id));
+            if (high_leaf >= 0)
+                extend(high_leaf, high_side, std::uint32_t(id));
         };
         for (std::size_t g = 0; g < rec.size();) {
             std::size_t e = g;
@@ -263,44 +279,6 @@ SegmentMap build_segments(const std::vector<LeafMesh>& leaves) {
         }
     }
     rec = std::vector<SideRecord>();
-    // The side lists: sides of the low leaf on a segment's line are its right (axis 0) or
-    // top (axis 1) side; of the high leaf, its left or bottom side. Counted, then filled in
-    // the order of the segments (by line, then lo).
-    const SegmentStore& segs = out.segments;
-    std::vector<std::uint32_t>& first = out.sides.first_;
-    first.assign(4 * leaves.size() + 1, 0);
-    // (Segments are made axis by axis: the vertical ones first.)
-    auto slot_of = [&](std::size_t i, bool low) {
-        const int li = low ? segs.leaf_lo(i) : segs.leaf_hi(i);
-        if (li < 0)
-            return std::size_t(-1);
-        const bool vertical = i < first_horizontal;
-        const int side = low ? (vertical ? right : top) : (vertical ? left : bottom);
-        return 4 * std::size_t(li) + std::size_t(side);
-    };
-    for (std::size_t i = 0; i < segs.size(); ++i)
-        for (bool low : {true, false})
-            if (const std::size_t k = slot_of(i, low); k != std::size_t(-1))
-                ++first[k + 1];
-    for (std::size_t k = 0; k + 1 < first.size(); ++k)
-        first[k + 1] += first[k];
-    if (first.back() > std::uint32_t(INT32_MAX))
-        throw std::length_error("build_segments: too many sides");
-    out.sides.ids_.resize(first.back());
-    {
-        std::vector<std::uint32_t> next(first.begin(), first.end() - 1);
-        for (std::size_t i = 0; i < segs.size(); ++i)
-            for (bool low : {true, false})
-                if (const std::size_t k = slot_of(i, low); k != std::size_t(-1))
-                    out.sides.ids_[next[k]++] = int(i);
-    }
-    // Counter-clockwise order: bottom and right sides by increasing coordinate, top and left
-    // by decreasing. The segments along one side lie on one line, where they were made by
-    // increasing lo: reversed for the top and left sides.
-    for (std::size_t li = 0; li < leaves.size(); ++li)
-        for (int side : {top, left})
-            std::reverse(out.sides.ids_.data() + first[4 * li + std::size_t(side)],
-                         out.sides.ids_.data() + first[4 * li + std::size_t(side) + 1]);
     return out;
 }
 

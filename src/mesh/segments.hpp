@@ -19,7 +19,7 @@
 // - Storage (SegmentStore, SideLists below): a diagram has about 2.5 segments per leaf, most
 //   without a transition, and they are all alive with the leaves' bisector data before the
 //   meshing, the peak of the memory: 40 bytes a segment, the cuts in pools beside them, and
-//   the side lists in one array.
+//   the side lists as ranges of segment indices (8 numbers a leaf).
 #pragma once
 
 #include "algebra/bernstein/small_vector.hpp"
@@ -112,17 +112,36 @@ class SegmentStore {
     View view(std::size_t i) const { // inline: the meshing calls it twice per segment
         const Rec& r = rec(i);
         const std::array<double, 3> g = geometry(r);
-        static constexpr int none = -1;
-        View v{g[0], g[1], g[2], r.fixed_axis, r.ncuts, nullptr, nullptr, &none};
-        if (r.ncuts == 0) {
-            if (r.env >= 0)
-                v.labels = &r.env; // the one label
-            return v;
+        View v{g[0], g[1], g[2], r.fixed_axis, 0, nullptr, nullptr, nullptr};
+        read_envelope(r, v);
+        return v;
+    }
+    /// What the meshing of a leaf reads of segment i on its side `side` (box: the leaf's):
+    /// where the segment starts in the side's counter-clockwise direction (its lo on the
+    /// bottom and right sides, hi on the top and left ones, as view() gives them: the leaf's
+    /// own box and the one beyond, whose sides lie on the same line) and its envelope.
+    /// Cheaper than view(): one box beyond read, the line and axis the side's own.
+    struct SideSegment {
+        double start;
+        std::size_t ncuts;
+        const double* cuts;
+        const std::array<int, 2>* pairs;
+        const int* labels;
+    };
+    template <int side>
+    [[gnu::always_inline]] SideSegment side_segment(std::size_t i, const Box& box) const {
+        const Rec& r = rec(i);
+        constexpr std::size_t free = side == bottom || side == top ? 0 : 1;
+        constexpr bool forward = side == bottom || side == right;
+        // The leaf beyond: the high one for the right and top sides, the low one else.
+        const int beyond = side == right || side == top ? r.leaf_hi : r.leaf_lo;
+        double start = forward ? box.lo[free] : box.hi[free];
+        if (beyond >= 0) {
+            const Box& b = (*leaves_)[std::size_t(beyond)].box;
+            start = forward ? std::max(start, b.lo[free]) : std::min(start, b.hi[free]);
         }
-        const std::size_t m = std::size_t(r.env), f = first_[m];
-        v.cuts = cuts_.data() + f;
-        v.pairs = pairs_.data() + f;
-        v.labels = labels_.data() + f + m;
+        SideSegment v{start, 0, nullptr, nullptr, nullptr};
+        read_envelope(r, v);
         return v;
     }
     // Without making the Segment:
@@ -147,6 +166,21 @@ class SegmentStore {
     // as they are added.
     static constexpr std::size_t chunk_bits = 14, chunk = std::size_t(1) << chunk_bits;
     const Rec& rec(std::size_t i) const { return chunks_[i >> chunk_bits][i & (chunk - 1)]; }
+    /// The envelope of r into v's ncuts, cuts, pairs, labels (View, SideSegment).
+    template <class V> void read_envelope(const Rec& r, V& v) const {
+        static constexpr int none = -1;
+        v.ncuts = r.ncuts;
+        if (r.ncuts == 0) {
+            v.cuts = nullptr;
+            v.pairs = nullptr;
+            v.labels = r.env >= 0 ? &r.env : &none; // the one label
+            return;
+        }
+        const std::size_t m = std::size_t(r.env), f = first_[m];
+        v.cuts = cuts_.data() + f;
+        v.pairs = pairs_.data() + f;
+        v.labels = labels_.data() + f + m;
+    }
     Rec& rec(std::size_t i) { return chunks_[i >> chunk_bits][i & (chunk - 1)]; }
     void store_envelope(std::size_t i, const Segment& s);
     /// c, lo, hi from the leaves' boxes.
@@ -175,22 +209,39 @@ class SegmentStore {
 };
 
 /// Per leaf and side (bottom, right, top, left) the segment indices along it, in
-/// counter-clockwise order, in one array (CSR). `sides[leaf][side]` is a range of ints, and
+/// counter-clockwise order. build_segments makes the segments along one side of a leaf one
+/// after another (they lie on one line, made by increasing lo there), so each side's are a
+/// range of consecutive indices: 8 numbers a leaf (each side's first and end), read upwards
+/// for the bottom and right sides, downwards for the top and left ones. (An array of the
+/// indices beside 4 offsets a leaf took 2.5M of build_segments' 11.5M instructions on random
+/// point n = 800, to count, fill and reverse.) `sides[leaf][side]` is a range of ints, and
 /// `sides[leaf]` a range of its four sides.
 class SideLists {
   public:
     struct Span {
-        const int *b, *e;
-        const int* begin() const { return b; }
-        const int* end() const { return e; }
-        std::size_t size() const { return std::size_t(e - b); }
-        bool empty() const { return b == e; }
-        int operator[](std::size_t k) const { return b[k]; }
+        int first, count; ///< the indices first .. first + count - 1
+        bool down;        ///< listed from the last down to the first (top and left sides)
+        struct Iterator {
+            int i, step;
+            int operator*() const { return i; }
+            Iterator& operator++() {
+                i += step;
+                return *this;
+            }
+            bool operator!=(const Iterator& o) const { return i != o.i; }
+        };
+        Iterator begin() const { return down ? Iterator{first + count - 1, -1} : Iterator{first, 1}; }
+        Iterator end() const { return down ? Iterator{first - 1, -1} : Iterator{first + count, 1}; }
+        std::size_t size() const { return std::size_t(count); }
+        bool empty() const { return count == 0; }
+        int operator[](std::size_t k) const { return down ? first + count - 1 - int(k) : first + int(k); }
     };
     struct Leaf {
-        const int* ids;
-        const std::uint32_t* first; ///< the leaf's 5 offsets into ids
-        Span operator[](std::size_t side) const { return {ids + first[side], ids + first[side + 1]}; }
+        const std::uint32_t* range; ///< the leaf's 8 numbers: per side its first and end
+        Span operator[](std::size_t side) const {
+            return {int(range[2 * side]), int(range[2 * side + 1] - range[2 * side]),
+                    side == top || side == left};
+        }
         struct Iterator {
             const Leaf* l;
             std::size_t side;
@@ -203,14 +254,15 @@ class SideLists {
         };
         Iterator begin() const { return {this, 0}; }
         Iterator end() const { return {this, 4}; }
+        int first(std::size_t side) const { return int(range[2 * side]); }
+        int end(std::size_t side) const { return int(range[2 * side + 1]); }
     };
-    Leaf operator[](std::size_t leaf) const { return {ids_.data(), first_.data() + 4 * leaf}; }
-    std::size_t size() const { return first_.empty() ? 0 : (first_.size() - 1) / 4; }
+    Leaf operator[](std::size_t leaf) const { return {range_.data() + 8 * leaf}; }
+    std::size_t size() const { return range_.size() / 8; }
 
   private:
     friend SegmentMap build_segments(const std::vector<LeafMesh>& leaves);
-    std::vector<std::uint32_t> first_; ///< 4 per leaf and one at the end
-    std::vector<int> ids_;
+    std::vector<std::uint32_t> range_; ///< 8 per leaf
 };
 
 struct SegmentMap {
@@ -220,6 +272,46 @@ struct SegmentMap {
 };
 
 SegmentMap build_segments(const std::vector<LeafMesh>& leaves);
+
+/// One side of a leaf, known when compiled (walk_sides).
+template <int S> struct SideOf {
+    static constexpr int side = S;
+    static constexpr bool forward = S == bottom || S == right; ///< u increases along it
+    static constexpr bool along_x = S == bottom || S == top;   ///< its points are (u, c)
+    /// The side's line.
+    static double line(const Box& box) {
+        return S == bottom ? box.lo[1] : S == top ? box.hi[1] : S == right ? box.hi[0] : box.lo[0];
+    }
+    static Point2 point(double c, double u) { return along_x ? Point2{u, c} : Point2{c, u}; }
+};
+
+/// Calls f(SideOf<side>, c, si, const SegmentStore::SideSegment&) for the segments along the
+/// sides of leaf li (box: its box) in counter-clockwise order (ascending indices on the
+/// bottom and right sides, descending on the top and left ones; c the side's line), while f
+/// returns true; returns whether it always did. (The side a constant in each of four copies
+/// of the loop: with the side a variable, the meshing's walks cost more than view()'s.)
+template <class F>
+[[gnu::always_inline]] inline bool walk_sides(const SegmentMap& sm, std::size_t li, const Box& box,
+                                              F&& f) {
+    const SideLists::Leaf sides = sm.sides[li];
+    auto run = [&](auto side) {
+        using S = decltype(side);
+        const int first = sides.first(std::size_t(S::side)), end = sides.end(std::size_t(S::side));
+        const double c = S::line(box);
+        if constexpr (S::forward) {
+            for (int si = first; si < end; ++si)
+                if (!f(side, c, si, sm.segments.template side_segment<S::side>(std::size_t(si), box)))
+                    return false;
+        } else {
+            for (int si = end - 1; si >= first; --si)
+                if (!f(side, c, si, sm.segments.template side_segment<S::side>(std::size_t(si), box)))
+                    return false;
+        }
+        return true;
+    };
+    return run(SideOf<bottom>{}) && run(SideOf<right>{}) && run(SideOf<top>{}) &&
+           run(SideOf<left>{});
+}
 
 /// The envelope of every segment (the contract above), stored in `segments`.
 void compute_envelopes(SegmentMap& segments, const std::vector<LeafMesh>& leaves,
