@@ -561,6 +561,35 @@ bool pair_closed_form(const AffinePart& fi, const AffinePart& fj, int fixed_axis
     return true;
 }
 
+// common_fields when there are one or two: in f, ascending, and their count; 0 for none, 3
+// for more (what common_fields lists is then left to it).
+int common_few(const std::vector<int>& a, const std::vector<int>& b, int f[2]) {
+    int k = 0;
+    const int *const b0 = b.data(), *const b1 = b0 + b.size();
+    for (const int x : a)
+        for (const int* y = b0; y != b1; ++y) // (std::find's unrolled loop: slower for these few)
+            if (*y == x) {
+                if (k == 2)
+                    return 3;
+                f[k++] = x;
+                break;
+            }
+    if (k == 2 && f[0] > f[1])
+        std::swap(f[0], f[1]);
+    return k;
+}
+
+int sorted_few(const std::vector<int>& a, int f[2]) {
+    if (a.empty() || a.size() > 2)
+        return a.empty() ? 0 : 3;
+    f[0] = a[0];
+    if (a.size() == 1)
+        return 1;
+    f[0] = std::min(a[0], a[1]);
+    f[1] = std::max(a[0], a[1]);
+    return 2;
+}
+
 } // namespace
 
 void compute_envelopes(SegmentMap& sm, const std::vector<LeafMesh>& leaves, const FieldSet& fs,
@@ -577,42 +606,38 @@ void compute_envelopes(SegmentMap& sm, const std::vector<LeafMesh>& leaves, cons
     Segment s; // one for all segments: its small vectors keep their room
     for (std::size_t i = 0; i < sm.segments.size(); ++i) {
         const int lo = sm.segments.leaf_lo(i), hi = sm.segments.leaf_hi(i);
-        // Between two leaves of one and the same field: that field, the common fields' list
-        // below, without making it (0.23M instructions on random point n = 800).
-        if (lo >= 0 && hi >= 0) {
-            const std::vector<int>& fa = leaves[std::size_t(lo)].fields;
-            const std::vector<int>& fb = leaves[std::size_t(hi)].fields;
-            if (fa.size() == 1 && fb.size() == 1 && fa[0] == fb[0] &&
-                !tie_candidate(lo, hi, may_tie)) {
-                sm.segments.set_single(i, fa[0]);
-                continue;
-            }
-        }
-        Sites f = common_fields(lo, hi, leaves);
-        // One common field and no tie across (most segments): its one certified piece, what
-        // envelope_of and compute_envelope give it, stored without making the Segment.
-        if (f.size() <= 2 && !tie_candidate(lo, hi, may_tie)) {
-            if (f.size() == 1) {
-                sm.segments.set_single(i, f[0]);
+        // One or two common fields and no tie across (most segments): their envelope stored
+        // without making the Segment, nor the common fields' list (common_fields: a third of
+        // this function's 10.5M instructions on random point n = 800, most of it for these).
+        int few[2];
+        const int k = lo >= 0 && hi >= 0 ? common_few(leaves[std::size_t(lo)].fields,
+                                                      leaves[std::size_t(hi)].fields, few)
+                                         : sorted_few(leaves[std::size_t(lo >= 0 ? lo : hi)].fields,
+                                                      few);
+        if ((k == 1 || k == 2) && !tie_candidate(lo, hi, may_tie)) {
+            // One field: its one certified piece, what envelope_of and compute_envelope give.
+            if (k == 1) {
+                sm.segments.set_single(i, few[0]);
                 continue;
             }
             // Two fields of one linear family, whose closed form is clean: what envelope_of
-            // gives (compute_envelope adds nothing without a tie), stored without the Segment.
+            // gives (compute_envelope adds nothing without a tie).
             PairEnvelope e;
-            if (f.size() == 2 && family[std::size_t(f[0])] >= 0 &&
-                family[std::size_t(f[0])] == family[std::size_t(f[1])]) {
+            if (family[std::size_t(few[0])] >= 0 &&
+                family[std::size_t(few[0])] == family[std::size_t(few[1])]) {
                 const SegmentStore::View v = sm.segments.view(i);
-                if (pair_closed_form(fs.fields[std::size_t(f[0])]->affine(),
-                                     fs.fields[std::size_t(f[1])]->affine(), v.fixed_axis, v.c,
+                if (pair_closed_form(fs.fields[std::size_t(few[0])]->affine(),
+                                     fs.fields[std::size_t(few[1])]->affine(), v.fixed_axis, v.c,
                                      v.lo, v.hi, e)) {
                     if (e.cut)
-                        sm.segments.set_cut(i, f[e.first], e.at, f[1 - e.first]);
+                        sm.segments.set_cut(i, few[e.first], e.at, few[1 - e.first]);
                     else
-                        sm.segments.set_single(i, f[e.first]);
+                        sm.segments.set_single(i, few[e.first]);
                     continue;
                 }
             }
         }
+        Sites f = common_fields(lo, hi, leaves);
         sm.segments.get(i, s);
         compute_envelope(s, std::move(f), leaves, fs, polynomial, may_tie, ladder);
         sm.segments.set(i, s);
