@@ -22,64 +22,107 @@ namespace algvor {
 
 namespace {
 
-// 16 bytes (the side's ends lo and hi are read from the leaf's box: the radix sort moves
-// two words a record instead of three): two per leaf for the lines of
-// one axis at a time (the other axis' are made after: their four together beside the
-// segments were the peak of the memory, random anisotropic n = 10^4).
-struct SideRecord {
-    std::uint64_t line; ///< the line's coordinate c as ordered_bits
-    std::uint32_t leaf;
-    bool high_side; ///< the leaf lies on the high side of the line (the side is its lo side)
+// The sides of the leaves on the lines of one axis, grouped by line (group_sides).
+struct LineGroups {
+    /// Per group (line) its first record and, after the last group, the end; the group's
+    /// records are its low sides (leaves below or left of the line), then its high sides.
+    std::vector<std::uint32_t> first;
+    std::vector<std::uint32_t> lows; ///< per group the number of its low sides
+    std::vector<std::uint32_t> leaf; ///< the records: leaf indices
 };
 
-// An unsigned integer in the order of the doubles (no NaN): 2^63 plus or minus the magnitude's
-// bits, so that -0 and +0 are one line and the low bytes of short mantissas stay 0 on both
-// sides of 0 (the radix sort below skips them).
-std::uint64_t ordered_bits(double d) {
+// The line x = c (axis 0) or y = c as a key: the double's bits, -0 as +0 (one line).
+std::uint64_t line_key(double c) {
     std::uint64_t u;
-    std::memcpy(&u, &d, sizeof u);
-    const std::uint64_t half = std::uint64_t(1) << 63, magnitude = u & (half - 1);
-    return u & half ? half - magnitude : half + magnitude;
+    std::memcpy(&u, &c, sizeof u);
+    return u << 1 == 0 ? 0 : u;
 }
 
-// Sorts the records by line, the low side's before the high side's on each line (and
-// build_segments then by lo along it: the order of a comparison sort on (c, high_side, lo),
-// which is total: two sides on one side of a line with the same lo would overlap). `rec`
-// holds the low sides first, then the high sides, each in the reverse of the leaves' order.
-// A stable radix sort by the line's bits keeps that order on each line (only the bits in
-// which the lines differ: about 30 on dyadic boxes), and that is the order by lo: two leaves
-// on one side of a line are told apart by a split in the other axis, and the depth-first
-// subdivision pops the high child first (subdivision.cpp pushes the low one first). (A
-// comparison sort of all records, 2 per leaf and axis, took 12M of the 373M instructions of
-// random point n = 800; this 5M.)
-void sort_sides(std::vector<SideRecord>& rec, std::vector<SideRecord>& tmp) {
-    const std::size_t n = rec.size();
-    if (n == 0)
-        return;
-    std::uint64_t varying = 0; // the bits in which some line differs from the first
-    for (const SideRecord& r : rec)
-        varying |= r.line ^ rec[0].line;
-    if (varying != 0) {
-        // Digits of 11 bits from the lowest varying bit up (for dyadic boxes: 3 of them).
-        constexpr int bits = 11;
-        const int low = __builtin_ctzll(varying), high = 63 - __builtin_clzll(varying);
-        const int digits = (high - low) / bits + 1;
-        std::array<std::array<std::uint32_t, 1 << bits>, (64 + bits - 1) / bits> count{};
-        auto digit = [&](const SideRecord& r, int d) {
-            return std::size_t((r.line >> (low + bits * d)) & ((1u << bits) - 1));
-        };
-        for (const SideRecord& r : rec)
-            for (int d = 0; d < digits; ++d)
-                ++count[std::size_t(d)][digit(r, d)];
-        tmp.resize(n);
-        for (int d = 0; d < digits; ++d) {
-            std::uint32_t sum = 0;
-            for (std::uint32_t& k : count[std::size_t(d)])
-                sum += std::exchange(k, sum);
-            for (const SideRecord& r : rec)
-                tmp[count[std::size_t(d)][digit(r, d)]++] = r;
-            rec.swap(tmp);
+// The leaves' sides on the lines of axis `fixed`: the right (top) side of each leaf, its low
+// side there, on the line of box.hi[fixed], the left (bottom) one on box.lo[fixed]. Grouped
+// by line in a hash table of the lines (a few hundred on random point n = 800, against 27218
+// sides), then placed by a counting sort in this order: the low sides first, then the high
+// sides, each in the reverse of the leaves' order, which on each line is the order by lo
+// along it but for a few runs (build_segments sorts those): two leaves on one side of a line
+// are told apart by a split in the other axis, and the depth-first subdivision pops the high
+// child first (subdivision.cpp pushes the low one first). The groups come in the order their
+// lines are first met, which does not matter: only the order along each line does. (A stable
+// radix sort of the 16-byte records by the lines' bits, 3 passes of 11-bit digits, took 4.0M
+// of build_segments' 11.5M instructions on random point n = 800; before it a comparison sort
+// 12M.)
+void group_sides(const std::vector<LeafMesh>& leaves, std::size_t fixed, LineGroups& out,
+                 std::vector<std::uint32_t>& gid) {
+    const std::size_t n = leaves.size();
+    out.first.clear();
+    out.lows.clear();
+    // Open addressing, linear probing; at most half full.
+    std::size_t bits = 10;
+    std::vector<std::uint64_t> keys(std::size_t(1) << bits);
+    std::vector<std::int32_t> slot(std::size_t(1) << bits, -1);
+    std::vector<std::uint64_t> group_key;
+    std::vector<std::uint32_t>& count = out.first; // per group its records, then its first
+    auto place = [&](std::uint64_t k, std::int32_t g) {
+        std::size_t h = std::size_t((k * 0x9E3779B97F4A7C15ull) >> (64 - bits));
+        const std::size_t mask = (std::size_t(1) << bits) - 1;
+        while (slot[h] >= 0)
+            h = (h + 1) & mask;
+        keys[h] = k;
+        slot[h] = g;
+    };
+    auto group = [&](std::uint64_t k) -> std::uint32_t {
+        const std::size_t mask = (std::size_t(1) << bits) - 1;
+        std::size_t h = std::size_t((k * 0x9E3779B97F4A7C15ull) >> (64 - bits));
+        for (;; h = (h + 1) & mask) {
+            const std::int32_t g = slot[h];
+            if (g < 0)
+                break;
+            if (keys[h] == k)
+                return std::uint32_t(g);
         }
+        // A new line.
+        const std::size_t g = group_key.size();
+        if (g >= std::size_t(INT32_MAX))
+            throw std::length_error("build_segments: too many lines");
+        group_key.push_back(k);
+        count.push_back(0);
+        out.lows.push_back(0);
+        if (2 * group_key.size() > slot.size()) { // grow, and place all again
+            ++bits;
+            keys.assign(std::size_t(1) << bits, 0);
+            slot.assign(std::size_t(1) << bits, -1);
+            for (std::size_t j = 0; j < group_key.size(); ++j)
+                place(group_key[j], std::int32_t(j));
+        } else {
+            keys[h] = k;
+            slot[h] = std::int32_t(g);
+        }
+        return std::uint32_t(g);
+    };
+    // Record p < n: the low side of leaf n - 1 - p; p >= n: the high side of leaf 2n - 1 - p.
+    gid.resize(2 * n);
+    std::uint64_t last_key = 0;
+    std::uint32_t last = UINT32_MAX; // the group of last_key (consecutive leaves share lines)
+    for (std::size_t p = 0; p < 2 * n; ++p) {
+        const Box& b = leaves[p < n ? n - 1 - p : 2 * n - 1 - p].box;
+        const std::uint64_t k = line_key(p < n ? b.hi[fixed] : b.lo[fixed]);
+        if (k != last_key || last == UINT32_MAX) {
+            last_key = k;
+            last = group(k);
+        }
+        gid[p] = last;
+        ++count[last];
+        out.lows[last] += p < n;
+    }
+    // Counts to first records (and the end after the last group).
+    std::uint32_t sum = 0;
+    for (std::uint32_t& c : count)
+        sum += std::exchange(c, sum);
+    count.push_back(sum);
+    out.leaf.resize(2 * n);
+    {
+        std::vector<std::uint32_t> next(count.begin(), count.end() - 1);
+        for (std::size_t p = 0; p < 2 * n; ++p)
+            out.leaf[next[gid[p]]++] = std::uint32_t(p < n ? n - 1 - p : 2 * n - 1 - p);
     }
 }
 
@@ -197,25 +240,18 @@ void SegmentStore::store_envelope(std::size_t i, const Segment& s) {
 SegmentMap build_segments(const std::vector<LeafMesh>& leaves) {
     SegmentMap out;
     out.segments = SegmentStore(&leaves);
-    std::vector<SideRecord> rec, tmp;
+    LineGroups groups;
+    std::vector<std::uint32_t> gid; // group_sides' scratch
     std::vector<std::uint32_t>& range = out.sides.range_;
     range.assign(8 * leaves.size(), 0); // every side empty
     for (int axis = 0; axis < 2; ++axis) {
         // Sides on the lines x = c (axis 0: the leaves' left and right sides) or y = c.
-        rec.resize(2 * leaves.size());
         const std::size_t fixed = std::size_t(axis), free = std::size_t(1 - axis);
-        const std::size_t n = leaves.size();
-        for (std::size_t i = 0; i < n; ++i) {
-            const Box& b = leaves[i].box;
-            const std::uint32_t li = std::uint32_t(i);
-            rec[n - 1 - i] = {ordered_bits(b.hi[fixed]), li, false}; // right or top
-            rec[2 * n - 1 - i] = {ordered_bits(b.lo[fixed]), li, true}; // left or bottom
-        }
-        // The end of a side along its line: the leaf box's upper bound in the free axis.
-        auto hi_of = [&](const SideRecord& r) { return leaves[r.leaf].box.hi[free]; };
-        auto lo_of = [&](const SideRecord& r) { return leaves[r.leaf].box.lo[free]; };
-        sort_sides(rec, tmp);
-        tmp = std::vector<SideRecord>(); // not beside this axis' segments (SideRecord, above)
+        group_sides(leaves, fixed, groups, gid);
+        std::vector<std::uint32_t>& rec = groups.leaf;
+        // The ends of a side along its line: the leaf box's bounds in the free axis.
+        auto hi_of = [&](std::uint32_t li) { return leaves[li].box.hi[free]; };
+        auto lo_of = [&](std::uint32_t li) { return leaves[li].box.lo[free]; };
         // (The segment's c, lo and hi are those that its leaves' boxes give: SegmentStore.)
         // Each new segment extends the ranges of its leaves' sides (SideLists): the sides of
         // the low leaf on a segment's line are its right (axis 0) or top (axis 1) side; of the
@@ -237,18 +273,12 @@ SegmentMap build_segments(const std::vector<LeafMesh>& leaves) {
             if (high_leaf >= 0)
                 extend(high_leaf, high_side, std::uint32_t(id));
         };
-        for (std::size_t g = 0; g < rec.size();) {
-            std::size_t e = g;
-            while (e < rec.size() && rec[e].line == rec[g].line)
-                ++e;
-            std::size_t m = g;
-            while (m < e && !rec[m].high_side)
-                ++m;
-            // Each side's run by lo: a run that is not sorted (sort_sides) is sorted. (Here,
-            // not after the radix sort: one walk over the records fewer, 0.7M instructions on
-            // random point n = 800.)
-            auto by_lo = [&](const SideRecord& a, const SideRecord& b) {
-                return leaves[a.leaf].box.lo[free] < leaves[b.leaf].box.lo[free];
+        for (std::size_t line = 0; line + 1 < groups.first.size(); ++line) {
+            const std::size_t g = groups.first[line], e = groups.first[line + 1],
+                              m = g + groups.lows[line];
+            // Each side's run by lo: a run that is not sorted (group_sides) is sorted.
+            auto by_lo = [&](std::uint32_t a, std::uint32_t b) {
+                return leaves[a].box.lo[free] < leaves[b].box.lo[free];
             };
             for (const auto& [from, to] : {std::pair{g, m}, std::pair{m, e}})
                 if (!std::is_sorted(rec.begin() + long(from), rec.begin() + long(to), by_lo))
@@ -259,14 +289,14 @@ SegmentMap build_segments(const std::vector<LeafMesh>& leaves) {
             // on the domain's boundary only one list is there.
             if (m == g || m == e) {
                 for (std::size_t k = g; k < e; ++k)
-                    emit(m == e ? int(rec[k].leaf) : -1, m == e ? -1 : int(rec[k].leaf));
+                    emit(m == e ? int(rec[k]) : -1, m == e ? -1 : int(rec[k]));
             } else {
                 std::size_t a = g, b = m;
                 while (a < m && b < e) {
                     const double ha = hi_of(rec[a]), hb = hi_of(rec[b]);
                     const double lo = std::max(lo_of(rec[a]), lo_of(rec[b])), hi = std::min(ha, hb);
                     if (lo < hi)
-                        emit(int(rec[a].leaf), int(rec[b].leaf));
+                        emit(int(rec[a]), int(rec[b]));
                     if (ha < hb)
                         ++a;
                     else if (hb < ha)
@@ -275,10 +305,8 @@ SegmentMap build_segments(const std::vector<LeafMesh>& leaves) {
                         ++a, ++b;
                 }
             }
-            g = e;
         }
     }
-    rec = std::vector<SideRecord>();
     return out;
 }
 
