@@ -337,12 +337,12 @@ std::size_t table_size(std::size_t n) { // a power of two, at least 2n and 16
 /// cells are such; sorting their edges cost half of assemble_cells (random point n = 800).
 /// False otherwise (a cell touching itself at a point, edges that cancel, open chains):
 /// `rings` is then to be made by general_rings.
-bool cycle_rings(const std::vector<DirectedEdge>& in, RingScratch& t, std::vector<Ring>& rings) {
+bool cycle_rings(const DirectedEdge* in, std::size_t n_in, RingScratch& t, std::vector<Ring>& rings) {
     // (Through raw pointers in locals: the vectors' own pointers were reloaded after each store
     // of a flag, which may alias them.)
-    const std::size_t n = in.size(), size = table_size(n), mask = size - 1;
+    const std::size_t n = n_in, size = table_size(n), mask = size - 1;
     const unsigned shift = 64 - unsigned(__builtin_ctzll(size));
-    const DirectedEdge* const edge = in.data();
+    const DirectedEdge* const edge = in;
     t.slot.assign(size, 0);
     std::uint32_t* const slot = t.slot.data();
     for (std::size_t i = 0; i < n; ++i) {
@@ -411,18 +411,20 @@ bool cycle_rings(const std::vector<DirectedEdge>& in, RingScratch& t, std::vecto
 
 /// The rings of the directed edges `in` of one site, in any configuration: opposite edges of
 /// one segment cancelled, the rest traced.
-void general_rings(const std::vector<DirectedEdge>& in, RingScratch& t, std::vector<Ring>& rings) {
+void general_rings(const DirectedEdge* in, std::size_t n_in, RingScratch& t,
+                   std::vector<Ring>& rings) {
     // Each segment, by its end points in key order, with its net count: +1 per edge lo -> hi,
     // -1 per hi -> lo. The segments are found by a table of their ends (sorting the edges by
     // them instead: random anisotropic n = 1000 took 25M more instructions, a sixth of
     // assemble_cells then); `edges`, sorted below, does not depend on their order.
     std::vector<RingScratch::Undirected>& und = t.und;
     std::vector<std::uint32_t>& und_slot = t.slot;
-    const std::size_t und_size = table_size(in.size());
+    const std::size_t und_size = table_size(n_in);
     const unsigned und_shift = 64 - unsigned(__builtin_ctzll(und_size));
     und.clear();
     und_slot.assign(und_size, 0);
-    for (const DirectedEdge& d : in) {
+    for (std::size_t i = 0; i < n_in; ++i) {
+        const DirectedEdge& d = in[i];
         const bool forward = lt(d.a, d.b);
         const PointKey& lo = forward ? d.a : d.b;
         const PointKey& hi = forward ? d.b : d.a;
@@ -532,10 +534,17 @@ std::vector<Cell> assemble_cells(const MeshedLeaves& leaves, std::size_t sites) 
     // from its own edges: a few hundred, sorted, instead of one hash table over all edges of
     // the diagram (whose nodes were a tenth of the run time).
     std::vector<std::size_t> first(sites + 1, 0);
-    leaves.polygons.for_each(
-        [&](const MeshedLeaves::Polygon& poly) { ++first[std::size_t(poly.site) + 1]; });
+    std::vector<std::size_t> points(sites, 0); // each site's points: room for its edges
+    leaves.polygons.for_each([&](const MeshedLeaves::Polygon& poly) {
+        ++first[std::size_t(poly.site) + 1];
+        points[std::size_t(poly.site)] += poly.pts.count;
+    });
     for (std::size_t s = 0; s < sites; ++s)
         first[s + 1] += first[s];
+    // The edges of one site at a time, written in place (push_back's checks of the room cost
+    // 0.3M instructions, random point n = 800).
+    std::unique_ptr<DirectedEdge[]> site_edges(
+        new DirectedEdge[points.empty() ? 0 : *std::max_element(points.begin(), points.end())]);
     std::vector<const MeshedLeaves::Polygon*> by_site(first[sites]);
     {
         std::vector<std::size_t> next(first.begin(), first.end() - 1);
@@ -543,37 +552,41 @@ std::vector<Cell> assemble_cells(const MeshedLeaves& leaves, std::size_t sites) 
             by_site[next[std::size_t(poly.site)]++] = &poly;
         });
     }
-    std::vector<DirectedEdge> site_edges;
     RingScratch scratch;
-    std::vector<Ring> rings;
+    std::vector<Ring> rings, outers, holes;
     std::vector<Cell> cells(sites);
     for (std::size_t s = 0; s < sites; ++s) {
         cells[s].site = int(s);
         // The directed edges of the site's polygons, those of no length left out.
-        site_edges.clear();
+        DirectedEdge* const edge = site_edges.get();
+        std::size_t edges = 0;
         for (std::size_t k = first[s]; k < first[s + 1]; ++k) {
             const MeshedLeaves::Polygon& poly = *by_site[k];
             const Point2* pts = leaves.polygon_points.data(poly.pts);
             const std::size_t n = poly.pts.count;
             if (n < 2)
                 continue; // no edge (an empty polygon of a leaf is stored whole)
-            PointKey ka = key(pts[0]);
-            for (std::size_t i = 0; i + (poly.closed ? 0 : 1) < n; ++i) {
-                const PointKey kb = key(pts[i + 1 == n ? 0 : i + 1]);
+            const PointKey kfirst = key(pts[0]);
+            PointKey ka = kfirst;
+            for (std::size_t i = 1; i < n; ++i) {
+                const PointKey kb = key(pts[i]);
                 if (!(ka == kb)) // (equal keys: one point, -0 and +0 too)
-                    site_edges.push_back({ka, kb});
+                    edge[edges++] = {ka, kb};
                 ka = kb;
             }
+            if (poly.closed && !(ka == kfirst))
+                edge[edges++] = {ka, kfirst};
         }
         rings.clear();
-        if (site_edges.empty())
+        if (edges == 0)
             continue;
-        if (!cycle_rings(site_edges, scratch, rings)) {
+        if (!cycle_rings(edge, edges, scratch, rings)) {
             rings.clear();
-            general_rings(site_edges, scratch, rings);
+            general_rings(edge, edges, scratch, rings);
         }
         // Outer rings and holes.
-        std::vector<Ring> outers, holes;
+        outers.clear();
+        holes.clear();
         for (Ring& r : rings)
             (ring_area(r) > 0 ? outers : holes).push_back(std::move(r));
         std::vector<Polygon> polys(outers.size());
@@ -627,7 +640,12 @@ struct PointSpan {
 } // namespace
 
 std::vector<Edge> assemble_edges(const MeshedLeaves& leaves, const std::vector<Vertex>& vertices) {
+    // Each arc with its pair's key and its ends' keys, made once (made again at each use in
+    // the hashing below, they and the accessors to the ends were a third of this function,
+    // random point n = 800).
     struct A {
+        std::uint64_t pair;
+        PointKey end[2]; ///< of pts.front(), pts.back()
         std::array<int, 2> sites;
         PointSpan pts;
     };
@@ -636,30 +654,29 @@ std::vector<Edge> assemble_edges(const MeshedLeaves& leaves, const std::vector<V
     leaves.arcs.for_each([&](const MeshedLeaves::Arc& a) {
         const PointSpan sp{leaves.arc_points.data(a.pts), a.pts.count};
         if (sp.size() >= 2 && sp.front() != sp.back())
-            arcs.push_back({a.sites, sp});
+            arcs.push_back({pair_key(a.sites), {key(sp.front()), key(sp.back())}, a.sites, sp});
     });
     // The same arc twice (a fallback star whose boundary holds one point as two nodes, both
     // taken as transitions) is one piece of bisector: kept once, so that the pieces meeting at
-    // its ends still chain into one edge. Found by hashing (sites, points from the lesser end)
-    // in arc order, the first of equal arcs kept: what a stable sort of them did (1.9% of
-    // random point n = 10^4).
+    // its ends still chain into one edge. Found by hashing (pair, size, the two ends in either
+    // order: equal arcs have equal ones) in arc order, the first of equal arcs kept: what a
+    // stable sort of them did (1.9% of random point n = 10^4).
     {
         auto forward = [](const A& a) { return a.pts.front() < a.pts.back(); };
         auto at = [&](const A& a, bool f, std::size_t k) {
             return f ? a.pts[k] : a.pts[a.pts.size() - 1 - k];
         };
         // Folded by multiplications as point_hash: the table takes the top bits.
+        auto end_hash = [](const PointKey& k) {
+            return (k.x * 0x9e3779b97f4a7c15ULL ^ k.y) * 0xc2b2ae3d27d4eb4fULL;
+        };
         auto hash = [&](const A& a) {
-            std::uint64_t h = pair_key(a.sites) ^ a.pts.size();
-            const bool f = forward(a);
-            for (std::size_t k = 0; k < a.pts.size(); ++k) {
-                const Point2 p = at(a, f, k);
-                h = ((h ^ bits(p[0])) * 0x9e3779b97f4a7c15ULL ^ bits(p[1])) * 0xc2b2ae3d27d4eb4fULL;
-            }
-            return h;
+            return ((end_hash(a.end[0]) + end_hash(a.end[1])) ^ a.pair * 0xd6e8feb86659fd93ULL ^
+                    a.pts.size()) *
+                   0x165667b19e3779f9ULL;
         };
         auto equal = [&](const A& x, const A& y) {
-            if (pair_key(x.sites) != pair_key(y.sites) || x.pts.size() != y.pts.size())
+            if (x.pair != y.pair || x.pts.size() != y.pts.size())
                 return false;
             const bool fx = forward(x), fy = forward(y);
             for (std::size_t k = 0; k < x.pts.size(); ++k)
@@ -724,16 +741,14 @@ std::vector<Edge> assemble_edges(const MeshedLeaves& leaves, const std::vector<V
     const unsigned end_shift = 64 - unsigned(__builtin_ctzll(end_size));
     std::vector<End> ends(end_size);
     // The slot of the end p of an arc of `sites`: its own, or the empty one where it goes.
-    auto end_slot = [&](const std::array<int, 2>& sites, Point2 p) -> End& {
-        const PointKey k = key(p);
-        std::size_t h = point_hash(k, pair_key(sites), end_shift);
+    auto end_slot = [&](std::uint64_t pair, const PointKey& k) -> End& {
+        std::size_t h = point_hash(k, pair, end_shift);
         for (;; h = (h + 1) & (end_size - 1)) {
             End& e = ends[h];
             if (e.first == 0)
                 return e;
             const A& a = arcs[(e.first - 1) >> 1];
-            if (pair_key(a.sites) == pair_key(sites) &&
-                key((e.first - 1) & 1 ? a.pts.back() : a.pts.front()) == k)
+            if (a.pair == pair && a.end[(e.first - 1) & 1] == k)
                 return e;
         }
     };
@@ -742,7 +757,7 @@ std::vector<Edge> assemble_edges(const MeshedLeaves& leaves, const std::vector<V
     std::vector<std::uint32_t> end_of(2 * arcs.size());
     for (std::size_t i = 0; i < arcs.size(); ++i)
         for (const std::uint32_t back : {0u, 1u}) {
-            End& e = end_slot(arcs[i].sites, back ? arcs[i].pts.back() : arcs[i].pts.front());
+            End& e = end_slot(arcs[i].pair, arcs[i].end[back]);
             end_of[2 * i + back] = std::uint32_t(&e - ends.data());
             if (e.first == 0)
                 e.first = std::uint32_t(2 * i + back + 1);
@@ -826,7 +841,7 @@ std::vector<Edge> assemble_edges(const MeshedLeaves& leaves, const std::vector<V
     // Sorted by (pair, first point): records of those, sorted by the same comparisons (so the
     // same permutation), then the edges moved into their order. (Sorting the edges themselves,
     // their pair keys made again at each comparison and the vectors moved at each step, cost
-    // 1.5M instructions of random point n = 800.)
+    // 0.13M instructions more of random point n = 800.)
     struct Order {
         std::uint64_t key;
         Point2 front;
