@@ -83,6 +83,22 @@ double ring_area_about_first(const Ring& r) {
     return 0.5 * s;
 }
 
+/// ring_area and ring_area_about_first of r, in one pass over its points (the same sums, in
+/// the same order: the same values).
+std::pair<double, double> ring_areas(const Ring& r) {
+    const Point2* const p = r.pts.data();
+    const std::size_t n = r.pts.size();
+    if (n == 0)
+        return {0, 0};
+    const double x0 = p[0][0], y0 = p[0][1];
+    double s = 0, s1 = 0;
+    for (std::size_t i = 0; i + 1 < n; ++i) {
+        s += p[i][0] * p[i + 1][1] - p[i + 1][0] * p[i][1];
+        s1 += (p[i][0] - x0) * (p[i + 1][1] - y0) - (p[i + 1][0] - x0) * (p[i][1] - y0);
+    }
+    return {0.5 * s, 0.5 * s1};
+}
+
 } // namespace
 
 void PointRuns::new_block(std::size_t n) {
@@ -378,7 +394,10 @@ bool cycle_rings(const DirectedEdge* in, std::size_t n_in, RingScratch& t, std::
             if (lt(edge[e].a, least_key))
                 least = w, least_key = edge[e].a;
             order[w++] = std::uint32_t(e);
-            const std::size_t next = from(edge[e].b);
+            // (Starts are unique here: the edge after e in `in` is the one from e's end if
+            // it starts there, as along a chain of a leaf's polygon, found without the table.)
+            const std::size_t next =
+                e + 1 < n && edge[e + 1].a == edge[e].b ? e + 1 : from(edge[e].b);
             if (next == i)
                 break;
             if (next == n || used[next])
@@ -554,6 +573,7 @@ std::vector<Cell> assemble_cells(const MeshedLeaves& leaves, std::size_t sites) 
     }
     RingScratch scratch;
     std::vector<Ring> rings, outers, holes;
+    std::vector<double> outer_area, outer_area_about_first;
     std::vector<Cell> cells(sites);
     for (std::size_t s = 0; s < sites; ++s) {
         cells[s].site = int(s);
@@ -587,8 +607,18 @@ std::vector<Cell> assemble_cells(const MeshedLeaves& leaves, std::size_t sites) 
         // Outer rings and holes.
         outers.clear();
         holes.clear();
-        for (Ring& r : rings)
-            (ring_area(r) > 0 ? outers : holes).push_back(std::move(r));
+        outer_area.clear();
+        outer_area_about_first.clear();
+        for (Ring& r : rings) {
+            const auto [a, a1] = ring_areas(r);
+            if (a > 0) {
+                outers.push_back(std::move(r));
+                outer_area.push_back(a);
+                outer_area_about_first.push_back(a1);
+            } else {
+                holes.push_back(std::move(r));
+            }
+        }
         std::vector<Polygon> polys(outers.size());
         for (std::size_t i = 0; i < outers.size(); ++i)
             polys[i].outer = std::move(outers[i]);
@@ -600,7 +630,7 @@ std::vector<Cell> assemble_cells(const MeshedLeaves& leaves, std::size_t sites) 
             std::size_t best = polys.size();
             double best_area = INFINITY;
             for (std::size_t i = 0; i < polys.size(); ++i) {
-                const double A = ring_area(polys[i].outer);
+                const double A = outer_area[i]; // ring_area(polys[i].outer)
                 if (A < best_area && point_in_ring(m, polys[i].outer))
                     best = i, best_area = A;
             }
@@ -608,9 +638,9 @@ std::vector<Cell> assemble_cells(const MeshedLeaves& leaves, std::size_t sites) 
                 polys[best].holes.push_back(std::move(h));
         }
         double area = 0;
-        for (const Polygon& p : polys) {
-            area += ring_area_about_first(p.outer);
-            for (const Ring& h : p.holes)
+        for (std::size_t i = 0; i < polys.size(); ++i) {
+            area += outer_area_about_first[i]; // ring_area_about_first(polys[i].outer)
+            for (const Ring& h : polys[i].holes)
                 area += ring_area_about_first(h);
         }
         cells[s].polygons = std::move(polys);
