@@ -274,17 +274,21 @@ struct LinearPair {
     AffineDifference d;
     bool linear = false;
     Interval slope;
-    Interval side_at[4]; ///< of the sides in `ones`: the zero's free coordinate
+    /// Of the sides in `ones`: the zero's free coordinate (its enclosure). (Not initialised:
+    /// read only there.)
+    struct {
+        double lo, hi;
+    } side_at[4];
     /// Bit `side` set: one zero there, in closed form (ones); left to the isolation
     /// (isolates); in neither: none. (Not a line: all left to the isolation.)
     unsigned char ones = 0, isolates = 15;
 };
-[[gnu::always_inline]] inline void linear_pair(const AffinePart& A, const AffinePart& B,
-                                               const Box& box, LinearPair& r) {
-    // One rounding-mode switch for the difference, its slope and its zeros on the sides (each
-    // switch costs more than the arithmetic); the differences' intervals as iops::sub makes
-    // them, the zeros' quotients as iops::div (div_signed).
-    UpwardRounding guard;
+// (Under the caller's UpwardRounding: one rounding-mode switch for the differences, their
+// slopes and their zeros on the sides, each switch costing more than the arithmetic; the
+// differences' intervals as iops::sub makes them, the zeros' quotients as iops::div, by
+// div_signed.)
+[[gnu::always_inline]] inline void linear_pair_upward(const AffinePart& A, const AffinePart& B,
+                                                      const Box& box, LinearPair& r) {
     AffineDifference& ad = r.d;
     ad = {iops::sub(A.a, B.a), iops::sub(A.b, B.b), iops::sub(A.c, B.c)};
     const bool a_signed = ad.da.lo > 0 || ad.da.hi < 0, b_signed = ad.db.lo > 0 || ad.db.hi < 0;
@@ -307,7 +311,7 @@ struct LinearPair {
         if (t.hi < box.lo[fr] || t.lo > box.hi[fr]) {
             isolates &= ~(1u << side);
         } else if (t.lo > box.lo[fr] && t.hi < box.hi[fr]) {
-            r.side_at[side] = t;
+            r.side_at[side] = {t.lo, t.hi};
             ones |= 1u << side;
             isolates &= ~(1u << side);
         }
@@ -322,6 +326,11 @@ struct LinearPair {
     }
     r.ones = (unsigned char)ones;
     r.isolates = (unsigned char)isolates;
+}
+[[gnu::always_inline]] inline void linear_pair(const AffinePart& A, const AffinePart& B,
+                                               const Box& box, LinearPair& r) {
+    UpwardRounding guard;
+    linear_pair_upward(A, B, box, r);
 }
 
 // Orders one bisector's zeros on the sides along its graph axis and tells whether they pair
@@ -366,13 +375,14 @@ bool order_along_axis(LeafZero* zs, std::size_t n, int axis, const Box& box) {
 // range holds it into two halves that end there (z1 = -1); the other arcs stay. False when
 // the vertex is too close to an arc's end to tell, or a bisector does not pass through it
 // exactly once.
-bool split_at_vertex(const Krawczyk& kr, const Box& box, const LeafPair* pairs,
+template <class Pair> // LeafPair, or PairData (linear_leaf): each with its axis
+bool split_at_vertex(const Krawczyk& kr, const Box& box, const Pair* pairs,
                      const LeafZero* zeros, const LeafArc* arcs_in, std::size_t n_arcs,
                      SmallVector<LeafArc, 8>& arcs) {
     int halves[3] = {0, 0, 0}; // by pair (arcs_in has none)
     for (std::size_t t = 0; t < n_arcs; ++t) {
         const LeafArc& a = arcs_in[t];
-        const LeafPair& lp = pairs[std::size_t(a.pair)];
+        const Pair& lp = pairs[std::size_t(a.pair)];
         const double vlo = lp.axis == 0 ? kr.x_lo : kr.y_lo, vhi = lp.axis == 0 ? kr.x_hi : kr.y_hi;
         auto coord = [&](const LeafZero& z, bool upper) {
             const int fa = fixed_axis(z.side);
@@ -612,20 +622,15 @@ template <class Signs> void drop_dominated(std::size_t k, const Signs& sgn, unsi
         }
 }
 
-// Room for up to N objects of T, none made: the caller makes them in place (placement new),
-// and those of a T with a destructor up to `made` are destroyed here.
+// Room for up to N objects of a trivially destructible T, none made: the caller makes them in
+// place (placement new).
 template <class T, std::size_t N> struct Slots {
+    static_assert(std::is_trivially_destructible_v<T>);
     Slots() {}
-    ~Slots() {
-        if constexpr (!std::is_trivially_destructible_v<T>)
-            for (std::size_t i = 0; i < made; ++i)
-                data()[i].~T();
-    }
     Slots(const Slots&) = delete;
     Slots& operator=(const Slots&) = delete;
     T* data() { return std::launder(reinterpret_cast<T*>(raw)); }
     alignas(T) unsigned char raw[N * sizeof(T)];
-    std::size_t made = 0;
 };
 
 // order_along_axis for two zeros (one arc: most bisectors in most leaves), inline: the same
@@ -731,24 +736,38 @@ LinearLeaf linear_leaf(const Box& box, const std::vector<int>& fields,
         LinearPair p;
     } lin[3];
     std::size_t pair_ab[3][2], n_pairs = 0;
-    for (std::size_t ia = 0; ia < k; ++ia)
-        for (std::size_t ib = ia + 1; ib < k; ++ib) {
-            const std::size_t i = keep[ia], j = keep[ib];
-            if (sgn[i][j] != Sign::unknown)
-                continue; // no zero in the box
-            LinearPair& L = *new (&lin[n_pairs].p) LinearPair;
-            linear_pair(f[i]->affine(), f[j]->affine(), box, L);
-            if (!L.linear || L.isolates)
-                return LinearLeaf::general;
-            pair_ab[n_pairs][0] = ia;
-            pair_ab[n_pairs][1] = ib;
-            ++n_pairs;
+    {
+        UpwardRounding guard; // (one switch for the leaf's pairs)
+        for (std::size_t ia = 0; ia < k; ++ia)
+            for (std::size_t ib = ia + 1; ib < k; ++ib) {
+                const std::size_t i = keep[ia], j = keep[ib];
+                if (sgn[i][j] != Sign::unknown)
+                    continue; // no zero in the box
+                LinearPair& L = *new (&lin[n_pairs].p) LinearPair;
+                linear_pair_upward(f[i]->affine(), f[j]->affine(), box, L);
+                if (!L.linear || L.isolates)
+                    return LinearLeaf::general;
+                pair_ab[n_pairs][0] = ia;
+                pair_ab[n_pairs][1] = ib;
+                ++n_pairs;
+            }
+    }
+    // (Not initialised: zeroing them was a twentieth of this function. The pairs as plain
+    // data, made LeafPairs in the leaf's block: not made, moved and destroyed here.)
+    struct PairData {
+        int a, b, axis;
+        unsigned char single_crossing;
+        double slope_width;
+        void make(LeafPair& lp) const {
+            lp.a = a;
+            lp.b = b;
+            lp.axis = axis;
+            lp.single_crossing = single_crossing;
+            lp.slope_width = slope_width;
         }
-    // (Not initialised: zeroing them was a twentieth of this function.)
-    Slots<LeafPair, 3> pair_slots;
+    } pairs[3];
     Slots<LeafZero, 12> zero_slots; // at most four a pair
     Slots<LeafArc, 6> arc_slots;    // at most two a pair (a zero on each side)
-    LeafPair* const pairs = pair_slots.data();
     LeafZero* const zeros = zero_slots.data();
     LeafArc* const arcs = arc_slots.data();
     std::size_t n_zeros = 0, n_arcs = 0;
@@ -759,8 +778,7 @@ LinearLeaf linear_leaf(const Box& box, const std::vector<int>& fields,
         const double slope_width = L.slope.width_up();
         if (slope_width > 0x1p-20 * std::max(1.0, std::fabs(L.slope.mid())))
             return LinearLeaf::general; // its derivative patches are kept (LeafPair)
-        LeafPair& lp = *new (pairs + p) LeafPair;
-        pair_slots.made = p + 1;
+        PairData& lp = pairs[p];
         lp.a = int(pair_ab[p][0]);
         lp.b = int(pair_ab[p][1]);
         lp.axis = db_signed ? 0 : 1;
@@ -959,7 +977,7 @@ namespace {
             const bool linear = lin.linear;
             const AffineDifference& ad = lin.d;
             const Interval& linear_slope = lin.slope;
-            const Interval* side_at = lin.side_at;
+            const auto* side_at = lin.side_at;
             Patch dx, dy;
             Interval gx, gy;
             if (generic) {

@@ -37,6 +37,7 @@
 #include <memory>
 #include <new>
 #include <stdexcept>
+#include <type_traits>
 #include <vector>
 
 namespace algvor {
@@ -181,15 +182,17 @@ template <class T> class LeafList {
 };
 
 /// One allocation for three lists (a leaf's pairs, zeros and arcs): `fill` replaces the
-/// lists' contents with the given elements, copied into one block of a header (the count of
+/// lists' contents with the given elements, moved into one block of a header (the count of
 /// lists holding a share, the block's size) and the three parts, each list then holding a
-/// share of it (LeafList). Lists left empty hold no share.
+/// share of it (LeafList). Lists left empty hold no share. An element given as another type
+/// S than the list's T is made as T() and then by s.make(t) (a T with members to count, such
+/// as LeafPair's shared_ptr, made in place from plain data).
 template <class A, class B, class C> class SharedBlock {
   public:
-    /// (The elements are moved from.)
-    [[gnu::always_inline]] static void fill(LeafList<A>& la, A* a, std::size_t na,
-                                            LeafList<B>& lb, B* b, std::size_t nb,
-                                            LeafList<C>& lc, C* c, std::size_t nc) {
+    template <class SA, class SB, class SC>
+    [[gnu::always_inline]] static void fill(LeafList<A>& la, SA* a, std::size_t na,
+                                            LeafList<B>& lb, SB* b, std::size_t nb,
+                                            LeafList<C>& lc, SC* c, std::size_t nc) {
         static_assert(alignof(A) <= header && alignof(B) <= header && alignof(C) <= header);
         if (la.p_)
             la.release();
@@ -216,14 +219,18 @@ template <class A, class B, class C> class SharedBlock {
   private:
     static constexpr std::size_t header = 8;
     static std::size_t round(std::size_t n) { return (n + header - 1) & ~(header - 1); }
-    template <class T>
+    template <class T, class S>
     [[gnu::always_inline]] static void put(LeafList<T>& l, unsigned char* block,
-                                           std::size_t off, T* v, std::size_t n) {
+                                           std::size_t off, S* v, std::size_t n) {
         if (n == 0)
             return;
         T* p = reinterpret_cast<T*>(block + off);
-        for (std::size_t i = 0; i < n; ++i)
-            new (p + i) T(std::move(v[i]));
+        for (std::size_t i = 0; i < n; ++i) {
+            if constexpr (std::is_same_v<S, T>)
+                new (p + i) T(std::move(v[i]));
+            else
+                v[i].make(*new (p + i) T());
+        }
         l.p_ = p;
         l.n_ = std::uint32_t(n);
         l.cap_ = LeafList<T>::shared_bit | std::uint32_t(off);
