@@ -187,7 +187,9 @@ Diagram compute_in_order(const Scene& scene, const std::vector<const Site*>& sit
         auto linear = [&](std::size_t i) { return is_linear[i] != 0; };
         // Envelopes that could not be certified: split their leaves while they are big; next
         // to an exact leaf (whose degenerate data the doubles cannot certify) go exact.
-        for (std::size_t si = 0; si < sm.segments.size(); ++si) {
+        // (Most diagrams have none: the walk over all segments skipped.)
+        const std::size_t to_check = sm.segments.uncertified() != 0 ? sm.segments.size() : 0;
+        for (std::size_t si = 0; si < to_check; ++si) {
             if (sm.segments.certified(si))
                 continue;
             const Segment s = sm.segments[si];
@@ -315,13 +317,8 @@ Diagram compute_in_order(const Scene& scene, const std::vector<const Site*>& sit
     const auto tr = std::chrono::steady_clock::now();
     // What only the meshing needed goes before the assembly: the side segments (the leaves'
     // bisector data and fields went leaf by leaf; their boxes stay, for the statistics).
-    {
-        long certified_by_ladder = 0;
-        for (std::size_t si = 0; si < sm.segments.size(); ++si)
-            certified_by_ladder += sm.segments.on_ladder(si);
-        d.stats.ladder_envelopes = certified_by_ladder;
-        sm = SegmentMap{};
-    }
+    d.stats.ladder_envelopes = long(sm.segments.on_ladder_count());
+    sm = SegmentMap{};
     // Exact incidences of all exact leaves, merged by exact point: three or more sites meet
     // there (inside the domain) make one vertex.
     long ball_vertices = 0; // three-site ones proved on balls (counted in escalations.ball)

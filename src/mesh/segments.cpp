@@ -166,7 +166,8 @@ void SegmentStore::set(std::size_t i, const Segment& s) {
 
 void SegmentStore::set_single(std::size_t i, int site) {
     Rec& r = rec(i);
-    r.flags = certified_bit;
+    if (r.flags != certified_bit) [[unlikely]] // (as push_back made it: most segments)
+        set_flags(r, certified_bit);
     if (!ties_.empty())
         ties_.erase(std::uint32_t(i));
     r.ncuts = 0;
@@ -175,7 +176,8 @@ void SegmentStore::set_single(std::size_t i, int site) {
 
 void SegmentStore::set_cut(std::size_t i, int a, double cut, int b) {
     Rec& r = rec(i);
-    r.flags = certified_bit;
+    if (r.flags != certified_bit) [[unlikely]] // (as push_back made it: most segments)
+        set_flags(r, certified_bit);
     if (!ties_.empty())
         ties_.erase(std::uint32_t(i));
     const std::array<int, 2> pair{std::min(a, b), std::max(a, b)};
@@ -206,8 +208,8 @@ void SegmentStore::store_envelope(std::size_t i, const Segment& s) {
         throw std::logic_error("SegmentStore: labels, cuts and pairs do not match");
     if (n > UINT16_MAX)
         throw std::length_error("SegmentStore: too many cuts on a segment");
-    r.flags = std::uint8_t((s.certified ? certified_bit : 0) | (s.on_ladder ? ladder_bit : 0) |
-                           (s.tie[0] >= 0 ? tie_bit : 0));
+    set_flags(r, std::uint8_t((s.certified ? certified_bit : 0) | (s.on_ladder ? ladder_bit : 0) |
+                              (s.tie[0] >= 0 ? tie_bit : 0)));
     if (s.tie[0] >= 0)
         ties_[std::uint32_t(i)] = s.tie;
     else if (!ties_.empty())

@@ -146,6 +146,10 @@ class SegmentStore {
     }
     // Without making the Segment:
     bool certified(std::size_t i) const { return (rec(i).flags & certified_bit) != 0; }
+    /// How many segments are not certified, and how many the ladder certified (kept as
+    /// they are set: most diagrams have none, and their callers skip the walk over all).
+    std::size_t uncertified() const { return uncertified_; }
+    std::size_t on_ladder_count() const { return on_ladder_; }
     bool on_ladder(std::size_t i) const { return (rec(i).flags & ladder_bit) != 0; }
     bool tied(std::size_t i) const { return (rec(i).flags & tie_bit) != 0; }
     /// Whether any segment is tied (most diagrams have none: the leaves skip their lookups).
@@ -166,6 +170,11 @@ class SegmentStore {
     // as they are added.
     static constexpr std::size_t chunk_bits = 14, chunk = std::size_t(1) << chunk_bits;
     const Rec& rec(std::size_t i) const { return chunks_[i >> chunk_bits][i & (chunk - 1)]; }
+    void set_flags(Rec& r, std::uint8_t flags) {
+        uncertified_ += std::size_t((flags & certified_bit) == 0) - std::size_t((r.flags & certified_bit) == 0);
+        on_ladder_ += std::size_t((flags & ladder_bit) != 0) - std::size_t((r.flags & ladder_bit) != 0);
+        r.flags = flags;
+    }
     /// The envelope of r into v's ncuts, cuts, pairs, labels (View, SideSegment).
     template <class V> void read_envelope(const Rec& r, V& v) const {
         static constexpr int none = -1;
@@ -200,6 +209,7 @@ class SegmentStore {
     const std::vector<LeafMesh>* leaves_ = nullptr;
     std::vector<std::vector<Rec>> chunks_;
     std::size_t size_ = 0;
+    std::size_t uncertified_ = 0, on_ladder_ = 0; ///< segments so flagged
     /// Segments with cuts: m-th one's cuts and pairs from first_[m], labels from first_[m] + m.
     std::vector<std::uint32_t> first_;
     std::vector<double> cuts_;
