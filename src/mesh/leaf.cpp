@@ -375,10 +375,12 @@ bool order_along_axis(LeafZero* zs, std::size_t n, int axis, const Box& box) {
 // range holds it into two halves that end there (z1 = -1); the other arcs stay. False when
 // the vertex is too close to an arc's end to tell, or a bisector does not pass through it
 // exactly once.
-template <class Pair> // LeafPair, or PairData (linear_leaf): each with its axis
+// (Pair: LeafPair, or linear_leaf's PairData, each with its axis; Arcs: a SmallVector, or
+// linear_leaf's ArcSink, each with push_back.)
+template <class Pair, class Arcs>
 bool split_at_vertex(const Krawczyk& kr, const Box& box, const Pair* pairs,
                      const LeafZero* zeros, const LeafArc* arcs_in, std::size_t n_arcs,
-                     SmallVector<LeafArc, 8>& arcs) {
+                     Arcs& arcs) {
     int halves[3] = {0, 0, 0}; // by pair (arcs_in has none)
     for (std::size_t t = 0; t < n_arcs; ++t) {
         const LeafArc& a = arcs_in[t];
@@ -802,12 +804,19 @@ LinearLeaf linear_leaf(const Box& box, const std::vector<int>& fields,
         if (kr.result == Krawczyk::unique) {
             out.has_vertex = true;
             out.vertex = {0.5 * (kr.x_lo + kr.x_hi), 0.5 * (kr.y_lo + kr.y_hi)};
-            SmallVector<LeafArc, 8> split;
+            // At most two arcs out for each one in (six: two a pair), not initialised.
+            struct ArcSink {
+                LeafArc* p;
+                std::size_t n = 0;
+                void push_back(const LeafArc& a) { new (p + n++) LeafArc(a); }
+            };
+            Slots<LeafArc, 12> split_slots;
+            ArcSink split{split_slots.data()};
             if (!split_at_vertex(kr, box, pairs, zeros, arcs, n_arcs, split))
                 return LinearLeaf::split;
             SharedBlock<LeafPair, LeafZero, LeafArc>::fill(out.pairs, pairs, n_pairs, out.zeros,
-                                                           zeros, n_zeros, out.arcs, split.data(),
-                                                           split.size());
+                                                           zeros, n_zeros, out.arcs, split.p,
+                                                           split.n);
             return LinearLeaf::proved;
         }
     }
