@@ -64,14 +64,21 @@ void boundary(const LeafMesh& leaf, int li, const SegmentMap& sm, std::vector<No
 // it was, otherwise.
 bool one_polygon(const LeafMesh& leaf, int li, const SegmentMap& sm, LeafOutput& out) {
     LabelledPolygon& poly = out.polygons.add();
-    poly.pts.clear();
+    // One point a segment (its start): the room made first, the points written in place
+    // (push_back was out of line, 23 instructions a point).
+    const SideLists::Leaf sides = sm.sides[std::size_t(li)];
+    std::size_t count = 0;
+    for (std::size_t side = 0; side < 4; ++side)
+        count += std::size_t(sides.end(side) - sides.first(side));
+    poly.pts.resize(count);
+    Point2* pt = poly.pts.data();
     int site = -2; // none yet (labels are sites or -1)
     const bool ok = walk_sides(sm, std::size_t(li), leaf.box,
                                [&](auto side, double c, int, const SegmentStore::SideSegment& s) {
                                    if (s.ncuts != 0 || (site != -2 && s.labels[0] != site))
                                        return false;
                                    site = s.labels[0];
-                                   poly.pts.push_back(decltype(side)::point(c, s.start));
+                                   *pt++ = decltype(side)::point(c, s.start);
                                    return true;
                                });
     if (!ok || site == -2) { // (no sides: left to mesh_leaf)
