@@ -848,44 +848,100 @@ std::vector<Edge> assemble_edges(const MeshedLeaves& leaves, const std::vector<V
             first = reversed ? q.back() : q.front();
             slot = end_of[2 * std::size_t(j) + reversed];
         }
-        std::vector<Point2> pts;
-        pts.reserve(count);
+        // The points written in place (vector::insert of each piece, as its inlining fell,
+        // cost up to 0.5M instructions more, random point n = 800).
+        std::vector<Point2> pts(count);
+        Point2* to = pts.data();
+        auto forward = [&](const Point2* b, const Point2* e) {
+            while (b != e)
+                *to++ = *b++;
+        };
+        auto backward = [&](const Point2* b, const Point2* e) { // e - 1 down to b
+            while (e != b)
+                *to++ = *--e;
+        };
         // The pieces behind, farthest first, each without its point nearer to i0.
         for (auto it = behind.rbegin(); it != behind.rend(); ++it) {
             const PointSpan& q = arcs[it->first].pts;
             if (it->second)
-                pts.insert(pts.end(), q.rbegin(), q.rend() - 1);
+                backward(q.begin() + 1, q.end());
             else
-                pts.insert(pts.end(), q.begin(), q.end() - 1);
+                forward(q.begin(), q.end() - 1);
         }
-        pts.insert(pts.end(), arcs[i0].pts.begin(), arcs[i0].pts.end());
+        forward(arcs[i0].pts.begin(), arcs[i0].pts.end());
         for (const auto& [j, reversed] : ahead) {
             const PointSpan& q = arcs[j].pts;
             if (reversed)
-                pts.insert(pts.end(), q.rbegin() + 1, q.rend());
+                backward(q.begin(), q.end() - 1);
             else
-                pts.insert(pts.end(), q.begin() + 1, q.end());
+                forward(q.begin() + 1, q.end());
         }
         out.push_back({arcs[i0].sites, std::move(pts)});
     }
-    // Sorted by (pair, first point): records of those, sorted by the same comparisons (so the
-    // same permutation), then the edges moved into their order. (Sorting the edges themselves,
-    // their pair keys made again at each comparison and the vectors moved at each step, cost
-    // 0.13M instructions more of random point n = 800.)
+    // Sorted by (pair, first point), as std::sort with that comparison did: records of those,
+    // sorted, then the edges moved into their order (sorting the edges themselves, their pair
+    // keys made again at each comparison and the vectors moved at each step: 0.13M
+    // instructions more, random point n = 800). Where no two edges compare equivalent the
+    // sorted order is the one order of them, whatever the sort: then a counting sort by each
+    // site of the pair (stable, least significant first) and an insertion sort of each pair's
+    // few edges by their first points (std::sort's records: 0.9M instructions, random point
+    // n = 800). Equivalent ones, or a NaN (no strict weak order), go to std::sort, whose order
+    // of equivalent records is its own.
     struct Order {
         std::uint64_t key;
         Point2 front;
         std::size_t index;
     };
-    std::vector<Order> order(out.size());
-    for (std::size_t i = 0; i < out.size(); ++i)
-        order[i] = {pair_key(out[i].sites), out[i].pts.front(), i};
-    std::sort(order.begin(), order.end(), [](const Order& a, const Order& b) {
-        if (a.key != b.key)
-            return a.key < b.key;
+    auto front_less = [](const Order& a, const Order& b) {
         // a.front < b.front, as std::array's (no NaN's are equal, none is less)
         return a.front[0] < b.front[0] || (a.front[0] == b.front[0] && a.front[1] < b.front[1]);
-    });
+    };
+    std::vector<Order> order(out.size()), by_low(out.size());
+    std::size_t site_end = 0; // one past the greatest site of an edge
+    bool nan = false;
+    for (std::size_t i = 0; i < out.size(); ++i) {
+        const Point2 f = out[i].pts.front();
+        order[i] = {pair_key(out[i].sites), f, i};
+        site_end = std::max(site_end, std::size_t(std::uint32_t(out[i].sites[1])) + 1);
+        site_end = std::max(site_end, std::size_t(std::uint32_t(out[i].sites[0])) + 1);
+        nan |= std::isnan(f[0]) || std::isnan(f[1]);
+    }
+    bool sorted_once = !nan && site_end <= 4 * out.size() + 1024;
+    if (sorted_once) {
+        std::vector<std::uint32_t> count(site_end + 1);
+        auto pass = [&](const std::vector<Order>& from, std::vector<Order>& to, unsigned shift) {
+            std::fill(count.begin(), count.end(), 0);
+            for (const Order& o : from)
+                ++count[std::size_t(std::uint32_t(o.key >> shift)) + 1];
+            for (std::size_t k = 1; k < count.size(); ++k)
+                count[k] += count[k - 1];
+            for (const Order& o : from)
+                to[count[std::size_t(std::uint32_t(o.key >> shift))]++] = o;
+        };
+        pass(order, by_low, 0);  // by the pair's second site
+        pass(by_low, order, 32); // then by its first, stable
+        for (std::size_t b = 0; b < order.size() && sorted_once;) {
+            std::size_t e = b + 1;
+            while (e < order.size() && order[e].key == order[b].key)
+                ++e;
+            for (std::size_t i = b + 1; i < e; ++i) // insertion sort by the first point
+                for (std::size_t j = i; j > b && front_less(order[j], order[j - 1]); --j)
+                    std::swap(order[j], order[j - 1]);
+            for (std::size_t i = b + 1; i < e; ++i)
+                if (!front_less(order[i - 1], order[i]))
+                    sorted_once = false; // equivalent to the one before
+            b = e;
+        }
+    }
+    if (!sorted_once) {
+        for (std::size_t i = 0; i < out.size(); ++i)
+            order[i] = {pair_key(out[i].sites), out[i].pts.front(), i};
+        std::sort(order.begin(), order.end(), [&](const Order& a, const Order& b) {
+            if (a.key != b.key)
+                return a.key < b.key;
+            return front_less(a, b);
+        });
+    }
     std::vector<Edge> sorted(out.size());
     for (std::size_t i = 0; i < out.size(); ++i)
         sorted[i] = std::move(out[order[i].index]);
