@@ -267,7 +267,11 @@ template <bool lo, bool hi>
     const double lo = std::min(std::min(d0, d1), std::min(d2, d3));
     const double hi = std::max(std::max(d0, d1), std::max(d2, d3));
     if (!(lo > 0) && !(hi < 0)) { // undecided, zero, or not finite: the careful path
-        if (d0 == 0 && d1 == 0 && d2 == 0 && d3 == 0 && a.rad == 0 && b.rad == 0)
+        // (The radii first: they are nonzero on every patch split from another, and the
+        // compiler evaluates the whole condition without branches.)
+        if (a.rad != 0 || b.rad != 0)
+            return Sign::unknown;
+        if (d0 == 0 && d1 == 0 && d2 == 0 && d3 == 0)
             return Sign::zero; // zero at the four corners, exactly: the affine function is 0
         return Sign::unknown;
     }

@@ -8,8 +8,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <map>
 #include <utility>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace algvor {
 
@@ -71,6 +77,15 @@ bool hidden_by_radius(const Patch& a, const Patch& b) {
         if (!(std::fabs(a.c[k] - b.c[k]) <= bound))
             return false;
     return bound > 0;
+}
+
+// hidden_by_radius's first test on the corners (the same values for 2-variable patches): each
+// corner difference within hidden_factor radii. (The pairwise test of four or fewer fields and
+// separate both ask it: the same expression, so the same answer.)
+[[gnu::always_inline]] inline bool corners_within(const Corners& a, const Corners& b) {
+    const double bound = hidden_factor * (a.rad + b.rad);
+    return std::fabs(a.v[0] - b.v[0]) <= bound && std::fabs(a.v[1] - b.v[1]) <= bound &&
+           std::fabs(a.v[2] - b.v[2]) <= bound && std::fabs(a.v[3] - b.v[3]) <= bound;
 }
 
 // Whether some pair of these fields of one linear family has a bisector whose gradient the
@@ -155,6 +170,46 @@ void drop_unread_derivatives(LeafMesh& mesh, double tol) {
     return sign_of_affine_difference(a, b) == Sign::positive;
 }
 
+
+// The corners of up to 64 fields of a box by corner (column q: every field's value at corner q),
+// so that one field's corners are compared with all of them two at a time.
+struct CornerColumns {
+    static constexpr std::size_t max_fields = 64;
+    // Padded to an even length with NaN, which no comparison passes.
+    alignas(16) double v[4][max_fields];
+    std::size_t n = 0; // the padded length
+
+    CornerColumns(const Corners* c, std::size_t count) : n(count + (count & 1)) {
+        for (std::size_t k = 0; k < count; ++k)
+            for (std::size_t q = 0; q < 4; ++q)
+                v[q][k] = c[k].v[q];
+        if (count & 1)
+            for (std::size_t q = 0; q < 4; ++q)
+                v[q][count] = std::numeric_limits<double>::quiet_NaN();
+    }
+    // Bit j set where field j's value is below a's at each of the four corners (b.v[q] <
+    // a.v[q] for every q: the corner comparisons of above_on_box(a, b), false on NaN alike).
+    [[gnu::always_inline]] std::uint64_t below_all_corners(const Corners& a) const {
+        std::uint64_t bits = 0;
+#if defined(__SSE2__)
+        const __m128d a0 = _mm_set1_pd(a.v[0]), a1 = _mm_set1_pd(a.v[1]), a2 = _mm_set1_pd(a.v[2]),
+                      a3 = _mm_set1_pd(a.v[3]);
+        for (std::size_t j = 0; j < n; j += 2) {
+            const __m128d m = _mm_and_pd(
+                _mm_and_pd(_mm_cmplt_pd(_mm_load_pd(&v[0][j]), a0),
+                           _mm_cmplt_pd(_mm_load_pd(&v[1][j]), a1)),
+                _mm_and_pd(_mm_cmplt_pd(_mm_load_pd(&v[2][j]), a2),
+                           _mm_cmplt_pd(_mm_load_pd(&v[3][j]), a3)));
+            bits |= std::uint64_t(_mm_movemask_pd(m)) << j;
+        }
+#else
+        for (std::size_t j = 0; j < n; ++j)
+            if (a.v[0] > v[0][j] && a.v[1] > v[1][j] && a.v[2] > v[2][j] && a.v[3] > v[3][j])
+                bits |= std::uint64_t(1) << j;
+#endif
+        return bits;
+    }
+};
 
 // The subdivision of `domain` with the fields `roots` (the participants, or a trial box's
 // fields) active on it.
@@ -327,7 +382,11 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
     // `c`: the fields' corners (cpool, below), or nullptr; where given, hidden_by_radius's
     // first test (a corner difference beyond the bound: not hidden) is made on them for
     // 2-variable patches (the same values), without the patches' index arithmetic.
-    auto separate = [&](const Item& it, std::size_t count, const Corners* c) {
+    // `near`, where given: by position, the pairs (bit j of near[i], i < j) that pass that
+    // first test on `c` (the pairwise test of four or fewer fields found them), the others
+    // skipped without it.
+    auto separate = [&](const Item& it, std::size_t count, const Corners* c,
+                        const unsigned* near) {
         std::array<unsigned char, 4> dead{}; // (count <= 4)
         bool any = false;
         for (std::size_t i = 0; i < count; ++i)
@@ -335,13 +394,12 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
                 const std::size_t a = it.first + i, b = it.first + j;
                 if (dead[i] || dead[j])
                     continue;
-                if (c && pool[a].nvars == 2 && pool[b].nvars == 2) {
-                    const double bound = hidden_factor * (c[i].rad + c[j].rad);
-                    if (!(std::fabs(c[i].v[0] - c[j].v[0]) <= bound &&
-                          std::fabs(c[i].v[1] - c[j].v[1]) <= bound &&
-                          std::fabs(c[i].v[2] - c[j].v[2]) <= bound &&
-                          std::fabs(c[i].v[3] - c[j].v[3]) <= bound))
+                if (near) {
+                    if (!((near[i] >> j) & 1u))
                         continue;
+                } else if (c && pool[a].nvars == 2 && pool[b].nvars == 2 &&
+                           !corners_within(c[i], c[j])) {
+                    continue;
                 }
                 if (!hidden_by_radius(pool[a], pool[b]))
                     continue;
@@ -415,10 +473,17 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
                 const Corners* const C = cpool.data() + f;
                 std::size_t* const S = src.data();
                 const std::size_t n_left = count;
-                for (std::size_t k = 0; k < n_left; ++k) {
-                    split_half(P[S[k]], axis, side, C[k].rad, P[f + k]);
-                    S[k] = f + k;
-                }
+                // One loop per axis and side (the kernel's branches on them out of the loop).
+                auto halves = [&]<int A, int Side>() {
+                    for (std::size_t k = 0; k < n_left; ++k) {
+                        split_half(P[S[k]], A, Side, C[k].rad, P[f + k]);
+                        S[k] = f + k;
+                    }
+                };
+                if (axis == 0)
+                    side ? halves.template operator()<0, 1>() : halves.template operator()<0, 0>();
+                else
+                    side ? halves.template operator()<1, 1>() : halves.template operator()<1, 0>();
                 pending = false;
                 return;
             }
@@ -448,6 +513,10 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
             count = w;
         };
         known_valid = false;
+        // The pairs that may be hidden by the radius (separate), where the pairwise test by
+        // corners found them.
+        std::array<unsigned, 4> near{};
+        bool near_known = false;
         // Whether some pair of the fields left may cross (its sign unknown), where the
         // pairwise test of four or fewer fields by their corners found it (for the
         // statistics), or -1.
@@ -635,9 +704,25 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
                     return v[0] <= least[0] || v[1] <= least[1] || v[2] <= least[2] ||
                            v[3] <= least[3];
                 };
-                drop_dominated(
-                    [&](std::size_t i, std::size_t j) { return above_on_box(cv[i], cv[j]); },
-                    least_at_a_corner);
+                // drop_dominated with above_on_box, its corner comparisons made for all j at
+                // once on the corners laid out by corner (below_all_corners): the same j
+                // tested in the same order by sign_of_affine_difference, so the same drops.
+                const CornerColumns cols(cv, count);
+                std::uint64_t dead_bits = 0; // dead, as bits (count <= 64)
+                for (std::size_t i = 0; i < count; ++i) {
+                    if (least_at_a_corner(i))
+                        continue;
+                    // j > i are not dead yet; j = i fails the strict comparisons.
+                    std::uint64_t cand = cols.below_all_corners(cv[i]) & ~dead_bits;
+                    for (; cand; cand &= cand - 1) {
+                        const std::size_t j = std::size_t(__builtin_ctzll(cand));
+                        if (sign_of_affine_difference(cv[i], cv[j]) == Sign::positive) {
+                            dead[i] = true;
+                            dead_bits |= std::uint64_t(1) << i;
+                            break;
+                        }
+                    }
+                }
             } else {
                 materialize();
                 drop_dominated(
@@ -679,15 +764,25 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
                 // some of them; the statistics read the survivors' pairs, which they would
                 // compute alike).
                 std::array<unsigned, 4> above{}, open{};
+                // With `separation`: near[i] has bit j > i where the pair passes separate's
+                // first test (each corner difference within hidden_factor radii), asked only
+                // of the pairs of no certain sign: the fields left have no other pairs (a
+                // field above another is dropped, or the other is, below).
+                std::array<unsigned, 4> near_at{};
+                const bool want_near = opt.separation != nullptr;
                 for (std::size_t i = 0; i < count; ++i)
                     for (std::size_t j = i + 1; j < count; ++j) {
                         const Sign d = sign_of_affine_difference(c4[i], c4[j]);
-                        if (d == Sign::positive)
+                        if (d == Sign::positive) {
                             above[i] |= 1u << j;
-                        else if (d == Sign::negative)
+                        } else if (d == Sign::negative) {
                             above[j] |= 1u << i;
-                        else if (d == Sign::unknown)
-                            open[i] |= 1u << j, open[j] |= 1u << i;
+                        } else {
+                            if (d == Sign::unknown)
+                                open[i] |= 1u << j, open[j] |= 1u << i;
+                            if (want_near && corners_within(c4[i], c4[j]))
+                                near_at[i] |= 1u << j;
+                        }
                     }
                 // Field i is dropped where it is above a field not dropped before it (those
                 // after it are not dropped yet); with the ladder, the pairs in that order, an
@@ -715,6 +810,24 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
                 for (std::size_t i = 0; i < count; ++i)
                     if (!(dropped & (1u << i)) && (open[i] & ~dropped))
                         crossed_known = 1;
+                if (want_near) {
+                    // near_at moved to the survivors' positions (drop keeps their order).
+                    near = near_at;
+                    if (dropped) {
+                        std::array<std::size_t, 4> kept{};
+                        std::size_t left = 0;
+                        for (std::size_t i = 0; i < count; ++i)
+                            if (!(dropped & (1u << i)))
+                                kept[left++] = i;
+                        for (std::size_t a = 0; a < left; ++a) {
+                            unsigned bits = 0;
+                            for (std::size_t b = a + 1; b < left; ++b)
+                                bits |= ((near_at[kept[a]] >> kept[b]) & 1u) << b;
+                            near[a] = bits;
+                        }
+                    }
+                    near_known = true;
+                }
                 if (dropped) {
                     for (std::size_t i = 0; i < count; ++i)
                         dead[i] = (dropped >> i) & 1u;
@@ -767,7 +880,7 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
         const bool family_final = family_of_left(count);
         const bool linear = family_final && count > 1;
         const bool forced =
-            opt.force_split &&
+            opt.force_split && !opt.force_split->empty() &&
             opt.force_split->count({it.box.lo[0], it.box.hi[0], it.box.lo[1], it.box.hi[1]}) > 0;
         // A box of two fields at eps that the meshing forces on (its fallback star pinched a
         // cell: compute.cpp), and every box below it, goes on down to min_box like a box of
@@ -788,7 +901,7 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
         if (forced && !at_eps)
             stop = false;
         const bool exact_forced =
-            linear && opt.force_exact &&
+            linear && opt.force_exact && !opt.force_exact->empty() &&
             opt.force_exact->count({it.box.lo[0], it.box.hi[0], it.box.lo[1], it.box.hi[1]}) > 0;
         if (exact_forced)
             stop = true;
@@ -868,7 +981,13 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
         // (In paper mode only below the paper's leaves, which its statistics count as they are.)
         if (!is_leaf && opt.separation && count > 1 && count <= 4 && !it.separated &&
             (!opt.paper || it.below_paper_leaf)) {
-            const std::size_t left = separate(it, count, corner_box ? &cpool[it.first] : nullptr);
+            // (near_known: no pair passes separate's first test, nothing to do.)
+            const bool none_near =
+                near_known && (near[0] | near[1] | near[2] | near[3]) == 0;
+            const std::size_t left =
+                none_near ? count
+                          : separate(it, count, corner_box ? &cpool[it.first] : nullptr,
+                                     near_known ? near.data() : nullptr);
             if (left < count) { // the same box again, with fewer fields
                 Item again = it;
                 again.count = left;
