@@ -234,16 +234,16 @@ template <bool lo, bool hi>
     auto l2 = [](double c0, double c1, double c2) {
         return ((c0 + c1) * 0.5 + (c1 + c2) * 0.5) * 0.5;
     };
+    const double rad = patch_detail::half_radius22(p);
     if (axis == 0) {
         const double b = l2(c[0], c[1], c[2]), t = l2(c[6], c[7], c[8]);
-        lo = {{c[0], b, c[6], t}, 0};
-        hi = {{b, c[2], t, c[8]}, 0};
+        lo = {{c[0], b, c[6], t}, rad};
+        hi = {{b, c[2], t, c[8]}, rad};
     } else {
         const double l = l2(c[0], c[3], c[6]), r = l2(c[2], c[5], c[8]);
-        lo = {{c[0], c[2], l, r}, 0};
-        hi = {{l, r, c[6], c[8]}, 0};
+        lo = {{c[0], c[2], l, r}, rad};
+        hi = {{l, r, c[6], c[8]}, rad};
     }
-    lo.rad = hi.rad = patch_detail::half_radius22(p);
 }
 
 /// The same p and axis: the lower (side 0) or upper (side 1) half of split(p, axis, lo, hi),

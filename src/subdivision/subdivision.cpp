@@ -433,85 +433,101 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
     // into res.leaves: one LeafMesh for all boxes, not one made and destroyed per box.
     LeafMesh mesh;
 
+    // The box being filtered and what the lambdas below read of it (they are made once, not
+    // for every box: their closures were built anew on each).
+    Item it;
+    std::size_t count = 0; // its fields left
+    // The box filtered on its corners: cpool[it.first + i] holds the corners of field i,
+    // whose patch is pool[src[i]] (pending: the parent's patch that it is a half of), and
+    // the fields dropped are compacted out of cpool, src and ids only; materialize() puts
+    // the patches of the fields left in pool[it.first, it.first + count) before anything
+    // reads them there.
+    bool pending = false, corner_box = false;
+    // Whether the box's fields are of one linear family (family_of_left, below).
+    bool in_family = false;
+    std::size_t family_asked = 0; // the count it was asked at (the fields only decrease)
+    auto use_corners = [&]() {
+        if (corner_box)
+            return;
+        corner_box = true;
+        for (std::size_t k = 0; k < count; ++k) {
+            cpool[it.first + k] = corners(pool[it.first + k]);
+            src[k] = it.first + k;
+        }
+    };
+    auto materialize = [&]() {
+        if (!corner_box)
+            return;
+        const std::size_t f = it.first;
+        if (pending) {
+            // (Local pointers: the stores into the patches would otherwise reload them.)
+            const int axis = it.split_axis, side = it.upper ? 1 : 0;
+            Patch* const P = pool.data();
+            const Corners* const C = cpool.data() + f;
+            std::size_t* const S = src.data();
+            const std::size_t n_left = count;
+            // One loop per axis and side (the kernel's branches on them out of the loop).
+            auto halves = [&]<int A, int Side>() {
+                for (std::size_t k = 0; k < n_left; ++k) {
+                    split_half(P[S[k]], A, Side, C[k].rad, P[f + k]);
+                    S[k] = f + k;
+                }
+            };
+            if (axis == 0)
+                side ? halves.template operator()<0, 1>() : halves.template operator()<0, 0>();
+            else
+                side ? halves.template operator()<1, 1>() : halves.template operator()<1, 0>();
+            pending = false;
+            return;
+        }
+        for (std::size_t k = 0; k < count; ++k)
+            if (src[k] != f + k) {
+                move_patch(f + k, src[k]);
+                src[k] = f + k;
+            }
+    };
+    // Drops the fields marked (dead[i] for field i), keeping the order of the others.
+    auto drop = [&](const unsigned char* dead) {
+        if (!corner_box) {
+            count = compact(it.first, count, dead);
+            return;
+        }
+        std::size_t w = 0;
+        for (std::size_t k = 0; k < count; ++k) {
+            if (dead[k])
+                continue;
+            if (w != k) {
+                cpool[it.first + w] = cpool[it.first + k];
+                src[w] = src[k];
+                ids[it.first + w] = ids[it.first + k];
+            }
+            ++w;
+        }
+        count = w;
+    };
+    auto family_of_left = [&](std::size_t left) {
+        if (!in_family && opt.linear && left > 0 && left != family_asked) {
+            family_asked = left;
+            in_family = one_family(*opt.linear, &ids[it.first], left);
+        }
+        return in_family;
+    };
+
     while (!stack.empty()) {
-        const Item it = stack.back();
+        it = stack.back();
         stack.pop_back();
         const std::size_t top = it.first + it.count; // everything above is finished work
         res.max_depth = std::max(res.max_depth, it.depth);
 
         // Algorithm 2: the min/max filter, compacting the survivors in place.
-        std::size_t count = it.count;
-        // The box filtered on its corners: cpool[it.first + i] holds the corners of field i,
-        // whose patch is pool[src[i]] (pending: the parent's patch that it is a half of), and
-        // the fields dropped are compacted out of cpool, src and ids only; materialize() puts
-        // the patches of the fields left in pool[it.first, it.first + count) before anything
-        // reads them there.
-        bool pending = it.split_axis >= 0;
-        bool corner_box = pending;
+        count = it.count;
+        pending = it.split_axis >= 0;
+        corner_box = pending;
         if (src.size() < count)
             src.resize(count);
         if (pending)
             for (std::size_t k = 0; k < count; ++k)
                 src[k] = it.from + k;
-        auto use_corners = [&]() {
-            if (corner_box)
-                return;
-            corner_box = true;
-            for (std::size_t k = 0; k < count; ++k) {
-                cpool[it.first + k] = corners(pool[it.first + k]);
-                src[k] = it.first + k;
-            }
-        };
-        auto materialize = [&]() {
-            if (!corner_box)
-                return;
-            const std::size_t f = it.first;
-            if (pending) {
-                // (Local pointers: the stores into the patches would otherwise reload them.)
-                const int axis = it.split_axis, side = it.upper ? 1 : 0;
-                Patch* const P = pool.data();
-                const Corners* const C = cpool.data() + f;
-                std::size_t* const S = src.data();
-                const std::size_t n_left = count;
-                // One loop per axis and side (the kernel's branches on them out of the loop).
-                auto halves = [&]<int A, int Side>() {
-                    for (std::size_t k = 0; k < n_left; ++k) {
-                        split_half(P[S[k]], A, Side, C[k].rad, P[f + k]);
-                        S[k] = f + k;
-                    }
-                };
-                if (axis == 0)
-                    side ? halves.template operator()<0, 1>() : halves.template operator()<0, 0>();
-                else
-                    side ? halves.template operator()<1, 1>() : halves.template operator()<1, 0>();
-                pending = false;
-                return;
-            }
-            for (std::size_t k = 0; k < count; ++k)
-                if (src[k] != f + k) {
-                    move_patch(f + k, src[k]);
-                    src[k] = f + k;
-                }
-        };
-        // Drops the fields marked (dead[i] for field i), keeping the order of the others.
-        auto drop = [&](const unsigned char* dead) {
-            if (!corner_box) {
-                count = compact(it.first, count, dead);
-                return;
-            }
-            std::size_t w = 0;
-            for (std::size_t k = 0; k < count; ++k) {
-                if (dead[k])
-                    continue;
-                if (w != k) {
-                    cpool[it.first + w] = cpool[it.first + k];
-                    src[w] = src[k];
-                    ids[it.first + w] = ids[it.first + k];
-                }
-                ++w;
-            }
-            count = w;
-        };
         known_valid = false;
         // The pairs that may be hidden by the radius (separate), where the pairwise test by
         // corners found them.
@@ -521,6 +537,10 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
         // pairwise test of four or fewer fields by their corners found it (for the
         // statistics), or -1.
         int crossed_known = -1;
+        // crossed_known 2: not computed yet, from the pairwise test's open pairs and drops.
+        std::array<unsigned, 4> crossed_open{};
+        unsigned crossed_dropped = 0;
+        std::size_t crossed_count = 0;
         // Default mode, more than 16 fields of one linear family (points, power sites: the
         // boxes near the root): instead of the min/max bounds, each field is dropped where
         // one of a few references is below it on the whole box, the affine difference signed
@@ -542,15 +562,8 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
         // are some of them), else asked of the fields left, again only after a filter below
         // dropped some (a mixed box may leave one family: the pairwise test drops an l_4 site
         // beside two points).
-        bool in_family = it.family;
-        std::size_t family_asked = 0; // the count it was asked at (the fields only decrease)
-        auto family_of_left = [&](std::size_t left) {
-            if (!in_family && opt.linear && left > 0 && left != family_asked) {
-                family_asked = left;
-                in_family = one_family(*opt.linear, &ids[it.first], left);
-            }
-            return in_family;
-        };
+        in_family = it.family;
+        family_asked = 0;
         const bool family_box = family_of_left(count);
         const bool by_references = !opt.paper && family_box && count > 16;
         if (by_references) {
@@ -806,10 +819,11 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
                         }
                     }
                 }
-                crossed_known = 0;
-                for (std::size_t i = 0; i < count; ++i)
-                    if (!(dropped & (1u << i)) && (open[i] & ~dropped))
-                        crossed_known = 1;
+                // (crossed_known from these when the statistics ask: leaves only.)
+                crossed_known = 2;
+                crossed_open = open;
+                crossed_dropped = dropped;
+                crossed_count = count;
                 if (want_near) {
                     // near_at moved to the survivors' positions (drop keeps their order).
                     near = near_at;
@@ -923,9 +937,9 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
             } else {
                 leaf_fields.assign(ids.begin() + long(it.first),
                                    ids.begin() + long(it.first + count));
-                leaf_patches.clear();
+                leaf_patches.resize(count);
                 for (std::size_t k = 0; k < count; ++k)
-                    leaf_patches.push_back(&pool[it.first + k]);
+                    leaf_patches[k] = &pool[it.first + k];
                 // At eps and below, a three-field vertex next to the boundary is retried on
                 // the grown box (leaf.hpp); not for a linear family (its exact rung decides).
                 // At the last size, before the fallback, one that doubles leave undecided is
@@ -1005,6 +1019,12 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
                 ++res.graph_boxes;
             // Bisector boxes: some difference of two active fields may vanish in the box (the
             // boxes that the paper's Algorithm 3 meshes; its Table 1 may count these).
+            if (crossed_known == 2) {
+                crossed_known = 0;
+                for (std::size_t i = 0; i < crossed_count; ++i)
+                    if (!(crossed_dropped & (1u << i)) && (crossed_open[i] & ~crossed_dropped))
+                        crossed_known = 1;
+            }
             bool crossed = crossed_known == 1;
             const bool memo = known_valid && known_count == count;
             for (std::size_t i = 0; i < count && !crossed && crossed_known < 0; ++i)
@@ -1031,7 +1051,11 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
         // patches below it stay intact until lo is popped.
         const int axis = it.box.width(0) >= it.box.width(1) ? 0 : 1;
         const double mid = 0.5 * (it.box.lo[std::size_t(axis)] + it.box.hi[std::size_t(axis)]);
-        Item lo = it, hi = it;
+        // The children made in place on the stack (lo below hi).
+        stack.push_back(it);
+        stack.push_back(it);
+        Item& lo = stack[stack.size() - 2];
+        Item& hi = stack.back();
         lo.separated = hi.separated = false;
         lo.box.hi[std::size_t(axis)] = mid;
         hi.box.lo[std::size_t(axis)] = mid;
@@ -1058,9 +1082,23 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
         lo.from = hi.from = it.first;
         lo.upper = false;
         hi.upper = true;
-        for (std::size_t k = 0; k < count && halves; ++k) {
-            split_corners(pool[it.first + k], axis, cpool[lo.first + k], cpool[hi.first + k]);
-            ids[lo.first + k] = ids[hi.first + k] = ids[it.first + k];
+        if (halves) {
+            // One loop per axis (split_corners' branch on it out of the loop).
+            const Patch* const P = pool.data() + it.first;
+            Corners* const L = cpool.data() + lo.first;
+            Corners* const H = cpool.data() + hi.first;
+            int* const I = ids.data();
+            const std::size_t f = it.first, fl = lo.first, fh = hi.first;
+            auto corners_of_halves = [&]<int A>() {
+                for (std::size_t k = 0; k < count; ++k) {
+                    split_corners(P[k], A, L[k], H[k]);
+                    I[fl + k] = I[fh + k] = I[f + k];
+                }
+            };
+            if (axis == 0)
+                corners_of_halves.template operator()<0>();
+            else
+                corners_of_halves.template operator()<1>();
         }
         for (std::size_t k = 0; k < count && !halves; ++k) {
             const Field& f = *fs.fields[std::size_t(ids[it.first + k])];
@@ -1075,8 +1113,6 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
         }
         if (!(opt.paper && lo.below_paper_leaf))
             res.boxes += 2;
-        stack.push_back(lo);
-        stack.push_back(hi);
     }
     return res;
 }
