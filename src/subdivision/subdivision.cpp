@@ -443,6 +443,10 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
     // the patches of the fields left in pool[it.first, it.first + count) before anything
     // reads them there.
     bool pending = false, corner_box = false;
+    // src[k] for k < src_explicit is src_from + k, not stored (a box's fields before the
+    // first one dropped: the parent's slots in order, or the box's own); src_at reads it.
+    std::size_t src_from = 0, src_explicit = 0;
+    auto src_at = [&](std::size_t k) { return k < src_explicit ? src_from + k : src[k]; };
     // Whether the box's fields are of one linear family (family_of_left, below).
     bool in_family = false;
     std::size_t family_asked = 0; // the count it was asked at (the fields only decrease)
@@ -450,10 +454,10 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
         if (corner_box)
             return;
         corner_box = true;
-        for (std::size_t k = 0; k < count; ++k) {
+        for (std::size_t k = 0; k < count; ++k)
             cpool[it.first + k] = corners(pool[it.first + k]);
-            src[k] = it.first + k;
-        }
+        src_from = it.first;
+        src_explicit = count;
     };
     auto materialize = [&]() {
         if (!corner_box)
@@ -464,27 +468,31 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
             const int axis = it.split_axis, side = it.upper ? 1 : 0;
             Patch* const P = pool.data();
             const Corners* const C = cpool.data() + f;
-            std::size_t* const S = src.data();
-            const std::size_t n_left = count;
-            // One loop per axis and side (the kernel's branches on them out of the loop).
+            const std::size_t* const S = src.data();
+            const std::size_t n_left = count, n_same = std::min(src_explicit, n_left),
+                              from = src_from;
+            // One loop per axis and side (the kernel's branches on them out of the loop), in
+            // two parts: the fields whose slots are implicit, then the others.
             auto halves = [&]<int A, int Side>() {
-                for (std::size_t k = 0; k < n_left; ++k) {
+                for (std::size_t k = 0; k < n_same; ++k)
+                    split_half(P[from + k], A, Side, C[k].rad, P[f + k]);
+                for (std::size_t k = n_same; k < n_left; ++k)
                     split_half(P[S[k]], A, Side, C[k].rad, P[f + k]);
-                    S[k] = f + k;
-                }
             };
             if (axis == 0)
                 side ? halves.template operator()<0, 1>() : halves.template operator()<0, 0>();
             else
                 side ? halves.template operator()<1, 1>() : halves.template operator()<1, 0>();
             pending = false;
+            src_from = f;
+            src_explicit = count;
             return;
         }
         for (std::size_t k = 0; k < count; ++k)
-            if (src[k] != f + k) {
-                move_patch(f + k, src[k]);
-                src[k] = f + k;
-            }
+            if (src_at(k) != f + k)
+                move_patch(f + k, src_at(k));
+        src_from = f;
+        src_explicit = count;
     };
     // Drops the fields marked (dead[i] for field i), keeping the order of the others.
     auto drop = [&](const unsigned char* dead) {
@@ -493,16 +501,20 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
             return;
         }
         std::size_t w = 0;
+        std::size_t first_moved = count; // the first slot written (src explicit from there)
         for (std::size_t k = 0; k < count; ++k) {
             if (dead[k])
                 continue;
             if (w != k) {
+                if (first_moved == count)
+                    first_moved = w;
                 cpool[it.first + w] = cpool[it.first + k];
-                src[w] = src[k];
+                src[w] = src_at(k);
                 ids[it.first + w] = ids[it.first + k];
             }
             ++w;
         }
+        src_explicit = std::min(src_explicit, first_moved);
         count = w;
     };
     auto family_of_left = [&](std::size_t left) {
@@ -525,9 +537,8 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
         corner_box = pending;
         if (src.size() < count)
             src.resize(count);
-        if (pending)
-            for (std::size_t k = 0; k < count; ++k)
-                src[k] = it.from + k;
+        src_from = it.from; // (pending: the parent's slots, in order)
+        src_explicit = pending ? count : 0;
         known_valid = false;
         // The pairs that may be hidden by the radius (separate), where the pairwise test by
         // corners found them.
@@ -758,9 +769,10 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
             // (The fields of a box made of halves are quadratic polynomials.)
             for (std::size_t i = 0; i < count && by_corners; ++i) {
                 const std::size_t id = std::size_t(ids[it.first + i]);
-                const Patch& p = pool[corner_box ? src[i] : it.first + i];
                 by_corners = family[id] == fam &&
-                             (it.split_axis >= 0 || (p.nvars == 2 && polynomial[id]));
+                             (it.split_axis >= 0 ||
+                              (pool[corner_box ? src_at(i) : it.first + i].nvars == 2 &&
+                               polynomial[id]));
             }
             if (by_corners)
                 use_corners();
