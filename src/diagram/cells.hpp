@@ -21,7 +21,6 @@
 
 #include <cstdint>
 #include <cstring>
-#include <deque>
 #include <memory>
 #include <utility>
 #include <vector>
@@ -95,6 +94,26 @@ class PointRuns {
 /// out-of-line push_back cost 45 instructions a polygon, random point n = 800), read in order.
 template <class T> class Chunks {
   public:
+    Chunks() = default;
+    // A moved-from Chunks is empty (its write position must not point into the chunks it
+    // gave away).
+    Chunks(Chunks&& o) noexcept
+        : chunks_(std::move(o.chunks_)), next_(o.next_), left_(o.left_), size_(o.size_) {
+        o.reset();
+    }
+    Chunks& operator=(Chunks&& o) noexcept {
+        if (this != &o) {
+            chunks_ = std::move(o.chunks_);
+            next_ = o.next_;
+            left_ = o.left_;
+            size_ = o.size_;
+            o.reset();
+        }
+        return *this;
+    }
+    Chunks(const Chunks&) = delete;
+    Chunks& operator=(const Chunks&) = delete;
+
     void push_back(const T& v) {
         if (left_ == 0)
             new_chunk();
@@ -120,6 +139,11 @@ template <class T> class Chunks {
         chunks_.emplace_back(new T[chunk]);
         next_ = chunks_.back().get();
         left_ = chunk;
+    }
+    void reset() {
+        chunks_.clear();
+        next_ = nullptr;
+        left_ = size_ = 0;
     }
     std::vector<std::unique_ptr<T[]>> chunks_;
     T* next_ = nullptr;

@@ -48,11 +48,12 @@ namespace algvor {
 /// with three of these each (random anisotropic n = 10^5: 2.3M leaves).
 ///
 /// A list either owns its block (capacity cap_) or holds a share of a block made for several
-/// lists at once (share_block, below: a leaf's pairs, zeros and arcs in one allocation, one
-/// free instead of three). A shared list has no spare room (its capacity is its size): it is
-/// copied into a block of its own when it grows, and the block is freed when the last list
-/// holding a share of it lets go (destroyed, assigned, grown, or moved from into one that
-/// then does), in whatever order; each list reads only its own part of the block.
+/// lists at once (SharedBlock::fill, below: a leaf's pairs, zeros and arcs in one allocation,
+/// one free instead of three). A shared list has no spare room (its capacity is its size): it
+/// is copied into a block of its own when it grows, and the block is freed when the last list
+/// holding a share of it lets go (destroyed, cleared, assigned, grown, or moved from into one
+/// that then does), in whatever order; each list reads only its own part of the block. The
+/// count of holders is a plain integer: the lists of one block stay in one thread.
 template <class T> class LeafList {
   public:
     using value_type = T;
@@ -130,6 +131,13 @@ template <class T> class LeafList {
         for (std::uint32_t i = 0; i < n_; ++i)
             p_[i].~T();
         n_ = 0;
+        // A share has no room to keep: let go of it (compute.cpp's drop skips lists of no
+        // capacity, so a cleared share would keep the whole block alive with the leaf).
+        if (shared()) {
+            deallocate();
+            p_ = nullptr;
+            cap_ = 0;
+        }
     }
     /// Replaces the contents (exact size: no spare room).
     template <class It> void assign(It first, It last) {

@@ -109,7 +109,7 @@ class SegmentStore {
         const std::array<int, 2>* pairs;
         const int* labels; ///< ncuts + 1 of them (an envelope not computed yet: one, -1)
     };
-    View view(std::size_t i) const { // inline: the meshing calls it twice per segment
+    View view(std::size_t i) const { // inline: the envelopes and the meshing read it
         const Rec& r = rec(i);
         const std::array<double, 3> g = geometry(r);
         View v{g[0], g[1], g[2], r.fixed_axis, 0, nullptr, nullptr, nullptr};

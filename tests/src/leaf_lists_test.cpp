@@ -135,6 +135,27 @@ TEST_CASE("a leaf's lists in one block: one allocation, freed once by the last l
     }
 }
 
+TEST_CASE("cleared lists let go of their shares", "[leaf]") {
+    const auto d = std::make_shared<const std::array<Patch, 2>>();
+    Track t;
+    {
+        LeafMesh m;
+        fill(m, d);
+        m.pairs.clear();
+        CHECK(m.pairs.capacity() == 0);
+        CHECK(d.use_count() == 1);
+        m.zeros.clear();
+        CHECK(n_live == 1); // the arcs still hold a share
+        CHECK(m.arcs[0].z1 == 1);
+        m.arcs.clear();
+        CHECK(n_live == 0); // freed with the last share, not with the leaf
+        m.arcs.push_back({0, 1, 2});
+        CHECK(n_live == 1);
+    }
+    CHECK(n_live == 0);
+    CHECK(bad_frees == 0);
+}
+
 TEST_CASE("a list sharing a block grows into its own, the others still read theirs",
           "[leaf]") {
     const auto d = std::make_shared<const std::array<Patch, 2>>();
