@@ -333,30 +333,37 @@ struct LinearPair {
     linear_pair_upward(A, B, box, r);
 }
 
+// A zero's enclosure along `axis`: the side's fixed coordinate, or the zero's along the side.
+[[gnu::always_inline]] inline Interval zero_coord(const LeafZero& z, int axis, const Box& box) {
+    const int fa = fixed_axis(z.side);
+    if (fa == axis) {
+        const double c = side_end(z.side) ? box.hi[std::size_t(fa)] : box.lo[std::size_t(fa)];
+        return {c, c};
+    }
+    return {z.u_lo, z.u_hi};
+}
+
+// order_along_axis for two zeros: the insertion sort's one step.
+[[gnu::always_inline]] inline bool order_two(LeafZero* zs, int axis, const Box& box) {
+    Interval a = zero_coord(zs[0], axis, box), b = zero_coord(zs[1], axis, box);
+    if (b.lo < a.lo) {
+        std::swap(zs[0], zs[1]);
+        std::swap(a, b);
+    }
+    return a.hi < b.lo;
+}
+
 // Orders one bisector's zeros on the sides along its graph axis and tells whether they pair
 // consecutively into arcs: arcs of a graph occupy disjoint ranges of the axis, so the
 // enclosures there (a side's fixed coordinate, or the zero's along the side) must be disjoint
 // and their number even. (Sorted by insertion: a few zeros. Where they pass, the order by lower
 // ends is the one strictly increasing order, whichever sort made it.)
 bool order_along_axis(LeafZero* zs, std::size_t n, int axis, const Box& box) {
-    auto coord = [&](const LeafZero& z) -> Interval {
-        const int fa = fixed_axis(z.side);
-        if (fa == axis) {
-            const double c = side_end(z.side) ? box.hi[std::size_t(fa)] : box.lo[std::size_t(fa)];
-            return {c, c};
-        }
-        return {z.u_lo, z.u_hi};
-    };
+    auto coord = [&](const LeafZero& z) { return zero_coord(z, axis, box); };
     if (n % 2)
         return false;
-    if (n == 2) { // one arc (most bisectors in most leaves): the insertion sort's one step
-        Interval a = coord(zs[0]), b = coord(zs[1]);
-        if (b.lo < a.lo) {
-            std::swap(zs[0], zs[1]);
-            std::swap(a, b);
-        }
-        return a.hi < b.lo;
-    }
+    if (n == 2) // one arc (most bisectors in most leaves)
+        return order_two(zs, axis, box);
     for (std::size_t t = 1; t < n; ++t) {
         const LeafZero z = zs[t];
         const double lo = coord(z).lo;
@@ -634,25 +641,6 @@ template <class T, std::size_t N> struct Slots {
     T* data() { return std::launder(reinterpret_cast<T*>(raw)); }
     alignas(T) unsigned char raw[N * sizeof(T)];
 };
-
-// order_along_axis for two zeros (one arc: most bisectors in most leaves), inline: the same
-// order and answer.
-[[gnu::always_inline]] inline bool order_two(LeafZero* zs, int axis, const Box& box) {
-    auto coord = [&](const LeafZero& z) -> Interval {
-        const int fa = fixed_axis(z.side);
-        if (fa == axis) {
-            const double c = side_end(z.side) ? box.hi[std::size_t(fa)] : box.lo[std::size_t(fa)];
-            return {c, c};
-        }
-        return {z.u_lo, z.u_hi};
-    };
-    Interval a = coord(zs[0]), b = coord(zs[1]);
-    if (b.lo < a.lo) {
-        std::swap(zs[0], zs[1]);
-        std::swap(a, b);
-    }
-    return a.hi < b.lo;
-}
 
 // out = LeafMesh{} with its box (what analyze_leaf starts from), without the temporary's
 // construction and move: its lists released, its fields' block kept for the next ones.
