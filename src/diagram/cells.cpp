@@ -57,34 +57,11 @@ bool point_in_ring(Point2 p, const Ring& r) {
     return in;
 }
 
-} // namespace
-
-double ring_area(const Ring& r) {
-    double s = 0;
-    for (std::size_t i = 0; i + 1 < r.pts.size(); ++i)
-        s += r.pts[i][0] * r.pts[i + 1][1] - r.pts[i + 1][0] * r.pts[i][1];
-    return 0.5 * s;
-}
-
-namespace {
-
-/// ring_area about the ring's first point, for the cells' `area`: the products of absolute
-/// coordinates cancel badly far from the origin (60 points in [1, 1 + 1e-5]^2: the areas
-/// summed to the domain's within 8e-8 only); the differences are exact there. (The rings'
-/// classification as outer or hole keeps ring_area.)
-double ring_area_about_first(const Ring& r) {
-    if (r.pts.empty())
-        return 0;
-    const double x0 = r.pts[0][0], y0 = r.pts[0][1];
-    double s = 0;
-    for (std::size_t i = 0; i + 1 < r.pts.size(); ++i)
-        s += (r.pts[i][0] - x0) * (r.pts[i + 1][1] - y0) -
-             (r.pts[i + 1][0] - x0) * (r.pts[i][1] - y0);
-    return 0.5 * s;
-}
-
-/// ring_area and ring_area_about_first of r, in one pass over its points (the same sums, in
-/// the same order: the same values).
+/// The signed area of r (ring_area) and the same about r's first point, in one pass over its
+/// points. The second is the cells' `area`: the products of absolute coordinates cancel badly
+/// far from the origin (60 points in [1, 1 + 1e-5]^2: the areas summed to the domain's within
+/// 8e-8 only); the differences are exact there. (The rings' classification as outer or hole
+/// keeps the first.)
 std::pair<double, double> ring_areas(const Ring& r) {
     const Point2* const p = r.pts.data();
     const std::size_t n = r.pts.size();
@@ -100,6 +77,10 @@ std::pair<double, double> ring_areas(const Ring& r) {
 }
 
 } // namespace
+
+double ring_area(const Ring& r) {
+    return ring_areas(r).first;
+}
 
 void PointRuns::new_block(std::size_t n) {
     const std::size_t cap = std::max(block_points, n);
@@ -630,7 +611,7 @@ std::vector<Cell> assemble_cells(const MeshedLeaves& leaves, std::size_t sites) 
             std::size_t best = polys.size();
             double best_area = INFINITY;
             for (std::size_t i = 0; i < polys.size(); ++i) {
-                const double A = outer_area[i]; // ring_area(polys[i].outer)
+                const double A = outer_area[i]; // ring_areas(polys[i].outer).first
                 if (A < best_area && point_in_ring(m, polys[i].outer))
                     best = i, best_area = A;
             }
@@ -639,9 +620,9 @@ std::vector<Cell> assemble_cells(const MeshedLeaves& leaves, std::size_t sites) 
         }
         double area = 0;
         for (std::size_t i = 0; i < polys.size(); ++i) {
-            area += outer_area_about_first[i]; // ring_area_about_first(polys[i].outer)
+            area += outer_area_about_first[i]; // ring_areas(polys[i].outer).second
             for (const Ring& h : polys[i].holes)
-                area += ring_area_about_first(h);
+                area += ring_areas(h).second;
         }
         cells[s].polygons = std::move(polys);
         cells[s].area = area;
