@@ -620,6 +620,13 @@ bool above_envelope(const Field& d, const std::vector<const Field*>& others, con
 // Drops the fields that are never minimal in the box: f_i - f_j > 0 on the whole box drops i
 // (sgn[i][j], i < j, is the sign of f_i - f_j; the one of a dropped field no longer counts).
 template <class Signs> void drop_dominated(std::size_t k, const Signs& sgn, unsigned char* alive) {
+    if (k == 2) { // (most leaves: the loops' answer in closed form)
+        if (sgn[0][1] == Sign::positive)
+            alive[0] = 0;
+        else if (sgn[0][1] == Sign::negative)
+            alive[1] = 0;
+        return;
+    }
     for (std::size_t i = 0; i < k; ++i)
         for (std::size_t j = 0; j < k; ++j) {
             if (i == j || !alive[i] || !alive[j])
@@ -696,14 +703,7 @@ LinearLeaf linear_leaf(const Box& box, const std::vector<int>& fields,
                 return LinearLeaf::general;
         }
     unsigned char alive[3] = {1, 1, 1};
-    if (k0 == 2) { // drop_dominated's answer for two fields
-        if (sgn[0][1] == Sign::positive)
-            alive[0] = 0;
-        else if (sgn[0][1] == Sign::negative)
-            alive[1] = 0;
-    } else {
-        drop_dominated(k0, sgn, alive);
-    }
+    drop_dominated(k0, sgn, alive);
     reset_leaf(out, box);
     std::size_t keep[3], k = 0;
     int ids[3];
