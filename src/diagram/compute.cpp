@@ -149,7 +149,7 @@ Diagram compute_in_order(const Scene& scene, const std::vector<const Site*>& sit
     out.domain = scene.domain;
     LeafOutput scratch; // one leaf's, before it goes into `out`
     std::vector<bool> unmeshed; // per leaf: the fallback star failed too
-    std::map<std::size_t, std::vector<int>> kept_fields; // of leaves with unresolved vertices
+    std::map<std::size_t, LeafFields> kept_fields; // of leaves with unresolved vertices
     std::vector<std::size_t> field_count;                // per leaf, for keep_leaves
     double t_sub = 0;
     for (int round = 0;; ++round) {

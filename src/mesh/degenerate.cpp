@@ -179,7 +179,7 @@ bool mesh_linear_leaf(const std::vector<LeafMesh>& leaves, int li, const Segment
     out.clear();
     const LeafMesh& leaf = leaves[std::size_t(li)];
     const ExactBox B(leaf.box);
-    const std::vector<int>& F = leaf.fields;
+    const LeafFields& F = leaf.fields;
     const std::size_t nf = F.size();
 
     // The cells: the box cut by the half-planes l_i <= l_j (possibly degenerate: a field that

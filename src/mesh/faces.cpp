@@ -613,7 +613,7 @@ bool circle_leaf_data(const LeafMesh& leaf, const FieldSet& fs, std::vector<Exac
             return false;
         least_hi = std::min(least_hi, f->range(box).hi);
     }
-    sites = leaf.fields;
+    sites.assign(leaf.fields.begin(), leaf.fields.end());
     for (int site : fs.participants)
         if (std::find(leaf.fields.begin(), leaf.fields.end(), site) == leaf.fields.end()) {
             const auto* f = dynamic_cast<const ImplicitField*>(fs.fields[std::size_t(site)].get());
@@ -1718,7 +1718,7 @@ bool mesh_leaf(const LeafMesh& leaf, int li, const SegmentMap& sm, const FieldSe
         o.pts.swap(a.pts);
     }
     if (leaf.has_vertex) {
-        std::vector<int> sites = leaf.fields;
+        std::vector<int> sites(leaf.fields.begin(), leaf.fields.end());
         std::sort(sites.begin(), sites.end());
         out.vertex = Vertex{*v, std::move(sites),
                             leaf.ball_vertex ? Certificate::ball : Certificate::interval};

@@ -650,9 +650,9 @@ template <class T, std::size_t N> struct Slots {
 };
 
 // out = LeafMesh{} with its box (what analyze_leaf starts from), without the temporary's
-// construction and move: its lists released, its fields' block kept for the next ones.
+// construction and move: its lists released.
 void reset_leaf(LeafMesh& out, const Box& box) {
-    static_assert(sizeof(LeafMesh) == 160, "LeafMesh changed: reset its new members here");
+    static_assert(sizeof(LeafMesh) == 152, "LeafMesh changed: reset its new members here");
     out.box = box;
     out.fields.clear();
     out.pairs = LeafList<LeafPair>();
@@ -924,12 +924,13 @@ namespace {
         }
     }
     SmallVector<std::size_t, 8> keep;
+    SmallVector<int, 8> kept; // their sites
     for (std::size_t i = 0; i < k0; ++i)
-        if (alive[i])
+        if (alive[i]) {
             keep.push_back(i);
-    out.fields.reserve(keep.size());
-    for (std::size_t i : keep)
-        out.fields.push_back(fields[i]);
+            kept.push_back(fields[i]);
+        }
+    out.fields.assign(kept.data(), kept.data() + kept.size());
     const std::size_t k = keep.size();
     if (k <= 1)
         return true;

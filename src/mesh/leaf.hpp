@@ -31,8 +31,10 @@
 #include "src/diagram/diagram.hpp"
 #include "src/fields/field.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
+#include <cstring>
 #include <iterator>
 #include <memory>
 #include <new>
@@ -245,6 +247,85 @@ template <class A, class B, class C> class SharedBlock {
     }
 };
 
+/// A leaf's fields (site indices): the parts of std::vector<int>'s interface that the
+/// subdivision, the analysis and the meshing use, in 16 bytes. Up to three sites are held in
+/// place, more (a fallback or exact leaf's) in a block of their own of exactly that many:
+/// nearly every leaf has three or fewer, and a block each was the last allocation of a leaf
+/// (random point n = 800: compute_diagram 130.7M -> 128.7M instructions). Assigned whole
+/// (no push_back): a leaf's fields are known when they are stored.
+class LeafFields {
+  public:
+    using value_type = int;
+    LeafFields() = default;
+    LeafFields(const LeafFields& o) { assign(o.begin(), o.end()); }
+    LeafFields(LeafFields&& o) noexcept : in_{o.in_[0], o.in_[1], o.in_[2]}, n_(o.n_) {
+        o.n_ = 0;
+    }
+    /// (Implicit, as the vector it replaces is assigned: the subdivision's lists of fields.)
+    LeafFields(const std::vector<int>& v) { assign(v.data(), v.data() + v.size()); }
+    ~LeafFields() { clear(); }
+    LeafFields& operator=(const LeafFields& o) {
+        if (this != &o)
+            assign(o.begin(), o.end());
+        return *this;
+    }
+    LeafFields& operator=(LeafFields&& o) noexcept {
+        if (this != &o) {
+            clear();
+            in_[0] = o.in_[0], in_[1] = o.in_[1], in_[2] = o.in_[2];
+            n_ = o.n_;
+            o.n_ = 0;
+        }
+        return *this;
+    }
+
+    std::size_t size() const { return n_; }
+    bool empty() const { return n_ == 0; }
+    const int* data() const { return n_ <= in_place ? in_ : block(); }
+    const int* begin() const { return data(); }
+    const int* end() const { return data() + n_; }
+    const int& operator[](std::size_t i) const { return data()[i]; }
+    const int& front() const { return data()[0]; }
+
+    void clear() {
+        if (n_ > in_place)
+            ::operator delete(block(), std::size_t(n_) * sizeof(int));
+        n_ = 0;
+    }
+    /// Replaces the contents ([first, last) may not lie in this list).
+    void assign(const int* first, const int* last) {
+        std::copy(first, last, make(std::size_t(last - first)));
+    }
+    /// Replaces the contents by n times `site`.
+    void assign(std::size_t n, int site) { std::fill_n(make(n), n, site); }
+
+  private:
+    static constexpr std::uint32_t in_place = 3;
+    // Room for n sites, the old ones gone.
+    int* make(std::size_t n) {
+        clear();
+        if (n >= std::size_t(1) << 31)
+            throw std::length_error("LeafFields: too many sites");
+        int* p = in_;
+        if (n > in_place) {
+            p = static_cast<int*>(::operator new(n * sizeof(int)));
+            std::memcpy(in_, &p, sizeof p);
+        }
+        n_ = std::uint32_t(n);
+        return p;
+    }
+    // Beyond in_place, the block's address is in the first 8 bytes of in_ (its bytes copied
+    // there: those ints are then no sites).
+    int* block() const {
+        int* p;
+        std::memcpy(&p, in_, sizeof p);
+        return p;
+    }
+    alignas(int*) int in_[in_place] = {};
+    std::uint32_t n_ = 0;
+};
+static_assert(sizeof(LeafFields) == 16);
+
 /// Sides of a box in counter-clockwise order.
 enum Side : int { bottom = 0, right = 1, top = 2, left = 3 };
 
@@ -282,11 +363,11 @@ struct LeafArc {
     int z1 = -1; ///< another zero, or -1: the vertex
 };
 
-/// 160 bytes (192 with std::vector lists and the flags apart): all leaves are alive at once,
+/// 152 bytes (192 with std::vector lists and the flags apart): all leaves are alive at once,
 /// and the vector of them is copied as it grows in the subdivision.
 struct LeafMesh {
     Box box;
-    std::vector<int> fields;   ///< site indices of the fields that may be minimal here
+    LeafFields fields;         ///< site indices of the fields that may be minimal here
     LeafList<LeafPair> pairs;  ///< bisectors that vanish somewhere in the box
     LeafList<LeafZero> zeros;
     LeafList<LeafArc> arcs; ///< candidate arcs; halves at the vertex are listed apart

@@ -316,14 +316,14 @@ namespace {
 
 using Sites = SmallVector<int, 8>;
 
-Sites sorted(const std::vector<int>& a) {
+Sites sorted(const LeafFields& a) {
     Sites r;
     r.assign(a.data(), a.data() + a.size());
     std::sort(r.begin(), r.end());
     return r;
 }
 
-Sites intersect_sorted(const std::vector<int>& a, const std::vector<int>& b) {
+Sites intersect_sorted(const LeafFields& a, const LeafFields& b) {
     Sites r;
     if (a.size() * b.size() <= 64) { // the usual few fields: no sorting of both lists
         for (int x : a)
@@ -593,7 +593,7 @@ bool pair_closed_form(const AffinePart& fi, const AffinePart& fj, int fixed_axis
 
 // common_fields when there are one or two: in f, ascending, and their count; 0 for none, 3
 // for more (what common_fields lists is then left to it).
-int common_few(const std::vector<int>& a, const std::vector<int>& b, int f[2]) {
+int common_few(const LeafFields& a, const LeafFields& b, int f[2]) {
     int k = 0;
     const int *const b0 = b.data(), *const b1 = b0 + b.size();
     for (const int x : a)
@@ -609,7 +609,7 @@ int common_few(const std::vector<int>& a, const std::vector<int>& b, int f[2]) {
     return k;
 }
 
-int sorted_few(const std::vector<int>& a, int f[2]) {
+int sorted_few(const LeafFields& a, int f[2]) {
     if (a.empty() || a.size() > 2)
         return a.empty() ? 0 : 3;
     f[0] = a[0];

@@ -974,7 +974,7 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
                                       linear_gradient_hidden(it.box, leaf_patches))) {
                     // The exact rung: the fields left by the analysis (dominated ones dropped
                     // in doubles, which is certain), or all of them.
-                    std::vector<int> f = mesh.fields.empty() ? leaf_fields : mesh.fields;
+                    LeafFields f = mesh.fields.empty() ? leaf_fields : mesh.fields;
                     mesh = LeafMesh{};
                     mesh.box = it.box;
                     mesh.fields = std::move(f);

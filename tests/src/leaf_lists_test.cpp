@@ -218,7 +218,7 @@ TEST_CASE("a linear leaf's lists are made in one block", "[leaf]") {
     {
         Track t;
         REQUIRE(analyze_leaf(box, fields, pp, fs, m));
-        CHECK(n_news == 2); // the fields, and one block for the pairs, zeros and arcs
+        CHECK(n_news == 1); // one block for the pairs, zeros and arcs (the fields in place)
     }
     REQUIRE(m.pairs.size() == 1);
     REQUIRE(m.zeros.size() == 2);
