@@ -3,9 +3,11 @@
 #include <flint/fmpz.h>
 #include <mpfr.h>
 
+#include <bit>
 #include <cctype>
 #include <cfloat>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 
 namespace algvor {
@@ -20,22 +22,29 @@ Rational::Rational(long p, unsigned long q) {
 Rational Rational::from_double(double d) {
     if (!std::isfinite(d))
         throw std::invalid_argument("Rational::from_double: non-finite value");
+    // d = +-m 2^e read from its bits, m odd after the trailing zeros go into e: then m / 2^-e
+    // (e < 0) or m 2^e / 1 is already canonical and no gcd is needed. (The former route,
+    // frexp, fmpq_set_fmpz_frac and a shift of the fraction, cost about 320 instructions per
+    // call: 13M on the lattice scene, whose exact leaves convert every segment end.)
     Rational r;
-    int e = 0;
-    const double m = std::frexp(d, &e);  // d = m 2^e, 0.5 <= |m| < 1
-    const double mi = std::ldexp(m, 53); // an integer, |mi| < 2^53
-    fmpz_t num, one;
-    fmpz_init(num);
-    fmpz_init_set_ui(one, 1);
-    fmpz_set_d(num, mi);
-    fmpq_set_fmpz_frac(r.v_, num, one);
-    e -= 53;
+    const auto bits = std::bit_cast<std::uint64_t>(d);
+    const int biased = int((bits >> 52) & 0x7ff);
+    std::uint64_t m = bits & ((std::uint64_t(1) << 52) - 1);
+    int e = -1074; // subnormal (or zero)
+    if (biased != 0) {
+        m |= std::uint64_t(1) << 52;
+        e = biased - 1075;
+    }
+    if (m == 0)
+        return r;
+    const int tz = __builtin_ctzll(m);
+    m >>= tz;
+    e += tz;
+    fmpz_set_si(fmpq_numref(r.v_), (bits >> 63) != 0 ? -slong(m) : slong(m));
     if (e >= 0)
-        fmpq_mul_2exp(r.v_, r.v_, ulong(e));
+        fmpz_mul_2exp(fmpq_numref(r.v_), fmpq_numref(r.v_), ulong(e));
     else
-        fmpq_div_2exp(r.v_, r.v_, ulong(-e));
-    fmpz_clear(num);
-    fmpz_clear(one);
+        fmpz_mul_2exp(fmpq_denref(r.v_), fmpq_denref(r.v_), ulong(-e));
     return r;
 }
 
