@@ -1,6 +1,8 @@
 #include "src/mesh/degenerate.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <map>
 #include <string>
 
@@ -20,7 +22,12 @@ struct Line {
     Rational a, b, c;
 };
 Rational eval(const Line& h, const QPoint& p) {
-    return h.a * p.x + h.b * p.y + h.c;
+    Rational r, t; // in place: the operators' temporaries allocated and freed each value
+    fmpq_mul(r.get(), h.a.get(), p.x.get());
+    fmpq_mul(t.get(), h.b.get(), p.y.get());
+    fmpq_add(r.get(), r.get(), t.get());
+    fmpq_add(r.get(), r.get(), h.c.get());
+    return r;
 }
 // l_i - l_j: <= 0 where site i is at most as far as site j.
 Line bisector(const LinearForms& lf, int i, int j) {
@@ -33,16 +40,19 @@ Line bisector(const LinearForms& lf, int i, int j) {
 std::vector<QPoint> clip(const std::vector<QPoint>& P, const Line& h) {
     std::vector<QPoint> out;
     const std::size_t n = P.size();
+    std::vector<Rational> e(n); // h at each vertex, for the sign and for a crossing
     std::vector<int> s(n);
-    for (std::size_t k = 0; k < n; ++k)
-        s[k] = eval(h, P[k]).sign();
+    for (std::size_t k = 0; k < n; ++k) {
+        e[k] = eval(h, P[k]);
+        s[k] = e[k].sign();
+    }
     for (std::size_t k = 0; k < n; ++k) {
         const QPoint &u = P[k], &v = P[(k + 1) % n];
         const int su = s[k], sv = s[(k + 1) % n];
         if (su <= 0)
             out.push_back(u);
         if ((su < 0 && sv > 0) || (su > 0 && sv < 0)) {
-            const Rational hu = eval(h, u), hv = eval(h, v);
+            const Rational &hu = e[k], &hv = e[(k + 1) % n];
             const Rational t = hu / (hu - hv);
             out.push_back({u.x + t * (v.x - u.x), u.y + t * (v.y - u.y)});
         }
@@ -72,6 +82,26 @@ bool strictly_between(const QPoint& u, const QPoint& v, const QPoint& q) {
         return false;
     const Rational t = dx * qx + dy * qy;
     return t.sign() > 0 && t < dx * dx + dy * dy;
+}
+
+// A closed box of doubles around an exact point: [down, next double after down] per
+// coordinate. Down is the largest double <= the coordinate, so the next one is > it.
+struct Enclosure {
+    double x0, x1, y0, y1;
+};
+Enclosure enclose(const QPoint& p) {
+    constexpr double inf = std::numeric_limits<double>::infinity();
+    const double x = p.x.to_double_down(), y = p.y.to_double_down();
+    return {x, std::nextafter(x, inf), y, std::nextafter(y, inf)};
+}
+// False only when q is certainly not strictly inside the segment (u, v): a point strictly
+// inside lies in the segment's bounding box, and enclosures that miss each other's boxes
+// hold points that do. (strictly_between cost ~8 rational operations of 100-bit numbers for
+// each exact point and cell edge: 4M of the 6.5M instructions of random point n = 800
+// seed 2's two exact leaves.)
+bool may_be_between(const Enclosure& u, const Enclosure& v, const Enclosure& q) {
+    return q.x1 >= std::min(u.x0, v.x0) && q.x0 <= std::max(u.x1, v.x1) &&
+           q.y1 >= std::min(u.y0, v.y0) && q.y0 <= std::max(u.y1, v.y1);
 }
 
 struct ExactBox {
@@ -182,16 +212,47 @@ bool mesh_linear_leaf(const std::vector<LeafMesh>& leaves, int li, const Segment
     const LeafFields& F = leaf.fields;
     const std::size_t nf = F.size();
 
+    // The leaf's segments, side by side in counter-clockwise order, with their line and ends
+    // in rationals (read once: three passes below ask for them).
+    struct Piece {
+        int side;
+        Segment s;
+        Rational c, lo, hi;
+        QPoint at(const Rational& free) const {
+            return s.fixed_axis == 0 ? QPoint{c, free} : QPoint{free, c};
+        }
+    };
+    std::vector<Piece> pieces;
+    for (int side = 0; side < 4; ++side)
+        for (int si : sm.sides[std::size_t(li)][std::size_t(side)]) {
+            Segment seg = sm.segments[std::size_t(si)];
+            const double c = seg.c, lo = seg.lo, hi = seg.hi;
+            pieces.push_back({side, std::move(seg), Rational::from_double(c),
+                              Rational::from_double(lo), Rational::from_double(hi)});
+        }
+
     // The cells: the box cut by the half-planes l_i <= l_j (possibly degenerate: a field that
     // is minimal only along a side or at a point keeps a segment or a point).
     const std::vector<QPoint> box_poly = {{B.x0, B.y0}, {B.x1, B.y0}, {B.x1, B.y1}, {B.x0, B.y1}};
+    // H[i nf + j]: the bisector l_F[i] - l_F[j], made once per pair (l_j - l_i is its
+    // negation, exactly).
+    std::vector<Line> H(nf * nf);
+    for (std::size_t i = 0; i < nf; ++i)
+        for (std::size_t j = i + 1; j < nf; ++j) {
+            Line& h = H[i * nf + j];
+            h = bisector(lf, F[i], F[j]);
+            Line& g = H[j * nf + i];
+            fmpq_neg(g.a.get(), h.a.get());
+            fmpq_neg(g.b.get(), h.b.get());
+            fmpq_neg(g.c.get(), h.c.get());
+        }
     std::vector<std::vector<QPoint>> C(nf);
     std::vector<bool> full(nf, false);
     for (std::size_t i = 0; i < nf; ++i) {
         C[i] = box_poly;
         for (std::size_t j = 0; j < nf && !C[i].empty(); ++j)
             if (j != i)
-                C[i] = clip(C[i], bisector(lf, F[i], F[j]));
+                C[i] = clip(C[i], H[i * nf + j]);
         full[i] = C[i].size() >= 3 && twice_area(C[i]).sign() > 0;
     }
 
@@ -207,32 +268,38 @@ bool mesh_linear_leaf(const std::vector<LeafMesh>& leaves, int li, const Segment
     };
     for (const QPoint& q : box_poly)
         index_of(q);
-    for (int side = 0; side < 4; ++side)
-        for (int si : sm.sides[std::size_t(li)][std::size_t(side)]) {
-            const Segment& s = sm.segments[std::size_t(si)];
-            const Rational c = Rational::from_double(s.c);
-            for (double u : {s.lo, s.hi}) {
-                const Rational r = Rational::from_double(u);
-                index_of(s.fixed_axis == 0 ? QPoint{c, r} : QPoint{r, c});
-            }
-        }
+    for (const Piece& p : pieces) {
+        index_of(p.at(p.lo));
+        index_of(p.at(p.hi));
+    }
     for (std::size_t i = 0; i < nf; ++i)
         for (const QPoint& q : C[i])
             if (full[i] || B.sides(q) != 0)
                 index_of(q);
 
-    // Each cell's polygon with every exact point on its edges.
+    // Each cell's polygon with every exact point on its edges (the ends themselves are not
+    // strictly inside: skipped).
+    std::vector<Enclosure> E(G.size());
+    for (std::size_t g = 0; g < G.size(); ++g)
+        E[g] = enclose(G[g]);
     std::vector<std::vector<int>> poly(nf);
+    std::vector<int> ends;
     for (std::size_t i = 0; i < nf; ++i) {
         if (!full[i])
             continue;
         const std::size_t n = C[i].size();
+        ends.clear();
+        for (const QPoint& q : C[i])
+            ends.push_back(index_of(q)); // in G already: full cells' vertices are
         for (std::size_t k = 0; k < n; ++k) {
             const QPoint &u = C[i][k], &v = C[i][(k + 1) % n];
-            poly[i].push_back(index_of(u));
+            const int iu = ends[k], iv = ends[(k + 1) % n];
+            poly[i].push_back(iu);
             std::vector<std::pair<Rational, int>> on;
             for (std::size_t g = 0; g < G.size(); ++g)
-                if (strictly_between(u, v, G[g]))
+                if (int(g) != iu && int(g) != iv &&
+                    may_be_between(E[std::size_t(iu)], E[std::size_t(iv)], E[g]) &&
+                    strictly_between(u, v, G[g]))
                     on.push_back(
                         {(G[g].x - u.x) * (v.x - u.x) + (G[g].y - u.y) * (v.y - u.y), int(g)});
             std::sort(on.begin(), on.end(),
@@ -251,88 +318,84 @@ bool mesh_linear_leaf(const std::vector<LeafMesh>& leaves, int li, const Segment
     // where the segment's certified transitions are used (after checking the labels).
     std::vector<Point2> dbl(G.size());
     for (std::size_t g = 0; g < G.size(); ++g)
-        dbl[g] = {G[g].x.to_double_down(), G[g].y.to_double_down()};
+        dbl[g] = {E[g].x0, E[g].y0};
     bool consistent = true;
-    for (int side = 0; side < 4; ++side)
-        for (int si : sm.sides[std::size_t(li)][std::size_t(side)]) {
-            const Segment& s = sm.segments[std::size_t(si)];
-            const int other = s.leaf_lo == li ? s.leaf_hi : s.leaf_lo;
-            if (other < 0 || leaves[std::size_t(other)].exact)
-                continue;
-            // Exact points strictly inside the segment, increasing.
-            const Rational c = Rational::from_double(s.c), lo = Rational::from_double(s.lo),
-                           hi = Rational::from_double(s.hi);
-            std::vector<std::pair<Rational, int>> in;
-            for (std::size_t g = 0; g < G.size(); ++g) {
-                const Rational& fixed = s.fixed_axis == 0 ? G[g].x : G[g].y;
-                const Rational& free = s.fixed_axis == 0 ? G[g].y : G[g].x;
-                if (fixed == c && lo < free && free < hi)
-                    in.push_back({free, int(g)});
-            }
-            std::sort(in.begin(), in.end(),
-                      [](const auto& a, const auto& b) { return a.first < b.first; });
-            std::vector<int> chain;
-            chain.push_back(index_of(s.fixed_axis == 0 ? QPoint{c, lo} : QPoint{lo, c}));
-            for (const auto& e : in)
-                chain.push_back(e.second);
-            chain.push_back(index_of(s.fixed_axis == 0 ? QPoint{c, hi} : QPoint{hi, c}));
-            std::vector<int> labels;
-            for (std::size_t k = 0; k + 1 < chain.size(); ++k) {
-                auto it = edge_cell.find({chain[k], chain[k + 1]});
-                if (it == edge_cell.end())
-                    it = edge_cell.find({chain[k + 1], chain[k]});
-                labels.push_back(it == edge_cell.end() ? -1 : F[std::size_t(it->second)]);
-            }
-            bool ok = s.certified && labels == s.labels && s.cuts.size() + 2 == chain.size();
-            // What the doubles cannot certify (segments.cpp) but the exact cells settle, when
-            // this side is one cell b: a field a of the family tied with b on the whole
-            // segment (a bisector along it; the envelope's one label may be a), or a piece of
-            // a that ends where the cells change exactly at an end of the segment (a, b equal
-            // there; the envelope's cut, next to that end, goes into b's polygon so that both
-            // leaves share it). Refusing made this leaf a fallback star of its own size, and
-            // then its exact neighbours in turn: a saw-tooth of stars up to 2^-5 wide along a
-            // bisector on a split line, cells wrong by half of that (pipeline.tied_line_test).
-            bool insert_cut = false;
-            if (!ok && !s.certified && labels.size() == 1 && labels[0] >= 0 && chain.size() == 2) {
-                const int b = labels[0];
-                auto tied_at = [&](int a, int g) {
-                    return a != b && lf.family[std::size_t(a)] == lf.family[std::size_t(b)] &&
-                           eval(bisector(lf, a, b), G[std::size_t(g)]).sign() == 0;
-                };
-                if (s.cuts.empty() && s.labels.size() == 1)
-                    ok = tied_at(s.labels[0], chain.front()) && tied_at(s.labels[0], chain.back());
-                else if (s.cuts.size() == 1 && s.labels.size() == 2 &&
-                         ((s.labels[1] == b && tied_at(s.labels[0], chain.front())) ||
-                          (s.labels[0] == b && tied_at(s.labels[1], chain.back()))))
-                    ok = insert_cut = true;
-            }
-            if (insert_cut) {
-                auto it = edge_cell.find({chain[0], chain[1]});
-                if (it == edge_cell.end())
-                    it = edge_cell.find({chain[1], chain[0]});
-                std::vector<int>& pc = poly[std::size_t(it->second)];
-                const Rational u = Rational::from_double(s.cuts[0]);
-                const int g = index_of(s.fixed_axis == 0 ? QPoint{c, u} : QPoint{u, c});
-                if (std::size_t(g) == dbl.size())
-                    dbl.push_back(s.fixed_axis == 0 ? Point2{s.c, s.cuts[0]}
-                                                    : Point2{s.cuts[0], s.c});
-                for (std::size_t k = 0; k < pc.size(); ++k) {
-                    const int p0 = pc[k], p1 = pc[(k + 1) % pc.size()];
-                    if ((p0 == chain[0] && p1 == chain[1]) || (p0 == chain[1] && p1 == chain[0])) {
-                        pc.insert(pc.begin() + std::ptrdiff_t(k + 1), g);
-                        break;
-                    }
+    for (const Piece& p : pieces) {
+        const Segment& s = p.s;
+        const int other = s.leaf_lo == li ? s.leaf_hi : s.leaf_lo;
+        if (other < 0 || leaves[std::size_t(other)].exact)
+            continue;
+        // Exact points strictly inside the segment, increasing.
+        const Rational &c = p.c, &lo = p.lo, &hi = p.hi;
+        std::vector<std::pair<Rational, int>> in;
+        for (std::size_t g = 0; g < G.size(); ++g) {
+            const Rational& fixed = s.fixed_axis == 0 ? G[g].x : G[g].y;
+            const Rational& free = s.fixed_axis == 0 ? G[g].y : G[g].x;
+            if (fixed == c && lo < free && free < hi)
+                in.push_back({free, int(g)});
+        }
+        std::sort(in.begin(), in.end(),
+                  [](const auto& a, const auto& b) { return a.first < b.first; });
+        std::vector<int> chain;
+        chain.push_back(index_of(p.at(lo)));
+        for (const auto& e : in)
+            chain.push_back(e.second);
+        chain.push_back(index_of(p.at(hi)));
+        std::vector<int> labels;
+        for (std::size_t k = 0; k + 1 < chain.size(); ++k) {
+            auto it = edge_cell.find({chain[k], chain[k + 1]});
+            if (it == edge_cell.end())
+                it = edge_cell.find({chain[k + 1], chain[k]});
+            labels.push_back(it == edge_cell.end() ? -1 : F[std::size_t(it->second)]);
+        }
+        bool ok = s.certified && labels == s.labels && s.cuts.size() + 2 == chain.size();
+        // What the doubles cannot certify (segments.cpp) but the exact cells settle, when
+        // this side is one cell b: a field a of the family tied with b on the whole
+        // segment (a bisector along it; the envelope's one label may be a), or a piece of
+        // a that ends where the cells change exactly at an end of the segment (a, b equal
+        // there; the envelope's cut, next to that end, goes into b's polygon so that both
+        // leaves share it). Refusing made this leaf a fallback star of its own size, and
+        // then its exact neighbours in turn: a saw-tooth of stars up to 2^-5 wide along a
+        // bisector on a split line, cells wrong by half of that (pipeline.tied_line_test).
+        bool insert_cut = false;
+        if (!ok && !s.certified && labels.size() == 1 && labels[0] >= 0 && chain.size() == 2) {
+            const int b = labels[0];
+            auto tied_at = [&](int a, int g) {
+                return a != b && lf.family[std::size_t(a)] == lf.family[std::size_t(b)] &&
+                       eval(bisector(lf, a, b), G[std::size_t(g)]).sign() == 0;
+            };
+            if (s.cuts.empty() && s.labels.size() == 1)
+                ok = tied_at(s.labels[0], chain.front()) && tied_at(s.labels[0], chain.back());
+            else if (s.cuts.size() == 1 && s.labels.size() == 2 &&
+                     ((s.labels[1] == b && tied_at(s.labels[0], chain.front())) ||
+                      (s.labels[0] == b && tied_at(s.labels[1], chain.back()))))
+                ok = insert_cut = true;
+        }
+        if (insert_cut) {
+            auto it = edge_cell.find({chain[0], chain[1]});
+            if (it == edge_cell.end())
+                it = edge_cell.find({chain[1], chain[0]});
+            std::vector<int>& pc = poly[std::size_t(it->second)];
+            const int g = index_of(p.at(Rational::from_double(s.cuts[0])));
+            if (std::size_t(g) == dbl.size())
+                dbl.push_back(s.fixed_axis == 0 ? Point2{s.c, s.cuts[0]} : Point2{s.cuts[0], s.c});
+            for (std::size_t k = 0; k < pc.size(); ++k) {
+                const int p0 = pc[k], p1 = pc[(k + 1) % pc.size()];
+                if ((p0 == chain[0] && p1 == chain[1]) || (p0 == chain[1] && p1 == chain[0])) {
+                    pc.insert(pc.begin() + std::ptrdiff_t(k + 1), g);
+                    break;
                 }
             }
-            if (ok && !insert_cut)
-                for (std::size_t k = 0; k < s.cuts.size(); ++k)
-                    dbl[std::size_t(chain[k + 1])] =
-                        s.fixed_axis == 0 ? Point2{s.c, s.cuts[k]} : Point2{s.cuts[k], s.c};
-            if (!ok) {
-                consistent = false;
-                want_exact.push_back(other);
-            }
         }
+        if (ok && !insert_cut)
+            for (std::size_t k = 0; k < s.cuts.size(); ++k)
+                dbl[std::size_t(chain[k + 1])] =
+                    s.fixed_axis == 0 ? Point2{s.c, s.cuts[k]} : Point2{s.cuts[k], s.c};
+        if (!ok) {
+            consistent = false;
+            want_exact.push_back(other);
+        }
+    }
     if (!consistent)
         return false;
 
@@ -375,23 +438,24 @@ bool mesh_linear_leaf(const std::vector<LeafMesh>& leaves, int li, const Segment
             int beyond = -1;
             const QPoint mid{(G[std::size_t(a)].x + G[std::size_t(b)].x) / Rational(2),
                              (G[std::size_t(a)].y + G[std::size_t(b)].y) / Rational(2)};
-            for (int si : sm.sides[std::size_t(li)][std::size_t(side)]) {
-                const Segment& s = sm.segments[std::size_t(si)];
-                const Rational& free = s.fixed_axis == 0 ? mid.y : mid.x;
-                if (Rational::from_double(s.lo) < free && free < Rational::from_double(s.hi))
-                    beyond = s.leaf_lo == li ? s.leaf_hi : s.leaf_lo;
+            for (const Piece& p : pieces) {
+                if (p.side != side)
+                    continue;
+                const Rational& free = p.s.fixed_axis == 0 ? mid.y : mid.x;
+                if (p.lo < free && free < p.hi)
+                    beyond = p.s.leaf_lo == li ? p.s.leaf_hi : p.s.leaf_lo;
             }
             // On the domain's boundary the piece is drawn by this leaf, the only one: a
             // bisector along it (the field beyond, minimal only on the boundary line, has no
             // area in the domain) is a Voronoi edge of positive length in the closed domain.
-            const bool draw = beyond < 0 || side == right || side == top ||
-                              !leaves[std::size_t(beyond)].exact;
+            const bool draw =
+                beyond < 0 || side == right || side == top || !leaves[std::size_t(beyond)].exact;
             if (!draw)
                 continue;
             for (std::size_t j = 0; j < nf; ++j) {
                 if (j == i || full[j])
                     continue;
-                const Line h = bisector(lf, F[i], F[j]);
+                const Line& h = H[i * nf + j];
                 if (eval(h, G[std::size_t(a)]).sign() == 0 &&
                     eval(h, G[std::size_t(b)]).sign() == 0) {
                     out.arcs.push_back({{std::min(F[i], F[j]), std::max(F[i], F[j])},
