@@ -54,7 +54,9 @@ std::vector<QPoint> clip(const std::vector<QPoint>& P, const Line& h) {
         if ((su < 0 && sv > 0) || (su > 0 && sv < 0)) {
             const Rational &hu = e[k], &hv = e[(k + 1) % n];
             const Rational t = hu / (hu - hv);
-            out.push_back({u.x + t * (v.x - u.x), u.y + t * (v.y - u.y)});
+            // Along a side of the box (or any axis-parallel edge) one coordinate stays.
+            out.push_back({u.x == v.x ? u.x : u.x + t * (v.x - u.x),
+                           u.y == v.y ? u.y : u.y + t * (v.y - u.y)});
         }
     }
     std::vector<QPoint> r;
@@ -66,13 +68,21 @@ std::vector<QPoint> clip(const std::vector<QPoint>& P, const Line& h) {
     return r;
 }
 
-Rational twice_area(const std::vector<QPoint>& P) {
-    Rational s(0);
-    for (std::size_t k = 0; k < P.size(); ++k) {
-        const QPoint &u = P[k], &v = P[(k + 1) % P.size()];
-        s = s + (u.x * v.y - v.x * u.y);
+// P, a convex polygon in counter-clockwise order without consecutive repeats (clip's), has
+// positive area. Its area is 0 exactly when all its vertices lie on the line of its first
+// edge, and no vertex is to the right of it: the first vertex off that line decides, usually
+// the third (the shoelace sum took 4 rational operations per vertex: a third of seed 2's
+// exact leaves apart from clip).
+bool has_area(const std::vector<QPoint>& P) {
+    if (P.size() < 3)
+        return false;
+    const Rational dx = P[1].x - P[0].x, dy = P[1].y - P[0].y;
+    for (std::size_t k = 2; k < P.size(); ++k) {
+        const int o = (dx * (P[k].y - P[0].y) - dy * (P[k].x - P[0].x)).sign();
+        if (o != 0)
+            return o > 0;
     }
-    return s;
+    return false;
 }
 
 // q strictly inside the segment (u, v).
@@ -253,7 +263,7 @@ bool mesh_linear_leaf(const std::vector<LeafMesh>& leaves, int li, const Segment
         for (std::size_t j = 0; j < nf && !C[i].empty(); ++j)
             if (j != i)
                 C[i] = clip(C[i], H[i * nf + j]);
-        full[i] = C[i].size() >= 3 && twice_area(C[i]).sign() > 0;
+        full[i] = has_area(C[i]);
     }
 
     // All exact points: corners, ends of the elementary segments, every vertex of every cell
@@ -436,8 +446,10 @@ bool mesh_linear_leaf(const std::vector<LeafMesh>& leaves, int li, const Segment
                                                     : left;
             // The segment of this side holding the piece, and the leaf beyond it.
             int beyond = -1;
-            const QPoint mid{(G[std::size_t(a)].x + G[std::size_t(b)].x) / Rational(2),
-                             (G[std::size_t(a)].y + G[std::size_t(b)].y) / Rational(2)};
+            QPoint mid{G[std::size_t(a)].x + G[std::size_t(b)].x,
+                       G[std::size_t(a)].y + G[std::size_t(b)].y};
+            fmpq_div_2exp(mid.x.get(), mid.x.get(), 1);
+            fmpq_div_2exp(mid.y.get(), mid.y.get(), 1);
             for (const Piece& p : pieces) {
                 if (p.side != side)
                     continue;
