@@ -652,7 +652,16 @@ template <class T, std::size_t N> struct Slots {
 // out = LeafMesh{} with its box (what analyze_leaf starts from), without the temporary's
 // construction and move: its lists released.
 void reset_leaf(LeafMesh& out, const Box& box) {
-    static_assert(sizeof(LeafMesh) == 152, "LeafMesh changed: reset its new members here");
+    // These are all of LeafMesh's members, each reset below (the sum of their sizes is its
+    // size, up to the padding at its end): a new member is to be reset here too.
+    using M = LeafMesh;
+    constexpr std::size_t members = sizeof(M::box) + sizeof(M::fields) + sizeof(M::pairs) +
+                                    sizeof(M::zeros) + sizeof(M::arcs) + sizeof(M::vertex) +
+                                    sizeof(M::has_vertex) + sizeof(M::fallback) +
+                                    sizeof(M::exact) + sizeof(M::ball_vertex) +
+                                    sizeof(M::side_tie);
+    static_assert(sizeof(LeafMesh) - members < alignof(LeafMesh),
+                  "LeafMesh changed: reset its new members here");
     out.box = box;
     out.fields.clear();
     out.pairs = LeafList<LeafPair>();
