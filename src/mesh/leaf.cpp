@@ -685,7 +685,7 @@ void reset_leaf(LeafMesh& out, const Box& box) {
 // the closed form leaves to the root isolation, a slope wide enough to keep derivative
 // patches, a vertex that Cramer's rule leaves undecided; the caller then runs the general
 // path from the start (nothing here has counted or cached anything, and it resets `out`).
-enum class LinearLeaf { proved, split, general };
+using leaf_paths::LinearLeaf;
 LinearLeaf linear_leaf(const Box& box, const std::vector<int>& fields,
                        const std::vector<const Patch*>& patches, const FieldSet& fs,
                        LeafMesh& out, bool ladder) {
@@ -1191,6 +1191,19 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields,
     case LinearLeaf::general:
         break;
     }
+    return general_leaf(box, fields, patches, fs, out, ladder, grown_vertex_test, vertex_ladder);
+}
+
+leaf_paths::LinearLeaf leaf_paths::linear(const Box& box, const std::vector<int>& fields,
+                                          const std::vector<const Patch*>& patches,
+                                          const FieldSet& fs, LeafMesh& out, bool ladder) {
+    return linear_leaf(box, fields, patches, fs, out, ladder);
+}
+
+bool leaf_paths::general(const Box& box, const std::vector<int>& fields,
+                         const std::vector<const Patch*>& patches, const FieldSet& fs,
+                         LeafMesh& out, const LeafLadder* ladder, bool grown_vertex_test,
+                         const LeafLadder* vertex_ladder) {
     return general_leaf(box, fields, patches, fs, out, ladder, grown_vertex_test, vertex_ladder);
 }
 

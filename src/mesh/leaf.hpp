@@ -407,4 +407,22 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields,
                   const LeafLadder* ladder = nullptr, bool grown_vertex_test = false,
                   const LeafLadder* vertex_ladder = nullptr);
 
+/// analyze_leaf's two paths on their own, for the test that holds them to the same leaves
+/// (tests/src/leaf_paths_test.cpp). analyze_leaf is `linear`, then `general` where that
+/// answers LinearLeaf::general.
+namespace leaf_paths {
+/// The closed form for two or three explicit fields of one linear family: the leaf proved
+/// (true), to be split (false), or `general`: not its case, or one that it leaves to the
+/// general path (`out` is then to be reset; nothing was counted). `ladder`: analyze_leaf's
+/// ladder is given (a sign undecided in doubles is then the general path's).
+enum class LinearLeaf { proved, split, general };
+LinearLeaf linear(const Box& box, const std::vector<int>& fields,
+                  const std::vector<const Patch*>& patches, const FieldSet& fs, LeafMesh& out,
+                  bool ladder);
+/// The general path, on any leaf (analyze_leaf's arguments).
+bool general(const Box& box, const std::vector<int>& fields,
+             const std::vector<const Patch*>& patches, const FieldSet& fs, LeafMesh& out,
+             const LeafLadder* ladder, bool grown_vertex_test, const LeafLadder* vertex_ladder);
+} // namespace leaf_paths
+
 } // namespace algvor
