@@ -40,6 +40,24 @@ struct Arc {
     std::vector<Point2> pts; ///< from `from` to `to`
 };
 
+// A side segment's pieces in the side's counter-clockwise order (S, c: walk_sides'): the
+// label of the first, and f(p, l, pair, u) for each cut (its point, the label of the piece
+// after it, its pair of sites, its coordinate), while f returns true.
+template <class S> int first_label(const SegmentStore::SideSegment& s) {
+    return s.labels[S::forward ? 0 : s.ncuts];
+}
+template <class S, class F>
+[[gnu::always_inline]] inline bool each_cut(double c, const SegmentStore::SideSegment& s, F&& f) {
+    const std::size_t n = s.ncuts;
+    for (std::size_t k = 0; k < n; ++k) {
+        const std::size_t i = S::forward ? k : n - 1 - k;
+        if (!f(S::point(c, s.cuts[i]), S::forward ? s.labels[i + 1] : s.labels[i], s.pairs[i],
+               s.cuts[i]))
+            return false;
+    }
+    return true;
+}
+
 // The leaf boundary, counter-clockwise, with the label of each piece (node k to node k+1).
 void boundary(const LeafMesh& leaf, int li, const SegmentMap& sm, std::vector<Node>& nodes,
               std::vector<int>& lab) {
@@ -47,15 +65,13 @@ void boundary(const LeafMesh& leaf, int li, const SegmentMap& sm, std::vector<No
                [&](auto side, double c, int, const SegmentStore::SideSegment& s) {
                    using S = decltype(side);
                    nodes.push_back({S::point(c, s.start), S::side, false, {0, 0}, s.start, -1});
-                   const std::size_t n = s.ncuts;
-                   lab.push_back(s.labels[S::forward ? 0 : n]);
-                   for (std::size_t k = 0; k < n; ++k) {
-                       const std::size_t i = S::forward ? k : n - 1 - k;
-                       nodes.push_back(
-                           {S::point(c, s.cuts[i]), S::side, true, s.pairs[i], s.cuts[i], -1});
-                       lab.push_back(S::forward ? s.labels[i + 1] : s.labels[i]);
-                   }
-                   return true;
+                   lab.push_back(first_label<S>(s));
+                   return each_cut<S>(c, s, [&](Point2 p, int l, const std::array<int, 2>& pair,
+                                                double u) {
+                       nodes.push_back({p, S::side, true, pair, u, -1});
+                       lab.push_back(l);
+                       return true;
+                   });
                });
 }
 
@@ -700,6 +716,30 @@ std::string point_key(const AlgebraicPoint& p) {
     return "a:" + p.key();
 }
 
+// The order of the arcs at the vertex (trace's, and one_vertex's): by the angle of each arc's
+// last piece there (dir[k], from the vertex), in (-pi, pi] as atan2 gives it, compared
+// without atan2 (4500 calls, 0.64M instructions, on random point n = 800): the lower half
+// plane (-pi, 0) first, then [0, pi], and within one half by the sign of the cross product;
+// where that is 0 (opposite directions along the x axis, a piece of no length), by atan2.
+struct ByAngle {
+    const Point2* dir;
+    // atan2(y, x) < 0: y < 0, or y = -0 and x < 0 (-pi).
+    static bool lower(const Point2& d) {
+        return d[1] < 0 || (d[1] == 0 && std::signbit(d[1]) && d[0] < 0);
+    }
+    bool operator()(int x, int y) const {
+        const Point2 &a = dir[std::size_t(x)], &b = dir[std::size_t(y)];
+        const bool la = lower(a), lb = lower(b);
+        if (la != lb)
+            return la;
+        const double c = a[0] * b[1] - a[1] * b[0];
+        if (c != 0)
+            return c > 0;
+        // Collinear (or a piece of no length): atan2 itself, as before.
+        return std::atan2(a[1], a[0]) < std::atan2(b[1], b[0]);
+    }
+};
+
 // Traces the faces with the cell on the left; false on inconsistency. `star`: every arc is a
 // segment from its boundary node to the vertex, and the arcs are ordered around the vertex
 // as their nodes are along the boundary (counter-clockwise: the same cyclic order as by
@@ -738,11 +778,6 @@ bool trace(const std::vector<Node>& nodes, const std::vector<int>& lab,
             return arcs[std::size_t(x)].from < arcs[std::size_t(y)].from;
         });
     else if (!at_vertex.empty()) {
-        // By the angle of each arc's last piece at the vertex, in (-pi, pi] as atan2 gives
-        // it, compared without atan2 (4500 calls, 0.64M instructions, on random point
-        // n = 800): the lower half plane (-pi, 0) first, then [0, pi], and within one half
-        // by the sign of the cross product; where that is 0 (opposite directions along the
-        // x axis, a piece of no length), by atan2.
         dir.assign(arcs.size(), Point2{0, 0});
         if (v)
             for (int k : at_vertex) {
@@ -750,21 +785,7 @@ bool trace(const std::vector<Node>& nodes, const std::vector<int>& lab,
                 const Point2& q = pts[pts.size() - 2];
                 dir[std::size_t(k)] = {q[0] - (*v)[0], q[1] - (*v)[1]};
             }
-        // atan2(y, x) < 0: y < 0, or y = -0 and x < 0 (-pi).
-        auto lower = [](const Point2& d) {
-            return d[1] < 0 || (d[1] == 0 && std::signbit(d[1]) && d[0] < 0);
-        };
-        std::sort(at_vertex.begin(), at_vertex.end(), [&](int x, int y) {
-            const Point2 &a = dir[std::size_t(x)], &b = dir[std::size_t(y)];
-            const bool la = lower(a), lb = lower(b);
-            if (la != lb)
-                return la;
-            const double c = a[0] * b[1] - a[1] * b[0];
-            if (c != 0)
-                return c > 0;
-            // Collinear (or a piece of no length): atan2 itself, as before.
-            return std::atan2(a[1], a[0]) < std::atan2(b[1], b[0]);
-        });
+        std::sort(at_vertex.begin(), at_vertex.end(), ByAngle{dir.data()});
     }
     seen.assign(N, 0);
     // The scratch read through plain pointers: as thread_local vectors, their storage was
@@ -1179,8 +1200,7 @@ bool one_arc(const LeafMesh& leaf, int li, const SegmentMap& sm, const FieldSet&
     const bool ok = walk_sides(sm, std::size_t(li), box, [&](auto side, double c, int,
                                                           const SegmentStore::SideSegment& s) {
         using S = decltype(side);
-        const std::size_t n = s.ncuts;
-        const int l0 = s.labels[S::forward ? 0 : n];
+        const int l0 = first_label<S>(s);
         if (first) {
             A.site = want = l0;
             first = false;
@@ -1188,13 +1208,9 @@ bool one_arc(const LeafMesh& leaf, int li, const SegmentMap& sm, const FieldSet&
             return false;
         }
         (phase == 1 ? B : A).pts.push_back(S::point(c, s.start));
-        for (std::size_t k = 0; k < n; ++k) {
-            const std::size_t i = S::forward ? k : n - 1 - k;
-            if (!transition(S::side, S::point(c, s.cuts[i]),
-                            S::forward ? s.labels[i + 1] : s.labels[i], s.pairs[i], s.cuts[i]))
-                return false;
-        }
-        return true;
+        return each_cut<S>(c, s, [&](Point2 p, int l, const std::array<int, 2>& pair, double u) {
+            return transition(S::side, p, l, pair, u);
+        });
     });
     if (!ok) {
         out.clear();
@@ -1204,6 +1220,144 @@ bool one_arc(const LeafMesh& leaf, int li, const SegmentMap& sm, const FieldSet&
         out.clear();
         return false;
     }
+    return true;
+}
+
+// The three polygons and three arcs of a leaf with a vertex whose sides hold exactly three
+// transitions t0, t1, t2 (counter-clockwise), matched by the slack (as in mesh_leaf) with
+// zeros of three of its half-arcs to the vertex (the visible ones; the others, hidden, end in
+// no transition), whose order by angle there (ByAngle) is that of their transitions: as
+// mesh_leaf makes them through the nodes and trace, here without them. trace's walk from
+// node 0 (no transition) gives polygon 0: the nodes up to t0, t0's arc to the vertex, back
+// along t2's (the next arc clockwise), the nodes from t2 on; then polygon 1 from t0: the
+// nodes up to t1, t1's arc, back along t0's; polygon 2 likewise from t1. The labels are
+// checked as trace checks them; the arcs are refined and listed in the leaf's order, as
+// mesh_leaf does. False, with `out` emptied, on anything else (the general path decides: it
+// may also fail the leaf).
+bool one_vertex(const LeafMesh& leaf, int li, const SegmentMap& sm, const FieldSet& fs,
+                double tol, LeafOutput& out) {
+    const Box& box = leaf.box;
+    const double slack = 1e-9 * std::max(box.width(0), box.width(1));
+    const LeafZeros zt(leaf);
+    // The boundary's nodes (their points: one a segment, one a cut, three cuts at most).
+    const SideLists::Leaf sides = sm.sides[std::size_t(li)];
+    std::size_t room = 3;
+    for (std::size_t side = 0; side < 4; ++side)
+        room += std::size_t(sides.end(side) - sides.first(side));
+    thread_local std::vector<Point2> nodes; // (scratch, as mesh_leaf's)
+    if (nodes.size() < room)
+        nodes.resize(room);
+    Point2* const node = nodes.data();
+    std::size_t n = 0;
+    std::size_t t[3] = {0, 0, 0}; // the transitions' nodes
+    int zero[3] = {-1, -1, -1};   // their zeros
+    int site[3] = {-1, -1, -1};   // the polygons' sites
+    int phase = 0;                // transitions so far
+    int want = -1;                // the label the next piece must have
+    // A transition at node n (point p, coordinate u) of the pair of sites `pair`, the piece
+    // after it labelled l: false fails the fast path. (Out of line: not in each of the
+    // walk's four copies.)
+    auto transition = [&](int side, Point2 p, int l, const std::array<int, 2>& pair, double u) {
+        int a, b;
+        const int z = phase < 3 ? zt.by_slack(side, pair, u, slack, a, b) : -1;
+        if (z < 0 || z == zero[0] || z == zero[1])
+            return false; // (one zero twice: the general path fails the leaf)
+        t[phase] = n;
+        zero[phase] = z;
+        node[n++] = p;
+        if (++phase < 3) {
+            site[phase] = want = l;
+            return true;
+        }
+        want = site[0];
+        return l == want;
+    };
+    const bool ok = walk_sides(sm, std::size_t(li), box, [&](auto side, double c, int,
+                                                          const SegmentStore::SideSegment& s) {
+        using S = decltype(side);
+        const int l0 = first_label<S>(s);
+        if (n == 0)
+            site[0] = want = l0;
+        else if (l0 != want)
+            return false;
+        node[n++] = S::point(c, s.start);
+        return each_cut<S>(c, s, [&](Point2 p, int l, const std::array<int, 2>& pair, double u) {
+            return transition(S::side, p, l, pair, u);
+        });
+    });
+    if (!ok || phase != 3)
+        return false;
+    // The visible arcs, in the leaf's order (mesh_leaf's arcs 0, 1, 2): transition k's is
+    // arc rank[k]; visible[r] its index into leaf.arcs.
+    int rank[3] = {-1, -1, -1};
+    std::size_t visible[3] = {0, 0, 0}, from[3] = {0, 0, 0};
+    std::size_t r = 0;
+    auto transition_of = [&](int z) { return z == zero[0] ? 0 : z == zero[1] ? 1 : z == zero[2] ? 2 : -1; };
+    for (std::size_t j = 0; j < leaf.arcs.size(); ++j) {
+        const LeafArc& la = leaf.arcs[j];
+        const int k = transition_of(la.z0);
+        if (la.z1 >= 0) {
+            if (k >= 0 || transition_of(la.z1) >= 0)
+                return false; // an arc between transitions: not this shape
+            continue;         // hidden
+        }
+        if (k < 0)
+            continue; // the hidden half of a bisector through the vertex
+        if (rank[k] >= 0)
+            return false; // two arcs from one transition: not this shape
+        rank[k] = int(r);
+        visible[r] = j;
+        from[r] = t[k];
+        ++r;
+    }
+    if (r != 3)
+        return false;
+    // The arcs, from their transitions to the vertex, and the direction of each one's last
+    // piece there.
+    const Point2 v = leaf.vertex;
+    Point2 dir[3];
+    for (std::size_t q = 0; q < 3; ++q) {
+        const LeafPair& lp = leaf.pairs[std::size_t(leaf.arcs[visible[q]].pair)];
+        const int sa = leaf.fields[std::size_t(lp.a)], sb = leaf.fields[std::size_t(lp.b)];
+        BisectorDerivatives derivatives(fs, sa, sb, lp, box);
+        ArcPolyline& o = out.arcs.add();
+        o.sites = {std::min(sa, sb), std::max(sa, sb)};
+        o.pts.clear();
+        o.pts.push_back(node[from[q]]);
+        refine(fs, sa, sb, lp, derivatives, box, tol, node[from[q]], v, 0, o.pts);
+        o.pts.back() = v;
+        const Point2& last = o.pts[o.pts.size() - 2];
+        dir[q] = {last[0] - v[0], last[1] - v[1]};
+    }
+    int order[3] = {0, 1, 2};
+    std::sort(order, order + 3, ByAngle{dir});
+    const std::size_t at = order[0] == rank[0] ? 0 : order[1] == rank[0] ? 1 : 2;
+    if (order[(at + 1) % 3] != rank[1] || order[(at + 2) % 3] != rank[2]) {
+        out.clear();
+        return false;
+    }
+    // Polygon k: the nodes from b to t[k], transition k's arc to the vertex, back along that
+    // of transition k - 1 (mod 3), and for polygon 0 the nodes from t2 on.
+    out.polygons.add();
+    out.polygons.add();
+    out.polygons.add();
+    for (std::size_t k = 0; k < 3; ++k) {
+        const std::size_t b = k == 0 ? 0 : t[k - 1];
+        const std::vector<Point2>& fwd = out.arcs[std::size_t(rank[k])].pts;
+        const std::vector<Point2>& bwd = out.arcs[std::size_t(rank[(k + 2) % 3])].pts;
+        const std::size_t tail = k == 0 ? n - t[2] : 0;
+        LabelledPolygon& poly = out.polygons[k];
+        poly.site = site[k];
+        poly.pts.resize(t[k] + 1 - b + fwd.size() - 1 + bwd.size() - 2 + tail);
+        Point2* p = std::copy(node + b, node + t[k] + 1, poly.pts.data());
+        p = std::copy(fwd.begin() + 1, fwd.end(), p); // (its last point: the vertex)
+        p = std::reverse_copy(bwd.begin() + 1, bwd.end() - 1, p);
+        std::copy(node + t[2], node + t[2] + tail, p);
+    }
+    std::vector<int> sites(leaf.fields.begin(), leaf.fields.end());
+    std::sort(sites.begin(), sites.end());
+    out.vertex = Vertex{v, std::move(sites),
+                        leaf.ball_vertex ? Certificate::ball : Certificate::interval};
     return true;
 }
 
@@ -1261,18 +1415,24 @@ bool two_field_star_hides_cell(const Patch& pa, const Patch& pb) {
 }
 
 bool mesh_leaf(const LeafMesh& leaf, int li, const SegmentMap& sm, const FieldSet& fs, double tol,
-               bool exact_vertices, LeafOutput& out) {
+               bool exact_vertices, LeafOutput& out, bool fast_paths) {
     out.clear();
     // A leaf without zeros of bisectors on its sides (a third of the leaves of random point
     // scenes: one field) and without a vertex has no visible arc: a transition on its sides
     // would fail the matching below, and no arc can end there. It is its boundary, one
     // polygon when the pieces agree, made without the nodes, the matching and the walk.
-    if (!leaf.fallback && !leaf.has_vertex && leaf.zeros.empty() && one_polygon(leaf, li, sm, out))
+    if (fast_paths && !leaf.fallback && !leaf.has_vertex && leaf.zeros.empty() &&
+        one_polygon(leaf, li, sm, out))
         return true;
     // A leaf with one arc across it between two transitions (a bisector crossing a leaf of two
     // fields: most of the others) likewise: its two polygons and the arc made in one pass.
-    if (!leaf.fallback && !leaf.has_vertex && leaf.zeros.size() == 2 && leaf.arcs.size() == 1 &&
-        !sm.segments.any_tied() && one_arc(leaf, li, sm, fs, tol, out))
+    if (fast_paths && !leaf.fallback && !leaf.has_vertex && leaf.zeros.size() == 2 &&
+        leaf.arcs.size() == 1 && !sm.segments.any_tied() && one_arc(leaf, li, sm, fs, tol, out))
+        return true;
+    // A leaf with a vertex and its three half-arcs (three fields; most of the rest): its three
+    // polygons and arcs likewise.
+    if (fast_paths && !leaf.fallback && leaf.has_vertex && !sm.segments.any_tied() &&
+        one_vertex(leaf, li, sm, fs, tol, out))
         return true;
     // Scratch kept from leaf to leaf, storage and all (thread_local: no state between calls
     // but the capacity). With the reused LeafOutput (SlotVector, faces.hpp) mesh_leaf went

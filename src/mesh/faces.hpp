@@ -189,8 +189,12 @@ bool two_field_star_pinches(const Box& box, const Field& a, const Field& b, cons
 bool two_field_star_hides_cell(const Patch& pa, const Patch& pb);
 
 /// `exact_vertices`: whether fallback leaves try their exact rational vertex (the ladder's
-/// exact rung; off with DiagramOptions::escalate).
+/// exact rung; off with DiagramOptions::escalate). `fast_paths` false: every leaf is meshed
+/// by the general path (boundary nodes, matching, trace), also those that the fast paths for
+/// the common shapes (one polygon; one arc across; a vertex and its three arcs) make in one
+/// walk of the sides, with the same output: for the tests that compare the two.
 bool mesh_leaf(const LeafMesh& leaf, int leaf_index, const SegmentMap& segments,
-               const FieldSet& fields, double tol, bool exact_vertices, LeafOutput& out);
+               const FieldSet& fields, double tol, bool exact_vertices, LeafOutput& out,
+               bool fast_paths = true);
 
 } // namespace algvor
