@@ -136,15 +136,18 @@ template <class T> class SlotVector {
     /// Keeps the first n elements (n <= size()).
     void truncate(std::size_t n) { n_ = n; }
     /// A new last element: a reused one (the caller sets every member) or a fresh one.
-    T& add() {
-        if (n_ == v_.size())
-            v_.emplace_back();
+    /// (Inline, the growth out of line: the meshing adds 2-3 polygons and 1-3 arcs a leaf, and
+    /// the call was 29 instructions each.)
+    [[gnu::always_inline]] T& add() {
+        if (n_ == v_.size()) [[unlikely]]
+            grow();
         return v_[n_++];
     }
     /// Copy-assigned over a reused element: its vectors keep their storage.
     void push_back(const T& x) { add() = x; }
 
   private:
+    [[gnu::noinline]] void grow() { v_.emplace_back(); }
     std::vector<T> v_;
     std::size_t n_ = 0;
 };
