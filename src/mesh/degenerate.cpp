@@ -8,7 +8,25 @@
 
 namespace algvor {
 
+namespace exact_filter {
+
+Enclosure enclose(const Rational& x, const Rational& y) {
+    constexpr double inf = std::numeric_limits<double>::infinity();
+    const double dx = x.to_double_down(), dy = y.to_double_down();
+    return {dx, std::nextafter(dx, inf), dy, std::nextafter(dy, inf)};
+}
+
+bool may_be_between(const Enclosure& u, const Enclosure& v, const Enclosure& q) {
+    return q.x1 >= std::min(u.x0, v.x0) && q.x0 <= std::max(u.x1, v.x1) &&
+           q.y1 >= std::min(u.y0, v.y0) && q.y0 <= std::max(u.y1, v.y1);
+}
+
+} // namespace exact_filter
+
 namespace {
+
+using exact_filter::Enclosure;
+using exact_filter::may_be_between;
 
 struct QPoint {
     Rational x, y;
@@ -94,24 +112,8 @@ bool strictly_between(const QPoint& u, const QPoint& v, const QPoint& q) {
     return t.sign() > 0 && t < dx * dx + dy * dy;
 }
 
-// A closed box of doubles around an exact point: [down, next double after down] per
-// coordinate. Down is the largest double <= the coordinate, so the next one is > it.
-struct Enclosure {
-    double x0, x1, y0, y1;
-};
 Enclosure enclose(const QPoint& p) {
-    constexpr double inf = std::numeric_limits<double>::infinity();
-    const double x = p.x.to_double_down(), y = p.y.to_double_down();
-    return {x, std::nextafter(x, inf), y, std::nextafter(y, inf)};
-}
-// False only when q is certainly not strictly inside the segment (u, v): a point strictly
-// inside lies in the segment's bounding box, and enclosures that miss each other's boxes
-// hold points that do. (strictly_between cost ~8 rational operations of 100-bit numbers for
-// each exact point and cell edge: 4M of the 6.5M instructions of random point n = 800
-// seed 2's two exact leaves.)
-bool may_be_between(const Enclosure& u, const Enclosure& v, const Enclosure& q) {
-    return q.x1 >= std::min(u.x0, v.x0) && q.x0 <= std::max(u.x1, v.x1) &&
-           q.y1 >= std::min(u.y0, v.y0) && q.y0 <= std::max(u.y1, v.y1);
+    return exact_filter::enclose(p.x, p.y);
 }
 
 struct ExactBox {
@@ -288,7 +290,10 @@ bool mesh_linear_leaf(const std::vector<LeafMesh>& leaves, int li, const Segment
                 index_of(q);
 
     // Each cell's polygon with every exact point on its edges (the ends themselves are not
-    // strictly inside: skipped).
+    // strictly inside: skipped). The exact test, about 8 rational operations of 100-bit
+    // numbers, runs only where the enclosures allow a point on the edge (it ran for every
+    // point and edge: 4M of the 6.5M instructions of random point n = 800 seed 2's two exact
+    // leaves).
     std::vector<Enclosure> E(G.size());
     for (std::size_t g = 0; g < G.size(); ++g)
         E[g] = enclose(G[g]);

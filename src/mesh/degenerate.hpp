@@ -65,4 +65,21 @@ bool bisector_on_boundary(const LinearForms& lf, const Box& box, const std::vect
 bool mesh_linear_leaf(const std::vector<LeafMesh>& leaves, int li, const SegmentMap& segments,
                       const LinearForms& lf, LeafOutput& out, std::vector<int>& want_exact);
 
+/// The double filter in front of mesh_linear_leaf's exact test "q is strictly inside the
+/// segment (u, v)" (here for its test, degenerate_filter_test).
+namespace exact_filter {
+
+/// A closed box of doubles around an exact point (x, y): [down, the next double] per
+/// coordinate (down is the largest double <= the coordinate, so the next one is > it).
+struct Enclosure {
+    double x0, x1, y0, y1;
+};
+Enclosure enclose(const Rational& x, const Rational& y);
+
+/// False only when no point of q's box is strictly inside a segment from a point of u's box
+/// to a point of v's (a point strictly inside lies in the segment's bounding box).
+bool may_be_between(const Enclosure& u, const Enclosure& v, const Enclosure& q);
+
+} // namespace exact_filter
+
 } // namespace algvor
