@@ -297,6 +297,26 @@ void refine(const FieldSet& fs, int a, int b, const LeafPair& lp, BisectorDeriva
     out.push_back(p1);
 }
 
+// The polyline of the arc of sites a, b from p0 to p1 (both on the curve) into `pts`:
+// refine's, without its call where its first test passes (the slope enclosure over the whole
+// leaf bounds the chord's deviation; a straight bisector's is of rounding width): the chord.
+[[gnu::always_inline]] inline void arc_points(const FieldSet& fs, int a, int b, const LeafPair& lp,
+                                              const Box& box, double tol, Point2 p0, Point2 p1,
+                                              std::vector<Point2>& pts) {
+    const double span = std::fabs(p1[std::size_t(lp.axis)] - p0[std::size_t(lp.axis)]);
+    if (span * lp.slope_width * 0.5 <= tol) {
+        pts.resize(2);
+        pts[0] = p0;
+        pts[1] = p1;
+        return;
+    }
+    BisectorDerivatives derivatives(fs, a, b, lp, box);
+    pts.clear();
+    pts.push_back(p0);
+    refine(fs, a, b, lp, derivatives, box, tol, p0, p1, 0, pts);
+    pts.back() = p1;
+}
+
 // A fallback leaf's candidate degenerate vertex: the simplest rational point of the closed
 // box (in each coordinate the fraction of least denominator in [lo, hi]), which is where a
 // symmetric configuration, or one built from rational inputs, has its vertex, then the box's
@@ -1122,104 +1142,133 @@ int bisector_two_arcs(const LeafMesh& leaf, const FieldSet& fs, const std::array
     return -1;
 }
 
+// The boundary walk of the fast paths below, for a leaf whose sides hold exactly K
+// transitions t[0], ..., t[K - 1] (counter-clockwise), each matched by the slack with a zero of
+// the leaf (as mesh_leaf matches them; one zero twice fails, as there): the nodes' points into
+// `node` (one a segment, its start, and one a cut; room for one a segment and K more: n of
+// them), the transitions' nodes and zeros, and the sites of the K polygons that trace starts
+// at node 0 (no transition) and at t[0], ..., t[K - 2]. The labels are checked as trace
+// checks them: polygon k's pieces carry site[k], those after t[K - 1] polygon 0's again.
+// False on anything else.
+template <int K> struct FastWalk {
+    std::size_t n = 0;
+    std::size_t t[K] = {};
+    int zero[K] = {};
+    int site[K] = {};
+};
+// Room for the nodes of leaf li's walk (scratch kept from leaf to leaf, as mesh_leaf's).
+Point2* node_room(int li, const SegmentMap& sm, std::size_t cuts) {
+    const SideLists::Leaf sides = sm.sides[std::size_t(li)];
+    std::size_t room = cuts;
+    for (std::size_t side = 0; side < 4; ++side)
+        room += std::size_t(sides.end(side) - sides.first(side));
+    thread_local std::vector<Point2> nodes;
+    if (nodes.size() < room)
+        nodes.resize(room);
+    return nodes.data();
+}
+template <int K>
+bool fast_walk(const LeafMesh& leaf, int li, const SegmentMap& sm, Point2* node, FastWalk<K>& w) {
+    const Box& box = leaf.box;
+    const double slack = 1e-9 * std::max(box.width(0), box.width(1));
+    const LeafZeros zt(leaf);
+    int phase = 0; // transitions so far
+    int want = -1; // the label the next piece must have
+    for (int& z : w.zero)
+        z = -1;
+    // A transition at node n (point p, coordinate u) of the pair of sites `pair`, the piece
+    // after it labelled l. (Out of line: not in each of the walk's four copies.)
+    auto transition = [&](int side, Point2 p, int l, const std::array<int, 2>& pair, double u) {
+        int a, b;
+        const int z = phase < K ? zt.by_slack(side, pair, u, slack, a, b) : -1;
+        if (z < 0)
+            return false;
+        for (int k = 0; k < phase; ++k)
+            if (w.zero[k] == z)
+                return false;
+        w.t[phase] = w.n;
+        w.zero[phase] = z;
+        node[w.n++] = p;
+        if (++phase < K) {
+            w.site[phase] = want = l;
+            return true;
+        }
+        want = w.site[0];
+        return l == want;
+    };
+    const bool ok = walk_sides(sm, std::size_t(li), box, [&](auto side, double c, int,
+                                                          const SegmentStore::SideSegment& s) {
+        using S = decltype(side);
+        const int l0 = first_label<S>(s);
+        if (w.n == 0)
+            w.site[0] = want = l0;
+        else if (l0 != want)
+            return false;
+        node[w.n++] = S::point(c, s.start);
+        return each_cut<S>(c, s, [&](Point2 p, int l, const std::array<int, 2>& pair, double u) {
+            return transition(S::side, p, l, pair, u);
+        });
+    });
+    return ok && phase == K;
+}
+
+// Points p[0], ..., p[n - 1], or backwards from p[n - 1].
+struct Run {
+    const Point2* p = nullptr;
+    std::size_t n = 0;
+    bool backwards = false;
+};
+// A polygon of a fast path: the nodes from b to e, runs r1 and r2, the nodes from `tail` to
+// the last (n - 1), written in place (push_back was out of line, 23 instructions a point).
+void fast_polygon(LabelledPolygon& poly, int site, const Point2* node, std::size_t b,
+                  std::size_t e, Run r1, Run r2, std::size_t tail, std::size_t n) {
+    poly.site = site;
+    poly.pts.resize(e + 1 - b + r1.n + r2.n + n - tail);
+    // (Plain loops: a few points each, where std::copy called memmove.)
+    Point2* p = poly.pts.data();
+    for (std::size_t i = b; i <= e; ++i)
+        *p++ = node[i];
+    for (const Run* r : {&r1, &r2})
+        for (std::size_t i = 0; i < r->n; ++i)
+            *p++ = r->p[r->backwards ? r->n - 1 - i : i];
+    for (std::size_t i = tail; i < n; ++i)
+        *p++ = node[i];
+}
+
 // The two polygons and the arc of a leaf without a vertex whose sides hold exactly two
 // transitions, matched by the slack (as in mesh_leaf) with the leaf's two zeros, which its one
 // arc joins: as mesh_leaf makes them through the nodes and trace, here without them. Node 0
 // (the start of the first segment) is no transition, so the walk from it gives polygon A:
 // the nodes up to the first transition t0, the arc from t0 to the second t1, the nodes from
 // t1 on; then polygon B from t0: the nodes up to t1 and the arc back. The labels are checked
-// as trace checks them. The arc is refined as mesh_leaf refines it (same direction). False,
-// with `out` emptied, on anything else (the general path decides: it may also fail the leaf).
+// as trace checks them (fast_walk). The arc is refined as mesh_leaf refines it (same
+// direction). False on anything else (the general path decides: it may also fail the leaf).
 bool one_arc(const LeafMesh& leaf, int li, const SegmentMap& sm, const FieldSet& fs, double tol,
              LeafOutput& out) {
     const LeafArc& la = leaf.arcs[0];
     if (la.z1 < 0)
         return false;
+    Point2* const node = node_room(li, sm, 2);
+    FastWalk<2> w;
+    if (!fast_walk(leaf, li, sm, node, w))
+        return false;
+    // The arc runs from the node of its zero z0 to that of z1.
+    const std::size_t from = la.z0 == w.zero[0] ? 0 : la.z0 == w.zero[1] ? 1 : 2;
+    if (from == 2 || la.z1 != w.zero[1 - from])
+        return false;
+    const LeafPair& lp = leaf.pairs[std::size_t(la.pair)];
+    const int sa = leaf.fields[std::size_t(lp.a)], sb = leaf.fields[std::size_t(lp.b)];
+    ArcPolyline& o = out.arcs.add();
+    o.sites = {std::min(sa, sb), std::max(sa, sb)};
+    arc_points(fs, sa, sb, lp, leaf.box, tol, node[w.t[from]], node[w.t[1 - from]], o.pts);
+    // A runs along the arc's inner points from t0 to t1, B back from t1 to t0.
+    const Run inner{o.pts.data() + 1, o.pts.size() - 2, from == 1};
+    Run back = inner;
+    back.backwards = from == 0;
     out.polygons.add();
     out.polygons.add();
-    LabelledPolygon& A = out.polygons[0];
-    LabelledPolygon& B = out.polygons[1];
-    A.pts.clear();
-    B.pts.clear();
-    const Box& box = leaf.box;
-    const double slack = 1e-9 * std::max(box.width(0), box.width(1));
-    // The zero a transition matches by the slack (the last, as mesh_leaf's loop), or -1.
-    const LeafZeros zt(leaf);
-    auto zero_of = [&](int side, const std::array<int, 2>& pair, double u) -> int {
-        int a, b;
-        return zt.by_slack(side, pair, u, slack, a, b);
-    };
-    int phase = 0; // 0: before t0 (into A), 1: from t0 to t1 (B), 2: after t1 (A)
-    int want = 0;  // the label the next piece must have
-    bool first = true;
-    Point2 tp[2];
-    int tz[2] = {-1, -1};
-    // A transition at u (point p) between the pieces before and after it, the latter
-    // labelled l: false fails the leaf. (Out of line: not in each of the walk's four copies.)
-    auto transition = [&](int side, Point2 p, int l, const std::array<int, 2>& pair,
-                          double u) {
-        const int z = phase < 2 ? zero_of(side, pair, u) : -1;
-        if (z < 0 || (phase == 1 && z == tz[0]))
-            return false;
-        tz[phase] = z;
-        tp[phase] = p;
-        if (phase == 0) {
-            A.pts.push_back(p);
-            B.pts.push_back(p);
-            B.site = want = l;
-            phase = 1;
-            return true;
-        }
-        // t1: the arc, from the node of its zero z0 to that of z1.
-        const int from = la.z0 == tz[0] ? 0 : la.z0 == tz[1] ? 1 : -1;
-        if (from < 0 || la.z1 != tz[1 - from] || l != A.site)
-            return false;
-        const LeafPair& lp = leaf.pairs[std::size_t(la.pair)];
-        const int sa = leaf.fields[std::size_t(lp.a)], sb = leaf.fields[std::size_t(lp.b)];
-        BisectorDerivatives derivatives(fs, sa, sb, lp, box);
-        ArcPolyline& o = out.arcs.add();
-        o.sites = {std::min(sa, sb), std::max(sa, sb)};
-        o.pts.clear();
-        o.pts.push_back(tp[from]);
-        refine(fs, sa, sb, lp, derivatives, box, tol, tp[from], tp[1 - from], 0, o.pts);
-        o.pts.back() = tp[1 - from];
-        B.pts.push_back(p);
-        const std::size_t m = o.pts.size();
-        // A runs along the arc from t0 to t1, B back from t1 to t0.
-        LabelledPolygon& fwd = from == 0 ? A : B;
-        LabelledPolygon& bwd = from == 0 ? B : A;
-        for (std::size_t j = 1; j + 1 < m; ++j)
-            fwd.pts.push_back(o.pts[j]);
-        for (std::size_t j = m - 2; j >= 1 && j + 1 < m; --j)
-            bwd.pts.push_back(o.pts[j]);
-        A.pts.push_back(p);
-        want = A.site;
-        phase = 2;
-        return true;
-    };
-    const bool ok = walk_sides(sm, std::size_t(li), box, [&](auto side, double c, int,
-                                                          const SegmentStore::SideSegment& s) {
-        using S = decltype(side);
-        const int l0 = first_label<S>(s);
-        if (first) {
-            A.site = want = l0;
-            first = false;
-        } else if (l0 != want) {
-            return false;
-        }
-        (phase == 1 ? B : A).pts.push_back(S::point(c, s.start));
-        return each_cut<S>(c, s, [&](Point2 p, int l, const std::array<int, 2>& pair, double u) {
-            return transition(S::side, p, l, pair, u);
-        });
-    });
-    if (!ok) {
-        out.clear();
-        return false;
-    }
-    if (phase != 2) {
-        out.clear();
-        return false;
-    }
+    fast_polygon(out.polygons[0], w.site[0], node, 0, w.t[0], inner, {}, w.t[1], w.n);
+    fast_polygon(out.polygons[1], w.site[1], node, w.t[0], w.t[1], back, {}, w.n, w.n);
     return true;
 }
 
@@ -1231,68 +1280,23 @@ bool one_arc(const LeafMesh& leaf, int li, const SegmentMap& sm, const FieldSet&
 // node 0 (no transition) gives polygon 0: the nodes up to t0, t0's arc to the vertex, back
 // along t2's (the next arc clockwise), the nodes from t2 on; then polygon 1 from t0: the
 // nodes up to t1, t1's arc, back along t0's; polygon 2 likewise from t1. The labels are
-// checked as trace checks them; the arcs are refined and listed in the leaf's order, as
-// mesh_leaf does. False, with `out` emptied, on anything else (the general path decides: it
-// may also fail the leaf).
+// checked as trace checks them (fast_walk); the arcs are refined and listed in the leaf's
+// order, as mesh_leaf does. False, with `out` emptied, on anything else (the general path
+// decides: it may also fail the leaf).
 bool one_vertex(const LeafMesh& leaf, int li, const SegmentMap& sm, const FieldSet& fs,
                 double tol, LeafOutput& out) {
-    const Box& box = leaf.box;
-    const double slack = 1e-9 * std::max(box.width(0), box.width(1));
-    const LeafZeros zt(leaf);
-    // The boundary's nodes (their points: one a segment, one a cut, three cuts at most).
-    const SideLists::Leaf sides = sm.sides[std::size_t(li)];
-    std::size_t room = 3;
-    for (std::size_t side = 0; side < 4; ++side)
-        room += std::size_t(sides.end(side) - sides.first(side));
-    thread_local std::vector<Point2> nodes; // (scratch, as mesh_leaf's)
-    if (nodes.size() < room)
-        nodes.resize(room);
-    Point2* const node = nodes.data();
-    std::size_t n = 0;
-    std::size_t t[3] = {0, 0, 0}; // the transitions' nodes
-    int zero[3] = {-1, -1, -1};   // their zeros
-    int site[3] = {-1, -1, -1};   // the polygons' sites
-    int phase = 0;                // transitions so far
-    int want = -1;                // the label the next piece must have
-    // A transition at node n (point p, coordinate u) of the pair of sites `pair`, the piece
-    // after it labelled l: false fails the fast path. (Out of line: not in each of the
-    // walk's four copies.)
-    auto transition = [&](int side, Point2 p, int l, const std::array<int, 2>& pair, double u) {
-        int a, b;
-        const int z = phase < 3 ? zt.by_slack(side, pair, u, slack, a, b) : -1;
-        if (z < 0 || z == zero[0] || z == zero[1])
-            return false; // (one zero twice: the general path fails the leaf)
-        t[phase] = n;
-        zero[phase] = z;
-        node[n++] = p;
-        if (++phase < 3) {
-            site[phase] = want = l;
-            return true;
-        }
-        want = site[0];
-        return l == want;
-    };
-    const bool ok = walk_sides(sm, std::size_t(li), box, [&](auto side, double c, int,
-                                                          const SegmentStore::SideSegment& s) {
-        using S = decltype(side);
-        const int l0 = first_label<S>(s);
-        if (n == 0)
-            site[0] = want = l0;
-        else if (l0 != want)
-            return false;
-        node[n++] = S::point(c, s.start);
-        return each_cut<S>(c, s, [&](Point2 p, int l, const std::array<int, 2>& pair, double u) {
-            return transition(S::side, p, l, pair, u);
-        });
-    });
-    if (!ok || phase != 3)
+    Point2* const node = node_room(li, sm, 3);
+    FastWalk<3> w;
+    if (!fast_walk(leaf, li, sm, node, w))
         return false;
     // The visible arcs, in the leaf's order (mesh_leaf's arcs 0, 1, 2): transition k's is
     // arc rank[k]; visible[r] its index into leaf.arcs.
     int rank[3] = {-1, -1, -1};
     std::size_t visible[3] = {0, 0, 0}, from[3] = {0, 0, 0};
     std::size_t r = 0;
-    auto transition_of = [&](int z) { return z == zero[0] ? 0 : z == zero[1] ? 1 : z == zero[2] ? 2 : -1; };
+    auto transition_of = [&](int z) {
+        return z == w.zero[0] ? 0 : z == w.zero[1] ? 1 : z == w.zero[2] ? 2 : -1;
+    };
     for (std::size_t j = 0; j < leaf.arcs.size(); ++j) {
         const LeafArc& la = leaf.arcs[j];
         const int k = transition_of(la.z0);
@@ -1307,7 +1311,7 @@ bool one_vertex(const LeafMesh& leaf, int li, const SegmentMap& sm, const FieldS
             return false; // two arcs from one transition: not this shape
         rank[k] = int(r);
         visible[r] = j;
-        from[r] = t[k];
+        from[r] = w.t[k];
         ++r;
     }
     if (r != 3)
@@ -1319,13 +1323,9 @@ bool one_vertex(const LeafMesh& leaf, int li, const SegmentMap& sm, const FieldS
     for (std::size_t q = 0; q < 3; ++q) {
         const LeafPair& lp = leaf.pairs[std::size_t(leaf.arcs[visible[q]].pair)];
         const int sa = leaf.fields[std::size_t(lp.a)], sb = leaf.fields[std::size_t(lp.b)];
-        BisectorDerivatives derivatives(fs, sa, sb, lp, box);
         ArcPolyline& o = out.arcs.add();
         o.sites = {std::min(sa, sb), std::max(sa, sb)};
-        o.pts.clear();
-        o.pts.push_back(node[from[q]]);
-        refine(fs, sa, sb, lp, derivatives, box, tol, node[from[q]], v, 0, o.pts);
-        o.pts.back() = v;
+        arc_points(fs, sa, sb, lp, leaf.box, tol, node[from[q]], v, o.pts);
         const Point2& last = o.pts[o.pts.size() - 2];
         dir[q] = {last[0] - v[0], last[1] - v[1]};
     }
@@ -1336,23 +1336,17 @@ bool one_vertex(const LeafMesh& leaf, int li, const SegmentMap& sm, const FieldS
         out.clear();
         return false;
     }
-    // Polygon k: the nodes from b to t[k], transition k's arc to the vertex, back along that
-    // of transition k - 1 (mod 3), and for polygon 0 the nodes from t2 on.
+    // Polygon k: the nodes from b to t[k], transition k's arc to the vertex, back along the
+    // inner points of that of transition k - 1 (mod 3), and for polygon 0 the nodes from t2 on.
     out.polygons.add();
     out.polygons.add();
     out.polygons.add();
     for (std::size_t k = 0; k < 3; ++k) {
-        const std::size_t b = k == 0 ? 0 : t[k - 1];
         const std::vector<Point2>& fwd = out.arcs[std::size_t(rank[k])].pts;
         const std::vector<Point2>& bwd = out.arcs[std::size_t(rank[(k + 2) % 3])].pts;
-        const std::size_t tail = k == 0 ? n - t[2] : 0;
-        LabelledPolygon& poly = out.polygons[k];
-        poly.site = site[k];
-        poly.pts.resize(t[k] + 1 - b + fwd.size() - 1 + bwd.size() - 2 + tail);
-        Point2* p = std::copy(node + b, node + t[k] + 1, poly.pts.data());
-        p = std::copy(fwd.begin() + 1, fwd.end(), p); // (its last point: the vertex)
-        p = std::reverse_copy(bwd.begin() + 1, bwd.end() - 1, p);
-        std::copy(node + t[2], node + t[2] + tail, p);
+        fast_polygon(out.polygons[k], w.site[k], node, k == 0 ? 0 : w.t[k - 1], w.t[k],
+                     {fwd.data() + 1, fwd.size() - 1, false},
+                     {bwd.data() + 1, bwd.size() - 2, true}, k == 0 ? w.t[2] : w.n, w.n);
     }
     std::vector<int> sites(leaf.fields.begin(), leaf.fields.end());
     std::sort(sites.begin(), sites.end());
@@ -1841,21 +1835,16 @@ bool mesh_leaf(const LeafMesh& leaf, int li, const SegmentMap& sm, const FieldSe
         } else if (n0 < 0) {
             continue; // the hidden half of a bisector through the vertex
         }
-        BisectorDerivatives derivatives(fs, sa, sb, lp, box);
         Arc& arc = add_arc(n0, -1, {std::min(sa, sb), std::max(sa, sb)});
         if (la.z1 >= 0) {
             arc.from = n0;
             arc.to = n1;
-            arc.pts.push_back(nodes[std::size_t(n0)].p);
-            refine(fs, sa, sb, lp, derivatives, box, tol, nodes[std::size_t(n0)].p, nodes[std::size_t(n1)].p, 0,
-                   arc.pts);
-            arc.pts.back() = nodes[std::size_t(n1)].p;
+            arc_points(fs, sa, sb, lp, box, tol, nodes[std::size_t(n0)].p,
+                       nodes[std::size_t(n1)].p, arc.pts);
         } else {
             arc.from = n0;
             arc.to = -1;
-            arc.pts.push_back(nodes[std::size_t(n0)].p);
-            refine(fs, sa, sb, lp, derivatives, box, tol, nodes[std::size_t(n0)].p, *v, 0, arc.pts);
-            arc.pts.back() = *v;
+            arc_points(fs, sa, sb, lp, box, tol, nodes[std::size_t(n0)].p, *v, arc.pts);
             ++vertex_arcs;
         }
         const int id = int(arcs.size()) - 1;
