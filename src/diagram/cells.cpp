@@ -737,8 +737,8 @@ std::vector<Edge> assemble_edges(const MeshedLeaves& leaves, const std::vector<V
         const PointKey k = key(p);
         return vertex_slot(k) == k;
     };
-    // End points per (pair, point): an open-addressing table (linear probing, at most half
-    // full) of the ends, each with the first two arcs that end there, in arc order, and
+    // End points per (pair, point): an open-addressing table (linear probing, at most two
+    // thirds full) of the ends, each with the first two arcs that end there, in arc order, and
     // whether more do (a tree map of vectors cost a third of the assembly's time and two heap
     // blocks per end; a sorted array of them, searched by binary search, a sixth). A slot
     // names its end by the first arc there and which end of it: 8 bytes.
@@ -746,8 +746,11 @@ std::vector<Edge> assemble_edges(const MeshedLeaves& leaves, const std::vector<V
         std::uint32_t first = 0;  ///< 2 (first arc) + (1: its back end) + 1; 0: empty slot
         std::uint32_t second = 0; ///< the second arc + 1; 0: none; UINT32_MAX: three or more
     };
+    // Room for the two ends of every arc at two thirds full; most ends are shared by two arcs,
+    // so it is about a third full (random point n = 10^5: 4 slots an arc instead of 3 made
+    // the table 67 MB, not 34 MB, at the run's peak; n = 800: the same instructions within 2K).
     std::size_t end_size = 16;
-    while (end_size < 4 * arcs.size())
+    while (end_size < 3 * arcs.size())
         end_size *= 2;
     const unsigned end_shift = 64 - unsigned(__builtin_ctzll(end_size));
     std::vector<End> ends(end_size);
@@ -863,69 +866,73 @@ std::vector<Edge> assemble_edges(const MeshedLeaves& leaves, const std::vector<V
     // sorted, then the edges moved into their order (sorting the edges themselves, their pair
     // keys made again at each comparison and the vectors moved at each step: 0.13M
     // instructions more, random point n = 800). Where no two edges compare equivalent the
-    // sorted order is the one order of them, whatever the sort: then a counting sort by each
-    // site of the pair (stable, least significant first) and an insertion sort of each pair's
-    // few edges by their first points (std::sort's records: 0.9M instructions, random point
-    // n = 800). Equivalent ones, or a NaN (no strict weak order), go to std::sort, whose order
-    // of equivalent records is its own.
+    // sorted order is the one order of them, whatever the sort: then a counting sort by the
+    // pair's first site, the records made in their place, and a sort of each site's few
+    // edges (std::sort's records: 0.9M instructions, random point n = 800; a counting pass by
+    // each site of the pair instead: 32 bytes an edge of scratch more, for as many
+    // instructions). Equivalent ones, or a NaN (no strict weak order), go to std::sort,
+    // whose order of equivalent records is its own.
     struct Order {
         std::uint64_t key;
         Point2 front;
         std::size_t index;
     };
-    auto front_less = [](const Order& a, const Order& b) {
-        // a.front < b.front, as std::array's (no NaN's are equal, none is less)
-        return a.front[0] < b.front[0] || (a.front[0] == b.front[0] && a.front[1] < b.front[1]);
+    auto less = [](const Order& a, const Order& b) {
+        // (key, front) as std::tuple's: no NaN's are equal, none is less
+        return a.key != b.key ? a.key < b.key
+                              : a.front[0] < b.front[0] ||
+                                    (a.front[0] == b.front[0] && a.front[1] < b.front[1]);
     };
-    std::vector<Order> order(out.size()), by_low(out.size());
-    std::size_t site_end = 0; // one past the greatest site of an edge
+    const std::size_t m = out.size();
+    std::vector<Order> order(m);
+    std::size_t site_end = 0; // one past the greatest first site of an edge
     bool nan = false;
-    for (std::size_t i = 0; i < out.size(); ++i) {
-        const Point2 f = out[i].pts.front();
-        order[i] = {pair_key(out[i].sites), f, i};
-        site_end = std::max(site_end, std::size_t(std::uint32_t(out[i].sites[1])) + 1);
-        site_end = std::max(site_end, std::size_t(std::uint32_t(out[i].sites[0])) + 1);
+    for (const Edge& e : out) {
+        const Point2& f = e.pts.front();
+        site_end = std::max(site_end, std::size_t(std::uint32_t(e.sites[0])) + 1);
         nan |= std::isnan(f[0]) || std::isnan(f[1]);
     }
-    bool sorted_once = !nan && site_end <= 4 * out.size() + 1024;
+    bool sorted_once = !nan && site_end <= 4 * m + 1024;
     if (sorted_once) {
-        std::vector<std::uint32_t> count(site_end + 1);
-        auto pass = [&](const std::vector<Order>& from, std::vector<Order>& to, unsigned shift) {
-            std::fill(count.begin(), count.end(), 0);
-            for (const Order& o : from)
-                ++count[std::size_t(std::uint32_t(o.key >> shift)) + 1];
-            for (std::size_t k = 1; k < count.size(); ++k)
-                count[k] += count[k - 1];
-            for (const Order& o : from)
-                to[count[std::size_t(std::uint32_t(o.key >> shift))]++] = o;
-        };
-        pass(order, by_low, 0);  // by the pair's second site
-        pass(by_low, order, 32); // then by its first, stable
-        for (std::size_t b = 0; b < order.size() && sorted_once;) {
+        std::vector<std::uint32_t> next(site_end + 1, 0); // where the next edge of a site goes
+        for (const Edge& e : out)
+            ++next[std::size_t(std::uint32_t(e.sites[0])) + 1];
+        for (std::size_t k = 1; k < next.size(); ++k)
+            next[k] += next[k - 1];
+        for (std::size_t i = 0; i < m; ++i)
+            order[next[std::size_t(std::uint32_t(out[i].sites[0]))]++] = {pair_key(out[i].sites),
+                                                                          out[i].pts.front(), i};
+        // Each site's edges, b to e, by insertion.
+        for (std::size_t b = 0; b < m && sorted_once;) {
+            const std::uint64_t site = order[b].key >> 32;
             std::size_t e = b + 1;
-            while (e < order.size() && order[e].key == order[b].key)
+            while (e < m && order[e].key >> 32 == site)
                 ++e;
-            for (std::size_t i = b + 1; i < e; ++i) // insertion sort by the first point
-                for (std::size_t j = i; j > b && front_less(order[j], order[j - 1]); --j)
+            for (std::size_t i = b + 1; i < e; ++i)
+                for (std::size_t j = i; j > b && less(order[j], order[j - 1]); --j)
                     std::swap(order[j], order[j - 1]);
             for (std::size_t i = b + 1; i < e; ++i)
-                if (!front_less(order[i - 1], order[i]))
+                if (!less(order[i - 1], order[i]))
                     sorted_once = false; // equivalent to the one before
             b = e;
         }
     }
     if (!sorted_once) {
-        for (std::size_t i = 0; i < out.size(); ++i)
+        for (std::size_t i = 0; i < m; ++i)
             order[i] = {pair_key(out[i].sites), out[i].pts.front(), i};
-        std::sort(order.begin(), order.end(), [&](const Order& a, const Order& b) {
-            if (a.key != b.key)
-                return a.key < b.key;
-            return front_less(a, b);
-        });
+        std::sort(order.begin(), order.end(), less);
     }
-    std::vector<Edge> sorted(out.size());
-    for (std::size_t i = 0; i < out.size(); ++i)
-        sorted[i] = std::move(out[order[i].index]);
+    // The edges moved into their order, the records gone first (beside the edges, both
+    // vectors of them and the chaining's tables: 32 bytes an edge more at the peak, random
+    // point n = 10^5; moving the edges in place, one cycle of the permutation at a time,
+    // cost 28 instructions an edge).
+    std::vector<std::uint32_t> index(m);
+    for (std::size_t i = 0; i < m; ++i)
+        index[i] = std::uint32_t(order[i].index);
+    order = std::vector<Order>();
+    std::vector<Edge> sorted(m);
+    for (std::size_t i = 0; i < m; ++i)
+        sorted[i] = std::move(out[index[i]]);
     return sorted;
 }
 
