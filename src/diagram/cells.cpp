@@ -883,6 +883,7 @@ std::vector<Edge> assemble_edges(const MeshedLeaves& leaves, const std::vector<V
                               : a.front[0] < b.front[0] ||
                                     (a.front[0] == b.front[0] && a.front[1] < b.front[1]);
     };
+    constexpr std::size_t insertion_sort_max = 16;
     const std::size_t m = out.size();
     std::vector<Order> order(m);
     std::size_t site_end = 0; // one past the greatest first site of an edge
@@ -902,15 +903,21 @@ std::vector<Edge> assemble_edges(const MeshedLeaves& leaves, const std::vector<V
         for (std::size_t i = 0; i < m; ++i)
             order[next[std::size_t(std::uint32_t(out[i].sites[0]))]++] = {pair_key(out[i].sites),
                                                                           out[i].pts.front(), i};
-        // Each site's edges, b to e, by insertion.
+        // Each site's edges, b to e: by insertion, or by std::sort above a few (insertion is
+        // quadratic in their count: a site of many neighbours, a weighted one).
         for (std::size_t b = 0; b < m && sorted_once;) {
             const std::uint64_t site = order[b].key >> 32;
             std::size_t e = b + 1;
             while (e < m && order[e].key >> 32 == site)
                 ++e;
-            for (std::size_t i = b + 1; i < e; ++i)
-                for (std::size_t j = i; j > b && less(order[j], order[j - 1]); --j)
-                    std::swap(order[j], order[j - 1]);
+            if (e - b <= insertion_sort_max) {
+                for (std::size_t i = b + 1; i < e; ++i)
+                    for (std::size_t j = i; j > b && less(order[j], order[j - 1]); --j)
+                        std::swap(order[j], order[j - 1]);
+            } else {
+                std::sort(order.begin() + std::ptrdiff_t(b), order.begin() + std::ptrdiff_t(e),
+                          less);
+            }
             for (std::size_t i = b + 1; i < e; ++i)
                 if (!less(order[i - 1], order[i]))
                     sorted_once = false; // equivalent to the one before
