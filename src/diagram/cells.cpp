@@ -529,7 +529,7 @@ void general_rings(const DirectedEdge* in, std::size_t n_in, RingScratch& t,
 
 } // namespace
 
-std::vector<Cell> assemble_cells(const MeshedLeaves& leaves, std::size_t sites) {
+std::vector<Cell> assemble_cells(const MeshedLeaves& leaves, std::size_t sites, AssemblyPath path) {
     // The polygons of each site (a counting sort by site), so that each cell is assembled
     // from its own edges: a few hundred, sorted, instead of one hash table over all edges of
     // the diagram (whose nodes were a tenth of the run time).
@@ -581,7 +581,7 @@ std::vector<Cell> assemble_cells(const MeshedLeaves& leaves, std::size_t sites) 
         rings.clear();
         if (edges == 0)
             continue;
-        if (!cycle_rings(edge, edges, scratch, rings)) {
+        if (path == AssemblyPath::general || !cycle_rings(edge, edges, scratch, rings)) {
             rings.clear();
             general_rings(edge, edges, scratch, rings);
         }
@@ -650,7 +650,8 @@ struct PointSpan {
 };
 } // namespace
 
-std::vector<Edge> assemble_edges(const MeshedLeaves& leaves, const std::vector<Vertex>& vertices) {
+std::vector<Edge> assemble_edges(const MeshedLeaves& leaves, const std::vector<Vertex>& vertices,
+                                 AssemblyPath path) {
     // Each arc with its pair's key and its ends' keys, made once (made again at each use in
     // the hashing below, they and the accessors to the ends were a third of this function,
     // random point n = 800).
@@ -893,7 +894,7 @@ std::vector<Edge> assemble_edges(const MeshedLeaves& leaves, const std::vector<V
         site_end = std::max(site_end, std::size_t(std::uint32_t(e.sites[0])) + 1);
         nan |= std::isnan(f[0]) || std::isnan(f[1]);
     }
-    bool sorted_once = !nan && site_end <= 4 * m + 1024;
+    bool sorted_once = path == AssemblyPath::fast && !nan && site_end <= 4 * m + 1024;
     if (sorted_once) {
         std::vector<std::uint32_t> next(site_end + 1, 0); // where the next edge of a site goes
         for (const Edge& e : out)

@@ -245,9 +245,18 @@ struct MeshedLeaves {
     std::vector<std::uint32_t> stored_scratch_;
 };
 
-std::vector<Cell> assemble_cells(const MeshedLeaves& leaves, std::size_t sites);
+/// Both functions have a fast path where the input allows it, beside the general one: a
+/// cell's rings traced as disjoint cycles (cycle_rings) where every point starts and ends one
+/// edge at most, the edges sorted by a counting sort where no two compare equivalent. The
+/// result is the same either way; `general` takes the general path always (general_rings;
+/// std::sort), for the test that compares the two (tests/src/cells_paths_test.cpp).
+enum class AssemblyPath { fast, general };
 
-std::vector<Edge> assemble_edges(const MeshedLeaves& leaves, const std::vector<Vertex>& vertices);
+std::vector<Cell> assemble_cells(const MeshedLeaves& leaves, std::size_t sites,
+                                 AssemblyPath path = AssemblyPath::fast);
+
+std::vector<Edge> assemble_edges(const MeshedLeaves& leaves, const std::vector<Vertex>& vertices,
+                                 AssemblyPath path = AssemblyPath::fast);
 
 double ring_area(const Ring& r); ///< signed (positive for counter-clockwise)
 
