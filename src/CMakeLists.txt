@@ -49,6 +49,12 @@ set_source_files_properties(mesh/segments.cpp mesh/leaf.cpp PROPERTIES
 # multiply-adds where the target has them (-march builds), or their corners would differ.
 set_source_files_properties(subdivision/subdivision.cpp PROPERTIES
     COMPILE_OPTIONS "-ffp-contract=off")
+# The cells' rings: their shoelace areas decide which rings are holes and which outer ring
+# holds each, and are the cells' "area" in the output; contracted into fused multiply-adds
+# (-march builds: GCC contracts across expressions in C++ even under -std=c++20) they would
+# round otherwise, and the output would depend on the target.
+set_source_files_properties(diagram/cells.cpp PROPERTIES
+    COMPILE_OPTIONS "-ffp-contract=off")
 # The GeoJSON writer states the version in its "algvor" member (FORMATS.md).
 target_compile_definitions(algvor_core PRIVATE ALGVOR_VERSION="${PROJECT_VERSION}")
 
