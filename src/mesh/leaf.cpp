@@ -672,9 +672,11 @@ void reset_leaf(LeafMesh& out, const Box& box) {
     out.side_tie = {-1, -1};
 }
 
-// The analysis of a leaf of two or three explicit fields of one linear family (points, power
-// sites, Moebius sites of equal v: random point scenes have nearly only such leaves), in
-// closed form: the decisions that analyze_leaf's general path takes for them, from the same
+} // namespace
+
+// The closed form (leaf.hpp) of a leaf of two or three explicit fields of one linear family
+// (points, power sites, Moebius sites of equal v: random point scenes have nearly only such
+// leaves): the decisions that analyze_leaf's general path takes for them, from the same
 // numbers, so the same leaf, without what that path builds for other pairs (tables of
 // patches, patch differences, enclosures; the leaf's lists grown one push at a time, its arcs
 // stored twice at a vertex): random point n = 800, analyze_leaf 35.2M -> 19.5M instructions.
@@ -686,31 +688,17 @@ void reset_leaf(LeafMesh& out, const Box& box) {
 // patches, a vertex that Cramer's rule leaves undecided; the caller then runs the general
 // path from the start (nothing here has counted or cached anything, and it resets `out`).
 using leaf_paths::LinearLeaf;
-LinearLeaf linear_leaf(const Box& box, const std::vector<int>& fields,
-                       const std::vector<const Patch*>& patches, const FieldSet& fs,
-                       LeafMesh& out, bool ladder) {
+LinearLeaf linear_leaf(const Box& box, const std::vector<int>& fields, const Sign (*sgn)[3],
+                       const FieldSet& fs, LeafMesh& out, bool ladder) {
     const std::size_t k0 = fields.size();
-    if (k0 < 2 || k0 > 3)
-        return LinearLeaf::general;
     const Field* f[3];
     for (std::size_t i = 0; i < k0; ++i)
         f[i] = fs.fields[std::size_t(fields[i])].get();
-    const int fam = f[0]->affine().family;
-    if (fam < 0)
-        return LinearLeaf::general;
-    Corners c[3];
-    for (std::size_t i = 0; i < k0; ++i) {
-        if (f[i]->affine().family != fam || !f[i]->polynomial_patches() || patches[i]->nvars != 2)
-            return LinearLeaf::general;
-        c[i] = corners(*patches[i]);
-    }
-    Sign sgn[3][3];
-    for (std::size_t i = 0; i < k0; ++i)
-        for (std::size_t j = i + 1; j < k0; ++j) {
-            sgn[i][j] = sign_of_affine_difference(c[i], c[j]);
-            if (sgn[i][j] == Sign::unknown && ladder)
-                return LinearLeaf::general;
-        }
+    if (ladder)
+        for (std::size_t i = 0; i < k0; ++i)
+            for (std::size_t j = i + 1; j < k0; ++j)
+                if (sgn[i][j] == Sign::unknown)
+                    return LinearLeaf::general;
     unsigned char alive[3] = {1, 1, 1};
     drop_dominated(k0, sgn, alive);
     reset_leaf(out, box);
@@ -822,9 +810,34 @@ LinearLeaf linear_leaf(const Box& box, const std::vector<int>& fields,
     return LinearLeaf::proved;
 }
 
-} // namespace
-
 namespace {
+
+// linear_leaf from the fields' patches, where they are of one linear family with 2-variable
+// polynomial patches (otherwise `general`).
+LinearLeaf linear_leaf_of_patches(const Box& box, const std::vector<int>& fields,
+                                  const std::vector<const Patch*>& patches, const FieldSet& fs,
+                                  LeafMesh& out, bool ladder) {
+    const std::size_t k0 = fields.size();
+    if (k0 < 2 || k0 > 3)
+        return LinearLeaf::general;
+    const Field* f[3];
+    for (std::size_t i = 0; i < k0; ++i)
+        f[i] = fs.fields[std::size_t(fields[i])].get();
+    const int fam = f[0]->affine().family;
+    if (fam < 0)
+        return LinearLeaf::general;
+    Corners c[3];
+    for (std::size_t i = 0; i < k0; ++i) {
+        if (f[i]->affine().family != fam || !f[i]->polynomial_patches() || patches[i]->nvars != 2)
+            return LinearLeaf::general;
+        c[i] = corners(*patches[i]);
+    }
+    Sign sgn[3][3];
+    for (std::size_t i = 0; i < k0; ++i)
+        for (std::size_t j = i + 1; j < k0; ++j)
+            sgn[i][j] = sign_of_affine_difference(c[i], c[j]);
+    return linear_leaf(box, fields, sgn, fs, out, ladder);
+}
 
 // analyze_leaf's general path (analyze_leaf itself is the dispatch: most leaves take the
 // closed form, without this function's frame).
@@ -1183,7 +1196,7 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields,
                   const std::vector<const Patch*>& patches, const FieldSet& fs, LeafMesh& out,
                   const LeafLadder* ladder, bool grown_vertex_test,
                   const LeafLadder* vertex_ladder) {
-    switch (linear_leaf(box, fields, patches, fs, out, ladder != nullptr)) {
+    switch (linear_leaf_of_patches(box, fields, patches, fs, out, ladder != nullptr)) {
     case LinearLeaf::proved:
         return true;
     case LinearLeaf::split:
@@ -1197,7 +1210,7 @@ bool analyze_leaf(const Box& box, const std::vector<int>& fields,
 leaf_paths::LinearLeaf leaf_paths::linear(const Box& box, const std::vector<int>& fields,
                                           const std::vector<const Patch*>& patches,
                                           const FieldSet& fs, LeafMesh& out, bool ladder) {
-    return linear_leaf(box, fields, patches, fs, out, ladder);
+    return linear_leaf_of_patches(box, fields, patches, fs, out, ladder);
 }
 
 bool leaf_paths::general(const Box& box, const std::vector<int>& fields,

@@ -425,4 +425,15 @@ bool general(const Box& box, const std::vector<int>& fields,
              const LeafLadder* ladder, bool grown_vertex_test, const LeafLadder* vertex_ladder);
 } // namespace leaf_paths
 
+/// The closed form (leaf_paths::linear) from the signs sgn[i][j] (i < j) =
+/// sign_of_affine_difference of the patches of fields[i] and fields[j] instead of the
+/// patches, the fields (two or three) of one linear family (Field::affine) with 2-variable
+/// polynomial patches (points, power sites): the subdivision's pairwise test has those signs,
+/// for fields whose patches it has not split yet. `proved`: `out` is the leaf that analyze_leaf
+/// makes; `split`: analyze_leaf returns false; `general`: analyze_leaf with the patches
+/// decides. `ladder`: analyze_leaf is given one.
+leaf_paths::LinearLeaf linear_leaf(const Box& box, const std::vector<int>& fields,
+                                   const Sign (*sgn)[3], const FieldSet& fs, LeafMesh& out,
+                                   bool ladder);
+
 } // namespace algvor
