@@ -21,6 +21,8 @@ namespace algvor {
 
 namespace {
 
+using leaf_paths::LinearLeaf;
+
 struct Item {
     Box box;
     int depth = 0;
@@ -210,6 +212,23 @@ struct CornerColumns {
         return bits;
     }
 };
+
+// The signs sgn[a][b] (a < b, by their positions among the fields left) of the pairs of fields
+// that the pairwise test by corners leaves, from its open pairs (open[i] has bit j where the
+// sign of f_i - f_j is unknown) and the fields it dropped (bits of `dropped`) of `count`: a
+// pair of certain sign has dropped one of its fields there, so the pairs left are open or
+// exactly zero.
+void signs_left(const std::array<unsigned, 4>& open, unsigned dropped, std::size_t count,
+                Sign (*sgn)[3]) {
+    std::array<std::size_t, 4> kept{};
+    std::size_t left = 0;
+    for (std::size_t i = 0; i < count; ++i)
+        if (!(dropped & (1u << i)))
+            kept[left++] = i;
+    for (std::size_t a = 0; a < left; ++a)
+        for (std::size_t b = a + 1; b < left; ++b)
+            sgn[a][b] = (open[kept[a]] >> kept[b]) & 1u ? Sign::unknown : Sign::zero;
+}
 
 // The subdivision of `domain` with the fields `roots` (the participants, or a trial box's
 // fields) active on it.
@@ -548,7 +567,8 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
         // pairwise test of four or fewer fields by their corners found it (for the
         // statistics), or -1.
         int crossed_known = -1;
-        // crossed_known 2: not computed yet, from the pairwise test's open pairs and drops.
+        // crossed_known 2: not computed yet, from the pairwise test's open pairs and drops,
+        // which also give the signs of the pairs left (signs_left).
         std::array<unsigned, 4> crossed_open{};
         unsigned crossed_dropped = 0;
         std::size_t crossed_count = 0;
@@ -931,6 +951,18 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
             opt.force_exact->count({it.box.lo[0], it.box.hi[0], it.box.lo[1], it.box.hi[1]}) > 0;
         if (exact_forced)
             stop = true;
+        // Two or three fields left by the pairwise test by corners: its signs are those that
+        // analyze_leaf's closed form would compute again (sign_of_affine_difference of the same
+        // corners), given to it (linear_leaf); only where that leaves the leaf to the general
+        // path is analyze_leaf asked.
+        if (stop && count >= 2)
+            leaf_fields.assign(ids.begin() + long(it.first), ids.begin() + long(it.first + count));
+        LinearLeaf closed = LinearLeaf::general;
+        if (stop && count >= 2 && count <= 3 && crossed_known == 2 && !exact_forced) {
+            Sign sgn[3][3];
+            signs_left(crossed_open, crossed_dropped, crossed_count, sgn);
+            closed = linear_leaf(it.box, leaf_fields, sgn, fs, mesh, size <= opt.eps && opt.ladder);
+        }
         // The patches of the fields left, read from here on (a leaf of one field reads none).
         if (!(stop && count == 1))
             materialize();
@@ -946,9 +978,9 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
             if (count == 1) {
                 single = true;
                 is_leaf = true;
+            } else if (closed == LinearLeaf::proved) {
+                is_leaf = true; // (with no derivative patches to drop: the closed form keeps none)
             } else {
-                leaf_fields.assign(ids.begin() + long(it.first),
-                                   ids.begin() + long(it.first + count));
                 leaf_patches.resize(count);
                 for (std::size_t k = 0; k < count; ++k)
                     leaf_patches[k] = &pool[it.first + k];
@@ -961,7 +993,7 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
                 // n = 10^4's instructions).
                 if (exact_forced)
                     mesh = LeafMesh{}; // (not analysed: the exact rung below takes all fields)
-                if (!exact_forced &&
+                if (closed == LinearLeaf::general && !exact_forced &&
                     analyze_leaf(it.box, leaf_fields, leaf_patches, fs, mesh,
                                  size <= opt.eps ? opt.ladder : nullptr,
                                  !opt.paper && size <= opt.eps && !linear,
