@@ -953,8 +953,10 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
             stop = true;
         // Two or three fields left by the pairwise test by corners: its signs are those that
         // analyze_leaf's closed form would compute again (sign_of_affine_difference of the same
-        // corners), given to it (linear_leaf); only where that leaves the leaf to the general
-        // path is analyze_leaf asked.
+        // corners), given to it (linear_leaf), which reads nothing else of the patches; only
+        // where it does not prove the leaf are they split (materialize) and, where it leaves
+        // the leaf to the general path, analyze_leaf asked. (Random point n = 800 seed 1: all
+        // its 8712 leaves of two or three fields proved so, their patches never split.)
         if (stop && count >= 2)
             leaf_fields.assign(ids.begin() + long(it.first), ids.begin() + long(it.first + count));
         LinearLeaf closed = LinearLeaf::general;
@@ -963,8 +965,9 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
             signs_left(crossed_open, crossed_dropped, crossed_count, sgn);
             closed = linear_leaf(it.box, leaf_fields, sgn, fs, mesh, size <= opt.eps && opt.ladder);
         }
-        // The patches of the fields left, read from here on (a leaf of one field reads none).
-        if (!(stop && count == 1))
+        // The patches of the fields left, read from here on (a leaf of one field reads none,
+        // nor one that the closed form proved).
+        if (!(stop && (count == 1 || closed == LinearLeaf::proved)))
             materialize();
         const bool paper_leaf_here = opt.paper && !it.below_paper_leaf && stop;
         bool is_leaf = false;
