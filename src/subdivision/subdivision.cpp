@@ -288,6 +288,12 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
     std::vector<Patch> pool;
     std::vector<int> ids;
     const std::size_t n = roots.size();
+    // The slots in use along the stack reach about 6.5 n (random point n = 800 and 10^4: 5221
+    // and 64550; anisotropic n = 1000: 7860): with room for 8 n from the start the pool is
+    // not moved as it grows (a Patch at a time: about 0.6M instructions at n = 800), in less
+    // room than it grew to by doubling (about 11 n there).
+    pool.reserve(8 * n);
+    ids.reserve(8 * n);
     pool.resize(n);
     ids.resize(n);
     for (std::size_t k = 0; k < n; ++k) {
@@ -469,6 +475,7 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
     // being split (on random point n = 800, 29% of the children's fields, and the patch of
     // each leaf of one field); the fields left are split (split_half) after them.
     std::vector<Corners> cpool(n);
+    cpool.reserve(8 * n);
     std::vector<std::size_t> src; // per field of such a box: the pool slot of its patch (or of
                                   // the parent's patch it is a half of)
     std::vector<unsigned char> marks; // per field of a box: dropped
