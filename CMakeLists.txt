@@ -22,6 +22,12 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# No contraction of a*b+c into fused multiply-adds anywhere: GCC and Clang contract across
+# expressions in C++ (even under -std=c++20) where the target has FMA (-march builds), which
+# would change the subdivision's patches, the certified enclosures, the cells' areas and the
+# random scenes by target. Every target of the project is compiled alike, so the output is the
+# same bits wherever it is built.
+add_compile_options($<$<COMPILE_LANG_AND_ID:CXX,GNU,Clang>:-ffp-contract=off>)
 
 get_property(_algvor_multi_config GLOBAL PROPERTY GENERATOR_IS_MULTI_CONFIG)
 if(NOT _algvor_multi_config AND NOT CMAKE_BUILD_TYPE)

@@ -40,21 +40,11 @@ algvor_library(NAME algvor_core EXPORT_NAME core
     HEADERS src)
 # The side segments' closed-form envelopes and the leaves' closed-form zeros on their sides
 # run interval arithmetic under an UpwardRounding guard: compiled as algebra/ is
-# (-frounding-math, no contraction), these files may use the inline operations of
-# algebra/numeric/interval_ops.hpp instead of a call per operation.
+# (-frounding-math; no contraction, as everywhere: the top-level CMakeLists.txt), these files
+# may use the inline operations of algebra/numeric/interval_ops.hpp instead of a call per
+# operation.
 set_source_files_properties(mesh/segments.cpp mesh/leaf.cpp PROPERTIES
-    COMPILE_OPTIONS "-frounding-math;-ffp-contract=off")
-# The subdivision splits degree-(2, 2) patches by patch.hpp's inline kernels (split_corners,
-# split_half), which must round as split() in algebra/ does: no contraction into fused
-# multiply-adds where the target has them (-march builds), or their corners would differ.
-set_source_files_properties(subdivision/subdivision.cpp PROPERTIES
-    COMPILE_OPTIONS "-ffp-contract=off")
-# The cells' rings: their shoelace areas decide which rings are holes and which outer ring
-# holds each, and are the cells' "area" in the output; contracted into fused multiply-adds
-# (-march builds: GCC contracts across expressions in C++ even under -std=c++20) they would
-# round otherwise, and the output would depend on the target.
-set_source_files_properties(diagram/cells.cpp PROPERTIES
-    COMPILE_OPTIONS "-ffp-contract=off")
+    COMPILE_OPTIONS "-frounding-math")
 # The GeoJSON writer states the version in its "algvor" member (FORMATS.md).
 target_compile_definitions(algvor_core PRIVATE ALGVOR_VERSION="${PROJECT_VERSION}")
 

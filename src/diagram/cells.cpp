@@ -61,8 +61,8 @@ bool point_in_ring(Point2 p, const Ring& r) {
 /// points. The second is the cells' `area`: the products of absolute coordinates cancel badly
 /// far from the origin (60 points in [1, 1 + 1e-5]^2: the areas summed to the domain's within
 /// 8e-8 only); the differences are exact there. (The rings' classification as outer or hole
-/// keeps the first.) No fused multiply-adds: this file is compiled with -ffp-contract=off
-/// (src/CMakeLists.txt), so that the areas, and so the holes and the output, do not depend on
+/// keeps the first.) No fused multiply-adds: the project is compiled with -ffp-contract=off
+/// (the top-level CMakeLists.txt), so that the areas, and so the holes and the output, do not depend on
 /// the target.
 std::pair<double, double> ring_areas(const Ring& r) {
     const Point2* const p = r.pts.data();

@@ -13,8 +13,9 @@ namespace {
 
 // ---- deterministic numbers -----------------------------------------------------------------
 // Only IEEE-exact operations (+ - * /, floor, ldexp) on fixed orders of evaluation: the same
-// bits on every conforming platform. (GCC contracts a*b+c into an FMA only under
-// -ffp-contract=fast, which ISO C++ mode, as used by algvor, does not enable.)
+// bits on every conforming platform. (GCC contracts a*b+c into an FMA in C++ where the
+// target has one, even under -std=c++20: the project is compiled with -ffp-contract=off, the
+// top-level CMakeLists.txt.)
 
 /// Uniform in [0, 1): the top 53 bits of one draw.
 double uniform01(std::mt19937_64& rng) {
