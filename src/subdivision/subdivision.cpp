@@ -234,12 +234,14 @@ void signs_left(const std::array<unsigned, 4>& open, unsigned dropped, std::size
 // (a LeafMesh is not copied as bytes): doubled from one, it moved 16383 of them on the way to
 // the 13609 of random point n = 800 seed 1, 1.3M instructions. From 1024 leaves on it grows
 // instead to what the leaves so far predict for the whole domain, a quarter more, from the
-// area that they cover (`covered` of the domain's `area`; 1024 leaves in, eight scenes of
+// fraction of the domain that they cover (`covered`; 1024 leaves in, eight scenes of
 // points, anisotropic, mixed sites, points on a circle and a lattice were predicted within
 // 22% of their count): at least twice its size, and at most eight times or 32768 leaves
 // (5 MB), whichever is more (a scene denser where the subdivision starts is given too much
-// room, by that much at most).
-void room_for_a_leaf(std::vector<LeafMesh>& leaves, double covered, double area) {
+// room, by that much at most). The fraction, not the areas: those underflow to 0 or overflow
+// to inf on domains such as [-2e-200, 2e-200]^2, and 0/0 made the room NaN (a valid scene
+// ended in `vector::reserve`); a fraction that underflows only gives the most room.
+void room_for_a_leaf(std::vector<LeafMesh>& leaves, double covered) {
     const std::size_t n = leaves.size();
     if (n < leaves.capacity())
         return;
@@ -247,9 +249,9 @@ void room_for_a_leaf(std::vector<LeafMesh>& leaves, double covered, double area)
         leaves.reserve(n == 0 ? 1 : 2 * n);
         return;
     }
-    const double predicted = 1.25 * double(n) * area / covered;
-    leaves.reserve(std::size_t(
-        std::clamp(predicted, 2.0 * double(n), std::max(8.0 * double(n), 32768.0))));
+    const double least = 2.0 * double(n), most = std::max(8.0 * double(n), 32768.0);
+    const double predicted = 1.25 * double(n) / covered; // inf where covered is 0
+    leaves.reserve(std::size_t(predicted >= least ? std::min(predicted, most) : least));
 }
 
 // The subdivision of `domain` with the fields `roots` (the participants, or a trial box's
@@ -323,9 +325,11 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
     std::vector<Item> stack;
     stack.push_back({domain, 0, 0, n, false});
     res.boxes = 1;
-    // The area of the domain and of the leaves so far (room_for_a_leaf).
-    const double area = domain.width(0) * domain.width(1);
+    // The fraction of the domain that the leaves so far cover (room_for_a_leaf).
     double covered = 0;
+    const auto fraction = [&](const Box& b) {
+        return b.width(0) / domain.width(0) * (b.width(1) / domain.width(1));
+    };
     // f_a - f_b > 0 on the box: in doubles, then, at eps and below (above, splitting is the
     // cheaper cure: measured, the ladder on every box doubled the time of l_8 scenes) and where
     // only the radius stops them, on the ladder.
@@ -1060,7 +1064,7 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
                 } else if (at_eps && !opt.paper && !linear && count >= 4 &&
                            opt.vertex_min_box > 0 && size > opt.vertex_min_box &&
                            separated_deeper(fs, it.box, it.depth, opt, leaf_fields, res)) {
-                    covered += it.box.width(0) * it.box.width(1);
+                    covered += fraction(it.box);
                     continue; // its boxes are leaves already
                 } else if (at_eps) {
                     mesh = LeafMesh{};
@@ -1117,8 +1121,8 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
                 ++res.bisector_boxes;
         }
         if (is_leaf) {
-            room_for_a_leaf(res.leaves, covered, area);
-            covered += it.box.width(0) * it.box.width(1);
+            room_for_a_leaf(res.leaves, covered);
+            covered += fraction(it.box);
             if (single) {
                 LeafMesh& one = res.leaves.emplace_back();
                 one.box = it.box;

@@ -287,3 +287,46 @@ TEST_CASE("tiling: thin parallel cells of points on a line are not split to min_
         }
     }
 }
+
+TEST_CASE("a domain 2^-662 wide: its diagram is the scaled one", "[pipeline][tiling]") {
+    // 300 anisotropic sites M = 2^996 I in [-2^-663, 2^-663]^2 (about 1e-200; the review of
+    // 7b32ab5): the domain's area underflows to 0, and so did the leaves', whose ratio sized
+    // the vector of leaves: NaN, and `vector::reserve` threw on a valid scene. Independent
+    // answer: scaled by 2^663 exactly (the sites, the domain), the fields are 2^-330 times
+    // Euclidean ones, so the Voronoi edges join the same pairs of sites as those of the point
+    // sites at the scaled positions in [-1, 1]^2.
+    std::mt19937_64 rng(test_seed(77));
+    std::uniform_real_distribution<double> u(-1, 1);
+    char domain[120];
+    std::snprintf(domain, sizeof domain, "[%.17g, %.17g, %.17g, %.17g]", -0x1p-663, 0x1p-663,
+                  -0x1p-663, 0x1p-663);
+    std::string tiny = std::string(R"({"domain": )") + domain + R"(, "sites": [)";
+    std::string unit = R"({"domain": [-1, 1, -1, 1], "sites": [)";
+    for (int k = 0; k < 300; ++k) {
+        const double x = u(rng), y = u(rng);
+        char site[200];
+        std::snprintf(site, sizeof site,
+                      R"(%s{"type": "anisotropic", "p": [%.17g, %.17g], "M": [[%.17g, 0], [0, %.17g]]})",
+                      k ? ", " : "", std::ldexp(x, -663), std::ldexp(y, -663), 0x1p996, 0x1p996);
+        tiny += site;
+        std::snprintf(site, sizeof site, R"(%s{"type": "point", "p": [%.17g, %.17g]})",
+                      k ? ", " : "", x, y);
+        unit += site;
+    }
+    tiny += "]}";
+    unit += "]}";
+    auto pairs = [](const Diagram& d) {
+        std::vector<std::array<int, 2>> p;
+        for (const algvor::Edge& e : d.edges)
+            p.push_back(e.sites);
+        std::sort(p.begin(), p.end());
+        p.erase(std::unique(p.begin(), p.end()), p.end());
+        return p;
+    };
+    const Diagram d = algvor::compute_diagram(algvor::parse_scene(tiny), {});
+    const Diagram e = algvor::compute_diagram(algvor::parse_scene(unit), {});
+    INFO("leaves " << d.stats.leaves << " and " << e.stats.leaves);
+    CHECK(d.stats.leaves > 1024); // past the first 1024, where the room is predicted
+    CHECK(d.stats.unresolved == 0);
+    CHECK(pairs(d) == pairs(e));
+}
