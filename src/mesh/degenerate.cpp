@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <stdexcept>
 #include <string>
 
 namespace algvor {
@@ -306,6 +307,8 @@ bool mesh_linear_leaf(const std::vector<LeafMesh>& leaves, int li, const Segment
         ends.clear();
         for (const QPoint& q : C[i])
             ends.push_back(index_of(q)); // in G already: full cells' vertices are
+        if (G.size() != E.size()) // (E, the enclosures, is indexed as G)
+            throw std::logic_error("mesh_linear_leaf: a full cell's vertex not among the points");
         for (std::size_t k = 0; k < n; ++k) {
             const QPoint &u = C[i][k], &v = C[i][(k + 1) % n];
             const int iu = ends[k], iv = ends[(k + 1) % n];

@@ -1177,7 +1177,7 @@ bool fast_walk(const LeafMesh& leaf, int li, const SegmentMap& sm, Point2* node,
     for (int& z : w.zero)
         z = -1;
     // A transition at node n (point p, coordinate u) of the pair of sites `pair`, the piece
-    // after it labelled l. (Out of line: not in each of the walk's four copies.)
+    // after it labelled l.
     auto transition = [&](int side, Point2 p, int l, const std::array<int, 2>& pair, double u) {
         int a, b;
         const int z = phase < K ? zt.by_slack(side, pair, u, slack, a, b) : -1;

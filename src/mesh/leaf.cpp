@@ -652,16 +652,11 @@ template <class T, std::size_t N> struct Slots {
 // out = LeafMesh{} with its box (what analyze_leaf starts from), without the temporary's
 // construction and move: its lists released.
 void reset_leaf(LeafMesh& out, const Box& box) {
-    // These are all of LeafMesh's members, each reset below (the sum of their sizes is its
-    // size, up to the padding at its end): a new member is to be reset here too.
-    using M = LeafMesh;
-    constexpr std::size_t members = sizeof(M::box) + sizeof(M::fields) + sizeof(M::pairs) +
-                                    sizeof(M::zeros) + sizeof(M::arcs) + sizeof(M::vertex) +
-                                    sizeof(M::has_vertex) + sizeof(M::fallback) +
-                                    sizeof(M::exact) + sizeof(M::ball_vertex) +
-                                    sizeof(M::side_tie);
-    static_assert(sizeof(LeafMesh) - members < alignof(LeafMesh),
-                  "LeafMesh changed: reset its new members here");
+    // These are all of LeafMesh's members, each reset below: the binding stops compiling when
+    // one is added or removed (a sum of their sizes did not see a bool or an int that fits in
+    // the end padding), and a new member is to be reset here too.
+    [[maybe_unused]] auto& [box_, fields_, pairs_, zeros_, arcs_, vertex_, has_vertex_,
+                            fallback_, exact_, ball_vertex_, side_tie_] = out;
     out.box = box;
     out.fields.clear();
     out.pairs = LeafList<LeafPair>();
@@ -691,6 +686,8 @@ using leaf_paths::LinearLeaf;
 LinearLeaf linear_leaf(const Box& box, const std::vector<int>& fields, const Sign (*sgn)[3],
                        const FieldSet& fs, LeafMesh& out, bool ladder) {
     const std::size_t k0 = fields.size();
+    if (k0 < 2 || k0 > 3)
+        throw std::logic_error("linear_leaf: two or three fields");
     const Field* f[3];
     for (std::size_t i = 0; i < k0; ++i)
         f[i] = fs.fields[std::size_t(fields[i])].get();

@@ -431,7 +431,8 @@ bool general(const Box& box, const std::vector<int>& fields,
 /// polynomial patches (points, power sites): the subdivision's pairwise test has those signs,
 /// for fields whose patches it has not split yet. `proved`: `out` is the leaf that analyze_leaf
 /// makes; `split`: analyze_leaf returns false; `general`: analyze_leaf with the patches
-/// decides. `ladder`: analyze_leaf is given one.
+/// decides. `ladder`: analyze_leaf is given one. Throws std::logic_error unless there are two
+/// or three fields (the family is the caller's to check).
 leaf_paths::LinearLeaf linear_leaf(const Box& box, const std::vector<int>& fields,
                                    const Sign (*sgn)[3], const FieldSet& fs, LeafMesh& out,
                                    bool ladder);
