@@ -1409,25 +1409,36 @@ bool two_field_star_hides_cell(const Patch& pa, const Patch& pb) {
 }
 
 bool mesh_leaf(const LeafMesh& leaf, int li, const SegmentMap& sm, const FieldSet& fs, double tol,
-               bool exact_vertices, LeafOutput& out, bool fast_paths) {
+               bool exact_vertices, LeafOutput& out, bool fast_paths, int* fast_path) {
     out.clear();
+    if (fast_path)
+        *fast_path = 0;
     // A leaf without zeros of bisectors on its sides (a third of the leaves of random point
     // scenes: one field) and without a vertex has no visible arc: a transition on its sides
     // would fail the matching below, and no arc can end there. It is its boundary, one
     // polygon when the pieces agree, made without the nodes, the matching and the walk.
     if (fast_paths && !leaf.fallback && !leaf.has_vertex && leaf.zeros.empty() &&
-        one_polygon(leaf, li, sm, out))
+        one_polygon(leaf, li, sm, out)) {
+        if (fast_path)
+            *fast_path = 1;
         return true;
+    }
     // A leaf with one arc across it between two transitions (a bisector crossing a leaf of two
     // fields: most of the others) likewise: its two polygons and the arc made in one pass.
     if (fast_paths && !leaf.fallback && !leaf.has_vertex && leaf.zeros.size() == 2 &&
-        leaf.arcs.size() == 1 && !sm.segments.any_tied() && one_arc(leaf, li, sm, fs, tol, out))
+        leaf.arcs.size() == 1 && !sm.segments.any_tied() && one_arc(leaf, li, sm, fs, tol, out)) {
+        if (fast_path)
+            *fast_path = 2;
         return true;
+    }
     // A leaf with a vertex and its three half-arcs (three fields; most of the rest): its three
     // polygons and arcs likewise.
     if (fast_paths && !leaf.fallback && leaf.has_vertex && !sm.segments.any_tied() &&
-        one_vertex(leaf, li, sm, fs, tol, out))
+        one_vertex(leaf, li, sm, fs, tol, out)) {
+        if (fast_path)
+            *fast_path = 3;
         return true;
+    }
     // Scratch kept from leaf to leaf, storage and all (thread_local: no state between calls
     // but the capacity). With the reused LeafOutput (SlotVector, faces.hpp) mesh_leaf went
     // from 645M to 281M instructions on random point n = 10^4, most of it malloc and free.

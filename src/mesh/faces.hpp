@@ -195,9 +195,11 @@ bool two_field_star_hides_cell(const Patch& pa, const Patch& pb);
 /// exact rung; off with DiagramOptions::escalate). `fast_paths` false: every leaf is meshed
 /// by the general path (boundary nodes, matching, trace), also those that the fast paths for
 /// the common shapes (one polygon; one arc across; a vertex and its three arcs) make in one
-/// walk of the sides, with the same output: for the tests that compare the two.
+/// walk of the sides, with the same output: for the tests that compare the two. `fast_path`,
+/// where given, is set to the fast path that meshed the leaf (1 one polygon, 2 one arc, 3 a
+/// vertex), or 0: for the tests, that the fast paths do take their shapes.
 bool mesh_leaf(const LeafMesh& leaf, int leaf_index, const SegmentMap& segments,
                const FieldSet& fields, double tol, bool exact_vertices, LeafOutput& out,
-               bool fast_paths = true);
+               bool fast_paths = true, int* fast_path = nullptr);
 
 } // namespace algvor

@@ -64,7 +64,8 @@ Counts compare_paths(const std::string& type, long n, std::uint64_t seed) {
         const LeafMesh& leaf = sub.leaves[i];
         if (leaf.exact || leaf.fallback)
             continue;
-        const bool a = mesh_leaf(leaf, int(i), sm, fs, so.mesh_tol, true, fast, true);
+        int via = -1;
+        const bool a = mesh_leaf(leaf, int(i), sm, fs, so.mesh_tol, true, fast, true, &via);
         const bool b = mesh_leaf(leaf, int(i), sm, fs, so.mesh_tol, true, general, false);
         INFO(type << " n = " << n << " seed " << seed << " leaf " << i << " fields "
                   << leaf.fields.size() << " zeros " << leaf.zeros.size() << " arcs "
@@ -72,9 +73,11 @@ Counts compare_paths(const std::string& type, long n, std::uint64_t seed) {
         REQUIRE(a == b);
         REQUIRE(same(fast, general));
         ++c.leaves;
-        c.one_field += leaf.zeros.empty() && !leaf.has_vertex;
-        c.one_arc += leaf.zeros.size() == 2 && leaf.arcs.size() == 1 && !leaf.has_vertex;
-        c.vertex += a && leaf.has_vertex;
+        // (by the fast path that took the leaf: a fast path that always declined would pass
+        // the comparison)
+        c.one_field += via == 1;
+        c.one_arc += via == 2;
+        c.vertex += via == 3;
     }
     return c;
 }
@@ -86,7 +89,7 @@ TEST_CASE("mesh_leaf's fast paths give the general path's output", "[mesh]") {
         for (std::uint64_t seed : {1, 2}) {
             const Counts c = compare_paths(type, type == "anisotropic" ? 100 : 800, seed);
             INFO(type << " seed " << seed);
-            // Each shape is met (the comparison is not empty).
+            // Each fast path meshes its shape (the comparison is not empty).
             CHECK(c.one_field > 100);
             CHECK(c.one_arc > 100);
             CHECK(c.vertex > 50);
