@@ -296,9 +296,10 @@ Diagram compute_in_order(const Scene& scene, const std::vector<const Site*>& sit
             drop(leaf.zeros);
             drop(leaf.arcs);
             // Its fields too, which no later leaf reads (the envelopes are made, `linear` is
-            // decided above): each leaf's small block of fields, alive between the freed
-            // bisector data of the leaves made around it in the subdivision, kept those holes
-            // from joining, and the output, cells and edges went to fresh memory beside them
+            // decided above): when a leaf's fields had a small block each (a std::vector,
+            // before LeafFields held up to three in place; a leaf of more still has one), those
+            // blocks, alive between the freed bisector data of the leaves made around them in
+            // the subdivision, kept those holes from joining, and the output, cells and edges went to fresh memory beside them
             // (random anisotropic n = 10^4: 100 MB in use at the end, 250 MB resident). Kept
             // only where an unresolved vertex may need them (another_vertex_in_leaf, below),
             // and their count for --svg-boxes.
@@ -306,7 +307,7 @@ Diagram compute_in_order(const Scene& scene, const std::vector<const Site*>& sit
                 field_count[i] = leaf.fields.size();
             if (vertex_leaf)
                 kept_fields.emplace(i, std::move(leaf.fields));
-            leaf.fields = std::vector<int>();
+            leaf.fields.clear();
             if ((i + 1) % (std::size_t(1) << 18) == 0)
                 release_free_pages();
         }
@@ -374,7 +375,7 @@ Diagram compute_in_order(const Scene& scene, const std::vector<const Site*>& sit
                     LeafMesh& l = sub.leaves[i]; // its fields back for the search (freed above)
                     l.fields = kept_fields.at(i);
                     const bool another = another_vertex_in_leaf(l, fs, degenerate_keys);
-                    l.fields = std::vector<int>();
+                    l.fields.clear();
                     return another;
                 }() == false;
             if (!absorbed)
