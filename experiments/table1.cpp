@@ -235,8 +235,15 @@ std::vector<Summary> summarise(const std::vector<Row>& rows) {
     return out;
 }
 
+// The paper's times, as printed (two or three digits).
 std::string seconds_text(double t) {
     return t >= 10 ? format("%.1f", t) : t >= 0.1 ? format("%.2f", t) : format("%.3f", t);
+}
+
+// Our times to three significant digits: near a target (issue 3's 15 ms at n = 800) two
+// digits hide which side of it a median is (0.0147 s printed as 0.015).
+std::string measured_seconds_text(double t) {
+    return t >= 10 ? format("%.1f", t) : format("%#.3g", t);
 }
 
 // The time, speed-up, boxes and ratio cells of one mode; a mode that did not finish on any
@@ -248,7 +255,7 @@ std::string mode_cells(const Summary& s) {
                                                      s.seeds, s.status.c_str())
                                             : "";
     const double up = s.paper->time_s / s.time;
-    return seconds_text(s.time) + note + " | " +
+    return measured_seconds_text(s.time) + note + " | " +
            format(up >= 10    ? "%.0fx"
                   : up >= 1   ? "%.1fx"
                   : up >= 0.1 ? "%.2fx"
@@ -308,10 +315,11 @@ std::string markdown(const std::vector<Summary>& sums, const Machine& m, bool qu
         }
         o += format("| %s | %ld | %s | %s (%s-%s) | %.0f | %.0f | %.0f | %.0f | %d | %ld/%ld | "
                     "%ld | %.0f |\n",
-                    s.diagram.c_str(), s.n, s.mode.c_str(), seconds_text(s.time).c_str(),
-                    seconds_text(s.time_lo).c_str(), seconds_text(s.time_hi).c_str(), s.boxes,
-                    s.leaves, s.graph_boxes, s.bisector_boxes, s.max_depth, s.esc_ball, s.esc_exact,
-                    s.unresolved, s.peak_rss_mb);
+                    s.diagram.c_str(), s.n, s.mode.c_str(), measured_seconds_text(s.time).c_str(),
+                    measured_seconds_text(s.time_lo).c_str(),
+                    measured_seconds_text(s.time_hi).c_str(), s.boxes, s.leaves, s.graph_boxes,
+                    s.bisector_boxes, s.max_depth, s.esc_ball, s.esc_exact, s.unresolved,
+                    s.peak_rss_mb);
     }
     return o;
 }
