@@ -358,8 +358,9 @@ Diagram compute_in_order(const Scene& scene, const std::vector<const Site*>& sit
         // is that vertex drawn within the leaf's size (faces.hpp): not a vertex of its own,
         // unless another vertex is found in the leaf (another_vertex_in_leaf; searched last,
         // as the costliest test).
-        for (const auto& [i, vertex] : out.vertices) {
-            const Vertex* v = &vertex;
+        // (Moved into the diagram, not copied: a copy's sites were a heap block a vertex.)
+        for (auto& [i, vertex] : out.vertices) {
+            Vertex* v = &vertex;
             const Box& b = sub.leaves[i].box;
             const double reach = 2 * std::max(b.width(0), b.width(1));
             const bool absorbed =
@@ -379,7 +380,7 @@ Diagram compute_in_order(const Scene& scene, const std::vector<const Site*>& sit
                     return another;
                 }() == false;
             if (!absorbed)
-                d.vertices.push_back(*v);
+                d.vertices.push_back(std::move(*v));
         }
     }
     std::sort(d.vertices.begin(), d.vertices.end(),
@@ -561,11 +562,21 @@ Diagram compute_diagram(const Scene& scene, const DiagramOptions& opt) {
             return ka < kb;
         return a.pts.front() < b.pts.front();
     });
-    std::stable_sort(d.vertices.begin(), d.vertices.end(), [](const Vertex& a, const Vertex& b) {
+    // (The vertices come sorted by point from compute_in_order; where no two share a point
+    // they are in this order already, and a stable sort of a sorted list leaves it as it is,
+    // where the order is a strict weak one (no NaN): its merges of the vertices were 0.4M
+    // instructions, random point n = 800.)
+    auto vertex_less = [](const Vertex& a, const Vertex& b) {
         if (a.p != b.p)
             return a.p < b.p;
         return a.sites < b.sites;
-    });
+    };
+    bool vertices_sorted = true;
+    for (std::size_t i = 0; i < d.vertices.size() && vertices_sorted; ++i)
+        vertices_sorted = !std::isnan(d.vertices[i].p[0]) && !std::isnan(d.vertices[i].p[1]) &&
+                          (i == 0 || !vertex_less(d.vertices[i], d.vertices[i - 1]));
+    if (!vertices_sorted)
+        std::stable_sort(d.vertices.begin(), d.vertices.end(), vertex_less);
     d.stats.time_total = seconds_since(t0);
     return d;
 }
