@@ -653,7 +653,10 @@ struct PointSpan {
 } // namespace
 
 std::vector<Edge> assemble_edges(const MeshedLeaves& leaves, const std::vector<Vertex>& vertices,
-                                 AssemblyPath path) {
+                                 AssemblyPath path, const std::vector<int>* to_out,
+                                 bool* in_output_order) {
+    if (in_output_order)
+        *in_output_order = false;
     // Each arc with its pair's key and its ends' keys, made once (made again at each use in
     // the hashing below, they and the accessors to the ends were a third of this function,
     // random point n = 800).
@@ -875,6 +878,13 @@ std::vector<Edge> assemble_edges(const MeshedLeaves& leaves, const std::vector<V
     // each site of the pair instead: 32 bytes an edge of scratch more, for as many
     // instructions). Equivalent ones, or a NaN (no strict weak order), go to std::sort,
     // whose order of equivalent records is its own.
+    // With `to_out` the counting sort takes the pairs as the output labels them: where no two
+    // edges compare equivalent (the same pair, the same first point: under either labels,
+    // which map pairs one to one), that order is the one that compute_diagram's stable sort
+    // by the output's labels gives, whatever order it starts from, and that sort is skipped
+    // (*in_output_order; 0.84M instructions, random point n = 800). Otherwise the edges are
+    // sorted by std::sort by the labels they have, as without `to_out`, and that sort decides
+    // the order of equivalent ones as before.
     struct Order {
         std::uint64_t key;
         Point2 front;
@@ -889,23 +899,32 @@ std::vector<Edge> assemble_edges(const MeshedLeaves& leaves, const std::vector<V
     constexpr std::size_t insertion_sort_max = 16;
     const std::size_t m = out.size();
     std::vector<Order> order(m);
+    // The pair that the counting sort reads: the output's (to_out), sites ascending.
+    auto sort_sites = [&](const Edge& e) -> std::array<int, 2> {
+        if (!to_out)
+            return e.sites;
+        const int a = (*to_out)[std::size_t(e.sites[0])], b = (*to_out)[std::size_t(e.sites[1])];
+        return {std::min(a, b), std::max(a, b)};
+    };
     std::size_t site_end = 0; // one past the greatest first site of an edge
     bool nan = false;
     for (const Edge& e : out) {
         const Point2& f = e.pts.front();
-        site_end = std::max(site_end, std::size_t(std::uint32_t(e.sites[0])) + 1);
+        site_end = std::max(site_end, std::size_t(std::uint32_t(sort_sites(e)[0])) + 1);
         nan |= std::isnan(f[0]) || std::isnan(f[1]);
     }
     bool sorted_once = path == AssemblyPath::fast && !nan && site_end <= 4 * m + 1024;
     if (sorted_once) {
         std::vector<std::uint32_t> next(site_end + 1, 0); // where the next edge of a site goes
         for (const Edge& e : out)
-            ++next[std::size_t(std::uint32_t(e.sites[0])) + 1];
+            ++next[std::size_t(std::uint32_t(sort_sites(e)[0])) + 1];
         for (std::size_t k = 1; k < next.size(); ++k)
             next[k] += next[k - 1];
-        for (std::size_t i = 0; i < m; ++i)
-            order[next[std::size_t(std::uint32_t(out[i].sites[0]))]++] = {pair_key(out[i].sites),
-                                                                          out[i].pts.front(), i};
+        for (std::size_t i = 0; i < m; ++i) {
+            const std::array<int, 2> ps = sort_sites(out[i]);
+            order[next[std::size_t(std::uint32_t(ps[0]))]++] = {pair_key(ps), out[i].pts.front(),
+                                                                i};
+        }
         // Each site's edges, b to e: by insertion, or by std::sort above a few (insertion is
         // quadratic in their count: a site of many neighbours, a weighted one).
         for (std::size_t b = 0; b < m && sorted_once;) {
@@ -931,6 +950,8 @@ std::vector<Edge> assemble_edges(const MeshedLeaves& leaves, const std::vector<V
         for (std::size_t i = 0; i < m; ++i)
             order[i] = {pair_key(out[i].sites), out[i].pts.front(), i};
         std::sort(order.begin(), order.end(), less);
+    } else if (in_output_order) {
+        *in_output_order = to_out != nullptr;
     }
     // The edges moved into their order, the records gone first (beside the edges, both
     // vectors of them and the chaining's tables: 32 bytes an edge more at the peak, random

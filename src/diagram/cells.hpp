@@ -255,8 +255,14 @@ enum class AssemblyPath { fast, general };
 std::vector<Cell> assemble_cells(const MeshedLeaves& leaves, std::size_t sites,
                                  AssemblyPath path = AssemblyPath::fast);
 
+/// The edges sorted by (pair, first point). With `to_out` (the sites' labels in the output:
+/// a permutation) they may come sorted by the pairs as it labels them instead (sites
+/// ascending), their own labels unchanged: where that order is the one order of them (no
+/// two edges of one pair from one point, no NaN), which *in_output_order says.
 std::vector<Edge> assemble_edges(const MeshedLeaves& leaves, const std::vector<Vertex>& vertices,
-                                 AssemblyPath path = AssemblyPath::fast);
+                                 AssemblyPath path = AssemblyPath::fast,
+                                 const std::vector<int>* to_out = nullptr,
+                                 bool* in_output_order = nullptr);
 
 double ring_area(const Ring& r); ///< signed (positive for counter-clockwise)
 

@@ -79,9 +79,13 @@ Certificate incidence_certificate(const FieldSet& fs, const std::vector<int>& si
 // read the sites' polynomials in place (the scene outlives them): no copy of the scene is
 // made (its canonical copy, alive through make_fields, cost random point n = 10^4 34M
 // instructions, make_fields' own copies of the polynomials 38M more).
+// `to_out`: the output's label of each site (compute_diagram relabels the diagram); the edges
+// come sorted by the pairs as it labels them where *edges_in_output_order says so
+// (assemble_edges), else by the sites' own labels.
 Diagram compute_in_order(const Scene& scene, const std::vector<const Site*>& sites,
                          const std::vector<std::pair<int, int>>& duplicates,
-                         const DiagramOptions& opt) {
+                         const DiagramOptions& opt, const std::vector<int>& to_out,
+                         bool* edges_in_output_order) {
     Diagram d;
     d.domain = scene.domain;
     d.eps = opt.eps.value_or(scene.eps);
@@ -424,7 +428,7 @@ Diagram compute_in_order(const Scene& scene, const std::vector<const Site*>& sit
     field_count = std::vector<std::size_t>();
     d.cells = assemble_cells(out, site_count);
     out.release_polygons(); // in the cells now
-    d.edges = assemble_edges(out, d.vertices);
+    d.edges = assemble_edges(out, d.vertices, AssemblyPath::fast, &to_out, edges_in_output_order);
     out.release_arcs();
     d.stats.time_subdivision = t_sub;
     d.stats.time_reconstruction = seconds_since(tr);
@@ -552,16 +556,20 @@ void relabel(Diagram& d, const std::vector<int>& to_out) {
 Diagram compute_diagram(const Scene& scene, const DiagramOptions& opt) {
     const auto t0 = std::chrono::steady_clock::now();
     CanonicalScene c = canonical_scene(scene);
-    Diagram d = compute_in_order(scene, c.sites, c.duplicates, opt);
+    bool edges_in_output_order = false;
+    Diagram d = compute_in_order(scene, c.sites, c.duplicates, opt, c.to_out,
+                                 &edges_in_output_order);
     relabel(d, c.to_out);
     // Listed in an order of the output alone: edges by sites, then first point; vertices by
-    // point, then sites; ties keep the canonical computation's order.
-    std::stable_sort(d.edges.begin(), d.edges.end(), [](const Edge& a, const Edge& b) {
-        const std::uint64_t ka = pair_key(a.sites), kb = pair_key(b.sites);
-        if (ka != kb)
-            return ka < kb;
-        return a.pts.front() < b.pts.front();
-    });
+    // point, then sites; ties keep the canonical computation's order. (The edges are in it
+    // already where no two are equivalent: assemble_edges sorted them by the output's labels.)
+    if (!edges_in_output_order)
+        std::stable_sort(d.edges.begin(), d.edges.end(), [](const Edge& a, const Edge& b) {
+            const std::uint64_t ka = pair_key(a.sites), kb = pair_key(b.sites);
+            if (ka != kb)
+                return ka < kb;
+            return a.pts.front() < b.pts.front();
+        });
     // (The vertices come sorted by point from compute_in_order; where no two share a point
     // they are in this order already, and a stable sort of a sorted list leaves it as it is,
     // where the order is a strict weak one (no NaN): its merges of the vertices were 0.4M
