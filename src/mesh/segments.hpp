@@ -120,7 +120,10 @@ class SegmentStore {
     /// where the segment starts in the side's counter-clockwise direction (its lo on the
     /// bottom and right sides, hi on the top and left ones, as view() gives them: the leaf's
     /// own box and the one beyond, whose sides lie on the same line) and its envelope.
-    /// Cheaper than view(): one box beyond read, the line and axis the side's own.
+    /// Cheaper than view(): one box beyond read, the line and axis the side's own, and none
+    /// for the side's first segment in that direction (`corner`): it starts at the side's
+    /// start (the segments tile the side, so the leaf beyond there reaches past it, and the
+    /// max or min of the two is the leaf's own bound, bit for bit).
     struct SideSegment {
         double start;
         std::size_t ncuts;
@@ -129,14 +132,15 @@ class SegmentStore {
         const int* labels;
     };
     template <int side>
-    [[gnu::always_inline]] SideSegment side_segment(std::size_t i, const Box& box) const {
+    [[gnu::always_inline]] SideSegment side_segment(std::size_t i, const Box& box,
+                                                    bool corner) const {
         const Rec& r = rec(i);
         constexpr std::size_t free = side == bottom || side == top ? 0 : 1;
         constexpr bool forward = side == bottom || side == right;
         // The leaf beyond: the high one for the right and top sides, the low one else.
         const int beyond = side == right || side == top ? r.leaf_hi : r.leaf_lo;
         double start = forward ? box.lo[free] : box.hi[free];
-        if (beyond >= 0) {
+        if (!corner && beyond >= 0) {
             const Box& b = (*leaves_)[std::size_t(beyond)].box;
             start = forward ? std::max(start, b.lo[free]) : std::min(start, b.hi[free]);
         }
@@ -308,13 +312,18 @@ template <class F>
         using S = decltype(side);
         const int first = sides.first(std::size_t(S::side)), end = sides.end(std::size_t(S::side));
         const double c = S::line(box);
+        // (The first segment walked, at the side's start, reads no box beyond: side_segment.)
         if constexpr (S::forward) {
             for (int si = first; si < end; ++si)
-                if (!f(side, c, si, sm.segments.template side_segment<S::side>(std::size_t(si), box)))
+                if (!f(side, c, si,
+                       sm.segments.template side_segment<S::side>(std::size_t(si), box,
+                                                                  si == first)))
                     return false;
         } else {
             for (int si = end - 1; si >= first; --si)
-                if (!f(side, c, si, sm.segments.template side_segment<S::side>(std::size_t(si), box)))
+                if (!f(side, c, si,
+                       sm.segments.template side_segment<S::side>(std::size_t(si), box,
+                                                                  si == end - 1)))
                     return false;
         }
         return true;
