@@ -14,6 +14,9 @@ option(ALGVOR_BUILD_TESTS "Build the Catch2 tests" ON)
 option(ALGVOR_BUILD_EXPERIMENTS "Build the experiments and benchmarks" ON)
 option(ALGVOR_SANITIZE "Build everything with AddressSanitizer and UBSan" OFF)
 option(ALGVOR_BUILD_CORE "Build src/: the diagram pipeline (algvor::core) and the algvor command line" ON)
+option(ALGVOR_CORE_SMOKE_TESTS
+    "Of src/'s tests build only the sanitizer job's few (tests/sanitize): some of tests/src and the command line on small scenes, not all of tests/src and tests/pipeline"
+    OFF)
 set(ALGVOR_ALLOCATOR "jemalloc" CACHE STRING
     "Allocator of the executables (algvor, experiments): jemalloc or system")
 set_property(CACHE ALGVOR_ALLOCATOR PROPERTY STRINGS jemalloc system)

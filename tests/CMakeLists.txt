@@ -6,7 +6,8 @@
 #       e.g. `algebra.split_test`) from SOURCES with the shared Catch2 main, links DEPS and
 #       algvor's warnings, and registers the ctest <name>:
 #           <exe> --rng-seed 20261213 --order rand -r compact
-#       with the LABELS property (the asan preset runs the labels `algebra` and `certify`).
+#       with the LABELS property (the asan preset runs the labels `algebra`, `certify` and
+#       `sanitize`).
 #       The compile definition ALGVOR_SOURCE_DIR="<repo root>" lets tests find data files;
 #       the test runs in the current binary directory.
 
@@ -48,14 +49,20 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/certify/CMakeLists.txt)
     add_subdirectory(certify)
 endif()
-if(ALGVOR_BUILD_CORE AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/CMakeLists.txt)
-    add_subdirectory(src)
-endif()
-if(ALGVOR_BUILD_CORE AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/CMakeLists.txt)
-    add_subdirectory(pipeline)
-endif()
-# The reproduction harness's quick mode (needs the experiments: table1 and figures).
-if(ALGVOR_BUILD_CORE AND ALGVOR_BUILD_EXPERIMENTS AND
-   EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/experiments/CMakeLists.txt)
-    add_subdirectory(experiments)
+# The sanitizer job (preset debug-asan): of the core's tests only the few in sanitize/ (label
+# `sanitize`), which fit CI's time under ASan at -O0.
+if(ALGVOR_BUILD_CORE AND ALGVOR_CORE_SMOKE_TESTS)
+    add_subdirectory(sanitize)
+else()
+    if(ALGVOR_BUILD_CORE AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/CMakeLists.txt)
+        add_subdirectory(src)
+    endif()
+    if(ALGVOR_BUILD_CORE AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/CMakeLists.txt)
+        add_subdirectory(pipeline)
+    endif()
+    # The reproduction harness's quick mode (needs the experiments: table1 and figures).
+    if(ALGVOR_BUILD_CORE AND ALGVOR_BUILD_EXPERIMENTS AND
+       EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/experiments/CMakeLists.txt)
+        add_subdirectory(experiments)
+    endif()
 endif()
