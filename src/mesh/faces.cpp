@@ -1220,17 +1220,23 @@ struct Run {
 };
 // A polygon of a fast path: the nodes from b to e, runs r1 and r2, the nodes from `tail` to
 // the last (n - 1), written in place (push_back was out of line, 23 instructions a point).
-void fast_polygon(LabelledPolygon& poly, int site, const Point2* node, std::size_t b,
-                  std::size_t e, Run r1, Run r2, std::size_t tail, std::size_t n) {
+// (Inline in its five calls: the call, its two runs passed on the stack and the loop over
+// them cost about 0.7M instructions, random point n = 800.)
+[[gnu::always_inline]] inline void fast_polygon(LabelledPolygon& poly, int site,
+                                                const Point2* node, std::size_t b, std::size_t e,
+                                                Run r1, Run r2, std::size_t tail, std::size_t n) {
     poly.site = site;
     poly.pts.resize(e + 1 - b + r1.n + r2.n + n - tail);
     // (Plain loops: a few points each, where std::copy called memmove.)
     Point2* p = poly.pts.data();
     for (std::size_t i = b; i <= e; ++i)
         *p++ = node[i];
-    for (const Run* r : {&r1, &r2})
-        for (std::size_t i = 0; i < r->n; ++i)
-            *p++ = r->p[r->backwards ? r->n - 1 - i : i];
+    auto run = [&](const Run& r) {
+        for (std::size_t i = 0; i < r.n; ++i)
+            *p++ = r.p[r.backwards ? r.n - 1 - i : i];
+    };
+    run(r1);
+    run(r2);
     for (std::size_t i = tail; i < n; ++i)
         *p++ = node[i];
 }
