@@ -16,6 +16,9 @@
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
+#if defined(__GNUC__) && defined(__x86_64__)
+#include <immintrin.h>
+#endif
 
 namespace algvor {
 
@@ -174,20 +177,20 @@ void drop_unread_derivatives(LeafMesh& mesh, double tol) {
 
 
 // The corners of up to 64 fields of a box by corner (column q: every field's value at corner q),
-// so that one field's corners are compared with all of them two at a time.
+// so that one field's corners are compared with all of them, two or four at a time.
 struct CornerColumns {
     static constexpr std::size_t max_fields = 64;
-    // Padded to an even length with NaN, which no comparison passes.
-    alignas(16) double v[4][max_fields];
+    // Padded to a multiple of four with NaN, which no comparison passes.
+    alignas(32) double v[4][max_fields];
     std::size_t n = 0; // the padded length
 
-    CornerColumns(const Corners* c, std::size_t count) : n(count + (count & 1)) {
+    CornerColumns(const Corners* c, std::size_t count) : n((count + 3) & ~std::size_t(3)) {
         for (std::size_t k = 0; k < count; ++k)
             for (std::size_t q = 0; q < 4; ++q)
                 v[q][k] = c[k].v[q];
-        if (count & 1)
+        for (std::size_t k = count; k < n; ++k)
             for (std::size_t q = 0; q < 4; ++q)
-                v[q][count] = std::numeric_limits<double>::quiet_NaN();
+                v[q][k] = std::numeric_limits<double>::quiet_NaN();
     }
     // Bit j set where field j's value is below a's at each of the four corners (b.v[q] <
     // a.v[q] for every q: the corner comparisons of above_on_box(a, b), false on NaN alike).
@@ -212,6 +215,35 @@ struct CornerColumns {
         return bits;
     }
 };
+
+#if defined(__GNUC__) && defined(__x86_64__)
+#define ALGVOR_CORNER_ROWS_AVX2 1
+// below_all_corners(c[i]) into rows[i] for each i < count not marked in `skip`, four fields
+// at a time (AVX2: the same comparisons, _CMP_LT_OS being SSE2's cmpltpd, so the same bits).
+// Asked only where the processor has AVX2 (subdivide_from); random point n = 800: the
+// pairwise test's comparisons were about 3.6M instructions two at a time.
+[[gnu::target("avx2")]] void below_all_corners_avx2(const CornerColumns& cols, const Corners* c,
+                                                    std::size_t count, const unsigned char* skip,
+                                                    std::uint64_t* rows) {
+    const std::size_t n = cols.n;
+    for (std::size_t i = 0; i < count; ++i) {
+        if (skip[i])
+            continue;
+        const __m256d a0 = _mm256_set1_pd(c[i].v[0]), a1 = _mm256_set1_pd(c[i].v[1]),
+                      a2 = _mm256_set1_pd(c[i].v[2]), a3 = _mm256_set1_pd(c[i].v[3]);
+        std::uint64_t bits = 0;
+        for (std::size_t j = 0; j < n; j += 4) {
+            const __m256d m = _mm256_and_pd(
+                _mm256_and_pd(_mm256_cmp_pd(_mm256_load_pd(&cols.v[0][j]), a0, _CMP_LT_OS),
+                              _mm256_cmp_pd(_mm256_load_pd(&cols.v[1][j]), a1, _CMP_LT_OS)),
+                _mm256_and_pd(_mm256_cmp_pd(_mm256_load_pd(&cols.v[2][j]), a2, _CMP_LT_OS),
+                              _mm256_cmp_pd(_mm256_load_pd(&cols.v[3][j]), a3, _CMP_LT_OS)));
+            bits |= std::uint64_t(unsigned(_mm256_movemask_pd(m))) << j;
+        }
+        rows[i] = bits;
+    }
+}
+#endif
 
 // The signs sgn[a][b] (a < b, by their positions among the fields left) of the pairs of fields
 // that the pairwise test by corners leaves, from its open pairs (open[i] has bit j where the
@@ -322,6 +354,9 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
         quadratic[std::size_t(ids[k])] = split_patch[std::size_t(ids[k])] && p.nvars == 2 &&
                                          p.deg[0] == 2 && p.deg[1] == 2 && p.c.size() == 9;
     }
+#if defined(ALGVOR_CORNER_ROWS_AVX2)
+    const bool avx2 = __builtin_cpu_supports("avx2");
+#endif
     std::vector<Item> stack;
     stack.push_back({domain, 0, 0, n, false});
     res.boxes = 1;
@@ -788,12 +823,26 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
                 // once on the corners laid out by corner (below_all_corners): the same j
                 // tested in the same order by sign_of_affine_difference, so the same drops.
                 const CornerColumns cols(cv, count);
+                // Each field's row of comparisons (they do not depend on the drops), with AVX2
+                // all at once, four at a time.
+                std::array<unsigned char, CornerColumns::max_fields> skip;
+                for (std::size_t i = 0; i < count; ++i)
+                    skip[i] = least_at_a_corner(i);
+                std::array<std::uint64_t, CornerColumns::max_fields> rows;
+#if defined(ALGVOR_CORNER_ROWS_AVX2)
+                if (avx2)
+                    below_all_corners_avx2(cols, cv, count, skip.data(), rows.data());
+                else
+#endif
+                    for (std::size_t i = 0; i < count; ++i)
+                        if (!skip[i])
+                            rows[i] = cols.below_all_corners(cv[i]);
                 std::uint64_t dead_bits = 0; // dead, as bits (count <= 64)
                 for (std::size_t i = 0; i < count; ++i) {
-                    if (least_at_a_corner(i))
+                    if (skip[i])
                         continue;
                     // j > i are not dead yet; j = i fails the strict comparisons.
-                    std::uint64_t cand = cols.below_all_corners(cv[i]) & ~dead_bits;
+                    std::uint64_t cand = rows[i] & ~dead_bits;
                     for (; cand; cand &= cand - 1) {
                         const std::size_t j = std::size_t(__builtin_ctzll(cand));
                         if (sign_of_affine_difference(cv[i], cv[j]) == Sign::positive) {
