@@ -684,7 +684,7 @@ void reset_leaf(LeafMesh& out, const Box& box) {
 // path from the start (nothing here has counted or cached anything, and it resets `out`).
 using leaf_paths::LinearLeaf;
 LinearLeaf linear_leaf(const Box& box, const std::vector<int>& fields, const Sign (*sgn)[3],
-                       const FieldSet& fs, LeafMesh& out, bool ladder) {
+                       const FieldSet& fs, LeafMesh& out, bool ladder, LeafArena* arena) {
     const std::size_t k0 = fields.size();
     if (k0 < 2 || k0 > 3)
         throw std::logic_error("linear_leaf: two or three fields");
@@ -798,12 +798,12 @@ LinearLeaf linear_leaf(const Box& box, const std::vector<int>& fields, const Sig
                 return LinearLeaf::split;
             SharedBlock<LeafPair, LeafZero, LeafArc>::fill(out.pairs, pairs, n_pairs, out.zeros,
                                                            zeros, n_zeros, out.arcs, split.p,
-                                                           split.n);
+                                                           split.n, arena);
             return LinearLeaf::proved;
         }
     }
     SharedBlock<LeafPair, LeafZero, LeafArc>::fill(out.pairs, pairs, n_pairs, out.zeros, zeros,
-                                                   n_zeros, out.arcs, arcs, n_arcs);
+                                                   n_zeros, out.arcs, arcs, n_arcs, arena);
     return LinearLeaf::proved;
 }
 

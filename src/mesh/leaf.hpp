@@ -44,6 +44,25 @@
 
 namespace algvor {
 
+/// Where the blocks of SharedBlock::fill come from: each on its own (operator new), or carved
+/// from the chunk of a LeafArena. A block's header is two 32-bit words: the count of lists
+/// holding a share, then its size in bytes, or, for a block carved from a chunk, arena_bit and
+/// its offset from the chunk's start. A chunk's header is the count of its blocks alive (plus
+/// one while its arena carves from it) and its size: the last of them to go frees it.
+namespace leaf_blocks {
+inline constexpr std::uint32_t arena_bit = 0x80000000u;
+inline void free_block(unsigned char* block, std::uint32_t word) {
+    if (!(word & arena_bit)) {
+        ::operator delete(block, std::size_t(word));
+        return;
+    }
+    unsigned char* chunk = block - (word & ~arena_bit);
+    std::uint32_t* head = reinterpret_cast<std::uint32_t*>(chunk);
+    if (--head[0] == 0)
+        ::operator delete(chunk, std::size_t(head[1]));
+}
+} // namespace leaf_blocks
+
 /// The leaves' lists of bisector data: the parts of std::vector's interface that the
 /// analysis and the meshing use, in 16 bytes (a pointer and two 32-bit counts) instead of 24.
 /// A diagram holds millions of leaves, all alive between the subdivision and the meshing,
@@ -182,7 +201,7 @@ template <class T> class LeafList {
             unsigned char* block = reinterpret_cast<unsigned char*>(p_) - (cap_ & ~shared_bit);
             std::uint32_t* head = reinterpret_cast<std::uint32_t*>(block);
             if (--head[0] == 0)
-                ::operator delete(block, std::size_t(head[1]));
+                leaf_blocks::free_block(block, head[1]);
         } else if (p_) {
             ::operator delete(p_, std::size_t(cap_) * sizeof(T));
         }
@@ -191,18 +210,67 @@ template <class T> class LeafList {
     std::uint32_t n_ = 0, cap_ = 0;
 };
 
+/// Chunks of 32 KiB from which SharedBlock::fill carves the blocks of many leaves in order
+/// (the subdivision's leaves: random point n = 800 made 8712 blocks of 100 to 300 bytes, an
+/// allocation and a free each, about 190 instructions a leaf). A chunk is freed when its last
+/// block is, whatever becomes of the arena (the leaves outlive it); the meshing frees the
+/// leaves' blocks in the order they were made, so the chunks go one by one behind it, as the
+/// blocks did. Not copied; one thread.
+class LeafArena {
+  public:
+    LeafArena() = default;
+    LeafArena(const LeafArena&) = delete;
+    LeafArena& operator=(const LeafArena&) = delete;
+    ~LeafArena() { let_go(); }
+
+    /// A block of `bytes` (a multiple of 8) and the header word that says where it lies; or
+    /// nullptr for a block too large for a chunk (the caller makes one of its own).
+    unsigned char* carve(std::size_t bytes, std::uint32_t& word) {
+        if (bytes > chunk_bytes / 8)
+            return nullptr;
+        if (chunk_ == nullptr || used_ + bytes > chunk_bytes) {
+            let_go();
+            chunk_ = static_cast<unsigned char*>(::operator new(chunk_bytes));
+            std::uint32_t* head = reinterpret_cast<std::uint32_t*>(chunk_);
+            head[0] = 1; // the arena's own hold
+            head[1] = std::uint32_t(chunk_bytes);
+            used_ = header;
+        }
+        unsigned char* block = chunk_ + used_;
+        word = leaf_blocks::arena_bit | std::uint32_t(used_);
+        used_ += bytes;
+        ++reinterpret_cast<std::uint32_t*>(chunk_)[0];
+        return block;
+    }
+
+  private:
+    static constexpr std::size_t chunk_bytes = 32768, header = 8;
+    void let_go() {
+        if (chunk_ == nullptr)
+            return;
+        std::uint32_t* head = reinterpret_cast<std::uint32_t*>(chunk_);
+        if (--head[0] == 0)
+            ::operator delete(chunk_, std::size_t(head[1]));
+        chunk_ = nullptr;
+    }
+    unsigned char* chunk_ = nullptr;
+    std::size_t used_ = 0;
+};
+
 /// One allocation for three lists (a leaf's pairs, zeros and arcs): `fill` replaces the
 /// lists' contents with the given elements, moved into one block of a header (the count of
 /// lists holding a share, the block's size) and the three parts, each list then holding a
 /// share of it (LeafList). Lists left empty hold no share. An element given as another type
 /// S than the list's T is made as T() and then by s.make(t) (a T with members to count, such
-/// as LeafPair's shared_ptr, made in place from plain data).
+/// as LeafPair's shared_ptr, made in place from plain data). With an `arena`, the block is
+/// carved from its chunk (LeafArena).
 template <class A, class B, class C> class SharedBlock {
   public:
     template <class SA, class SB, class SC>
     [[gnu::always_inline]] static void fill(LeafList<A>& la, SA* a, std::size_t na,
                                             LeafList<B>& lb, SB* b, std::size_t nb,
-                                            LeafList<C>& lc, SC* c, std::size_t nc) {
+                                            LeafList<C>& lc, SC* c, std::size_t nc,
+                                            LeafArena* arena = nullptr) {
         static_assert(alignof(A) <= header && alignof(B) <= header && alignof(C) <= header);
         if (la.p_)
             la.release();
@@ -217,10 +285,15 @@ template <class A, class B, class C> class SharedBlock {
             return;
         if (bytes >= LeafList<A>::shared_bit)
             throw std::length_error("LeafList: too many elements");
-        unsigned char* block = static_cast<unsigned char*>(::operator new(bytes));
+        std::uint32_t word = std::uint32_t(bytes);
+        unsigned char* block = arena ? arena->carve(bytes, word) : nullptr;
+        if (block == nullptr) {
+            block = static_cast<unsigned char*>(::operator new(bytes));
+            word = std::uint32_t(bytes);
+        }
         std::uint32_t* head = reinterpret_cast<std::uint32_t*>(block);
         head[0] = holders;
-        head[1] = std::uint32_t(bytes);
+        head[1] = word;
         put(la, block, oa, a, na);
         put(lb, block, ob, b, nb);
         put(lc, block, oc, c, nc);
@@ -435,6 +508,6 @@ bool general(const Box& box, const std::vector<int>& fields,
 /// or three fields (the family is the caller's to check).
 leaf_paths::LinearLeaf linear_leaf(const Box& box, const std::vector<int>& fields,
                                    const Sign (*sgn)[3], const FieldSet& fs, LeafMesh& out,
-                                   bool ladder);
+                                   bool ladder, LeafArena* arena = nullptr);
 
 } // namespace algvor

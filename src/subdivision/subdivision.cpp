@@ -522,6 +522,8 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
     // A stopped box's leaf, made afresh where it stops (analyze_leaf makes its own) and moved
     // into res.leaves: one LeafMesh for all boxes, not one made and destroyed per box.
     LeafMesh mesh;
+    // The blocks of the leaves' lists that linear_leaf makes, carved from chunks (LeafArena).
+    LeafArena arena;
 
     // The box being filtered and what the lambdas below read of it (they are made once, not
     // for every box: their closures were built anew on each).
@@ -1048,7 +1050,8 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
         if (stop && count >= 2 && count <= 3 && crossed_known == 2 && !exact_forced) {
             Sign sgn[3][3];
             signs_left(crossed_open, crossed_dropped, crossed_count, sgn);
-            closed = linear_leaf(it.box, leaf_fields, sgn, fs, mesh, size <= opt.eps && opt.ladder);
+            closed = linear_leaf(it.box, leaf_fields, sgn, fs, mesh, size <= opt.eps && opt.ladder,
+                                 &arena);
         }
         // The patches of the fields left, read from here on (a leaf of one field reads none,
         // nor one that the closed form proved).
