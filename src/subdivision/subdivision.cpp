@@ -357,6 +357,14 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
 #if defined(ALGVOR_CORNER_ROWS_AVX2)
     const bool avx2 = __builtin_cpu_supports("avx2");
 #endif
+    // The options read on every box, as locals (through `opt` they were loaded again at each
+    // use: the stores into the pools may alias them, for all the compiler knows).
+    const bool o_paper = opt.paper;
+    const double o_eps = opt.eps, o_max_box = opt.max_box, o_min_box = opt.min_box;
+    // Whether any box is forced to split or to the exact rung (asked once: the sets do not
+    // change during a subdivision, and most are empty).
+    const bool any_forced_split = opt.force_split && !opt.force_split->empty(),
+               any_forced_exact = opt.force_exact && !opt.force_exact->empty();
     std::vector<Item> stack;
     stack.push_back({domain, 0, 0, n, false});
     res.boxes = 1;
@@ -609,6 +617,35 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
         src_explicit = std::min(src_explicit, first_moved);
         count = w;
     };
+    // drop() for fields marked by bits (count <= 64), the same moves from the first one dropped
+    // on (the fields before it stay where they are). (drop's loop again, not shared with it: one
+    // generic body for both, called with a predicate, cost 0.26M instructions on random point
+    // n = 800, about half of what this saves.)
+    auto drop_bits = [&](std::uint64_t dead) {
+        if (dead == 0)
+            return;
+        if (!corner_box) {
+            std::array<unsigned char, 64> d;
+            for (std::size_t k = 0; k < count; ++k)
+                d[k] = (dead >> k) & 1u;
+            count = compact(it.first, count, d.data());
+            return;
+        }
+        std::size_t w = std::size_t(__builtin_ctzll(dead));
+        std::size_t first_moved = count; // the first slot written (src explicit from there)
+        for (std::size_t k = w + 1; k < count; ++k) {
+            if ((dead >> k) & 1u)
+                continue;
+            if (first_moved == count)
+                first_moved = w;
+            cpool[it.first + w] = cpool[it.first + k];
+            src[w] = src_at(k);
+            ids[it.first + w] = ids[it.first + k];
+            ++w;
+        }
+        src_explicit = std::min(src_explicit, first_moved);
+        count = w;
+    };
     auto family_of_left = [&](std::size_t left) {
         if (!in_family && opt.linear && left > 0 && left != family_asked) {
             family_asked = left;
@@ -669,7 +706,7 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
         in_family = it.family;
         family_asked = 0;
         const bool family_box = family_of_left(count);
-        const bool by_references = !opt.paper && family_box && count > 16;
+        const bool by_references = !o_paper && family_box && count > 16;
         if (by_references) {
             constexpr std::size_t points = 9;
             std::array<double, points> least;
@@ -718,7 +755,7 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
             for (std::size_t r = 0; r < nrefs; ++r)
                 is_ref[refs[r]] = 0;
             drop(marks.data());
-        } else if (count > 1 && !(family_box && !opt.paper)) {
+        } else if (count > 1 && !(family_box && !o_paper)) {
             // Default mode, one linear family: no bounds. The pairwise corner tests below
             // (more than four fields, then four or fewer) drop every field that they drop: a
             // field whose least coefficient is at least the least upper bound U is above that
@@ -761,11 +798,11 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
         // random curved scenes have a few boxes of five there, which then kept more of their
         // subdivision.)
         const int stalled =
-            count > 4 && std::max(it.box.width(0), it.box.width(1)) <= opt.max_box
+            count > 4 && std::max(it.box.width(0), it.box.width(1)) <= o_max_box
                 ? it.stalled + 1
                 : 0;
         const bool curved_many =
-            !opt.paper && stalled >= 3 &&
+            !o_paper && stalled >= 3 &&
             std::all_of(&ids[it.first], &ids[it.first] + count, [&](int id) {
                 return polynomial[std::size_t(id)] != 0;
             });
@@ -786,13 +823,11 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
             drop(marks.data());
         }
         const bool family_left = family_of_left(count);
-        const bool linear_many = !opt.paper && count > 4 && count <= 64 && family_left;
+        const bool linear_many = !o_paper && count > 4 && count <= 64 && family_left;
         if ((curved_many && count > 4 && count <= 64) || linear_many) {
-            marks.assign(count, 0);
-            unsigned char* dead = marks.data();
             // Drops each field that another is below on the whole box (above(i, j): f_i > f_j),
             // except those that `undominated` shows above none.
-            auto drop_dominated = [&](auto above, auto undominated) {
+            auto drop_dominated = [&](unsigned char* dead, auto above, auto undominated) {
                 for (std::size_t i = 0; i < count; ++i) {
                     if (undominated(i))
                         continue;
@@ -848,25 +883,27 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
                     for (; cand; cand &= cand - 1) {
                         const std::size_t j = std::size_t(__builtin_ctzll(cand));
                         if (sign_of_affine_difference(cv[i], cv[j]) == Sign::positive) {
-                            dead[i] = true;
                             dead_bits |= std::uint64_t(1) << i;
                             break;
                         }
                     }
                 }
+                drop_bits(dead_bits);
             } else {
                 materialize();
+                marks.assign(count, 0);
                 drop_dominated(
+                    marks.data(),
                     [&](std::size_t i, std::size_t j) {
                         return sign_of_difference(pool[it.first + i], pool[it.first + j]) ==
                                Sign::positive;
                     },
                     [](std::size_t) { return false; });
+                drop(marks.data());
             }
-            drop(dead);
         }
         // Default mode: drop dominated fields when few remain.
-        if (!opt.paper && count > 1 && count <= 4) {
+        if (!o_paper && count > 1 && count <= 4) {
             std::array<unsigned char, 4> dead{};
             // Fields of one family (Field::affine, as pair_sign asks) with 2-variable
             // polynomial patches (points, power sites): the same tests in the same order, each
@@ -888,7 +925,7 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
             const Corners* c4 = &cpool[it.first];
             if (by_corners) {
                 const bool ladder_here =
-                    opt.ladder && std::max(it.box.width(0), it.box.width(1)) <= opt.eps;
+                    opt.ladder && std::max(it.box.width(0), it.box.width(1)) <= o_eps;
                 if (ladder_here)
                     materialize();
                 // Every pair's sign at once, as bit masks by position: above[i] has bit j where
@@ -902,7 +939,22 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
                 // field above another is dropped, or the other is, below).
                 std::array<unsigned, 4> near_at{};
                 const bool want_near = opt.separation != nullptr;
-                for (std::size_t i = 0; i < count; ++i)
+                unsigned dropped = 0;
+                if (count == 2 && !ladder_here) {
+                    // (Most boxes here: the loops below on their one pair, written out.)
+                    const Sign d = sign_of_affine_difference(c4[0], c4[1]);
+                    if (d == Sign::positive) {
+                        above[0] = 2u, dropped = 1u;
+                    } else if (d == Sign::negative) {
+                        above[1] = 1u, dropped = 2u;
+                    } else {
+                        if (d == Sign::unknown)
+                            open[0] = 2u, open[1] = 1u;
+                        if (want_near && corners_within(c4[0], c4[1]))
+                            near_at[0] = 2u;
+                    }
+                }
+                for (std::size_t i = 0; i < count && !(count == 2 && !ladder_here); ++i)
                     for (std::size_t j = i + 1; j < count; ++j) {
                         const Sign d = sign_of_affine_difference(c4[i], c4[j]);
                         if (d == Sign::positive) {
@@ -919,13 +971,10 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
                 // Field i is dropped where it is above a field not dropped before it (those
                 // after it are not dropped yet); with the ladder, the pairs in that order, an
                 // open one asked of the ladder until one drops it.
-                unsigned dropped = 0;
-                for (std::size_t i = 0; i < count; ++i) {
-                    if (!ladder_here) {
-                        if (above[i] & ~dropped)
-                            dropped |= 1u << i;
-                        continue;
-                    }
+                if (!ladder_here && count > 2)
+                    for (std::size_t i = 0; i < count; ++i)
+                        dropped |= unsigned((above[i] & ~dropped) != 0) << i;
+                for (std::size_t i = 0; i < count && ladder_here; ++i) {
                     for (std::size_t j = 0; j < count; ++j) {
                         const unsigned bit = 1u << j;
                         if (i == j || (dropped & bit))
@@ -961,11 +1010,7 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
                     }
                     near_known = true;
                 }
-                if (dropped) {
-                    for (std::size_t i = 0; i < count; ++i)
-                        dead[i] = (dropped >> i) & 1u;
-                    drop(dead.data());
-                }
+                drop_bits(dropped);
             } else {
                 DifferencesOnBox dob(fs, it.box);
                 known.fill(not_yet);
@@ -1013,28 +1058,28 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
         const bool family_final = family_of_left(count);
         const bool linear = family_final && count > 1;
         const bool forced =
-            opt.force_split && !opt.force_split->empty() &&
+            any_forced_split &&
             opt.force_split->count({it.box.lo[0], it.box.hi[0], it.box.lo[1], it.box.hi[1]}) > 0;
         // A box of two fields at eps that the meshing forces on (its fallback star pinched a
         // cell: compute.cpp), and every box below it, goes on down to min_box like a box of
         // three: the piece of cell that crosses it is thinner than the box, not on a line.
-        const bool deep = !opt.paper && !linear &&
-                          (it.deep || (forced && count <= 2 && size <= opt.eps));
+        const bool deep = !o_paper && !linear &&
+                          (it.deep || (forced && count <= 2 && size <= o_eps));
         const bool linear_at_eps =
-            linear && (count <= 3 || (size <= opt.eps &&
+            linear && (count <= 3 || (size <= o_eps &&
                                       vertex_spread(*opt.linear, &ids[it.first], count) <=
-                                          64 * opt.min_box));
-        const double limit = opt.paper || (count <= 2 && !deep) || linear_at_eps
-                                 ? opt.eps
-                                 : std::min(opt.eps, opt.min_box > 0 ? opt.min_box : opt.eps);
+                                          64 * o_min_box));
+        const double limit = o_paper || (count <= 2 && !deep) || linear_at_eps
+                                 ? o_eps
+                                 : std::min(o_eps, o_min_box > 0 ? o_min_box : o_eps);
         const bool at_eps = size <= limit;
-        bool stop = count == 1 || size <= opt.eps || (count <= 3 && size <= opt.max_box);
-        if (!opt.paper && count > 3 && !at_eps)
+        bool stop = count == 1 || size <= o_eps || (count <= 3 && size <= o_max_box);
+        if (!o_paper && count > 3 && !at_eps)
             stop = false;
         if (forced && !at_eps)
             stop = false;
         const bool exact_forced =
-            linear && opt.force_exact && !opt.force_exact->empty() &&
+            linear && any_forced_exact &&
             opt.force_exact->count({it.box.lo[0], it.box.hi[0], it.box.lo[1], it.box.hi[1]}) > 0;
         if (exact_forced)
             stop = true;
@@ -1050,19 +1095,19 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
         if (stop && count >= 2 && count <= 3 && crossed_known == 2 && !exact_forced) {
             Sign sgn[3][3];
             signs_left(crossed_open, crossed_dropped, crossed_count, sgn);
-            closed = linear_leaf(it.box, leaf_fields, sgn, fs, mesh, size <= opt.eps && opt.ladder,
+            closed = linear_leaf(it.box, leaf_fields, sgn, fs, mesh, size <= o_eps && opt.ladder,
                                  &arena);
         }
         // The patches of the fields left, read from here on (a leaf of one field reads none,
         // nor one that the closed form proved).
         if (!(stop && (count == 1 || closed == LinearLeaf::proved)))
             materialize();
-        const bool paper_leaf_here = opt.paper && !it.below_paper_leaf && stop;
+        const bool paper_leaf_here = o_paper && !it.below_paper_leaf && stop;
         bool is_leaf = false;
         // A two-field box at eps whose fallback star would pinch its cells (faces.hpp) goes
         // on down to min_box, as a forced one does, instead of becoming a fallback leaf.
         const bool pinch_check =
-            opt.split_pinching_stars && !opt.paper && !linear && !deep && opt.min_box > 0;
+            opt.split_pinching_stars && !o_paper && !linear && !deep && o_min_box > 0;
         bool pinched = false;
         bool single = false; // a leaf of one field: made in place in res.leaves, below
         if (stop) {
@@ -1086,9 +1131,9 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
                     mesh = LeafMesh{}; // (not analysed: the exact rung below takes all fields)
                 if (closed == LinearLeaf::general && !exact_forced &&
                     analyze_leaf(it.box, leaf_fields, leaf_patches, fs, mesh,
-                                 size <= opt.eps ? opt.ladder : nullptr,
-                                 !opt.paper && size <= opt.eps && !linear,
-                                 !opt.paper && at_eps && !linear ? opt.separation : nullptr)) {
+                                 size <= o_eps ? opt.ladder : nullptr,
+                                 !o_paper && size <= o_eps && !linear,
+                                 !o_paper && at_eps && !linear ? opt.separation : nullptr)) {
                     is_leaf = true;
                     if (opt.mesh_tol > 0)
                         drop_unread_derivatives(mesh, opt.mesh_tol);
@@ -1104,7 +1149,7 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
                     mesh.exact = true;
                     ++res.exact_leaves;
                     is_leaf = true;
-                } else if (at_eps && pinch_check && count == 2 && size > opt.min_box &&
+                } else if (at_eps && pinch_check && count == 2 && size > o_min_box &&
                            (two_field_star_pinches(it.box, *fs.fields[std::size_t(ids[it.first])],
                                                    *fs.fields[std::size_t(ids[it.first + 1])],
                                                    pool[it.first], pool[it.first + 1]) ||
@@ -1113,7 +1158,7 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
                              two_field_star_hides_cell(pool[it.first], pool[it.first + 1])))) {
                     pinched = true; // split on, as if forced (below: `deep`); or an island
                                     // cell may hide in the box (two_field_star_hides_cell)
-                } else if (at_eps && !opt.paper && !linear && count >= 4 &&
+                } else if (at_eps && !o_paper && !linear && count >= 4 &&
                            opt.vertex_min_box > 0 && size > opt.vertex_min_box &&
                            separated_deeper(fs, it.box, it.depth, opt, leaf_fields, res)) {
                     covered += fraction(it.box);
@@ -1130,7 +1175,7 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
         }
         // (In paper mode only below the paper's leaves, which its statistics count as they are.)
         if (!is_leaf && opt.separation && count > 1 && count <= 4 && !it.separated &&
-            (!opt.paper || it.below_paper_leaf)) {
+            (!o_paper || it.below_paper_leaf)) {
             // (near_known: no pair passes separate's first test, nothing to do.)
             const bool none_near =
                 near_known && (near[0] | near[1] | near[2] | near[3]) == 0;
@@ -1149,9 +1194,9 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
         }
         // Statistics: the paper's leaves in paper mode (boxes below them are its meshing's
         // refinement), the actual leaves otherwise, with the fields left after the analysis.
-        if (paper_leaf_here || (!opt.paper && is_leaf)) {
+        if (paper_leaf_here || (!o_paper && is_leaf)) {
             ++res.leaf_count;
-            if ((opt.paper || single ? count : mesh.fields.size()) >= 2)
+            if ((o_paper || single ? count : mesh.fields.size()) >= 2)
                 ++res.graph_boxes;
             // Bisector boxes: some difference of two active fields may vanish in the box (the
             // boxes that the paper's Algorithm 3 meshes; its Table 1 may count these).
@@ -1213,7 +1258,7 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
         // Children filtered on their corners (default mode, one linear family): only their
         // corners now, the halves of the fields that they keep when they are taken. (The
         // fields of a box made so are quadratic: some of its parent's.)
-        bool halves = !opt.paper && family_final;
+        bool halves = !o_paper && family_final;
         for (std::size_t k = 0; k < count && halves && it.split_axis < 0; ++k)
             halves = quadratic[std::size_t(ids[it.first + k])] != 0;
         lo.split_axis = hi.split_axis = halves ? axis : -1;
@@ -1249,7 +1294,7 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
             }
             ids[lo.first + k] = ids[hi.first + k] = ids[it.first + k];
         }
-        if (!(opt.paper && lo.below_paper_leaf))
+        if (!(o_paper && lo.below_paper_leaf))
             res.boxes += 2;
     }
     return res;
