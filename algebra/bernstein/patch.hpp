@@ -36,7 +36,11 @@ const char* to_string(Sign s);
 struct Patch : Grid<double> {
     double rad = 0;
 
-    Patch() = default;
+    // (User-provided, not defaulted: a value-initialised Patch, as std::vector::resize and
+    // Patch{} make them, would otherwise be zeroed whole first, its coefficients' inline
+    // buffer too, which nothing reads before writing: the subdivision's pool of patches grew
+    // by memset, 0.7M instructions of random point n = 800 under callgrind.)
+    Patch() noexcept {}
     Patch(int n, std::array<int, max_vars> d) : Grid<double>(n, d) {}
 };
 
