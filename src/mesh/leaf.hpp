@@ -367,7 +367,20 @@ class LeafFields {
     }
     /// Replaces the contents ([first, last) may not lie in this list).
     void assign(const int* first, const int* last) {
-        std::copy(first, last, make(std::size_t(last - first)));
+        const std::size_t n = std::size_t(last - first);
+        int* p = make(n);
+        if (n > in_place) {
+            std::copy(first, last, p);
+            return;
+        }
+        // (Up to three in place, written out: std::copy called memmove for them, about 20
+        // instructions a leaf.)
+        if (n > 0)
+            p[0] = first[0];
+        if (n > 1)
+            p[1] = first[1];
+        if (n > 2)
+            p[2] = first[2];
     }
     /// Replaces the contents by n times `site`.
     void assign(std::size_t n, int site) { std::fill_n(make(n), n, site); }

@@ -370,9 +370,8 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
     res.boxes = 1;
     // The fraction of the domain that the leaves so far cover (room_for_a_leaf).
     double covered = 0;
-    const auto fraction = [&](const Box& b) {
-        return b.width(0) / domain.width(0) * (b.width(1) / domain.width(1));
-    };
+    const double dw0 = domain.width(0), dw1 = domain.width(1);
+    const auto fraction = [&](const Box& b) { return b.width(0) / dw0 * (b.width(1) / dw1); };
     // f_a - f_b > 0 on the box: in doubles, then, at eps and below (above, splitting is the
     // cheaper cure: measured, the ladder on every box doubled the time of l_8 scenes) and where
     // only the radius stops them, on the ladder.
@@ -659,6 +658,7 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
         stack.pop_back();
         const std::size_t top = it.first + it.count; // everything above is finished work
         res.max_depth = std::max(res.max_depth, it.depth);
+        const double w0 = it.box.width(0), w1 = it.box.width(1), size = std::max(w0, w1);
 
         // Algorithm 2: the min/max filter, compacting the survivors in place.
         count = it.count;
@@ -798,7 +798,7 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
         // random curved scenes have a few boxes of five there, which then kept more of their
         // subdivision.)
         const int stalled =
-            count > 4 && std::max(it.box.width(0), it.box.width(1)) <= o_max_box
+            count > 4 && size <= o_max_box
                 ? it.stalled + 1
                 : 0;
         const bool curved_many =
@@ -925,7 +925,7 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
             const Corners* c4 = &cpool[it.first];
             if (by_corners) {
                 const bool ladder_here =
-                    opt.ladder && std::max(it.box.width(0), it.box.width(1)) <= o_eps;
+                    opt.ladder && size <= o_eps;
                 if (ladder_here)
                     materialize();
                 // Every pair's sign at once, as bit masks by position: above[i] has bit j where
@@ -1042,7 +1042,6 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
             }
         }
 
-        const double size = std::max(it.box.width(0), it.box.width(1));
         // The paper stops at eps; the default mode keeps splitting boxes it cannot prove
         // simple down to min_box.
         // Boxes with three or more fields (around a vertex: local) go on down to min_box in
@@ -1232,7 +1231,7 @@ SubdivisionResult subdivide_from(const FieldSet& fs, const Box& domain,
 
         // Split at the midpoint of the longest side; hi is processed first so that lo's
         // patches below it stay intact until lo is popped.
-        const int axis = it.box.width(0) >= it.box.width(1) ? 0 : 1;
+        const int axis = w0 >= w1 ? 0 : 1;
         const double mid = 0.5 * (it.box.lo[std::size_t(axis)] + it.box.hi[std::size_t(axis)]);
         // The children made in place on the stack (lo below hi).
         stack.push_back(it);
