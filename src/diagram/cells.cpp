@@ -717,9 +717,12 @@ std::vector<Edge> assemble_edges(const MeshedLeaves& leaves, const std::vector<V
                 }
             if (twice)
                 continue;
-            // Kept: stored at its new place (the table's entries stay valid, w <= i).
+            // Kept: stored at its new place (the table's entries stay valid, w <= i; where no
+            // arc went before it, that is its place: not copied onto itself).
             slot[h] = std::uint32_t(w + 1);
-            arcs[w++] = arcs[i];
+            if (w != i)
+                arcs[w] = arcs[i];
+            ++w;
         }
         arcs.resize(w);
     }
@@ -775,8 +778,8 @@ std::vector<Edge> assemble_edges(const MeshedLeaves& leaves, const std::vector<V
     // end_of[2 i + back]: the slot of arc i's front (back = 0) or back end, kept for the chaining
     // below (found again there, those lookups were a tenth of this function).
     std::vector<std::uint32_t> end_of(2 * arcs.size());
-    for (std::size_t i = 0; i < arcs.size(); ++i)
-        for (const std::uint32_t back : {0u, 1u}) {
+    for (std::size_t i = 0; i < arcs.size(); ++i) {
+        auto note = [&](std::uint32_t back) { // (one call per end: no loop over a list of them)
             End& e = end_slot(arcs[i].pair, arcs[i].end[back]);
             end_of[2 * i + back] = std::uint32_t(&e - ends.data());
             if (e.first == 0)
@@ -785,7 +788,10 @@ std::vector<Edge> assemble_edges(const MeshedLeaves& leaves, const std::vector<V
                 e.second = std::uint32_t(i + 1);
             else
                 e.second = UINT32_MAX;
-        }
+        };
+        note(0);
+        note(1);
+    }
     std::vector<char> used(arcs.size(), 0); // (std::vector<bool>'s bit access: 0.4M more)
     std::vector<Edge> out;
     // The unused arc of the same pair that continues at the end p of an arc, whose slot is
