@@ -24,6 +24,16 @@ namespace algvor {
 
 namespace {
 
+// v resized to n points, which the caller writes: shrunk in place, grown by resize (whose call,
+// out of line, cost 27-37 instructions where the leaf's reused vector only shrinks).
+[[gnu::always_inline]] inline Point2* size_to(std::vector<Point2>& v, std::size_t n) {
+    if (n <= v.size())
+        v.erase(v.begin() + std::ptrdiff_t(n), v.end());
+    else
+        v.resize(n);
+    return v.data();
+}
+
 struct Node {
     Point2 p;
     int side = 0;
@@ -86,8 +96,7 @@ bool one_polygon(const LeafMesh& leaf, int li, const SegmentMap& sm, LeafOutput&
     std::size_t count = 0;
     for (std::size_t side = 0; side < 4; ++side)
         count += std::size_t(sides.end(side) - sides.first(side));
-    poly.pts.resize(count);
-    Point2* pt = poly.pts.data();
+    Point2* pt = size_to(poly.pts, count);
     int site = -2; // none yet (labels are sites or -1)
     const bool ok = walk_sides(sm, std::size_t(li), leaf.box,
                                [&](auto side, double c, int, const SegmentStore::SideSegment& s) {
@@ -305,9 +314,9 @@ void refine(const FieldSet& fs, int a, int b, const LeafPair& lp, BisectorDeriva
                                               std::vector<Point2>& pts) {
     const double span = std::fabs(p1[std::size_t(lp.axis)] - p0[std::size_t(lp.axis)]);
     if (span * lp.slope_width * 0.5 <= tol) {
-        pts.resize(2);
-        pts[0] = p0;
-        pts[1] = p1;
+        Point2* q = size_to(pts, 2);
+        q[0] = p0;
+        q[1] = p1;
         return;
     }
     BisectorDerivatives derivatives(fs, a, b, lp, box);
@@ -1226,9 +1235,8 @@ struct Run {
                                                 const Point2* node, std::size_t b, std::size_t e,
                                                 Run r1, Run r2, std::size_t tail, std::size_t n) {
     poly.site = site;
-    poly.pts.resize(e + 1 - b + r1.n + r2.n + n - tail);
     // (Plain loops: a few points each, where std::copy called memmove.)
-    Point2* p = poly.pts.data();
+    Point2* p = size_to(poly.pts, e + 1 - b + r1.n + r2.n + n - tail);
     for (std::size_t i = b; i <= e; ++i)
         *p++ = node[i];
     auto run = [&](const Run& r) {
