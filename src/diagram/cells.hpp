@@ -75,15 +75,16 @@ class PointRuns {
             std::memcpy(static_cast<void*>(to), from, n * sizeof(Point2));
         }
     }
-    // Blocks of 8 KiB. (1 KiB ones were chosen to reuse the holes that the leaves' bisector
+    // Blocks of 4 KiB. (1 KiB ones were chosen to reuse the holes that the leaves' bisector
     // data leave in the heap as they are freed during the meshing, measured on glibc's malloc:
     // random anisotropic n = 10^4, peak RSS 1 MiB blocks 321 MB, 4 KiB 319, 2 KiB 320, 1 KiB
     // 306, 512 B 311, 256 B 304. On jemalloc, algvor's allocator (src/cli/allocator.cpp), each
-    // 1 KiB block cost about 740 instructions in operator new: 8 KiB ones, random point
-    // n = 800: compute_diagram 120.85M -> 120.08M; peak RSS random point n = 10^5 548-550 MB
-    // -> 534-540 MB, random anisotropic n = 10^4 163.1 MB both; 16 KiB blocks 119.80M, 544 MB
-    // and 167.0 MB.)
-    static constexpr std::size_t block_points = std::size_t(1) << 9;
+    // 1 KiB block cost about 740 instructions in operator new. Random point n = 800,
+    // compute_diagram, and peak RSS (three runs each) of random anisotropic n = 10^4: 1 KiB
+    // 120.85M, 163.0-165.2 MB; 4 KiB 120.52M, 163.1-163.2 MB; 8 KiB 120.08M, 167.5-170.5 MB;
+    // 16 KiB 119.80M, 167.0 MB. Random point n = 10^5: 548-550 MB with 1 KiB, 535-540 with
+    // 4 KiB or 8 KiB.)
+    static constexpr std::size_t block_points = std::size_t(1) << 8;
     // (Raw blocks, filled by memcpy: std::vector::insert of each run cost about 60
     // instructions a call more, random point n = 800.)
     struct Block {
