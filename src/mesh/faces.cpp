@@ -1484,6 +1484,32 @@ bool mesh_leaf(const LeafMesh& leaf, int li, const SegmentMap& sm, const FieldSe
     if (leaf.fallback) {
         // Star from the centre, or from the exact vertex where one is proved inside the leaf:
         // tiles the leaf whatever its boundary says.
+        // A piece of site b between two transitions at one point, from a to b and back to a
+        // (the run of nodes between them, a corner among them, all at that point): a bisector
+        // that clips the leaf's corner closer than a double's rounding (spur2: an anisotropic
+        // site's curve 1e-17 from the corner), whose two cuts, each on its own segment and
+        // read by the leaf beyond it too, round to the corner itself. The sliver of b it
+        // bounds has no area in doubles, and the star drew both transitions to its centre: a
+        // zero-area polygon of b and a spur edge from the corner, on neither cell's boundary.
+        // The run is drawn as one of a instead (no arc; the leaves beyond keep their
+        // transitions at the point, where the edge now passes, as the segments say).
+        for (std::size_t k = 0, n = nodes.size(); k < n; ++k) {
+            if (!nodes[k].transition)
+                continue;
+            const int a = lab[(k + n - 1) % n], b = lab[k];
+            for (std::size_t m = (k + 1) % n, steps = 1; steps < n; m = (m + 1) % n, ++steps) {
+                if (!(nodes[m].p == nodes[k].p) || lab[(m + n - 1) % n] != b)
+                    break;
+                if (!nodes[m].transition)
+                    continue;
+                if (lab[m] == a && a != b) {
+                    for (std::size_t j = k; j != m; j = (j + 1) % n)
+                        lab[j] = a;
+                    nodes[k].transition = nodes[m].transition = false;
+                }
+                break;
+            }
+        }
         bool simple = false;
         std::optional<ExactIncidence> ex =
             exact_vertices ? exact_common_point(leaf, fs, false, simple) : std::nullopt;

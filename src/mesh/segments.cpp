@@ -815,155 +815,189 @@ void envelope_of(Segment& s, const Sites& f, const std::vector<LeafMesh>& leaves
         patches = patches && polynomial[std::size_t(site)];
     if (patches && envelope_closed_form(s, f, fs))
         return;
-    Patch p_small[4];
-    std::vector<Patch> p_big(patches && f.size() > 4 ? f.size() : 0);
-    Patch* p = f.size() > 4 ? p_big.data() : p_small;
-    if (patches)
+    // Twice at most: without the pairs tied on the whole line, then with them where that
+    // is not certified (below).
+    for (const bool skip_tied : {true, false}) {
+        Patch p_small[4];
+        std::vector<Patch> p_big(patches && f.size() > 4 ? f.size() : 0);
+        Patch* p = f.size() > 4 ? p_big.data() : p_small;
+        if (patches)
+            for (std::size_t i = 0; i < f.size(); ++i)
+                p[i] = fs.fields[std::size_t(f[i])]->on_segment(s.fixed_axis, s.c, s.lo, s.hi);
+        SmallVector<Root, 8> roots;
+        RootList rs;
+        const IsolateOptions iso{0x1p-42, 0x1p-34};
+        bool skipped_tied = false; // a pair tied on the whole line was left out (below)
+        // A curved bisector through an end of the segment (a leaf's corner: a degenerate conic's
+        // line through dyadic corners at every scale) gives a root enclosure touching that end,
+        // which no cut inside the segment describes: a cut there labels a piece of width ~1e-12
+        // by the wrong field, the leaf's star pinches, and boxes split on to min_box along the
+        // whole curve. Where the exact difference vanishes at the end, an isolated root touching
+        // it is that end itself: the cells change exactly there (the star takes the corner as a
+        // transition), and the segment's labels stand. Linear pairs are left as they are: the
+        // exact leaves decide their corners themselves (degenerate.cpp).
+        auto root_is_end = [&](std::size_t i, std::size_t j, double t) {
+            const Field &a = *fs.fields[std::size_t(f[i])], &b = *fs.fields[std::size_t(f[j])];
+            const Rational c = Rational::from_double(s.c),
+                           u = Rational::from_double(t == 0 ? s.lo : s.hi);
+            const Rational at[2] = {s.fixed_axis == 0 ? c : u, s.fixed_axis == 0 ? u : c};
+            return a.exact().evaluate(at) == b.exact().evaluate(at);
+        };
         for (std::size_t i = 0; i < f.size(); ++i)
-            p[i] = fs.fields[std::size_t(f[i])]->on_segment(s.fixed_axis, s.c, s.lo, s.hi);
-    SmallVector<Root, 8> roots;
-    RootList rs;
-    const IsolateOptions iso{0x1p-42, 0x1p-34};
-    // A curved bisector through an end of the segment (a leaf's corner: a degenerate conic's
-    // line through dyadic corners at every scale) gives a root enclosure touching that end,
-    // which no cut inside the segment describes: a cut there labels a piece of width ~1e-12
-    // by the wrong field, the leaf's star pinches, and boxes split on to min_box along the
-    // whole curve. Where the exact difference vanishes at the end, an isolated root touching
-    // it is that end itself: the cells change exactly there (the star takes the corner as a
-    // transition), and the segment's labels stand. Linear pairs are left as they are: the
-    // exact leaves decide their corners themselves (degenerate.cpp).
-    auto root_is_end = [&](std::size_t i, std::size_t j, double t) {
-        const Field &a = *fs.fields[std::size_t(f[i])], &b = *fs.fields[std::size_t(f[j])];
-        if (!curved_bisector(a, b))
-            return false;
-        const Rational c = Rational::from_double(s.c),
-                       u = Rational::from_double(t == 0 ? s.lo : s.hi);
-        const Rational at[2] = {s.fixed_axis == 0 ? c : u, s.fixed_axis == 0 ? u : c};
-        return a.exact().evaluate(at) == b.exact().evaluate(at);
-    };
-    for (std::size_t i = 0; i < f.size(); ++i)
-        for (std::size_t j = i + 1; j < f.size(); ++j) {
-            if (patches) {
-                const Patch d = sub(p[i], p[j]);
-                if (sign(d) == Sign::positive || sign(d) == Sign::negative)
-                    continue;
-                isolate_roots(d, iso, rs);
-                // The enclosure holds no root but the end where the difference is monotone
-                // on it (the isolation calls a root at an end a cluster: no sign change
-                // certifies it there).
-                auto only_the_end = [&](const RootInterval& r) {
-                    if (!(r.lo == 0 || r.hi == 1) || (r.lo == 0 && r.hi == 1))
-                        return false;
-                    const double t = r.lo == 0 ? 0.0 : 1.0;
-                    if (!root_is_end(i, j, t))
-                        return false;
-                    Patch lo, hi;
-                    split(derivative(d, 0, s.hi - s.lo), 0, t == 0 ? r.hi : r.lo, lo, hi);
-                    const Sign g = sign(t == 0 ? lo : hi);
-                    if (g == Sign::positive || g == Sign::negative)
-                        return true;
-                    // Or a root of order m >= 2 at the end (x^4 + y^4 against x^2 + y^2,
-                    // tied at the origin only: its cut 1.8e-11 from the corner gave the other
-                    // field a speck there, which the leaves' stars made an island of side
-                    // 2^-10): the exact difference's derivatives along the segment vanish at
-                    // the end up to order m - 1 and the m-th has one certain sign on the
-                    // enclosure, so by Taylor's theorem d != 0 there but at the end.
-                    const Field &fi = *fs.fields[std::size_t(f[i])],
-                                &fj = *fs.fields[std::size_t(f[j])];
-                    Polynomial D = fi.exact() - fj.exact();
-                    const Rational c = Rational::from_double(s.c),
-                                   u = Rational::from_double(t == 0 ? s.lo : s.hi);
-                    const Rational at[2] = {s.fixed_axis == 0 ? c : u, s.fixed_axis == 0 ? u : c};
-                    Patch dm = derivative(d, 0, s.hi - s.lo);
-                    for (int m = 2; m <= 8 && dm.c.size() > 1; ++m) {
-                        fmpq_mpoly_derivative(D.get(), D.get(), 1 - s.fixed_axis, D.ctx());
-                        if (!(D.evaluate(at) == Rational{}))
-                            return false; // the root's order is m - 1, whose test failed
-                        dm = derivative(dm, 0, s.hi - s.lo);
-                        split(dm, 0, t == 0 ? r.hi : r.lo, lo, hi);
-                        const Sign gm = sign(t == 0 ? lo : hi);
-                        if (gm == Sign::positive || gm == Sign::negative)
-                            return true;
+            for (std::size_t j = i + 1; j < f.size(); ++j) {
+                if (patches) {
+                    const Patch d = sub(p[i], p[j]);
+                    if (sign(d) == Sign::positive || sign(d) == Sign::negative)
+                        continue;
+                    // A pair tied on the segment's whole line (mirror images about it: l_4 sites
+                    // about an axis, lp4_sym4) has no root on it, and neither is lower than the
+                    // other: the isolation of the zero difference gave one cluster over the whole
+                    // segment, which left it uncertified and put a cut at its middle (between the
+                    // labels sampled next to the ends), and the fallback stars around a vertex at
+                    // the segment's end drew their edges to that cut, 1e-7 from the vertex. The
+                    // envelope's labels are decided by the other pairs' roots and the samples
+                    // where the tied pair is least, the sample is not certain, and the envelope is
+                    // then made again as before, with the pair's cluster: the stars of a grid of
+                    // l_4 sites read those labels, and one of a tied pair labels a whole side).
+                    bool flat = skip_tied;
+                    for (const double x : d.c)
+                        flat = flat && std::fabs(x) <= d.rad;
+                    if (flat && tied_on_line(*fs.fields[std::size_t(f[i])],
+                                             *fs.fields[std::size_t(f[j])], s.fixed_axis, s.c)) {
+                        skipped_tied = true;
+                        continue;
                     }
-                    return false;
-                };
-                std::size_t kept = 0;
+                    isolate_roots(d, iso, rs);
+                    // The enclosure holds no root but the end where the difference is monotone
+                    // on it (the isolation calls a root at an end a cluster: no sign change
+                    // certifies it there).
+                    auto only_the_end = [&](const RootInterval& r) {
+                        if (!(r.lo == 0 || r.hi == 1) || (r.lo == 0 && r.hi == 1))
+                            return false;
+                        const double t = r.lo == 0 ? 0.0 : 1.0;
+                        if (!root_is_end(i, j, t))
+                            return false;
+                        Patch lo, hi;
+                        split(derivative(d, 0, s.hi - s.lo), 0, t == 0 ? r.hi : r.lo, lo, hi);
+                        const Sign g = sign(t == 0 ? lo : hi);
+                        if (g == Sign::positive || g == Sign::negative)
+                            return true;
+                        // Or a root of order m >= 2 at the end (x^4 + y^4 against x^2 + y^2,
+                        // tied at the origin only: its cut 1.8e-11 from the corner gave the other
+                        // field a speck there, which the leaves' stars made an island of side
+                        // 2^-10): the exact difference's derivatives along the segment vanish at
+                        // the end up to order m - 1 and the m-th has one certain sign on the
+                        // enclosure, so by Taylor's theorem d != 0 there but at the end.
+                        const Field &fi = *fs.fields[std::size_t(f[i])],
+                                    &fj = *fs.fields[std::size_t(f[j])];
+                        Polynomial D = fi.exact() - fj.exact();
+                        const Rational c = Rational::from_double(s.c),
+                                       u = Rational::from_double(t == 0 ? s.lo : s.hi);
+                        const Rational at[2] = {s.fixed_axis == 0 ? c : u,
+                                                s.fixed_axis == 0 ? u : c};
+                        Patch dm = derivative(d, 0, s.hi - s.lo);
+                        for (int m = 2; m <= 8 && dm.c.size() > 1; ++m) {
+                            fmpq_mpoly_derivative(D.get(), D.get(), 1 - s.fixed_axis, D.ctx());
+                            if (!(D.evaluate(at) == Rational{}))
+                                return false; // the root's order is m - 1, whose test failed
+                            dm = derivative(dm, 0, s.hi - s.lo);
+                            split(dm, 0, t == 0 ? r.hi : r.lo, lo, hi);
+                            const Sign gm = sign(t == 0 ? lo : hi);
+                            if (gm == Sign::positive || gm == Sign::negative)
+                                return true;
+                        }
+                        return false;
+                    };
+                    std::size_t kept = 0;
+                    for (const RootInterval& r : rs)
+                        if (!only_the_end(r))
+                            rs[kept++] = r;
+                    rs.resize(kept);
+                } else {
+                    const std::vector<RootInterval> r = difference_roots(
+                        *fs.fields[std::size_t(f[i])], *fs.fields[std::size_t(f[j])], s.fixed_axis,
+                        s.c, s.lo, s.hi, iso);
+                    rs.assign(r.data(), r.data() + r.size());
+                }
                 for (const RootInterval& r : rs)
-                    if (!only_the_end(r))
-                        rs[kept++] = r;
-                rs.resize(kept);
-            } else {
-                const std::vector<RootInterval> r =
-                    difference_roots(*fs.fields[std::size_t(f[i])], *fs.fields[std::size_t(f[j])],
-                                     s.fixed_axis, s.c, s.lo, s.hi, iso);
-                rs.assign(r.data(), r.data() + r.size());
+                    roots.push_back(
+                        {r.lo, r.hi, int(i), int(j),
+                         r.kind == RootInterval::Kind::cluster || r.lo == 0 || r.hi == 1});
             }
-            for (const RootInterval& r : rs)
-                roots.push_back({r.lo, r.hi, int(i), int(j),
-                                 r.kind == RootInterval::Kind::cluster || r.lo == 0 || r.hi == 1});
+        std::sort(roots.begin(), roots.end(),
+                  [](const Root& x, const Root& y) { return x.lo < y.lo; });
+        for (std::size_t k = 0; k < roots.size(); ++k) {
+            if (roots[k].cluster)
+                s.certified = false;
+            if (k > 0 && !(roots[k - 1].hi < roots[k].lo))
+                s.certified = false;
         }
-    std::sort(roots.begin(), roots.end(), [](const Root& x, const Root& y) { return x.lo < y.lo; });
-    for (std::size_t k = 0; k < roots.size(); ++k) {
-        if (roots[k].cluster)
-            s.certified = false;
-        if (k > 0 && !(roots[k - 1].hi < roots[k].lo))
-            s.certified = false;
-    }
-    // The argmin at sample points between consecutive roots (and at the ends).
-    SmallVector<Interval, 8> v(f.size());
-    auto argmin_at = [&](double t, bool& sure) {
-        std::size_t best = 0;
-        for (std::size_t i = 0; i < f.size(); ++i) {
-            if (patches) {
-                v[i] = evaluate_unit(p[i], &t);
-            } else {
-                const double u = s.lo + t * (s.hi - s.lo);
-                v[i] = s.fixed_axis == 0 ? fs.fields[std::size_t(f[i])]->value(s.c, u)
-                                         : fs.fields[std::size_t(f[i])]->value(u, s.c);
+        // The argmin at sample points between consecutive roots (and at the ends).
+        SmallVector<Interval, 8> v(f.size());
+        auto argmin_at = [&](double t, bool& sure) {
+            std::size_t best = 0;
+            for (std::size_t i = 0; i < f.size(); ++i) {
+                if (patches) {
+                    v[i] = evaluate_unit(p[i], &t);
+                } else {
+                    const double u = s.lo + t * (s.hi - s.lo);
+                    v[i] = s.fixed_axis == 0 ? fs.fields[std::size_t(f[i])]->value(s.c, u)
+                                             : fs.fields[std::size_t(f[i])]->value(u, s.c);
+                }
+                if (v[i].mid() < v[best].mid())
+                    best = i;
             }
-            if (v[i].mid() < v[best].mid())
-                best = i;
+            sure = true;
+            for (std::size_t i = 0; i < f.size(); ++i)
+                if (i != best && !(v[best].hi < v[i].lo))
+                    sure = false;
+            return best;
+        };
+        SmallVector<double, 8> bounds{0.0};
+        for (const Root& r : roots)
+            bounds.push_back(0.5 * (r.lo + r.hi));
+        bounds.push_back(1.0);
+        SmallVector<std::size_t, 8> gap_label;
+        for (std::size_t g = 0; g + 1 < bounds.size(); ++g) {
+            // Sample between the enclosures (not their midpoints), to stay off the roots.
+            const double a = g == 0 ? 0.0 : roots[g - 1].hi,
+                         b = g + 1 == bounds.size() - 1 ? 1.0 : roots[g].lo;
+            double t = 0.5 * (a + b);
+            if (!(t >= 0 && t <= 1))
+                t = 0.5 * (bounds[g] + bounds[g + 1]);
+            bool sure = false;
+            gap_label.push_back(argmin_at(t, sure));
+            if (!sure)
+                s.certified = false;
         }
-        sure = true;
-        for (std::size_t i = 0; i < f.size(); ++i)
-            if (i != best && !(v[best].hi < v[i].lo))
-                sure = false;
-        return best;
-    };
-    SmallVector<double, 8> bounds{0.0};
-    for (const Root& r : roots)
-        bounds.push_back(0.5 * (r.lo + r.hi));
-    bounds.push_back(1.0);
-    SmallVector<std::size_t, 8> gap_label;
-    for (std::size_t g = 0; g + 1 < bounds.size(); ++g) {
-        // Sample between the enclosures (not their midpoints), to stay off the roots.
-        const double a = g == 0 ? 0.0 : roots[g - 1].hi,
-                     b = g + 1 == bounds.size() - 1 ? 1.0 : roots[g].lo;
-        double t = 0.5 * (a + b);
-        if (!(t >= 0 && t <= 1))
-            t = 0.5 * (bounds[g] + bounds[g + 1]);
-        bool sure = false;
-        gap_label.push_back(argmin_at(t, sure));
-        if (!sure)
-            s.certified = false;
-    }
-    if (!s.certified && ladder && envelope_on_ladder(s, f, fs, *ladder, roots, gap_label)) {
-        s.certified = true; // the label checks below still apply
-        s.on_ladder = true;
-    }
-    s.labels.push_back(f[gap_label[0]]);
-    const double len = s.hi - s.lo;
-    for (std::size_t k = 0; k < roots.size(); ++k) {
-        const std::size_t A = gap_label[k], B = gap_label[k + 1];
-        if (A == B)
-            continue; // a hidden crossing: a third field is lower there
-        const Root& r = roots[k];
-        if (!((std::size_t(r.a) == A && std::size_t(r.b) == B) ||
-              (std::size_t(r.a) == B && std::size_t(r.b) == A)))
-            s.certified = false; // the label changes at a root of another pair
-        s.cuts.push_back(s.lo + 0.5 * (r.lo + r.hi) * len);
-        s.pairs.push_back({std::min(f[A], f[B]), std::max(f[A], f[B])});
-        s.labels.push_back(f[B]);
+        // (Not with a tied pair left out: the ladder refuses a difference that vanishes on the
+        // line, and the envelope is made again with the pair below.)
+        if (!s.certified && ladder && !skipped_tied &&
+            envelope_on_ladder(s, f, fs, *ladder, roots, gap_label)) {
+            s.certified = true; // the label checks below still apply
+            s.on_ladder = true;
+        }
+        s.labels.push_back(f[gap_label[0]]);
+        const double len = s.hi - s.lo;
+        for (std::size_t k = 0; k < roots.size(); ++k) {
+            const std::size_t A = gap_label[k], B = gap_label[k + 1];
+            if (A == B)
+                continue; // a hidden crossing: a third field is lower there
+            const Root& r = roots[k];
+            if (!((std::size_t(r.a) == A && std::size_t(r.b) == B) ||
+                  (std::size_t(r.a) == B && std::size_t(r.b) == A)))
+                s.certified = false; // the label changes at a root of another pair
+            s.cuts.push_back(s.lo + 0.5 * (r.lo + r.hi) * len);
+            s.pairs.push_back({std::min(f[A], f[B]), std::max(f[A], f[B])});
+            s.labels.push_back(f[B]);
+        }
+        if (!skipped_tied || s.certified)
+            break; // (else not certified without the tied pair: made again as before)
+        s.cuts.clear();
+        s.pairs.clear();
+        s.labels.clear();
+        s.certified = true;
+        s.on_ladder = false;
     }
 }
 
