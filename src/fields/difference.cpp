@@ -91,6 +91,31 @@ bool tied_on_line(const Field& a, const Field& b, int fixed_axis, double c) {
     return ia && ib && ia->mirror_of(*ib, fixed_axis, c);
 }
 
+bool tied_on_segment(const Field& a, const Field& b, int fixed_axis, double c, double lo,
+                     double hi) {
+    if (tied_on_line(a, b, fixed_axis, c))
+        return true;
+    const auto* ia = dynamic_cast<const ImplicitField*>(&a);
+    const ImplicitField* g = ia ? ia : dynamic_cast<const ImplicitField*>(&b);
+    if (!g || !std::isfinite(c) || !(lo <= hi) || (fixed_axis != 0 && fixed_axis != 1))
+        return false;
+    const Field& other = ia ? b : a;
+    // Both fields' ranges over the segment, and their hull: the window.
+    auto range = [&](const Field& f) {
+        const Patch p = f.on_segment(fixed_axis, c, lo, hi);
+        Interval r;
+        bounds(p, r.lo, r.hi);
+        return r;
+    };
+    const Interval ra = range(*g), rb = range(other);
+    const Interval w{std::min(ra.lo, rb.lo), std::max(ra.hi, rb.hi)};
+    Box seg{2, {0, 0, 0}, {0, 0, 0}};
+    seg.lo[std::size_t(fixed_axis)] = seg.hi[std::size_t(fixed_axis)] = c;
+    seg.lo[std::size_t(1 - fixed_axis)] = lo;
+    seg.hi[std::size_t(1 - fixed_axis)] = hi;
+    return g->one_root_in(seg, w) && g->roots_shared_on_line(other, fixed_axis, c);
+}
+
 bool tied_at(const Field& a, const Field& b, double x, double y) {
     const auto* ia = dynamic_cast<const ImplicitField*>(&a);
     const auto* ib = dynamic_cast<const ImplicitField*>(&b);
@@ -140,7 +165,7 @@ std::vector<RootInterval> difference_roots(const Field& a, const Field& b, int f
     // piece an enclosure (hundreds of microseconds for an ellipse). Both give a cluster
     // touching an end, which every caller takes as a failure: one cluster at once.
     if ((sign_of(v_lo) == 0 && sign_of(v_hi) == 0 && sign_of(value_at(0.5 * (lo + hi))) == 0 &&
-         tied_on_line(a, b, fixed_axis, c)) ||
+         tied_on_segment(a, b, fixed_axis, c, lo, hi)) ||
         (sign_of(v_lo) == 0 && (fixed_axis == 0 ? tied_at(a, b, c, lo) : tied_at(a, b, lo, c))) ||
         (sign_of(v_hi) == 0 && (fixed_axis == 0 ? tied_at(a, b, c, hi) : tied_at(a, b, hi, c)))) {
         RootInterval r;

@@ -13,7 +13,7 @@
 //   `cluster` (not separated down to options.cluster_width, or a zero that may be at an end
 //   of the segment: reported as a cluster touching that end). Every zero lies in one of them.
 //   Where both fields have polynomial patches it is isolate_roots on the patch difference.
-//   A segment on which D vanishes identically (tied_on_line) is one cluster [0, 1], found
+//   A segment on which D vanishes identically (tied_on_segment) is one cluster [0, 1], found
 //   without bisection.
 // - `tied_on_line(a, b, fixed_axis, c)`: D = 0 on the whole line {x_fixed = c}, proved
 //   exactly: two implicit fields, mirror images about it (ImplicitField::mirror_of), or two
@@ -38,6 +38,18 @@ std::vector<RootInterval> difference_roots(const Field& a, const Field& b, int f
 Interval difference_value(const Field& a, const Field& b, double x, double y);
 
 bool tied_on_line(const Field& a, const Field& b, int fixed_axis, double c);
+
+/// D = 0 on the segment {x_fixed = c} x [lo, hi], proved: tied_on_line, or one field
+/// implicit (ImplicitField, g) and the other's values roots of g all along the line
+/// (ImplicitField::roots_shared_on_line: exact) while g(q, .) has at most one root in a
+/// window holding both fields' ranges over the segment (ImplicitField::one_root_in): both
+/// values are that root. An implicit field against an explicit or implicit one of another
+/// kind mirrored across a split line (impl_lin.json: (x+1)^2 + (y-1)^2 - z and the point
+/// (1, 1) on x = 0), which tied_on_line does not prove: every box along the line bisected
+/// its sides' D, zero throughout, to the work limit, each piece an enclosure (no end at
+/// 120 s). False when not proved.
+bool tied_on_segment(const Field& a, const Field& b, int fixed_axis, double c, double lo,
+                     double hi);
 
 /// Two explicit fields whose exact difference has total degree 2 or more: their bisector is
 /// curved. False for a linear bisector (one linear family: points, power sites, ...), whose

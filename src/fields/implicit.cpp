@@ -755,4 +755,59 @@ bool ImplicitField::mirror_through(const ImplicitField& other, double x, double 
            mirror_about(other, 2, Y - X) || mirror_about(other, 3, Y + X);
 }
 
+bool ImplicitField::one_root_in(const Box& box, const Interval& I) const {
+    if (!(std::isfinite(I.lo) && std::isfinite(I.hi) && I.lo <= I.hi))
+        return false;
+    try {
+        const Patch d =
+            from_power(gz_, Box{3, {box.lo[0], box.lo[1], I.lo}, {box.hi[0], box.hi[1], I.hi}});
+        double lo = 0, hi = 0;
+        bounds(d, lo, hi);
+        return lo > 0 || hi < 0;
+    } catch (const std::overflow_error&) {
+        return false;
+    }
+}
+
+// (An explicit `other` is its own distance: make_fields subtracts no shared part when a
+// scene has implicit sites.)
+bool ImplicitField::roots_shared_on_line(const Field& other, int fixed_axis, double c) const {
+    if (!std::isfinite(c) || (fixed_axis != 0 && fixed_axis != 1))
+        return false;
+    {
+        std::lock_guard<std::mutex> lock(mirror_mutex_);
+        for (const Shared& s : shared_)
+            if (s.fixed_axis == fixed_axis && s.c == c && *s.other == other.exact())
+                return s.result;
+    }
+    const Rational k = Rational::from_double(c);
+    // g with x_fixed -> c, into n variables (the free coordinate kept, z -> `z`).
+    auto on_line = [&](const Polynomial& g, int n, const Polynomial& z) {
+        std::vector<Polynomial> img{Polynomial::variable(n, 0), Polynomial::variable(n, 1), z};
+        img[std::size_t(fixed_axis)] = Polynomial(n, k);
+        img.resize(std::size_t(g.nvars()));
+        std::vector<fmpq_mpoly_struct*> ptr;
+        for (Polynomial& q : img)
+            ptr.push_back(q.get());
+        Polynomial out(n);
+        fmpq_mpoly_compose_fmpq_mpoly(out.get(), g.get(), ptr.data(), g.ctx(), out.ctx());
+        return out;
+    };
+    bool result = false;
+    const auto* io = dynamic_cast<const ImplicitField*>(&other);
+    if (io) {
+        const Polynomial z = Polynomial::variable(3, 2);
+        const Polynomial mine = on_line(im_->g, 3, z), theirs = on_line(io->im_->g, 3, z);
+        result = !mine.is_zero() && normalized(mine) == normalized(theirs);
+    } else if (other.polynomial_patches() && other.exact().nvars() == 2) {
+        // f(q) for z, f restricted to the line as g is.
+        result = on_line(im_->g, 2, on_line(other.exact(), 2, Polynomial(2))).is_zero();
+    }
+    std::lock_guard<std::mutex> lock(mirror_mutex_);
+    if (shared_.size() >= 64)
+        shared_.erase(shared_.begin());
+    shared_.push_back({std::make_shared<const Polynomial>(other.exact()), fixed_axis, c, result});
+    return result;
+}
+
 } // namespace algvor

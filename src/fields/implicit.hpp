@@ -102,6 +102,18 @@ class ImplicitField final : public Field {
     /// (where a bisector meets dyadic corners): d = d_other at (x, y), proved.
     bool mirror_through(const ImplicitField& other, double x, double y) const;
 
+    /// Whether g(q, .) has at most one root in the window I for every q of the box: g_z
+    /// excludes 0 on box x I (a double patch bound; Rolle). False when not proved (I not
+    /// finite, patches beyond the double range).
+    bool one_root_in(const Box& box, const Interval& I) const;
+    /// Whether, on the whole line {x_fixed = c}, every value of `other` is a root of this g,
+    /// proved exactly: for an explicit `other` (a polynomial f in x, y) g(q, f(q)) restricted
+    /// to the line is the zero polynomial; for an implicit one, the two g's restricted to the
+    /// line are equal up to a constant factor (the same roots). False when not proved.
+    /// (With one_root_in on a window holding both fields' values over a segment of the line:
+    /// both are that one root, equal there. difference.hpp's tied_on_segment.)
+    bool roots_shared_on_line(const Field& other, int fixed_axis, double c) const;
+
   private:
     Interval bounded_range(const Box& box) const;
     Interval circle_range(const Box& box) const;
@@ -137,6 +149,13 @@ class ImplicitField final : public Field {
     };
     mutable std::mutex mirror_mutex_;
     mutable std::vector<Mirror> mirrors_; ///< reflected g's, a few lines
+    struct Shared {
+        std::shared_ptr<const Polynomial> other; ///< the other field's exact polynomial
+        int fixed_axis;
+        double c;
+        bool result;
+    };
+    mutable std::vector<Shared> shared_; ///< roots_shared_on_line's answers, a few lines
     mutable std::shared_ptr<const Polynomial> normalized_g_; ///< g, first coefficient 1
     Grid<Interval> g_;            ///< monomial coefficients of g, enclosed
     Grid<Interval> gx_, gy_, gz_; ///< of its partial derivatives

@@ -504,7 +504,7 @@ Krawczyk subbox_krawczyk(const Field* const f[3], const Box& box, int budget) {
 }
 
 // The sign of D = f_a - f_b in the box off one of its sides, where D vanishes on that whole
-// side (tied_on_line: a bisector on a split line) and its partial derivative across the side
+// side (tied_on_segment: a bisector on a split line) and its partial derivative across the side
 // has a certain sign over the box: then D = -(integral of that derivative from the point to
 // the side) has that certain sign everywhere else in the closed box (0 on the side only). The
 // field that is larger there is minimal in the box on the side alone, a set of no area: the
@@ -533,7 +533,9 @@ Sign sign_off_tied_side(const Field& a, const Field& b, const Box& box, const Bo
             }
             const double u = 0.5 * (box.lo[std::size_t(1 - fa)] + box.hi[std::size_t(1 - fa)]);
             const Interval v = fa == 0 ? difference_value(a, b, c, u) : difference_value(a, b, u, c);
-            if (v.lo > 0 || v.hi < 0 || !tied_on_line(a, b, fa, c))
+            if (v.lo > 0 || v.hi < 0 ||
+                !tied_on_segment(a, b, fa, c, box.lo[std::size_t(1 - fa)],
+                                 box.hi[std::size_t(1 - fa)]))
                 continue;
             // On the high side x = hi: D(x) = -int_x^hi D_x, of sign -gs; on the low side +gs.
             const int s = end ? -gs : gs;

@@ -466,7 +466,7 @@ std::array<int, 2> tie_across(const Segment& s, const std::vector<LeafMesh>& lea
     const double u = 0.5 * (s.lo + s.hi);
     const Interval v = s.fixed_axis == 0 ? difference_value(a, b, s.c, u)
                                          : difference_value(a, b, u, s.c);
-    if (v.lo > 0 || v.hi < 0 || !tied_on_line(a, b, s.fixed_axis, s.c))
+    if (v.lo > 0 || v.hi < 0 || !tied_on_segment(a, b, s.fixed_axis, s.c, s.lo, s.hi))
         return {-1, -1};
     return {only_l[0], only_r[0]};
 }

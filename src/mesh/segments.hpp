@@ -381,8 +381,9 @@ void boundary_tie_arcs(const SegmentMap& segments, const std::vector<LeafMesh>& 
             if ((s.leaf_lo >= 0 && s.leaf_hi >= 0) || !s.certified || s.labels.size() != 1 ||
                 (s.labels[0] != t[0] && s.labels[0] != t[1]))
                 continue;
-            if (!tied_on_line(*fields.fields[std::size_t(t[0])],
-                              *fields.fields[std::size_t(t[1])], s.fixed_axis, s.c))
+            if (!tied_on_segment(*fields.fields[std::size_t(t[0])],
+                                 *fields.fields[std::size_t(t[1])], s.fixed_axis, s.c, s.lo,
+                                 s.hi))
                 continue;
             auto point = [&](double u) -> Point2 {
                 return s.fixed_axis == 0 ? Point2{s.c, u} : Point2{u, s.c};

@@ -61,3 +61,11 @@ algvor_add_test(NAME pipeline.implicit_verify_test
     LABELS pipeline
     DEPS algvor::core
     TIMEOUT 900)
+
+# An implicit field tied with one of another kind on a split line (the review's impl_lin.json
+# and impl_cone_vs_circle.json, which ran without end): a hang fails it by the timeout.
+algvor_add_test(NAME pipeline.implicit_mixed_tie_test
+    SOURCES implicit_mixed_tie_test.cpp
+    LABELS pipeline
+    DEPS algvor::core
+    TIMEOUT 120)
