@@ -1045,7 +1045,40 @@ bool has_implicit_sites(const Scene& scene) {
                        [](const Site& s) { return is_implicit(s.type); });
 }
 
+void check_domain_offset(const std::array<double, 4>& domain) {
+    // The fields' values on the domain are about M^2 (M its largest |coordinate|: point sites'
+    // |q - p|^2, whose |q|^2 is what make_fields subtracts, leave -2 p . q + |p|^2), rounded
+    // to about M^2 2^-52, while their differences vary by about L^2 across it (L a side):
+    // (L / M)^2 2^52 rounding units. Measured (50 random sites of each type on
+    // [1, 1 + 2^-k]^2, and the review's 5 points scaled there; default eps): k = 20 (2^12
+    // units) ran out of memory or did not end in 15 s for point and anisotropic sites and the
+    // 5 points; k = 19 and 18 ended (point 0.2 s, anisotropic 7-11 s: 0.06 s on [-2, 2]^2);
+    // lp4 and circle ended at all three. eps does not matter ([1, 1.00001]^2: eps 1e-9 to
+    // 1e-12 in 0.1 s). Refused below 2^-18 of the largest |coordinate| (which refuses
+    // [1, 1 + 2^-18] itself, just): a margin of 4 below the first failure. A side is checked
+    // on its own axis (only square domains were measured).
+    for (int axis = 0; axis < 2; ++axis) {
+        const double lo = domain[std::size_t(2 * axis)], hi = domain[std::size_t(2 * axis + 1)];
+        const double big = std::max(std::fabs(lo), std::fabs(hi));
+        if (!(hi - lo < std::ldexp(big, -18)))
+            continue;
+        auto shortest = [](double v) {
+            char b[32];
+            const auto end = std::to_chars(b, b + sizeof b, v).ptr;
+            return std::string(b, end);
+        };
+        const char* name = axis == 0 ? "x" : "y";
+        throw SceneError("domain: its " + std::string(name) + " range [" + shortest(lo) + ", " +
+                         shortest(hi) + "] is too narrow for its distance from 0 (width " +
+                         shortest(hi - lo) + ", below 2^-18 of its largest |" + name + "|, " +
+                         shortest(std::ldexp(big, -18)) +
+                         "): doubles cannot resolve the fields' differences across it; "
+                         "translate the scene towards the origin");
+    }
+}
+
 void check_double_range(const Scene& scene, std::optional<double> eps_flag) {
+    check_domain_offset(scene.domain);
     for (std::size_t i = 0; i < scene.sites.size(); ++i) {
         const Site& site = scene.sites[i];
         const std::string place = "sites[" + std::to_string(i) + "]";

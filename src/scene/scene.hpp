@@ -113,9 +113,16 @@ bool has_implicit_sites(const Scene& scene);
 /// splits in doubles can reach on the domain: 2^-48 of its largest |coordinate|.
 void check_eps(const std::array<double, 4>& domain, double eps, const std::string& what);
 
+/// Refuses (SceneError "domain: its x range [lo, hi] is too narrow ...") a domain with a side
+/// narrower than 2^-18 of its largest |coordinate| on that axis: the fields' differences
+/// across it drown in the rounding of their values (5 points on [1, 1.000001]^2 ran out of
+/// memory; see scene.cpp for the measurements behind 2^-18).
+void check_domain_offset(const std::array<double, 4>& domain);
+
 /// Refuses (SceneError "PLACE: what") a scene whose diagram the double computations cannot
 /// carry: a field too large on the domain (overflow: internal errors) or varying too little
-/// across it (underflow: wrong cells, or no end), or eps below the resolution (check_eps;
+/// across it (underflow: wrong cells, or no end), a domain far narrower than its distance
+/// from 0 (check_domain_offset), or eps below the resolution (check_eps;
 /// `eps_flag`, the command line's --eps, replaces the scene's).
 /// `algvor diagram` calls it after parse_scene, which accepts such scenes (their exact
 /// fields are well defined, and `verify` works in Arb).
