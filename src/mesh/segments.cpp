@@ -834,8 +834,9 @@ void envelope_of(Segment& s, const Sites& f, const std::vector<LeafMesh>& leaves
         // by the wrong field, the leaf's star pinches, and boxes split on to min_box along the
         // whole curve. Where the exact difference vanishes at the end, an isolated root touching
         // it is that end itself: the cells change exactly there (the star takes the corner as a
-        // transition), and the segment's labels stand. Linear pairs are left as they are: the
-        // exact leaves decide their corners themselves (degenerate.cpp).
+        // transition), and the segment's labels stand. Linear pairs take the same test: left
+        // uncertified, an exact leaf beside the segment drew its side without the cut that its
+        // neighbour, a fallback star, drew (zero-width spikes in the cells: review D4).
         auto root_is_end = [&](std::size_t i, std::size_t j, double t) {
             const Field &a = *fs.fields[std::size_t(f[i])], &b = *fs.fields[std::size_t(f[j])];
             const Rational c = Rational::from_double(s.c),

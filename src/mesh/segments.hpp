@@ -47,8 +47,8 @@ struct Segment {
     int fixed_axis = 0;          ///< 0: vertical segment x = c; 1: horizontal segment y = c
     bool certified = true;
     bool on_ladder = false; ///< certified by the ladder after the doubles failed
-    /// A bisector along the segment (two fields tied on its whole line, proved:
-    /// tied_on_line): tie[0] is minimal in the low leaf, tie[1] in the high one, and each
+    /// A bisector along the segment (two fields tied on all of it, proved:
+    /// tied_on_segment): tie[0] is minimal in the low leaf, tie[1] in the high one, and each
     /// leaf dropped the other as dominated off the side (leaf.cpp). `labels` and `pairs` are
     /// the low leaf's view; the high leaf reads tie[1] for tie[0] (tie_view). The pieces
     /// labelled tie[0] are the edge of the pair (tie_arcs); a cut of tie[0] and a third field
@@ -366,8 +366,9 @@ template <class Arcs> void tie_arcs(const SegmentMap& segments, int li, Arcs& ar
 /// The Voronoi edges along the domain's boundary on the sides of leaf `li`: a segment with no
 /// leaf beyond, whose certified envelope is one piece of site a, where the leaf dropped a
 /// field b tied with a along its side (LeafMesh::side_tie) and a, b are proved tied on the
-/// segment's whole line (tied_on_line: mirror images). Then b is least there too: a bisector
-/// of positive length in the closed domain, whose other cell has no area in it. Appended to
+/// segment (tied_on_segment: mirror images, or an implicit field and another kind's). Then b
+/// is least there too: a bisector of positive length in the closed domain, whose other cell
+/// has no area in it. Appended to
 /// `arcs` (faces.hpp's ArcPolyline: sites ascending, two points).
 template <class Arcs>
 void boundary_tie_arcs(const SegmentMap& segments, const std::vector<LeafMesh>& leaves,

@@ -2,28 +2,30 @@
 # src/ fits CI's time in a Debug (-O0) build. Label `sanitize` on all of them.
 #
 # - Some of tests/src, built from there under their own names (src.<name>, labels src and
-#   sanitize): the leaves' lists and shared blocks, the cells' record store, the two paths of
-#   the leaf analysis, of the meshing and of the cells' assembly, and the subdivision's
-#   closed leaves: the code that places objects in raw storage, shares and frees blocks.
+#   sanitize): the leaves' lists, shared blocks and arena, the cells' record store, the two
+#   paths of the leaf analysis, of the meshing and of the cells' assembly, the subdivision's
+#   closed leaves (the code that places objects in raw storage, shares and frees blocks),
+#   bisectors through box corners and the refusal of domains too narrow for their offset.
 # - The command line (cli.<scene>, labels cli and sanitize): `algvor random`, `algvor diagram`
 #   and `algvor verify` on small scenes of each kind of field (run_scene.cmake), and a
 #   lattice of points whose cocircular vertices only the exact rung decides (its GeoJSON must
 #   hold an `exact` vertex).
-set(_sanitize_src_tests leaf_lists_test chunks_test leaf_zeros_test leaf_paths_test
-    subdivision_closed_leaves_test mesh_paths_test cells_paths_test degenerate_filter_test
-    field_terms_test)
+set(_sanitize_src_tests leaf_lists_test leaf_arena_test chunks_test leaf_zeros_test
+    leaf_paths_test subdivision_closed_leaves_test mesh_paths_test cells_paths_test
+    degenerate_filter_test field_terms_test corner_crossings_test domain_offset_test)
 foreach(_test IN LISTS _sanitize_src_tests)
     algvor_add_test(NAME src.${_test}
         SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/../src/${_test}.cpp
         LABELS src sanitize
         DEPS algvor::core)
 endforeach()
-# leaf_lists_test replaces operator new(size_t) and delete (it counts the allocations); under
-# ASan, operator new(size_t, nothrow_t), which Catch2 calls, stays ASan's own instead of
-# calling the replacement (as the standard's default does), and the replaced delete's free
-# of such a block is reported as an alloc-dealloc mismatch that is none (measured: at exit,
-# in Catch2's test registry). That check is off for this test only.
-set_tests_properties(src.leaf_lists_test PROPERTIES
+# leaf_lists_test and leaf_arena_test replace operator new(size_t) and delete (they count the
+# allocations); under ASan, operator new(size_t, nothrow_t), which Catch2 calls, stays ASan's
+# own instead of calling the replacement (as the standard's default does), and the replaced
+# delete's free of such a block is reported as an alloc-dealloc mismatch that is none
+# (measured on leaf_lists_test: at exit, in Catch2's test registry). That check is off for
+# these two tests only.
+set_tests_properties(src.leaf_lists_test src.leaf_arena_test PROPERTIES
     ENVIRONMENT_MODIFICATION "ASAN_OPTIONS=string_append::alloc_dealloc_mismatch=0")
 
 # cli.<name>: TYPE N SEED for `algvor random`, or SCENE (a file here); EXPECT: text that the
