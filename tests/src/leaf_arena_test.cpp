@@ -2,8 +2,10 @@
 // chunk, not one a leaf; each leaf reads its own lists; a chunk is freed, with its size, when
 // the last block carved from it lets go, in any order, before or after the arena itself goes.
 // The allocations are counted by replacing the global operator new and delete in this
-// executable (tracked only inside a Track scope).
+// executable (tests/src/allocation_count.hpp; tracked only inside a Track scope).
 #include "src/mesh/leaf.hpp"
+
+#include "tests/src/allocation_count.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -15,59 +17,7 @@
 
 using namespace algvor;
 
-namespace {
-
-struct Block {
-    void* p;
-    std::size_t bytes;
-};
-bool tracking = false;
-Block live[256];
-int n_live = 0, n_news = 0, bad_frees = 0;
-
-struct Track {
-    Track() {
-        n_live = n_news = bad_frees = 0;
-        tracking = true;
-    }
-    ~Track() { tracking = false; }
-};
-
-void* take(std::size_t n) {
-    void* p = std::malloc(n ? n : 1);
-    if (!p)
-        throw std::bad_alloc();
-    if (tracking && n_live < 256) {
-        live[n_live++] = {p, n};
-        ++n_news;
-    }
-    return p;
-}
-void give(void* p, std::size_t n, bool sized) {
-    if (tracking && p) {
-        int i = 0;
-        while (i < n_live && live[i].p != p)
-            ++i;
-        if (i < n_live) { // (not ours: made before Track)
-            if (sized && live[i].bytes != n)
-                ++bad_frees; // freed with another size than it was made with
-            live[i] = live[--n_live];
-        }
-    }
-    std::free(p);
-}
-
-} // namespace
-
-void* operator new(std::size_t n) {
-    return take(n);
-}
-void operator delete(void* p) noexcept {
-    give(p, 0, false);
-}
-void operator delete(void* p, std::size_t n) noexcept {
-    give(p, n, true);
-}
+using namespace allocation_count;
 
 namespace {
 
