@@ -68,13 +68,6 @@ BoxEnclosure DifferencesOnBox::operator()(int site_a, int site_b) {
     return combine(ea, entry(site_b), box_);
 }
 
-bool curved_bisector(const Field& a, const Field& b) {
-    if (a.exact().nvars() != 2 || b.exact().nvars() != 2)
-        return false;
-    const Polynomial e = a.exact() - b.exact();
-    return fmpq_mpoly_total_degree_si(e.get(), e.ctx()) >= 2;
-}
-
 bool tied_on_line(const Field& a, const Field& b, int fixed_axis, double c) {
     if (a.polynomial_patches() && b.polynomial_patches()) {
         // Explicit fields: the exact difference restricted to the line (c is a double, so

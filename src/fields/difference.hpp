@@ -51,11 +51,6 @@ bool tied_on_line(const Field& a, const Field& b, int fixed_axis, double c);
 bool tied_on_segment(const Field& a, const Field& b, int fixed_axis, double c, double lo,
                      double hi);
 
-/// Two explicit fields whose exact difference has total degree 2 or more: their bisector is
-/// curved. False for a linear bisector (one linear family: points, power sites, ...), whose
-/// ties and corners the exact leaves decide (mesh/degenerate.hpp), and for implicit fields.
-bool curved_bisector(const Field& a, const Field& b);
-
 /// D(x, y) = 0, proved: mirror images about a line through (x, y) of slope 0, infinity, 1
 /// or -1 (ImplicitField::mirror_through). False when not proved.
 bool tied_at(const Field& a, const Field& b, double x, double y);

@@ -551,8 +551,11 @@ Sign sign_off_tied_side(const Field& a, const Field& b, const Box& box, const Bo
 // line (tied_on_line: the exact polynomials restricted to it), and the partial derivative
 // across the side of certain sign over the box. Curved explicit fields mirrored about a split
 // line or the domain's boundary (l_4 sites, polynomial fields): without it every box along
-// the line failed its side's root isolation (a zero on the whole side) down to eps. Curved
-// bisectors only (an exact difference of total degree 2 or more).
+// the line failed its side's root isolation (a zero on the whole side) down to eps. Straight
+// bisectors too (two points, or Moebius sites of equal v, mirrored about a split line) where
+// the caller asks: in leaves of one linear family the exact leaves mesh such ties
+// (degenerate.cpp); beside a field of another family nothing did, and the pair's vertex was
+// left `unresolved` (tests/src/affine_side_tie_test).
 Sign sign_off_tied_side(const Field& a, const Field& b, const Box& box, const Patch& d) {
     for (int fa = 0; fa < 2; ++fa)
         for (int end = 0; end < 2; ++end) {
@@ -570,10 +573,6 @@ Sign sign_off_tied_side(const Field& a, const Field& b, const Box& box, const Pa
                 continue;
             const Interval g = bounds(derivative(d, fa, box.width(fa)));
             if (!(g.lo > 0 || g.hi < 0))
-                continue;
-            // A linear bisector (one linear family: points, power sites, ...) is left to the
-            // exact leaves, which mesh ties along their sides themselves (degenerate.cpp).
-            if (!curved_bisector(a, b))
                 continue;
             const double c = end ? box.hi[std::size_t(fa)] : box.lo[std::size_t(fa)];
             if (!tied_on_line(a, b, fa, c))
@@ -875,6 +874,13 @@ LinearLeaf linear_leaf_of_patches(const Box& box, const std::vector<int>& fields
     Table<Sign> sgn(k0, Sign::unknown);
     DifferencesOnBox dob(fs, box);
     SmallVector<std::array<std::size_t, 3>, 2> explicit_ties; // i, j, the Sign off the side
+    // Whether the leaf's fields are all of one linear family: then a pair tied along a side
+    // is meshed exactly (degenerate.cpp) and not told apart off it here; beside a field of
+    // another family nothing else does (tests/src/affine_side_tie_test).
+    bool one_family = true;
+    for (std::size_t i = 0; i < k0 && one_family; ++i)
+        one_family = field(i).affine().family >= 0 &&
+                     field(i).affine().family == field(0).affine().family;
     for (std::size_t i = 0; i < k0; ++i)
         for (std::size_t j = i + 1; j < k0; ++j) {
             if (by_enclosures(i, j)) {
@@ -900,9 +906,7 @@ LinearLeaf linear_leaf_of_patches(const Box& box, const std::vector<int>& fields
             sub(*patches[i], *patches[j], diff[i][j]);
             if (!affine_pair)
                 sgn[i][j] = sign(diff[i][j]);
-            // (An affine pair's bisector is a line, never curved: sign_off_tied_side would
-            // leave it unknown.)
-            if (sgn[i][j] == Sign::unknown && !affine_pair) {
+            if (sgn[i][j] == Sign::unknown && !(affine_pair && one_family)) {
                 const Sign t = sign_off_tied_side(field(i), field(j), box, diff[i][j]);
                 if (t != Sign::unknown) {
                     explicit_ties.push_back({i, j, std::size_t(t)});

@@ -27,7 +27,8 @@
 //   fallback leaf of three explicit fields with exactly three transitions, one of each pair,
 //   graphs of all three bisectors and a unique common zero in the closed leaf (Krawczyk on
 //   balls) is now that vertex (`ball`), its star drawn from it (faces.cpp). The vertex on
-//   x = 0 (the bisector of (1, 1) and (-1, 1) lies on the split line) stays `unresolved`.
+//   x = 0 (the bisector of (1, 1) and (-1, 1) lies on the split line) stayed `unresolved`
+//   until the leaves told such a straight tied pair apart off the side (affine_side_tie_test).
 #include "pipeline_support.hpp"
 #include "src/fields/field.hpp"
 #include "src/io/verify.hpp"
@@ -198,8 +199,14 @@ TEST_CASE("a linear bisector through corners beside a curved field: vertices pro
     REQUIRE(d.vertices.size() == 3);
     int proved = 0;
     for (const algvor::Vertex& v : d.vertices) {
-        if (v.sites == std::vector<int>{0, 2, 3}) { // on x = 0, a split line
-            CHECK(std::fabs(v.p[0]) < 1e-6);
+        if (v.sites == std::vector<int>{0, 2, 3}) {
+            // On x = 0, a split line along which the points' bisector runs: proved since the
+            // leaves there tell the points apart off the tied side (affine_side_tie_test), on
+            // the line exactly, where (y^2 - 1)^2 = 1 + (y - 1)^2.
+            const long double y = v.p[1];
+            CHECK(v.p[0] == 0);
+            CHECK(v.certificate != algvor::Certificate::unresolved);
+            CHECK(std::fabs(double((y * y - 1) * (y * y - 1) - (1 + (y - 1) * (y - 1)))) < 1e-13);
             continue;
         }
         // Independent answer: the vertex of sites 0, 1, 3 (0, 1, 2: its mirror image about
@@ -220,7 +227,7 @@ TEST_CASE("a linear bisector through corners beside a curved field: vertices pro
         ++proved;
     }
     CHECK(proved == 2);
-    CHECK(d.stats.unresolved == 1);
+    CHECK(d.stats.unresolved == 0);
     check_diagram_against_fields(s, d, 20000, test_seed(406));
 }
 

@@ -12,7 +12,8 @@
 #   hold an `exact` vertex).
 set(_sanitize_src_tests leaf_lists_test leaf_arena_test chunks_test leaf_zeros_test
     leaf_paths_test subdivision_closed_leaves_test mesh_paths_test cells_paths_test
-    degenerate_filter_test field_terms_test corner_crossings_test domain_offset_test)
+    degenerate_filter_test field_terms_test corner_crossings_test domain_offset_test
+    affine_side_tie_test)
 foreach(_test IN LISTS _sanitize_src_tests)
     algvor_add_test(NAME src.${_test}
         SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/../src/${_test}.cpp
