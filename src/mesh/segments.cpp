@@ -505,6 +505,109 @@ Sites common_fields(int leaf_lo, int leaf_hi, const std::vector<LeafMesh>& leave
                : sorted(leaves[std::size_t(leaf_lo >= 0 ? leaf_lo : leaf_hi)].fields);
 }
 
+// The sign of the partial derivative across the line (fixed_axis) of D = f_a - f_b over the
+// whole box, when certain (1 or -1); 0 otherwise. From the difference's patch for fields
+// with polynomial patches, else from its enclosure (fields/difference.hpp).
+int across_sign(const Field& a, const Field& b, bool patches, int fixed_axis, const Box& box) {
+    double lo = 0, hi = 0;
+    if (patches) {
+        bounds(derivative(sub(a.on_box(box), b.on_box(box)), fixed_axis, box.width(fixed_axis)), lo,
+               hi);
+    } else {
+        const Interval g = enclose_difference(a, b, box).gradient[std::size_t(fixed_axis)];
+        lo = g.lo;
+        hi = g.hi;
+    }
+    return lo > 0 ? 1 : hi < 0 ? -1 : 0;
+}
+
+// A tie along the segment that tie_across does not see: both leaves keep both fields of a
+// pair a, b tied on the whole segment (tied_on_segment), as leaves do with two such pairs
+// or more (leaf.cpp leaves them all undropped: mirror images about two split lines, l_4
+// sites on a lattice, four of them equal at the lines' crossing, a corner of the leaves).
+// Their envelope could not be certified, the tied pair being least: its cluster left the
+// segment uncertified with a cut at its middle between labels sampled next to the ends
+// (one of them a field that is least at the end only), and the fallback stars around the
+// vertex drew their edges to that cut and to their centres, 2^-23 beside the exact vertex at
+// the corner (lattice4: 36 edge ends off the vertices). Here the pair's D changes sign
+// across the line, proved: its derivative across the line has one certain sign over both
+// leaves' boxes, so D is of one sign in each leaf off the line (of opposite signs), 0 on it
+// (D(x) = the integral of that derivative from the line). The field lower in the low leaf is
+// tie[0], the other tie[1], and the envelope of the common fields without tie[1] (equal to
+// tie[0] on the line), certified with one piece of tie[0] (explicit pairs: also with cuts of
+// tie[0] and third fields, as compute_envelope keeps them), is the segment's, tied as
+// tie_across's (Segment::tie). Not where a leaf is exact or all the fields are of one linear
+// family (the exact rung meshes those ties: degenerate.cpp). Otherwise `s` is left as it is.
+[[gnu::cold, gnu::noinline]] void
+tie_within(Segment& s, const Sites& f, const std::vector<LeafMesh>& leaves, const FieldSet& fs,
+           const std::vector<char>& polynomial, const LeafLadder* ladder) {
+    if (s.leaf_lo < 0 || s.leaf_hi < 0 || f.size() < 2)
+        return;
+    const LeafMesh &low = leaves[std::size_t(s.leaf_lo)], &high = leaves[std::size_t(s.leaf_hi)];
+    if (low.exact || high.exact)
+        return;
+    const int family = fs.fields[std::size_t(f[0])]->affine().family;
+    bool one_family = family >= 0;
+    for (int site : f)
+        one_family = one_family && fs.fields[std::size_t(site)]->affine().family == family;
+    if (one_family)
+        return;
+    Segment t;
+    for (std::size_t i = 0; i < f.size(); ++i)
+        for (std::size_t j = i + 1; j < f.size(); ++j) {
+            const Field &a = *fs.fields[std::size_t(f[i])], &b = *fs.fields[std::size_t(f[j])];
+            const bool patches = polynomial[std::size_t(f[i])] && polynomial[std::size_t(f[j])];
+            const double u = 0.5 * (s.lo + s.hi);
+            const Interval v =
+                s.fixed_axis == 0 ? difference_value(a, b, s.c, u) : difference_value(a, b, u, s.c);
+            if (v.lo > 0 || v.hi < 0)
+                continue;
+            // The pair least at the middle, every other field above it there (a pair that is
+            // not, as the mirror pair beyond the vertex, would only fail below, and its
+            // envelope be made for nothing: on the ladder too).
+            bool least = true;
+            for (std::size_t k = 0; k < f.size() && least; ++k) {
+                if (k == i || k == j)
+                    continue;
+                const Field& c = *fs.fields[std::size_t(f[k])];
+                least = (s.fixed_axis == 0 ? difference_value(c, a, s.c, u)
+                                           : difference_value(c, a, u, s.c))
+                            .lo > 0;
+            }
+            if (!least || !tied_on_segment(a, b, s.fixed_axis, s.c, s.lo, s.hi))
+                continue;
+            const int g = across_sign(a, b, patches, s.fixed_axis, low.box);
+            if (g == 0 || across_sign(a, b, patches, s.fixed_axis, high.box) != g)
+                continue;
+            // In the low leaf D = -(the integral up to the line) has the sign -g.
+            const std::array<int, 2> tie =
+                g > 0 ? std::array<int, 2>{f[i], f[j]} : std::array<int, 2>{f[j], f[i]};
+            Sites rest;
+            for (int site : f)
+                if (site != tie[1])
+                    rest.push_back(site);
+            t.c = s.c;
+            t.lo = s.lo;
+            t.hi = s.hi;
+            t.leaf_lo = s.leaf_lo;
+            t.leaf_hi = s.leaf_hi;
+            t.fixed_axis = s.fixed_axis;
+            envelope_of(t, rest, leaves, fs, polynomial, ladder);
+            if (!t.certified ||
+                std::find(t.labels.begin(), t.labels.end(), tie[0]) == t.labels.end())
+                continue;
+            if (t.labels.size() != 1 && !patches)
+                continue; // implicit pairs' vertices on the line: their leaves' Apollonius rung
+            s.certified = true;
+            s.on_ladder = t.on_ladder;
+            s.cuts = t.cuts;
+            s.pairs = t.pairs;
+            s.labels = t.labels;
+            s.tie = tie;
+            return;
+        }
+}
+
 // `f`: common_fields of the segment's leaves.
 void compute_envelope(Segment& s, Sites f, const std::vector<LeafMesh>& leaves, const FieldSet& fs,
                       const std::vector<char>& polynomial, const std::vector<char>& may_tie,
@@ -516,6 +619,10 @@ void compute_envelope(Segment& s, Sites f, const std::vector<LeafMesh>& leaves, 
         std::sort(f.begin(), f.end());
     }
     envelope_of(s, f, leaves, fs, polynomial, ladder);
+    if (tie[0] < 0 && !s.certified) {
+        tie_within(s, f, leaves, fs, polynomial, ladder);
+        return;
+    }
     if (tie[0] < 0 || std::find(s.labels.begin(), s.labels.end(), tie[0]) == s.labels.end())
         return; // no tie, or a common field lower on the whole segment: one view for both
     // With cuts: vertices of a, b and a third field on the line (mesh_leaf reports them),

@@ -1,0 +1,145 @@
+// Curved fields on a lattice whose bisectors are split lines (l_4 and l_6 sites on
+// (+-0.5, +-1.5)^2 and the like, review 2026-12-25: lattice4): four sites meet at each
+// crossing of two bisector lines, a vertex that the exact rung proves (certificate `exact`).
+// The leaves around it keep both fields of each pair tied along their sides (two such pairs
+// per side: leaf.cpp drops none of them), so the envelope of the segment between two of them
+// was uncertified, with a cut at its middle between labels sampled next to its ends, and the
+// fallback stars around the vertex drew their edges to that cut and to their centres: a
+// staircase 2^-23 around the vertex (lattice4: 36 edge ends at no vertex). Now the segment
+// takes the tie of its least pair (segments.cpp, tie_within).
+// Checked here on the diagram: every edge ends at a vertex holding both its sites or on the
+// domain's boundary; every vertex is exact, at a crossing of the lines, with the four sites
+// around it; an edge between two sites mirrored about a line lies on that line, every point
+// (no staircase, no spur); each of the four cells around a vertex has it on its outer ring.
+#include "src/diagram/compute.hpp"
+#include "src/scene/scene.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <string>
+#include <vector>
+
+using namespace algvor;
+
+namespace {
+
+struct LatticeScene {
+    const char* name;
+    std::vector<double> xs, ys; ///< the sites' coordinates (the lattice xs x ys)
+    std::string site;           ///< the site's JSON after "p": [x, y]
+    int replaced = -1;          ///< this site a point instead (the lattice otherwise)
+    std::vector<double> lines;  ///< the bisector lines, x = c and y = c
+};
+
+std::string scene_json(const LatticeScene& l) {
+    std::ostringstream o;
+    o.precision(17);
+    o << R"({"domain": [-2, 2, -2, 2], "sites": [)";
+    int k = 0;
+    for (double x : l.xs)
+        for (double y : l.ys) {
+            o << (k ? ", " : "") << R"({"type": ")" << (k == l.replaced ? "point" : "lp")
+              << R"(", "p": [)" << x << ", " << y << "]" << (k == l.replaced ? "" : l.site) << "}";
+            ++k;
+        }
+    o << "]}";
+    return o.str();
+}
+
+bool on_ring(const Ring& r, const Point2& q) {
+    return std::find(r.pts.begin(), r.pts.end(), q) != r.pts.end();
+}
+
+} // namespace
+
+TEST_CASE("curved fields on a lattice of split lines: edges end at the exact vertices",
+          "[lattice_tie_ends]") {
+    const std::string l4 = R"(, "exponent": 4)", l6 = R"(, "exponent": 6)";
+    const std::vector<double> q4 = {-1.5, -0.5, 0.5, 1.5}, q2 = {-0.5, 0.5};
+    const std::vector<LatticeScene> scenes = {
+        {"lattice4", q4, q4, l4, -1, {-1, 0, 1}},
+        {"l_4 2 x 2", q2, q2, l4, -1, {0}},
+        {"l_4 3 x 3", {-1, 0, 1}, {-1, 0, 1}, l4, -1, {-0.5, 0.5}},
+        {"l_6 4 x 4", q4, q4, l6, -1, {-1, 0, 1}},
+        // A point for the l_4 site at (-0.5, -0.5): the lattice's other vertices stay.
+        {"lattice4, one point", q4, q4, l4, 5, {-1, 0, 1}},
+    };
+    for (const LatticeScene& sc : scenes) {
+        INFO(sc.name);
+        const Scene scene = parse_scene(scene_json(sc));
+        const Diagram d = compute_diagram(scene, DiagramOptions{});
+        auto is_line = [&](double c) {
+            return std::find(sc.lines.begin(), sc.lines.end(), c) != sc.lines.end();
+        };
+        const auto& D = d.domain;
+        int crossings = 0;
+        for (const Vertex& v : d.vertices) {
+            INFO("vertex (" << v.p[0] << ", " << v.p[1] << ")");
+            CHECK(v.certificate != Certificate::unresolved);
+            if (!(is_line(v.p[0]) && is_line(v.p[1])))
+                continue;
+            ++crossings;
+            // The replaced site's point field is not mirrored: its crossings are others'.
+            const int idx_x =
+                          int(std::lower_bound(sc.xs.begin(), sc.xs.end(), v.p[0]) - sc.xs.begin()),
+                      idx_y =
+                          int(std::lower_bound(sc.ys.begin(), sc.ys.end(), v.p[1]) - sc.ys.begin());
+            std::vector<int> around;
+            for (int i : {idx_x - 1, idx_x})
+                for (int j : {idx_y - 1, idx_y})
+                    around.push_back(i * int(sc.ys.size()) + j);
+            std::sort(around.begin(), around.end());
+            if (std::count(around.begin(), around.end(), sc.replaced) != 0)
+                continue;
+            CHECK(v.sites == around);
+            CHECK(v.certificate == Certificate::exact);
+            for (int s : around) {
+                const Cell& c = d.cells[std::size_t(s)];
+                INFO("cell " << s);
+                const bool through =
+                    std::any_of(c.polygons.begin(), c.polygons.end(),
+                                [&](const Polygon& p) { return on_ring(p.outer, v.p); });
+                CHECK(through);
+            }
+        }
+        CHECK(crossings >= int(sc.lines.size() * sc.lines.size()) - (sc.replaced >= 0 ? 1 : 0));
+        for (const Edge& e : d.edges) {
+            if (e.pts.size() > 2 && e.pts.front() == e.pts.back())
+                continue; // a closed edge
+            INFO("edge [" << e.sites[0] << ", " << e.sites[1] << "]");
+            for (const Point2& q : {e.pts.front(), e.pts.back()}) {
+                const bool on_boundary =
+                    q[0] == D[0] || q[0] == D[1] || q[1] == D[2] || q[1] == D[3];
+                const bool at_vertex =
+                    std::any_of(d.vertices.begin(), d.vertices.end(), [&](const Vertex& v) {
+                        return v.p == q &&
+                               std::count(v.sites.begin(), v.sites.end(), e.sites[0]) == 1 &&
+                               std::count(v.sites.begin(), v.sites.end(), e.sites[1]) == 1;
+                    });
+                INFO("ends at (" << q[0] << ", " << q[1] << ")");
+                CHECK((on_boundary || at_vertex));
+            }
+            // Two lattice sites of one row or column (neither the replaced one): mirror
+            // images about the line between them, which the whole edge lies on.
+            const int a = e.sites[0], b = e.sites[1], n = int(sc.ys.size());
+            if (a == sc.replaced || b == sc.replaced)
+                continue;
+            const int ia = a / n, ja = a % n, ib = b / n, jb = b % n;
+            int axis = -1;
+            double c = 0;
+            if (ia == ib && jb == ja + 1)
+                axis = 1, c = 0.5 * (sc.ys[std::size_t(ja)] + sc.ys[std::size_t(jb)]);
+            else if (ja == jb && ib == ia + 1)
+                axis = 0, c = 0.5 * (sc.xs[std::size_t(ia)] + sc.xs[std::size_t(ib)]);
+            if (axis < 0)
+                continue;
+            for (const Point2& q : e.pts) {
+                INFO("point (" << q[0] << ", " << q[1] << ")");
+                CHECK(q[std::size_t(axis)] == c);
+            }
+        }
+    }
+}
