@@ -536,7 +536,7 @@ int across_sign(const Field& a, const Field& b, bool patches, int fixed_axis, co
 // tie[0], the other tie[1], and the envelope of the common fields without tie[1] (equal to
 // tie[0] on the line), certified with one piece of tie[0] (explicit pairs: also with cuts of
 // tie[0] and third fields, as compute_envelope keeps them), is the segment's, tied as
-// tie_across's (Segment::tie). Not where a leaf is exact or all the fields are of one linear
+// tie_across's (Segment::tie). Not where a leaf is exact or its fields are all of one linear
 // family (the exact rung meshes those ties: degenerate.cpp). Otherwise `s` is left as it is.
 [[gnu::cold, gnu::noinline]] void
 tie_within(Segment& s, const Sites& f, const std::vector<LeafMesh>& leaves, const FieldSet& fs,
@@ -546,11 +546,17 @@ tie_within(Segment& s, const Sites& f, const std::vector<LeafMesh>& leaves, cons
     const LeafMesh &low = leaves[std::size_t(s.leaf_lo)], &high = leaves[std::size_t(s.leaf_hi)];
     if (low.exact || high.exact)
         return;
-    const int family = fs.fields[std::size_t(f[0])]->affine().family;
-    bool one_family = family >= 0;
-    for (int site : f)
-        one_family = one_family && fs.fields[std::size_t(site)]->affine().family == family;
-    if (one_family)
+    // (A leaf of one linear family goes to the exact rung: compute.cpp, `linear`. The common
+    // fields may be of one family where the leaves' are not: anisotropic sites of one M in a
+    // row, mirrored about x = c, beside rows of another M: taken here.)
+    auto one_family = [&](const LeafMesh& l) {
+        const int family = fs.fields[std::size_t(l.fields[0])]->affine().family;
+        for (int site : l.fields)
+            if (family < 0 || fs.fields[std::size_t(site)]->affine().family != family)
+                return false;
+        return true;
+    };
+    if (one_family(low) || one_family(high))
         return;
     Segment t;
     for (std::size_t i = 0; i < f.size(); ++i)

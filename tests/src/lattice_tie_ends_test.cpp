@@ -1,5 +1,6 @@
 // Curved fields on a lattice whose bisectors are split lines (l_4 and l_6 sites on
-// (+-0.5, +-1.5)^2 and the like, review 2026-12-25: lattice4): four sites meet at each
+// (+-0.5, +-1.5)^2 and the like, review 2026-12-25: lattice4; anisotropic rows of
+// alternating diagonal M, mirrored along the rows only): four sites meet at each
 // crossing of two bisector lines, a vertex that the exact rung proves (certificate `exact`).
 // The leaves around it keep both fields of each pair tied along their sides (two such pairs
 // per side: leaf.cpp drops none of them), so the envelope of the segment between two of them
@@ -29,9 +30,10 @@ namespace {
 struct LatticeScene {
     const char* name;
     std::vector<double> xs, ys; ///< the sites' coordinates (the lattice xs x ys)
-    std::string site;           ///< the site's JSON after "p": [x, y]
-    int replaced = -1;          ///< this site a point instead (the lattice otherwise)
-    std::vector<double> lines;  ///< the bisector lines, x = c and y = c
+    /// The site's members besides "p", by its row (y index) modulo their number.
+    std::vector<std::string> rows;
+    int replaced = -1;         ///< this site a point instead (the lattice otherwise)
+    std::vector<double> lines; ///< the bisector lines, x = c and y = c
 };
 
 std::string scene_json(const LatticeScene& l) {
@@ -40,9 +42,10 @@ std::string scene_json(const LatticeScene& l) {
     o << R"({"domain": [-2, 2, -2, 2], "sites": [)";
     int k = 0;
     for (double x : l.xs)
-        for (double y : l.ys) {
-            o << (k ? ", " : "") << R"({"type": ")" << (k == l.replaced ? "point" : "lp")
-              << R"(", "p": [)" << x << ", " << y << "]" << (k == l.replaced ? "" : l.site) << "}";
+        for (std::size_t j = 0; j < l.ys.size(); ++j) {
+            o << (k ? ", " : "") << "{"
+              << (k == l.replaced ? std::string(R"("type": "point")") : l.rows[j % l.rows.size()])
+              << R"(, "p": [)" << x << ", " << l.ys[j] << "]}";
             ++k;
         }
     o << "]}";
@@ -57,15 +60,26 @@ bool on_ring(const Ring& r, const Point2& q) {
 
 TEST_CASE("curved fields on a lattice of split lines: edges end at the exact vertices",
           "[lattice_tie_ends]") {
-    const std::string l4 = R"(, "exponent": 4)", l6 = R"(, "exponent": 6)";
+    const std::string l4 = R"("type": "lp", "exponent": 4)", l6 = R"("type": "lp", "exponent": 6)";
     const std::vector<double> q4 = {-1.5, -0.5, 0.5, 1.5}, q2 = {-0.5, 0.5};
     const std::vector<LatticeScene> scenes = {
-        {"lattice4", q4, q4, l4, -1, {-1, 0, 1}},
-        {"l_4 2 x 2", q2, q2, l4, -1, {0}},
-        {"l_4 3 x 3", {-1, 0, 1}, {-1, 0, 1}, l4, -1, {-0.5, 0.5}},
-        {"l_6 4 x 4", q4, q4, l6, -1, {-1, 0, 1}},
+        {"lattice4", q4, q4, {l4}, -1, {-1, 0, 1}},
+        {"l_4 2 x 2", q2, q2, {l4}, -1, {0}},
+        {"l_4 3 x 3", {-1, 0, 1}, {-1, 0, 1}, {l4}, -1, {-0.5, 0.5}},
+        {"l_6 4 x 4", q4, q4, {l6}, -1, {-1, 0, 1}},
         // A point for the l_4 site at (-0.5, -0.5): the lattice's other vertices stay.
-        {"lattice4, one point", q4, q4, l4, 5, {-1, 0, 1}},
+        {"lattice4, one point", q4, q4, {l4}, 5, {-1, 0, 1}},
+        // Rows of alternating M: mirrored along the rows only; across y = -1, 0, 1 the
+        // bisectors are curves through the vertices, and the tie across the line of one
+        // row's pair (the leaves dropped its far fields) is above the other row's: the
+        // segment took neither, and its one label was the low leaf's for both (27 ends).
+        {"anisotropic rows",
+         q4,
+         q4,
+         {R"("type": "anisotropic", "M": [[2, 0], [0, 1]])",
+          R"("type": "anisotropic", "M": [[1, 0], [0, 2]])"},
+         -1,
+         {-1, 0, 1}},
     };
     for (const LatticeScene& sc : scenes) {
         INFO(sc.name);
@@ -130,7 +144,9 @@ TEST_CASE("curved fields on a lattice of split lines: edges end at the exact ver
             const int ia = a / n, ja = a % n, ib = b / n, jb = b % n;
             int axis = -1;
             double c = 0;
-            if (ia == ib && jb == ja + 1)
+            const std::size_t nr = sc.rows.size();
+            if (ia == ib && jb == ja + 1 &&
+                sc.rows[std::size_t(ja) % nr] == sc.rows[std::size_t(jb) % nr])
                 axis = 1, c = 0.5 * (sc.ys[std::size_t(ja)] + sc.ys[std::size_t(jb)]);
             else if (ja == jb && ib == ia + 1)
                 axis = 0, c = 0.5 * (sc.xs[std::size_t(ia)] + sc.xs[std::size_t(ib)]);
