@@ -592,9 +592,29 @@ Interval ImplicitField::bounded_range(const Box& box) const {
     const auto t1 = end_root(1);
     if (!t0 || !t1) // no root in I for any q of the box: only possible for `implicit`
         return bounded ? I : Interval{inf, inf};
+    // `implicit` without a root proved by the signs at 0 and B (g(q, 0) of a_d's sign: an
+    // even number of roots in [0, B], dbl.json's (z - S/2)(z - S)): where g(q, 0) has one
+    // certain sign over the box, the first root of the envelope on the other side (M_g where
+    // g(q, 0) > 0, m_g where < 0), when isolated, ends where that envelope has the opposite
+    // certain sign: g(q, z*) is of that sign for every q (m_g <= g(q, .) <= M_g), so every
+    // g(q, .) has a root in (0, z*) and d(q) < z*. Without it the range's upper end was
+    // +infinity, the gradient unbounded, and every box side the bisector crossed was bisected
+    // by difference_roots to its work limit (dbl.json: past 60 s).
+    double upper = inf;
+    if (!bounded) {
+        const Patch* other = mg.c[0] - mg.rad > 0 ? &Mg : Mg.c[0] + Mg.rad < 0 ? &mg : nullptr;
+        if (other) {
+            const auto roots = isolate_roots(*other, opt);
+            if (!roots.empty() && roots.front().kind == RootInterval::Kind::isolated &&
+                roots.front().lo < roots.front().hi) {
+                UpwardRounding guard;
+                upper = from_unit(search, roots.front().hi, roots.front().hi).hi;
+            }
+        }
+    }
     UpwardRounding guard;
     const Interval z = from_unit(search, *t0, *t1);
-    return {z.lo, bounded ? z.hi : inf};
+    return {z.lo, bounded ? z.hi : std::max(z.lo, upper)};
 }
 
 std::array<Interval, 2> ImplicitField::gradient(const Box& box) const {

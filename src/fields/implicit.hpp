@@ -31,8 +31,12 @@
 //   c_ijk B_k(z) and M_g(z) (max), and their first/last roots in I bound the roots in I of
 //   g(q, .) for every q in the box, hence d. `on_box` returns that range as a degree-0 patch
 //   (mid +- rad), which is what the filter of Algorithm 2 reads. For `implicit` the upper end
-//   is +infinity unless a root is proved for every q of the box (g(q, 0) of certain sign,
-//   opposite to that of the leading coefficient).
+//   is +infinity unless a root is proved for every q of the box: g(q, 0) of certain sign,
+//   opposite to that of the leading coefficient (the last root of the envelopes bounds it),
+//   or g(q, 0) of one certain sign and the first root of the envelope on the other side
+//   (M_g where g(q, 0) > 0, m_g where < 0) isolated: beyond it that envelope, hence every
+//   g(q, .), has the opposite sign, and d(q) is below its end (two root branches with
+//   g(q, 0) of a_d's sign, dbl.json's (z - S/2)(z - S)).
 // - A circle's range is instead the closed form: |q - c| over the box (interval norm of
 //   box - c, exact up to rounding) minus r, tighter than any patch bound and about 30 times
 //   cheaper (measured: the Section 3.1 patches were 91% of a 100-circle diagram's

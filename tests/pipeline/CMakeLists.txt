@@ -69,3 +69,16 @@ algvor_add_test(NAME pipeline.implicit_mixed_tie_test
     LABELS pipeline
     DEPS algvor::core
     TIMEOUT 120)
+
+# The late review's scenes that ran for minutes or without end (/work/notes/review-repro-1225/
+# late: dbl.json, gz0.json, off2.json): a hang fails it by the timeout. Its command-line cases
+# run the real `algvor` binary.
+algvor_add_test(NAME pipeline.late_hang_test
+    SOURCES late_hang_test.cpp
+    LABELS pipeline
+    DEPS algvor::core
+    TIMEOUT 120)
+if(TARGET pipeline.late_hang_test AND TARGET algvor)
+    add_dependencies(pipeline.late_hang_test algvor)
+    target_compile_definitions(pipeline.late_hang_test PRIVATE ALGVOR_EXE="$<TARGET_FILE:algvor>")
+endif()
