@@ -106,7 +106,12 @@ bool tied_on_segment(const Field& a, const Field& b, int fixed_axis, double c, d
     seg.lo[std::size_t(fixed_axis)] = seg.hi[std::size_t(fixed_axis)] = c;
     seg.lo[std::size_t(1 - fixed_axis)] = lo;
     seg.hi[std::size_t(1 - fixed_axis)] = hi;
-    return g->one_root_in(seg, w) && g->roots_shared_on_line(other, fixed_axis, c);
+    if (g->one_root_in(seg, w))
+        return g->roots_shared_on_line(other, fixed_axis, c);
+    // A multiple root of g along the line (gz0.json: z^2 - x^2 against x^2 on x = 0, g = z^2
+    // there): one distinct root in the window is enough, both values being roots of g.
+    return g->roots_shared_on_line(other, fixed_axis, c) &&
+           g->one_distinct_root_on_line(fixed_axis, c, lo, hi, w);
 }
 
 bool tied_at(const Field& a, const Field& b, double x, double y) {

@@ -47,7 +47,10 @@ bool tied_on_line(const Field& a, const Field& b, int fixed_axis, double c);
 /// kind mirrored across a split line (impl_lin.json: (x+1)^2 + (y-1)^2 - z and the point
 /// (1, 1) on x = 0), which tied_on_line does not prove: every box along the line bisected
 /// its sides' D, zero throughout, to the work limit, each piece an enclosure (no end at
-/// 120 s). False when not proved.
+/// 120 s). Where g_z vanishes at the common root (a multiple root of g along the line:
+/// gz0.json's z^2 - x^2 against x^2 on x = 0), one distinct root in the window is proved
+/// instead from the square-free part of g on the line (ImplicitField::
+/// one_distinct_root_on_line). False when not proved.
 bool tied_on_segment(const Field& a, const Field& b, int fixed_axis, double c, double lo,
                      double hi);
 

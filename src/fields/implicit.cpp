@@ -789,6 +789,53 @@ bool ImplicitField::one_root_in(const Box& box, const Interval& I) const {
     }
 }
 
+bool ImplicitField::one_distinct_root_on_line(int fixed_axis, double c, double lo, double hi,
+                                              const Interval& I) const {
+    if (!std::isfinite(c) || (fixed_axis != 0 && fixed_axis != 1) || !(lo <= hi) ||
+        !(std::isfinite(I.lo) && std::isfinite(I.hi) && I.lo <= I.hi))
+        return false;
+    std::shared_ptr<const Polynomial> hz;
+    {
+        std::lock_guard<std::mutex> lock(mirror_mutex_);
+        for (const SquareFree& q : square_free_)
+            if (q.fixed_axis == fixed_axis && q.c == c)
+                hz = q.hz;
+    }
+    if (!hz) {
+        // g on the line, in (u, z); its square-free part h = g / gcd(g, g_z); h_z.
+        std::vector<Polynomial> img{Polynomial::variable(2, 0), Polynomial::variable(2, 0),
+                                    Polynomial::variable(2, 1)};
+        img[std::size_t(fixed_axis)] = Polynomial(2, Rational::from_double(c));
+        std::vector<fmpq_mpoly_struct*> ptr;
+        for (Polynomial& q : img)
+            ptr.push_back(q.get());
+        Polynomial g2(2);
+        fmpq_mpoly_compose_fmpq_mpoly(g2.get(), im_->g.get(), ptr.data(), im_->g.ctx(),
+                                      g2.ctx());
+        Polynomial common(2), h(2);
+        const Polynomial gz = partial(g2, 1);
+        const bool ok = !g2.is_zero() &&
+                        fmpq_mpoly_gcd(common.get(), g2.get(), gz.get(), g2.ctx()) &&
+                        !common.is_zero() &&
+                        fmpq_mpoly_divides(h.get(), g2.get(), common.get(), g2.ctx());
+        hz = std::make_shared<const Polynomial>(ok ? partial(h, 1) : Polynomial(2));
+        std::lock_guard<std::mutex> lock(mirror_mutex_);
+        if (square_free_.size() >= 64) // a few lines per field; bounded memory
+            square_free_.erase(square_free_.begin());
+        square_free_.push_back({fixed_axis, c, hz});
+    }
+    if (hz->is_zero()) // not computed, or h constant in z
+        return false;
+    try {
+        const Patch d = from_power(*hz, Box{2, {lo, I.lo, 0}, {hi, I.hi, 0}});
+        double blo = 0, bhi = 0;
+        bounds(d, blo, bhi);
+        return blo > 0 || bhi < 0;
+    } catch (const std::exception&) { // beyond the double range
+        return false;
+    }
+}
+
 // (An explicit `other` is its own distance: make_fields subtracts no shared part when a
 // scene has implicit sites.)
 bool ImplicitField::roots_shared_on_line(const Field& other, int fixed_axis, double c) const {

@@ -110,6 +110,15 @@ class ImplicitField final : public Field {
     /// excludes 0 on box x I (a double patch bound; Rolle). False when not proved (I not
     /// finite, patches beyond the double range).
     bool one_root_in(const Box& box, const Interval& I) const;
+    /// Whether g(q, .) has at most one distinct root in the window I for every q of the
+    /// segment {x_fixed = c} x [lo, hi]: the z-derivative of the square-free part h of g on
+    /// that line (g(c, u, z) / gcd(g, g_z) over Q, u the free coordinate) excludes 0 on
+    /// [lo, hi] x I (a double patch bound of the exact h_z; Rolle). g's leading coefficient in
+    /// z is a constant (scene.hpp), so each factor of g involves z and g(q, .) has the roots
+    /// of h(q, .), multiplicity aside. For a double root along the line, where one_root_in
+    /// fails: gz0.json's z^2 - x^2 on x = 0 (g = z^2 there, h = z). False when not proved.
+    bool one_distinct_root_on_line(int fixed_axis, double c, double lo, double hi,
+                                   const Interval& I) const;
     /// Whether, on the whole line {x_fixed = c}, every value of `other` is a root of this g,
     /// proved exactly: for an explicit `other` (a polynomial f in x, y) g(q, f(q)) restricted
     /// to the line is the zero polynomial; for an implicit one, the two g's restricted to the
@@ -160,6 +169,12 @@ class ImplicitField final : public Field {
         bool result;
     };
     mutable std::vector<Shared> shared_; ///< roots_shared_on_line's answers, a few lines
+    struct SquareFree {
+        int fixed_axis;
+        double c;
+        std::shared_ptr<const Polynomial> hz; ///< d/dz of g's square-free part on the line
+    };
+    mutable std::vector<SquareFree> square_free_; ///< one_distinct_root_on_line's, a few lines
     mutable std::shared_ptr<const Polynomial> normalized_g_; ///< g, first coefficient 1
     Grid<Interval> g_;            ///< monomial coefficients of g, enclosed
     Grid<Interval> gx_, gy_, gz_; ///< of its partial derivatives
