@@ -21,6 +21,8 @@
 #include "src/scene/random.hpp"
 #include "src/scene/scene.hpp"
 
+#include <algorithm>
+#include <array>
 #include <charconv>
 #include <chrono>
 #include <cmath>
@@ -162,6 +164,52 @@ void warn_duplicates(const algvor::Scene& scene) {
                   << "]; sites[" << owner << "] owns the cell\n";
 }
 
+// A diagram computed in coordinates relative to `origin` (run_diagram: domain_origin), moved
+// back. Each coordinate q' + o is rounded to the nearest double, an error of at most 2^-53 M
+// (M the domain's largest |coordinate|) per coordinate: the computation ran with eps shrunk by
+// 2^-51 M (shrunk_eps; check_eps keeps eps >= 2^-48 M, so by at most 1/8 of it), which keeps
+// the stated precision (within eps of the true bisector and vertices). Consecutive points that
+// the rounding makes equal are merged (rings stay closed; an edge keeps at least two points).
+// The domain and eps reported are the scene's.
+double shrunk_eps(const std::array<double, 4>& domain, double eps) {
+    double big = 0;
+    for (double v : domain)
+        big = std::max(big, std::fabs(v));
+    return eps - std::ldexp(big, -51);
+}
+
+void move_back(algvor::Diagram& d, const std::array<double, 2>& origin,
+               const std::array<double, 4>& domain, double eps) {
+    auto move = [&](std::vector<algvor::Point2>& pts, std::size_t keep) {
+        std::size_t w = 0;
+        for (std::size_t i = 0; i < pts.size(); ++i) {
+            const algvor::Point2 p{pts[i][0] + origin[0], pts[i][1] + origin[1]};
+            if (w > 0 && pts[w - 1] == p && w + (pts.size() - i - 1) >= keep)
+                continue;
+            pts[w++] = p;
+        }
+        pts.resize(w);
+    };
+    for (algvor::Cell& c : d.cells)
+        for (algvor::Polygon& pg : c.polygons) {
+            move(pg.outer.pts, 4);
+            for (algvor::Ring& h : pg.holes)
+                move(h.pts, 4);
+        }
+    for (algvor::Edge& e : d.edges)
+        move(e.pts, 2);
+    for (algvor::Vertex& v : d.vertices)
+        v.p = {v.p[0] + origin[0], v.p[1] + origin[1]};
+    for (algvor::LeafBox& b : d.leaves) {
+        b.x0 += origin[0];
+        b.x1 += origin[0];
+        b.y0 += origin[1];
+        b.y1 += origin[1];
+    }
+    d.domain = domain;
+    d.eps = eps;
+}
+
 // ---------------------------------------------------------------------------------------------
 // Commands.
 
@@ -208,13 +256,31 @@ int run_diagram(Args& a) {
 
     const auto t0 = std::chrono::steady_clock::now();
     const algvor::Scene scene = algvor::load_scene(*scene_path);
+    // A domain far from 0 is computed in coordinates relative to its nearer end (exact:
+    // domain_origin, translated_scene), the diagram moved back at the end.
+    const std::array<double, 2> origin = algvor::domain_origin(scene.domain);
+    const bool moved = origin[0] != 0 || origin[1] != 0;
+    const algvor::Scene work = moved ? algvor::translated_scene(scene, origin) : algvor::Scene{};
+    algvor::DiagramOptions work_opt = opt;
     try {
-        algvor::check_double_range(scene, opt.eps);
+        algvor::check_double_range(moved ? work : scene, opt.eps);
+        if (moved) {
+            // The resolution of the output's coordinates is the original domain's.
+            const double eps = opt.eps ? *opt.eps : scene.eps;
+            algvor::check_eps(scene.domain, eps,
+                              opt.eps ? "--eps"
+                              : scene.eps_given
+                                  ? "eps"
+                                  : "eps (by default L/4000, L the domain's longer side)");
+            work_opt.eps = shrunk_eps(scene.domain, eps);
+        }
     } catch (const algvor::SceneError& e) {
         throw algvor::SceneError(*scene_path + ": " + e.what());
     }
     warn_duplicates(scene);
-    const algvor::Diagram d = algvor::compute_diagram(scene, opt);
+    algvor::Diagram d = algvor::compute_diagram(moved ? work : scene, work_opt);
+    if (moved)
+        move_back(d, origin, scene.domain, opt.eps ? *opt.eps : scene.eps);
 
     // The GeoJSON goes out as it is made (a 10^6-cell diagram's text need not fit in memory).
     write_output(out, [&](const algvor::FileSink& sink) { algvor::write_geojson(d, sink); });

@@ -23,6 +23,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <memory>
+#include <stdexcept>
 #include <string_view>
 
 namespace algvor {
@@ -1075,6 +1076,73 @@ void check_domain_offset(const std::array<double, 4>& domain) {
                          "): doubles cannot resolve the fields' differences across it; "
                          "translate the scene towards the origin");
     }
+}
+
+std::array<double, 2> domain_origin(const std::array<double, 4>& domain) {
+    std::array<double, 2> o{0, 0};
+    for (std::size_t axis = 0; axis < 2; ++axis) {
+        const double lo = domain[2 * axis], hi = domain[2 * axis + 1];
+        if (lo > 0 && hi <= 2 * lo)
+            o[axis] = lo;
+        else if (hi < 0 && lo >= 2 * hi)
+            o[axis] = hi;
+    }
+    return o;
+}
+
+namespace {
+
+// p(x + ox, y + oy[, z]) over Q.
+Polynomial shifted(const Polynomial& p, const Rational& ox, const Rational& oy) {
+    const int n = p.nvars();
+    std::vector<Polynomial> img;
+    for (int v = 0; v < n; ++v)
+        img.push_back(Polynomial::variable(n, v));
+    if (n >= 1)
+        img[0] = img[0] + Polynomial(n, ox);
+    if (n >= 2)
+        img[1] = img[1] + Polynomial(n, oy);
+    std::vector<fmpq_mpoly_struct*> ptr;
+    for (Polynomial& q : img)
+        ptr.push_back(q.get());
+    Polynomial out(n);
+    fmpq_mpoly_compose_fmpq_mpoly(out.get(), p.get(), ptr.data(), p.ctx(), out.ctx());
+    return out;
+}
+
+} // namespace
+
+Scene translated_scene(const Scene& scene, const std::array<double, 2>& origin) {
+    Scene out = scene;
+    for (std::size_t axis = 0; axis < 2; ++axis) {
+        for (std::size_t end = 0; end < 2; ++end) {
+            const double v = scene.domain[2 * axis + end], t = v - origin[axis];
+            // Exact (domain_origin's choice): the moved end plus the origin gives it back.
+            if (!(t + origin[axis] == v) || !(v - t == origin[axis]))
+                throw std::invalid_argument("translated_scene: the domain does not move exactly");
+            out.domain[2 * axis + end] = t;
+        }
+    }
+    if (origin[0] == 0 && origin[1] == 0)
+        return out;
+    const Rational ox = Rational::from_double(origin[0]), oy = Rational::from_double(origin[1]);
+    for (Site& site : out.sites) {
+        if (site.location)
+            site.location = std::array<double, 2>{(*site.location)[0] - origin[0],
+                                                  (*site.location)[1] - origin[1]};
+        if (site.implicit) {
+            auto im = std::make_shared<ImplicitSite>(*site.implicit);
+            im->g = shifted(im->g, ox, oy);
+            if (site.type != SiteType::implicit) { // circle, ellipse, support: their centre
+                im->cx = im->cx - ox;
+                im->cy = im->cy - oy;
+            }
+            site.implicit = std::move(im);
+        } else {
+            site.field = shifted(site.field, ox, oy);
+        }
+    }
+    return out;
 }
 
 void check_double_range(const Scene& scene, std::optional<double> eps_flag) {

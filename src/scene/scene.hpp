@@ -116,7 +116,9 @@ void check_eps(const std::array<double, 4>& domain, double eps, const std::strin
 /// Refuses (SceneError "domain: its x range [lo, hi] is too narrow ...") a domain with a side
 /// narrower than 2^-18 of its largest |coordinate| on that axis: the fields' differences
 /// across it drown in the rounding of their values (5 points on [1, 1.000001]^2 ran out of
-/// memory; see scene.cpp for the measurements behind 2^-18).
+/// memory; see scene.cpp for the measurements behind 2^-18). `algvor diagram` computes such a
+/// domain relative to its nearer end (domain_origin, translated_scene), where it never
+/// refuses: it stays for callers of compute_diagram in absolute coordinates.
 void check_domain_offset(const std::array<double, 4>& domain);
 
 /// Refuses (SceneError "PLACE: what") a scene whose diagram the double computations cannot
@@ -125,8 +127,29 @@ void check_domain_offset(const std::array<double, 4>& domain);
 /// from 0 (check_domain_offset), or eps below the resolution (check_eps;
 /// `eps_flag`, the command line's --eps, replaces the scene's).
 /// `algvor diagram` calls it after parse_scene, which accepts such scenes (their exact
-/// fields are well defined, and `verify` works in Arb).
+/// fields are well defined, and `verify` works in Arb), on the scene moved by domain_origin
+/// (then with check_eps on the scene's own domain too: the output's coordinates are its).
 void check_double_range(const Scene& scene, std::optional<double> eps_flag = std::nullopt);
+
+/// The origin that `algvor diagram` computes in (FORMATS.md's coordinates are unchanged: the
+/// output is moved back): per axis, the domain's end nearer to 0 where the domain's range on
+/// that axis lies at least its own width away from 0 (0 < lo, hi <= 2 lo: o = lo; hi < 0,
+/// lo >= 2 hi: o = hi), else 0. Then lo - o and hi - o are exact doubles (Sterbenz's lemma),
+/// so the translated domain is the same set of points, and its largest |coordinate| is its
+/// width: the fields' values there are rounded to about (L + their sites' spread)^2 2^-52
+/// instead of M^2 2^-52 (M the largest |coordinate|), which is what made sites 1e-6 apart
+/// near y = 1e6 unresolvable (off2.json: no end) though each side of the domain passed
+/// check_domain_offset. {0, 0} for a domain that holds 0 or lies near it (the usual case:
+/// nothing moves).
+std::array<double, 2> domain_origin(const std::array<double, 4>& domain);
+
+/// The scene in coordinates relative to `origin` (q' = q - origin), exactly: every site's
+/// exact polynomial (f, or an implicit site's g) composed with x -> x + ox, y -> y + oy over
+/// Q; circle, ellipse and support centres moved exactly (c - o, rational); the domain moved
+/// (exact for domain_origin's choice: checked, std::invalid_argument otherwise); `location`
+/// (drawing and ordering only) rounded to the nearest double. eps, max_box, duplicates kept
+/// (a translation changes no difference of fields).
+Scene translated_scene(const Scene& scene, const std::array<double, 2>& origin);
 
 /// Parses and validates; throws SceneError.
 Scene parse_scene(const std::string& json_text);

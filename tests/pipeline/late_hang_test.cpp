@@ -1,5 +1,5 @@
 // The late review's scenes that ran for minutes or without end
-// (/work/notes/review-repro-1225/late), each now computed and
+// (/work/notes/review-repro-1225/late: dbl.json, gz0.json, off2.json), each now computed and
 // checked (verify: 0 wrong of 20000 samples). Registered with a TIMEOUT of 120 s
 // (tests/pipeline/CMakeLists.txt): a hang fails it, and each case also checks the step that
 // was missing before, directly.
@@ -12,6 +12,11 @@
 //   has a double root: tied_on_segment failed (g_z = 0 there), so every box side on x = 0 was
 //   bisected to the work limit (minutes). Now the square-free part of g on the line proves
 //   one distinct root (8 s).
+// - off2: five points about 1e-6 apart near y = 1e6 on [0, 1e-5] x [1e6 - 2, 1e6 + 2]: the
+//   fields' values, about 1e12, are rounded to about 1e-4 where their differences vary by
+//   about 1e-11 across a box: no double decision, the ladder's exact rungs everywhere (> 60 s).
+//   `algvor diagram` now computes in coordinates relative to the domain (domain_origin,
+//   translated_scene: exact), 0.03 s.
 #include "pipeline_support.hpp"
 #include "src/fields/difference.hpp"
 #include "src/fields/field.hpp"
@@ -36,6 +41,14 @@ const char* const dbl =
 const char* const gz0 =
     R"J({"domain": [-2, 2, -2, 2], "sites": [{"type": "implicit", "g": "z^2 - x^2"},
         {"type": "polynomial", "f": "x^2"}]})J";
+const char* const off2 =
+    R"J({"domain": [0.0, 1e-05, 999998.0, 1000002.0], "sites": [
+        {"type": "point", "p": [1.3e-06, 1000000.3]},
+        {"type": "point", "p": [3.1e-06, 999999.9999993]},
+        {"type": "point", "p": [5.2e-06, 1000000.0000011]},
+        {"type": "point", "p": [7.7e-06, 999999.9999986]},
+        {"type": "point", "p": [9e-06, 1000000.0000002]}]})J";
+
 void check_verified(const algvor::Scene& s, const algvor::Diagram& d, std::uint64_t salt) {
     const algvor::VerifyReport r = algvor::verify_diagram(s, d, 20000, pipeline::test_seed(salt));
     INFO("verify: " << algvor::summary(r));
@@ -95,3 +108,60 @@ TEST_CASE("gz0: an implicit site with a double root on its tie line", "[pipeline
             CHECK(std::fabs(std::fabs(p[0]) - 1) < 1e-9);
     check_verified(s, d, 92);
 }
+
+TEST_CASE("off2: sites 1e-6 apart far from 0, computed relative to the domain",
+          "[pipeline][scene]") {
+    const algvor::Scene s = algvor::parse_scene(off2);
+    const std::array<double, 2> o = algvor::domain_origin(s.domain);
+    CHECK(o[0] == 0);
+    CHECK(o[1] == 999998.0);
+    const algvor::Scene t = algvor::translated_scene(s, o);
+    CHECK(t.domain == std::array<double, 4>{0, 1e-05, 0, 4});
+    // The translated fields are the original ones moved exactly: f'(q) = f(q + o).
+    for (std::size_t i = 0; i < s.sites.size(); ++i) {
+        const algvor::Rational q[2] = {algvor::Rational::from_double(3e-6),
+                                       algvor::Rational::from_double(2.0000001)};
+        const algvor::Rational qo[2] = {q[0], q[1] + algvor::Rational::from_double(o[1])};
+        CHECK(t.sites[i].field.evaluate(q) == s.sites[i].field.evaluate(qo));
+    }
+    const algvor::Diagram d = algvor::compute_diagram(t, {});
+    CHECK(d.stats.unresolved == 0);
+    check_verified(t, d, 93);
+    // Domains that hold 0 or lie near it do not move.
+    for (const std::array<double, 4>& dom :
+         {std::array<double, 4>{-2, 2, -2, 2}, {0, 1, 0, 1}, {1, 3, -3, -1}, {-1e6, 1e6, 5, 11}})
+        CHECK(algvor::domain_origin(dom) == std::array<double, 2>{0, 0});
+    CHECK(algvor::domain_origin({1, 2, -2, -1}) == std::array<double, 2>{1, -1});
+}
+
+#ifdef ALGVOR_EXE
+// The command line: off2.json computed (exit 0), in the scene's coordinates, and verified.
+TEST_CASE("off2 through algvor diagram and verify", "[pipeline][scene]") {
+    const std::string dir = std::string(std::getenv("TMPDIR") ? std::getenv("TMPDIR") : "/tmp");
+    const std::string scene = dir + "/algvor_late_hang_off2.json";
+    const std::string out = dir + "/algvor_late_hang_off2.geojson";
+    {
+        std::ofstream f(scene);
+        f << off2;
+    }
+    const std::string exe = ALGVOR_EXE;
+    REQUIRE(std::system((exe + " diagram " + scene + " -o " + out + " --quiet").c_str()) == 0);
+    std::ifstream g(out);
+    std::stringstream text;
+    text << g.rdbuf();
+    // The domain reported is the scene's, not the translated one.
+    CHECK(text.str().find("\"domain\": [0, 1e-05, 999998, 1000002]") != std::string::npos);
+    const std::string report = out + ".verify";
+    REQUIRE(std::system(
+                (exe + " verify " + scene + " " + out + " --samples 20000 > " + report).c_str()) ==
+            0);
+    std::ifstream v(report);
+    std::string line;
+    std::getline(v, line);
+    INFO(line);
+    CHECK(line.rfind("wrong 0,", 0) == 0);
+    std::remove(scene.c_str());
+    std::remove(out.c_str());
+    std::remove(report.c_str());
+}
+#endif
