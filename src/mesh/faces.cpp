@@ -1829,6 +1829,33 @@ bool mesh_leaf(const LeafMesh& leaf, int li, const SegmentMap& sm, const FieldSe
             out.vertex = Vertex{*v, sites, Certificate::ball};
         else if ((sites.size() >= 3 || pinched) && v && (!ex || another()))
             out.vertex = Vertex{*v, sites, Certificate::unresolved};
+        // A cut between the two tied pairs of a segment of which this is the low leaf
+        // (Segment::tie2, segments.cpp's tie_within: both leaves keep all four fields) is a
+        // vertex of the four: on the line f_tie[0] = f_tie[1] and f_tie2[0] = f_tie2[1]
+        // exactly, and the cut encloses the one zero of f_tie[0] - f_tie2[0] there (isolated,
+        // certified envelope, every other field above). The tie arcs end there. Reported once,
+        // from this leaf, unless the leaf has an exact vertex already (merged by its point)
+        // or a vertex of its own.
+        if (!out.vertex && !ex && sm.segments.any_tied())
+            for (const auto& side : sm.sides[std::size_t(li)])
+                for (int si : side) {
+                    if (out.vertex || !sm.segments.tied(std::size_t(si)) ||
+                        sm.segments.leaf_lo(std::size_t(si)) != li)
+                        continue;
+                    const Segment s = sm.segments[std::size_t(si)];
+                    if (s.tie2[0] < 0)
+                        continue;
+                    const std::array<int, 2> meet{std::min(s.tie[0], s.tie2[0]),
+                                                  std::max(s.tie[0], s.tie2[0])};
+                    for (std::size_t k = 0; k < s.cuts.size() && !out.vertex; ++k)
+                        if (s.pairs[k] == meet) {
+                            std::vector<int> four{s.tie[0], s.tie[1], s.tie2[0], s.tie2[1]};
+                            std::sort(four.begin(), four.end());
+                            out.vertex = Vertex{s.fixed_axis == 0 ? Point2{s.c, s.cuts[k]}
+                                                                  : Point2{s.cuts[k], s.c},
+                                                std::move(four), Certificate::interval};
+                        }
+                }
         return true;
     }
 
@@ -1941,6 +1968,8 @@ bool mesh_leaf(const LeafMesh& leaf, int li, const SegmentMap& sm, const FieldSe
                 const std::array<int, 2>& p = s.pairs[k];
                 if (p[0] != s.tie[0] && p[1] != s.tie[0])
                     continue;
+                if (s.tie2[0] >= 0 && (p[0] == s.tie2[0] || p[1] == s.tie2[0]))
+                    continue; // four sites: the fallback leaves' exact vertex (tie_within)
                 if (out.vertex)
                     return false;
                 std::vector<int> sites{s.tie[0], s.tie[1], p[0] == s.tie[0] ? p[1] : p[0]};

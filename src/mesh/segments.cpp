@@ -145,7 +145,13 @@ void SegmentStore::get(std::size_t i, Segment& s) const {
     s.fixed_axis = r.fixed_axis;
     s.certified = (r.flags & certified_bit) != 0;
     s.on_ladder = (r.flags & ladder_bit) != 0;
-    s.tie = r.flags & tie_bit ? ties_.at(std::uint32_t(i)) : std::array<int, 2>{-1, -1};
+    if (r.flags & tie_bit) {
+        const std::array<int, 4>& t = ties_.at(std::uint32_t(i));
+        s.tie = {t[0], t[1]};
+        s.tie2 = {t[2], t[3]};
+    } else {
+        s.tie = s.tie2 = {-1, -1};
+    }
     if (r.ncuts == 0) {
         s.cuts.clear();
         s.pairs.clear();
@@ -211,7 +217,7 @@ void SegmentStore::store_envelope(std::size_t i, const Segment& s) {
     set_flags(r, std::uint8_t((s.certified ? certified_bit : 0) | (s.on_ladder ? ladder_bit : 0) |
                               (s.tie[0] >= 0 ? tie_bit : 0)));
     if (s.tie[0] >= 0)
-        ties_[std::uint32_t(i)] = s.tie;
+        ties_[std::uint32_t(i)] = {s.tie[0], s.tie[1], s.tie2[0], s.tie2[1]};
     else if (!ties_.empty())
         ties_.erase(std::uint32_t(i));
     if (n == 0) {
@@ -482,7 +488,12 @@ void tie_view(SegmentMap& sm, int li) {
                 sm.segments.leaf_hi(std::size_t(si)) != li)
                 continue;
             Segment s = sm.segments[std::size_t(si)];
-            auto swap = [&](int l) { return l == s.tie[0] ? s.tie[1] : l == s.tie[1] ? s.tie[0] : l; };
+            auto swap = [&](int l) {
+                for (const std::array<int, 2>& t : {s.tie, s.tie2})
+                    if (t[0] >= 0 && (l == t[0] || l == t[1]))
+                        return l == t[0] ? t[1] : t[0];
+                return l;
+            };
             for (int& l : s.labels)
                 l = swap(l);
             for (std::array<int, 2>& p : s.pairs) {
@@ -558,67 +569,80 @@ tie_within(Segment& s, const Sites& f, const std::vector<LeafMesh>& leaves, cons
     };
     if (one_family(low) || one_family(high))
         return;
-    Segment t;
+    // The pairs tied on the segment whose D changes sign across it, each as {the field lower
+    // in the low leaf, the other}.
+    SmallVector<std::array<int, 2>, 4> pairs;
+    bool implicit = false;
     for (std::size_t i = 0; i < f.size(); ++i)
         for (std::size_t j = i + 1; j < f.size(); ++j) {
             const Field &a = *fs.fields[std::size_t(f[i])], &b = *fs.fields[std::size_t(f[j])];
             const bool patches = polynomial[std::size_t(f[i])] && polynomial[std::size_t(f[j])];
             const double u = 0.5 * (s.lo + s.hi);
-            const Interval v =
-                s.fixed_axis == 0 ? difference_value(a, b, s.c, u) : difference_value(a, b, u, s.c);
-            if (v.lo > 0 || v.hi < 0)
-                continue;
-            // The pair least at the middle, every other field above it there (a pair that is
-            // not, as the mirror pair beyond the vertex, would only fail below, and its
-            // envelope be made for nothing: on the ladder too).
-            bool least = true;
-            for (std::size_t k = 0; k < f.size() && least; ++k) {
-                if (k == i || k == j)
-                    continue;
-                const Field& c = *fs.fields[std::size_t(f[k])];
-                least = (s.fixed_axis == 0 ? difference_value(c, a, s.c, u)
-                                           : difference_value(c, a, u, s.c))
-                            .lo > 0;
-            }
-            if (!least || !tied_on_segment(a, b, s.fixed_axis, s.c, s.lo, s.hi))
+            const Interval v = s.fixed_axis == 0 ? difference_value(a, b, s.c, u)
+                                                 : difference_value(a, b, u, s.c);
+            if (v.lo > 0 || v.hi < 0 || !tied_on_segment(a, b, s.fixed_axis, s.c, s.lo, s.hi))
                 continue;
             const int g = across_sign(a, b, patches, s.fixed_axis, low.box);
             if (g == 0 || across_sign(a, b, patches, s.fixed_axis, high.box) != g)
                 continue;
             // In the low leaf D = -(the integral up to the line) has the sign -g.
-            const std::array<int, 2> tie =
-                g > 0 ? std::array<int, 2>{f[i], f[j]} : std::array<int, 2>{f[j], f[i]};
-            Sites rest;
-            for (int site : f)
-                if (site != tie[1])
-                    rest.push_back(site);
-            t.c = s.c;
-            t.lo = s.lo;
-            t.hi = s.hi;
-            t.leaf_lo = s.leaf_lo;
-            t.leaf_hi = s.leaf_hi;
-            t.fixed_axis = s.fixed_axis;
-            envelope_of(t, rest, leaves, fs, polynomial, ladder);
-            if (!t.certified ||
-                std::find(t.labels.begin(), t.labels.end(), tie[0]) == t.labels.end())
-                continue;
-            if (t.labels.size() != 1 && !patches)
-                continue; // implicit pairs' vertices on the line: their leaves' Apollonius rung
-            s.certified = true;
-            s.on_ladder = t.on_ladder;
-            s.cuts = t.cuts;
-            s.pairs = t.pairs;
-            s.labels = t.labels;
-            s.tie = tie;
-            return;
+            pairs.push_back(g > 0 ? std::array<int, 2>{f[i], f[j]}
+                                  : std::array<int, 2>{f[j], f[i]});
+            implicit = implicit || !patches;
         }
+    if (pairs.empty())
+        return;
+    // A field in two pairs (three fields equal on the whole line): not this case.
+    for (std::size_t p = 0; p < pairs.size(); ++p)
+        for (std::size_t q = p + 1; q < pairs.size(); ++q)
+            for (int x : pairs[p])
+                if (x == pairs[q][0] || x == pairs[q][1])
+                    return;
+    // The envelope without the higher field of each pair (equal to its partner on the line).
+    Sites rest;
+    for (int site : f)
+        if (std::none_of(pairs.begin(), pairs.end(),
+                         [&](const std::array<int, 2>& p) { return p[1] == site; }))
+            rest.push_back(site);
+    Segment t;
+    t.c = s.c;
+    t.lo = s.lo;
+    t.hi = s.hi;
+    t.leaf_lo = s.leaf_lo;
+    t.leaf_hi = s.leaf_hi;
+    t.fixed_axis = s.fixed_axis;
+    envelope_of(t, rest, leaves, fs, polynomial, ladder);
+    if (!t.certified)
+        return;
+    // The pairs whose lower field labels a piece: one, or two that meet at a cut (each
+    // piece of a field of no pair stays one view for both leaves).
+    std::array<int, 2> used[2] = {{-1, -1}, {-1, -1}};
+    int n_used = 0;
+    for (int l : t.labels)
+        for (const std::array<int, 2>& p : pairs)
+            if (p[0] == l && !(n_used > 0 && used[0] == p) && !(n_used > 1 && used[1] == p)) {
+                if (n_used == 2)
+                    return;
+                used[n_used++] = p;
+            }
+    if (n_used == 0)
+        return;
+    if (t.labels.size() != 1 && implicit)
+        return; // implicit pairs' vertices on the line: their leaves' Apollonius rung
+    s.certified = true;
+    s.on_ladder = t.on_ladder;
+    s.cuts = t.cuts;
+    s.pairs = t.pairs;
+    s.labels = t.labels;
+    s.tie = used[0];
+    s.tie2 = used[1];
 }
 
 // `f`: common_fields of the segment's leaves.
 void compute_envelope(Segment& s, Sites f, const std::vector<LeafMesh>& leaves, const FieldSet& fs,
                       const std::vector<char>& polynomial, const std::vector<char>& may_tie,
                       const LeafLadder* ladder) {
-    s.tie = {-1, -1};
+    s.tie = s.tie2 = {-1, -1};
     const std::array<int, 2> tie = tie_across(s, leaves, fs, may_tie);
     if (tie[0] >= 0) { // the envelope of the common fields and a (equal to b on the line)
         f.push_back(tie[0]);

@@ -56,6 +56,11 @@ struct Segment {
     /// mesh_leaf reports it from the low leaf). Set only for a certified envelope; {-1, -1}
     /// otherwise.
     std::array<int, 2> tie{-1, -1};
+    /// A second such pair (tie_within, segments.cpp: its leaves keep both fields of each),
+    /// least on other pieces of the segment, or {-1, -1}: two pairs mirrored about the line
+    /// whose four fields meet at a cut, a vertex inside the segment (tie2[0] the low leaf's
+    /// again). Read as tie is (tie_view, tie_arcs); set only with tie.
+    std::array<int, 2> tie2{-1, -1};
     // (The small members above, before these: 120 bytes a segment, not 128.)
     SmallVector<double, 1> cuts; ///< transition coordinates, increasing
     SmallVector<std::array<int, 2>, 1> pairs; ///< sites meeting at each cut, ascending
@@ -219,7 +224,7 @@ class SegmentStore {
     std::vector<double> cuts_;
     std::vector<std::array<int, 2>> pairs_;
     std::vector<int> labels_;
-    std::unordered_map<std::uint32_t, std::array<int, 2>> ties_;
+    std::unordered_map<std::uint32_t, std::array<int, 4>> ties_; ///< tie, then tie2
 };
 
 /// Per leaf and side (bottom, right, top, left) the segment indices along it, in
@@ -355,11 +360,11 @@ template <class Arcs> void tie_arcs(const SegmentMap& segments, int li, Arcs& ar
                 return s.fixed_axis == 0 ? Point2{s.c, u} : Point2{u, s.c};
             };
             for (std::size_t k = 0; k < s.labels.size(); ++k)
-                if (s.labels[k] == s.tie[0])
-                    arcs.push_back(
-                        {{std::min(s.tie[0], s.tie[1]), std::max(s.tie[0], s.tie[1])},
-                         {point(k == 0 ? s.lo : s.cuts[k - 1]),
-                          point(k + 1 == s.labels.size() ? s.hi : s.cuts[k])}});
+                for (const std::array<int, 2>& t : {s.tie, s.tie2})
+                    if (t[0] >= 0 && s.labels[k] == t[0])
+                        arcs.push_back({{std::min(t[0], t[1]), std::max(t[0], t[1])},
+                                        {point(k == 0 ? s.lo : s.cuts[k - 1]),
+                                         point(k + 1 == s.labels.size() ? s.hi : s.cuts[k])}});
         }
 }
 

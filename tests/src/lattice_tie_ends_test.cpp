@@ -34,6 +34,10 @@ struct LatticeScene {
     std::vector<std::string> rows;
     int replaced = -1;         ///< this site a point instead (the lattice otherwise)
     std::vector<double> lines; ///< the bisector lines, x = c and y = c
+    /// The lines y = c when they are others (the vertices on them, inside segments along
+    /// the split lines x = c: certified by those segments' envelopes, `interval`).
+    std::vector<double> ylines = {};
+    Certificate certificate = Certificate::exact;
 };
 
 std::string scene_json(const LatticeScene& l) {
@@ -80,20 +84,36 @@ TEST_CASE("curved fields on a lattice of split lines: edges end at the exact ver
           R"("type": "anisotropic", "M": [[1, 0], [0, 2]])"},
          -1,
          {-1, 0, 1}},
+        // Rows at y = -1.2, -0.2, 0.8: the lines y = -0.7, 0.3 are no split lines, and the
+        // vertices lie inside the segments along x = -1, 0, 1, where two tied pairs meet
+        // (Segment::tie2); before, 6 unresolved vertices, the edges along x = c ending at
+        // the stars' centres (a6fd7f7's segments made that 24 dangling ends, no vertex).
+        {"l_4 rows off the split lines",
+         q4,
+         {-1.2, -0.2, 0.8},
+         {l4},
+         -1,
+         {-1, 0, 1},
+         {-0.7, 0.3},
+         Certificate::interval},
     };
     for (const LatticeScene& sc : scenes) {
         INFO(sc.name);
         const Scene scene = parse_scene(scene_json(sc));
         const Diagram d = compute_diagram(scene, DiagramOptions{});
+        const std::vector<double>& ylines = sc.ylines.empty() ? sc.lines : sc.ylines;
         auto is_line = [&](double c) {
             return std::find(sc.lines.begin(), sc.lines.end(), c) != sc.lines.end();
+        };
+        auto is_yline = [&](double c) {
+            return std::find(ylines.begin(), ylines.end(), c) != ylines.end();
         };
         const auto& D = d.domain;
         int crossings = 0;
         for (const Vertex& v : d.vertices) {
             INFO("vertex (" << v.p[0] << ", " << v.p[1] << ")");
             CHECK(v.certificate != Certificate::unresolved);
-            if (!(is_line(v.p[0]) && is_line(v.p[1])))
+            if (!(is_line(v.p[0]) && is_yline(v.p[1])))
                 continue;
             ++crossings;
             // The replaced site's point field is not mirrored: its crossings are others'.
@@ -109,7 +129,7 @@ TEST_CASE("curved fields on a lattice of split lines: edges end at the exact ver
             if (std::count(around.begin(), around.end(), sc.replaced) != 0)
                 continue;
             CHECK(v.sites == around);
-            CHECK(v.certificate == Certificate::exact);
+            CHECK(v.certificate == sc.certificate);
             for (int s : around) {
                 const Cell& c = d.cells[std::size_t(s)];
                 INFO("cell " << s);
@@ -119,7 +139,7 @@ TEST_CASE("curved fields on a lattice of split lines: edges end at the exact ver
                 CHECK(through);
             }
         }
-        CHECK(crossings >= int(sc.lines.size() * sc.lines.size()) - (sc.replaced >= 0 ? 1 : 0));
+        CHECK(crossings >= int(sc.lines.size() * ylines.size()) - (sc.replaced >= 0 ? 1 : 0));
         for (const Edge& e : d.edges) {
             if (e.pts.size() > 2 && e.pts.front() == e.pts.back())
                 continue; // a closed edge
@@ -145,7 +165,7 @@ TEST_CASE("curved fields on a lattice of split lines: edges end at the exact ver
             int axis = -1;
             double c = 0;
             const std::size_t nr = sc.rows.size();
-            if (ia == ib && jb == ja + 1 &&
+            if (ia == ib && jb == ja + 1 && sc.ylines.empty() &&
                 sc.rows[std::size_t(ja) % nr] == sc.rows[std::size_t(jb) % nr])
                 axis = 1, c = 0.5 * (sc.ys[std::size_t(ja)] + sc.ys[std::size_t(jb)]);
             else if (ja == jb && ib == ia + 1)
