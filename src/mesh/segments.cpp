@@ -456,9 +456,13 @@ bool tie_candidate(int leaf_lo, int leaf_hi, const std::vector<char>& may_tie) {
 
 // A tie across the segment: the low leaf has exactly one field a that the high one has not,
 // the high leaf one field b that the low one has not, and a, b are tied on the whole line
-// (tied_on_line). Returns {a, b} or {-1, -1}.
+// (tied_on_line). Returns {a, b} or {-1, -1}. With `second`: also two such fields a, a' on
+// the low side and b, b' on the high one, each a tied with one b (two pairs mirrored about
+// the line, each leaf's pair dropped off the side beyond: l_4 rows over l_6 rows, their
+// vertex on the line), the other pair into `second`; else it is left {-1, -1}.
 std::array<int, 2> tie_across(const Segment& s, const std::vector<LeafMesh>& leaves,
-                              const FieldSet& fs, const std::vector<char>& may_tie) {
+                              const FieldSet& fs, const std::vector<char>& may_tie,
+                              std::array<int, 2>* second = nullptr) {
     if (!tie_candidate(s.leaf_lo, s.leaf_hi, may_tie))
         return {-1, -1};
     const Sites L = sorted(leaves[std::size_t(s.leaf_lo)].fields),
@@ -466,13 +470,23 @@ std::array<int, 2> tie_across(const Segment& s, const std::vector<LeafMesh>& lea
     Sites only_l, only_r;
     std::set_difference(L.begin(), L.end(), R.begin(), R.end(), std::back_inserter(only_l));
     std::set_difference(R.begin(), R.end(), L.begin(), L.end(), std::back_inserter(only_r));
-    if (only_l.size() != 1 || only_r.size() != 1)
+    auto tied = [&](int x, int y) {
+        const Field &a = *fs.fields[std::size_t(x)], &b = *fs.fields[std::size_t(y)];
+        const double u = 0.5 * (s.lo + s.hi);
+        const Interval v =
+            s.fixed_axis == 0 ? difference_value(a, b, s.c, u) : difference_value(a, b, u, s.c);
+        return !(v.lo > 0 || v.hi < 0) && tied_on_segment(a, b, s.fixed_axis, s.c, s.lo, s.hi);
+    };
+    if (second && only_l.size() == 2 && only_r.size() == 2) {
+        for (int k = 0; k < 2; ++k)
+            if (tied(only_l[0], only_r[std::size_t(k)]) &&
+                tied(only_l[1], only_r[std::size_t(1 - k)])) {
+                *second = {only_l[1], only_r[std::size_t(1 - k)]};
+                return {only_l[0], only_r[std::size_t(k)]};
+            }
         return {-1, -1};
-    const Field &a = *fs.fields[std::size_t(only_l[0])], &b = *fs.fields[std::size_t(only_r[0])];
-    const double u = 0.5 * (s.lo + s.hi);
-    const Interval v = s.fixed_axis == 0 ? difference_value(a, b, s.c, u)
-                                         : difference_value(a, b, u, s.c);
-    if (v.lo > 0 || v.hi < 0 || !tied_on_segment(a, b, s.fixed_axis, s.c, s.lo, s.hi))
+    }
+    if (only_l.size() != 1 || only_r.size() != 1 || !tied(only_l[0], only_r[0]))
         return {-1, -1};
     return {only_l[0], only_r[0]};
 }
@@ -484,8 +498,7 @@ void tie_view(SegmentMap& sm, int li) {
         return;
     for (const auto& side : sm.sides[std::size_t(li)])
         for (int si : side) {
-            if (!sm.segments.tied(std::size_t(si)) ||
-                sm.segments.leaf_hi(std::size_t(si)) != li)
+            if (!sm.segments.tied(std::size_t(si)) || sm.segments.leaf_hi(std::size_t(si)) != li)
                 continue;
             Segment s = sm.segments[std::size_t(si)];
             auto swap = [&](int l) {
@@ -638,17 +651,52 @@ tie_within(Segment& s, const Sites& f, const std::vector<LeafMesh>& leaves, cons
     s.tie2 = used[1];
 }
 
+// compute_envelope's end for two pairs across (tie_across's `second`): tied as those whose
+// low fields label pieces of the envelope `s` (one, or both meeting at a cut: their vertex,
+// as tie_within's tie2), where certified; explicit pairs only with cuts. (Cold: the usual
+// segment has no tie, and inlined this cost 0.19M instructions on random point n = 800.)
+[[gnu::cold, gnu::noinline]] void tie_two_across(Segment& s, const std::array<int, 2>& tie,
+                                                 const std::array<int, 2>& second,
+                                                 const std::vector<char>& polynomial) {
+    auto labels = [&](const std::array<int, 2>& p) {
+        return std::find(s.labels.begin(), s.labels.end(), p[0]) != s.labels.end();
+    };
+    std::array<int, 2> used[2] = {{-1, -1}, {-1, -1}};
+    int n = 0;
+    for (const std::array<int, 2>& p : {tie, second})
+        if (labels(p))
+            used[n++] = p;
+    bool explicit_pairs = true;
+    for (int site : {tie[0], tie[1], second[0], second[1]})
+        explicit_pairs = explicit_pairs && polynomial[std::size_t(site)] != 0;
+    if (n == 0)
+        return; // a common field lower on the whole segment: one view for both
+    if (s.certified && (s.labels.size() == 1 || explicit_pairs)) {
+        s.tie = used[0];
+        s.tie2 = used[1];
+    } else {
+        s.certified = false;
+    }
+}
+
 // `f`: common_fields of the segment's leaves.
 void compute_envelope(Segment& s, Sites f, const std::vector<LeafMesh>& leaves, const FieldSet& fs,
                       const std::vector<char>& polynomial, const std::vector<char>& may_tie,
                       const LeafLadder* ladder) {
     s.tie = s.tie2 = {-1, -1};
-    const std::array<int, 2> tie = tie_across(s, leaves, fs, may_tie);
+    std::array<int, 2> second{-1, -1};
+    const std::array<int, 2> tie = tie_across(s, leaves, fs, may_tie, &second);
     if (tie[0] >= 0) { // the envelope of the common fields and a (equal to b on the line)
         f.push_back(tie[0]);
+        if (second[0] >= 0)
+            f.push_back(second[0]);
         std::sort(f.begin(), f.end());
     }
     envelope_of(s, f, leaves, fs, polynomial, ladder);
+    if (second[0] >= 0) {
+        tie_two_across(s, tie, second, polynomial);
+        return;
+    }
     if (tie[0] < 0 && !s.certified) {
         tie_within(s, f, leaves, fs, polynomial, ladder);
         return;

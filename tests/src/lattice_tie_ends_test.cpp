@@ -38,6 +38,11 @@ struct LatticeScene {
     /// the split lines x = c: certified by those segments' envelopes, `interval`).
     std::vector<double> ylines = {};
     Certificate certificate = Certificate::exact;
+    /// The rows' sites of different kinds, tied along the rows only: no lines y = c, the
+    /// vertices at irrational points of the lines x = c (not checked as crossings), where
+    /// the edges end within `end_tol` (their cut and the vertex's double: an ulp apart).
+    bool curved_rows = false;
+    double end_tol = 0;
 };
 
 std::string scene_json(const LatticeScene& l) {
@@ -96,6 +101,20 @@ TEST_CASE("curved fields on a lattice of split lines: edges end at the exact ver
          {-1, 0, 1},
          {-0.7, 0.3},
          Certificate::interval},
+        // l_4 rows over l_6 rows: across x = c two pairs tied, both dropped by the leaves
+        // beyond (each leaf of two fields), so that the segment had no common field and an
+        // uncertified label (the low leaf's first): the leaves failed, their stars cut the
+        // cells into 46 pieces for 16 sites (72 dangling ends; tie_across takes two pairs).
+        {"l_4 over l_6 rows",
+         q4,
+         q4,
+         {R"("type": "lp", "exponent": 6)", R"("type": "lp", "exponent": 4)"},
+         -1,
+         {-1, 0, 1},
+         {},
+         Certificate::exact,
+         true,
+         1e-15},
     };
     for (const LatticeScene& sc : scenes) {
         INFO(sc.name);
@@ -106,8 +125,12 @@ TEST_CASE("curved fields on a lattice of split lines: edges end at the exact ver
             return std::find(sc.lines.begin(), sc.lines.end(), c) != sc.lines.end();
         };
         auto is_yline = [&](double c) {
-            return std::find(ylines.begin(), ylines.end(), c) != ylines.end();
+            return !sc.curved_rows && std::find(ylines.begin(), ylines.end(), c) != ylines.end();
         };
+        for (const Cell& c : d.cells) {
+            INFO("cell " << c.site);
+            CHECK(c.polygons.size() == 1);
+        }
         const auto& D = d.domain;
         int crossings = 0;
         for (const Vertex& v : d.vertices) {
@@ -139,7 +162,8 @@ TEST_CASE("curved fields on a lattice of split lines: edges end at the exact ver
                 CHECK(through);
             }
         }
-        CHECK(crossings >= int(sc.lines.size() * ylines.size()) - (sc.replaced >= 0 ? 1 : 0));
+        CHECK(crossings >= (sc.curved_rows ? 0 : int(sc.lines.size() * ylines.size())) -
+                               (sc.replaced >= 0 ? 1 : 0));
         for (const Edge& e : d.edges) {
             if (e.pts.size() > 2 && e.pts.front() == e.pts.back())
                 continue; // a closed edge
@@ -149,7 +173,8 @@ TEST_CASE("curved fields on a lattice of split lines: edges end at the exact ver
                     q[0] == D[0] || q[0] == D[1] || q[1] == D[2] || q[1] == D[3];
                 const bool at_vertex =
                     std::any_of(d.vertices.begin(), d.vertices.end(), [&](const Vertex& v) {
-                        return v.p == q &&
+                        return std::fabs(v.p[0] - q[0]) <= sc.end_tol &&
+                               std::fabs(v.p[1] - q[1]) <= sc.end_tol &&
                                std::count(v.sites.begin(), v.sites.end(), e.sites[0]) == 1 &&
                                std::count(v.sites.begin(), v.sites.end(), e.sites[1]) == 1;
                     });
