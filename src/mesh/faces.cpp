@@ -1804,6 +1804,40 @@ bool mesh_leaf(const LeafMesh& leaf, int li, const SegmentMap& sm, const FieldSe
                 }
             }
         }
+        // An exact vertex on the leaf's side at the cut where a segment's two tied pairs meet
+        // (Segment::tie2: the tie arcs and both leaves' stars end at that cut) takes the cut's
+        // double when its own is within a few units of the last place of it (an irrational
+        // point's AlgebraicPoint::approx and the midpoint of the cut's root enclosure: one
+        // ulp apart at l_4 rows over l_6 rows); both leaves along the segment read the same
+        // cut, so the merge gets it from either. Not when the star is drawn from it.
+        if (ex && sm.segments.any_tied() &&
+            !(ex->p[0] > box.lo[0] && ex->p[0] < box.hi[0] && ex->p[1] > box.lo[1] &&
+              ex->p[1] < box.hi[1]))
+            for (const auto& side : sm.sides[std::size_t(li)])
+                for (int si : side) {
+                    if (!sm.segments.tied(std::size_t(si)))
+                        continue;
+                    const Segment s = sm.segments[std::size_t(si)];
+                    if (s.tie2[0] < 0)
+                        continue;
+                    auto pair = [](int a, int b) {
+                        return std::array<int, 2>{std::min(a, b), std::max(a, b)};
+                    };
+                    for (std::size_t k = 0; k < s.cuts.size(); ++k) {
+                        if (s.pairs[k] != pair(s.tie[0], s.tie2[0]) &&
+                            s.pairs[k] != pair(s.tie[1], s.tie2[1]))
+                            continue;
+                        const Point2 q = s.fixed_axis == 0 ? Point2{s.c, s.cuts[k]}
+                                                           : Point2{s.cuts[k], s.c};
+                        bool near = true;
+                        for (int a = 0; a < 2; ++a)
+                            near = near && std::fabs(q[std::size_t(a)] - ex->p[std::size_t(a)]) <=
+                                               4 * 0x1p-52 *
+                                                   std::max(1.0, std::fabs(ex->p[std::size_t(a)]));
+                        if (near)
+                            ex->p = q;
+                    }
+                }
         if (ex) // merged with the other leaves' by its exact point: one exact vertex
             out.incidences.push_back(*ex);
         for (ExactIncidence& e : more)

@@ -39,10 +39,9 @@ struct LatticeScene {
     std::vector<double> ylines = {};
     Certificate certificate = Certificate::exact;
     /// The rows' sites of different kinds, tied along the rows only: no lines y = c, the
-    /// vertices at irrational points of the lines x = c (not checked as crossings), where
-    /// the edges end within `end_tol` (their cut and the vertex's double: an ulp apart).
+    /// vertices at irrational points of the lines x = c (not checked as crossings; the
+    /// edges end at them exactly: the vertex takes the cut's double, an ulp from its own).
     bool curved_rows = false;
-    double end_tol = 0;
 };
 
 std::string scene_json(const LatticeScene& l) {
@@ -113,8 +112,7 @@ TEST_CASE("curved fields on a lattice of split lines: edges end at the exact ver
          {-1, 0, 1},
          {},
          Certificate::exact,
-         true,
-         1e-15},
+         true},
     };
     for (const LatticeScene& sc : scenes) {
         INFO(sc.name);
@@ -173,8 +171,7 @@ TEST_CASE("curved fields on a lattice of split lines: edges end at the exact ver
                     q[0] == D[0] || q[0] == D[1] || q[1] == D[2] || q[1] == D[3];
                 const bool at_vertex =
                     std::any_of(d.vertices.begin(), d.vertices.end(), [&](const Vertex& v) {
-                        return std::fabs(v.p[0] - q[0]) <= sc.end_tol &&
-                               std::fabs(v.p[1] - q[1]) <= sc.end_tol &&
+                        return v.p == q &&
                                std::count(v.sites.begin(), v.sites.end(), e.sites[0]) == 1 &&
                                std::count(v.sites.begin(), v.sites.end(), e.sites[1]) == 1;
                     });
