@@ -161,11 +161,18 @@ std::vector<RootInterval> difference_roots(const Field& a, const Field& b, int f
     // to the work limit, every piece's range holding 0; a zero exactly at an end (the
     // segment crosses such a line there) would be bisected down to the cluster width, each
     // piece an enclosure (hundreds of microseconds for an ellipse). Both give a cluster
-    // touching an end, which every caller takes as a failure: one cluster at once.
+    // touching an end, which every caller takes as a failure: one cluster at once. A zero at
+    // an end is proved by tied_at, or by tied_on_segment at that one point of the line across
+    // the segment (gz0.json's sides y = c from x = 0, where |x| and x^2 are tied on x = 0:
+    // each was bisected to the cluster width, 34 implicit enclosures, on every side of the
+    // two columns of eps-sized boxes along x = 0).
+    auto tied_at_end = [&](double u) {
+        return (fixed_axis == 0 ? tied_at(a, b, c, u) : tied_at(a, b, u, c)) ||
+               tied_on_segment(a, b, 1 - fixed_axis, u, c, c);
+    };
     if ((sign_of(v_lo) == 0 && sign_of(v_hi) == 0 && sign_of(value_at(0.5 * (lo + hi))) == 0 &&
          tied_on_segment(a, b, fixed_axis, c, lo, hi)) ||
-        (sign_of(v_lo) == 0 && (fixed_axis == 0 ? tied_at(a, b, c, lo) : tied_at(a, b, lo, c))) ||
-        (sign_of(v_hi) == 0 && (fixed_axis == 0 ? tied_at(a, b, c, hi) : tied_at(a, b, hi, c)))) {
+        (sign_of(v_lo) == 0 && tied_at_end(lo)) || (sign_of(v_hi) == 0 && tied_at_end(hi))) {
         RootInterval r;
         r.lo = 0;
         r.hi = 1;

@@ -14,7 +14,8 @@
 //   of the segment: reported as a cluster touching that end). Every zero lies in one of them.
 //   Where both fields have polynomial patches it is isolate_roots on the patch difference.
 //   A segment on which D vanishes identically (tied_on_segment) is one cluster [0, 1], found
-//   without bisection.
+//   without bisection; so is one with a zero proved at an end (tied_at, or tied_on_segment at
+//   that one point of the line across the segment: a side leaving a tie line).
 // - `tied_on_line(a, b, fixed_axis, c)`: D = 0 on the whole line {x_fixed = c}, proved
 //   exactly: two implicit fields, mirror images about it (ImplicitField::mirror_of), or two
 //   explicit fields whose exact difference restricted to the line is the zero polynomial

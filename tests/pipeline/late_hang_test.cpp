@@ -11,7 +11,7 @@
 // - gz0: implicit z^2 - x^2 (|x|) against the polynomial x^2, tied on x = 0 where g = z^2
 //   has a double root: tied_on_segment failed (g_z = 0 there), so every box side on x = 0 was
 //   bisected to the work limit (minutes). Now the square-free part of g on the line proves
-//   one distinct root (8 s).
+//   one distinct root (6.4 s), and a zero at a side's end on that line too (0.4 s).
 // - off2: five points about 1e-6 apart near y = 1e6 on [0, 1e-5] x [1e6 - 2, 1e6 + 2]: the
 //   fields' values, about 1e12, are rounded to about 1e-4 where their differences vary by
 //   about 1e-11 across a box: no double decision, the ladder's exact rungs everywhere (> 60 s).
@@ -107,6 +107,29 @@ TEST_CASE("gz0: an implicit site with a double root on its tie line", "[pipeline
         for (const algvor::Point2& p : e.pts)
             CHECK(std::fabs(std::fabs(p[0]) - 1) < 1e-9);
     check_verified(s, d, 92);
+}
+
+TEST_CASE("gz0 with a third site: a zero at a side's end on the tie line", "[pipeline][implicit]") {
+    // The sides y = c that leave the tie line x = 0 have D = 0 at that end; it is proved there
+    // (tied_on_segment at that point of x = 0) and reported as one cluster at once, instead of
+    // 34 implicit enclosures bisecting down to the cluster width on each side of the two
+    // columns of eps-sized boxes along x = 0. With a point added (below) that took more than
+    // 60 s; gz0 itself 6.4 s -> 0.4 s.
+    const algvor::Scene s0 = algvor::parse_scene(gz0);
+    const algvor::FieldSet fs = algvor::make_fields(s0, false);
+    const std::vector<algvor::RootInterval> r = algvor::difference_roots(
+        *fs.fields[0], *fs.fields[1], 1, 1.9990234375, 0, 0.0009765625, {});
+    REQUIRE(r.size() == 1);
+    CHECK(r[0].kind == algvor::RootInterval::Kind::cluster);
+    CHECK(r[0].lo == 0);
+    CHECK(r[0].hi == 1);
+
+    const algvor::Scene s = algvor::parse_scene(
+        R"J({"domain": [-2, 2, -2, 2], "sites": [{"type": "implicit", "g": "z^2 - x^2"},
+            {"type": "polynomial", "f": "x^2"}, {"type": "point", "p": [1.5, 1.5]}]})J");
+    const algvor::Diagram d = algvor::compute_diagram(s, {});
+    REQUIRE(d.cells.size() == 3);
+    check_verified(s, d, 94);
 }
 
 TEST_CASE("off2: sites 1e-6 apart far from 0, computed relative to the domain",
