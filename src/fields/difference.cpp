@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace algvor {
 
@@ -66,6 +67,21 @@ const BoxEnclosure& DifferencesOnBox::entry(int site) {
 BoxEnclosure DifferencesOnBox::operator()(int site_a, int site_b) {
     const BoxEnclosure ea = entry(site_a); // a copy: the second lookup may grow the vector
     return combine(ea, entry(site_b), box_);
+}
+
+bool rounding_noise(const Patch& d) {
+    const double r = 0x1p8 * d.rad;
+    for (const double c : d.c)
+        if (!(std::fabs(c) < r))
+            return false;
+    return true;
+}
+
+Patch exact_difference(const Field& a, const Field& b, const Box& box, std::array<int, 3> deg) {
+    if (!a.polynomial_patches() || !b.polynomial_patches() || a.exact().nvars() != 2 ||
+        b.exact().nvars() != 2)
+        throw std::invalid_argument("exact_difference: two explicit fields are needed");
+    return from_power(a.exact() - b.exact(), box, deg);
 }
 
 bool tied_on_line(const Field& a, const Field& b, int fixed_axis, double c) {

@@ -55,6 +55,18 @@ bool tied_on_line(const Field& a, const Field& b, int fixed_axis, double c);
 bool tied_on_segment(const Field& a, const Field& b, int fixed_axis, double c, double lo,
                      double hi);
 
+/// Whether d, a patch difference of two fields, is rounding noise: every coefficient less
+/// than 2^8 times its radius (nearly equal fields: an anisotropic site and the polynomial
+/// written the same way but for one decimal differ by 2.2e-17 (x - 1)(y - 1)). Most
+/// differences stop at their first coefficient.
+bool rounding_noise(const Patch& d);
+
+/// The exact difference f_a - f_b of two explicit fields (Field::exact, in x, y) in Bernstein
+/// form over the box, of degrees at least deg, converted exactly and rounded once per
+/// coefficient: its radius relative to its own size, where the patches' difference is
+/// rounding_noise. Throws std::invalid_argument for fields that are not explicit.
+Patch exact_difference(const Field& a, const Field& b, const Box& box, std::array<int, 3> deg);
+
 /// D(x, y) = 0, proved: mirror images about a line through (x, y) of slope 0, infinity, 1
 /// or -1 (ImplicitField::mirror_through). False when not proved.
 bool tied_at(const Field& a, const Field& b, double x, double y);

@@ -906,6 +906,24 @@ LinearLeaf linear_leaf_of_patches(const Box& box, const std::vector<int>& fields
             sub(*patches[i], *patches[j], diff[i][j]);
             if (!affine_pair)
                 sgn[i][j] = sign(diff[i][j]);
+            // Two nearly equal fields (an anisotropic site and a polynomial written the same
+            // way but for one decimal, f_i - f_j = 2.2e-17 (x - 1)(y - 1)): the difference of
+            // their patches is rounding noise, of no sign and no roots anywhere, and every box
+            // went down to min_box (213070 `unresolved` vertices of two sites, 73 s). There the
+            // exact difference (rounded once per coefficient) decides the pair where it has a
+            // certain sign or vanishes on a side (sign_off_tied_side, below): 0.06 s, two
+            // edges. Elsewhere the noisy patch stays, and the leaf fails as before: the
+            // segments' roots and the polylines come from the fields' own enclosures, as noisy,
+            // so a bisector meshed from the exact difference would be drawn up to 5 eps off its
+            // curve, unflagged (r3_t12_b: the line y = -0.3 is no split line).
+            if (!affine_pair && sgn[i][j] == Sign::unknown && rounding_noise(diff[i][j])) {
+                Patch q = exact_difference(field(i), field(j), box,
+                                           {diff[i][j].deg[0], diff[i][j].deg[1], 0});
+                sgn[i][j] = sign(q);
+                if (sgn[i][j] != Sign::unknown ||
+                    sign_off_tied_side(field(i), field(j), box, q) != Sign::unknown)
+                    diff[i][j] = std::move(q);
+            }
             if (sgn[i][j] == Sign::unknown && !(affine_pair && one_family)) {
                 const Sign t = sign_off_tied_side(field(i), field(j), box, diff[i][j]);
                 if (t != Sign::unknown) {

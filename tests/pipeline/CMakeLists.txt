@@ -5,7 +5,7 @@
 set(_pipeline_tests tiling_test topology_test invariance_test coincident_test lp8_test
     implicit_tie_test ball_vertex_test thin_cell_test boundary_edge_test
     tied_line_test tied_curved_test corner_vertex_test qa4_test short_edge_test
-    touching_test)
+    touching_test near_equal_fields_test)
 foreach(_test IN LISTS _pipeline_tests)
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_test}.cpp)
         algvor_add_test(NAME pipeline.${_test}
