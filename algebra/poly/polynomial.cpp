@@ -146,6 +146,19 @@ Polynomial Polynomial::pow(unsigned e) const {
     fmpq_mpoly_pow_ui(r.p_, p_, e, ctx());
     return r;
 }
+Polynomial Polynomial::compose(std::vector<Polynomial>& images) const {
+    if (images.size() != std::size_t(nvars_) || images.empty())
+        throw std::invalid_argument("Polynomial::compose: one image per variable is needed");
+    std::vector<fmpq_mpoly_struct*> ptr;
+    for (Polynomial& q : images) {
+        if (q.nvars_ != images[0].nvars_)
+            throw std::invalid_argument("Polynomial::compose: images in different variables");
+        ptr.push_back(q.get());
+    }
+    Polynomial r(images[0].nvars_);
+    fmpq_mpoly_compose_fmpq_mpoly(r.p_, p_, ptr.data(), ctx(), r.ctx());
+    return r;
+}
 bool operator==(const Polynomial& a, const Polynomial& b) {
     return a.nvars_ == b.nvars_ && fmpq_mpoly_equal(a.p_, b.p_, a.ctx());
 }

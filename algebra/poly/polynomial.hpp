@@ -19,6 +19,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace algvor {
 
@@ -53,6 +54,9 @@ class Polynomial {
     friend Polynomial operator-(const Polynomial& a, const Polynomial& b);
     friend Polynomial operator*(const Polynomial& a, const Polynomial& b);
     Polynomial pow(unsigned e) const;
+    /// p(images[0], ..., images[nvars - 1]): each variable replaced by a polynomial, all of
+    /// them in one number of variables, the result's (FLINT's fmpq_mpoly_compose_fmpq_mpoly).
+    Polynomial compose(std::vector<Polynomial>& images) const;
     friend bool operator==(const Polynomial& a, const Polynomial& b);
 
     fmpq_mpoly_struct* get() { return p_; }

@@ -720,12 +720,7 @@ Polynomial reflected(const Polynomial& p, int kind, const Rational& k) {
     case 2: img[0] = Y - K; img[1] = X + K; break;
     default: img[0] = K - Y; img[1] = K - X; break;
     }
-    std::vector<fmpq_mpoly_struct*> ptr;
-    for (Polynomial& q : img)
-        ptr.push_back(q.get());
-    Polynomial out(n);
-    fmpq_mpoly_compose_fmpq_mpoly(out.get(), p.get(), ptr.data(), p.ctx(), out.ctx());
-    return out;
+    return p.compose(img);
 }
 
 } // namespace
@@ -806,12 +801,7 @@ bool ImplicitField::one_distinct_root_on_line(int fixed_axis, double c, double l
         std::vector<Polynomial> img{Polynomial::variable(2, 0), Polynomial::variable(2, 0),
                                     Polynomial::variable(2, 1)};
         img[std::size_t(fixed_axis)] = Polynomial(2, Rational::from_double(c));
-        std::vector<fmpq_mpoly_struct*> ptr;
-        for (Polynomial& q : img)
-            ptr.push_back(q.get());
-        Polynomial g2(2);
-        fmpq_mpoly_compose_fmpq_mpoly(g2.get(), im_->g.get(), ptr.data(), im_->g.ctx(),
-                                      g2.ctx());
+        const Polynomial g2 = im_->g.compose(img);
         Polynomial common(2), h(2);
         const Polynomial gz = partial(g2, 1);
         const bool ok = !g2.is_zero() &&
@@ -853,12 +843,7 @@ bool ImplicitField::roots_shared_on_line(const Field& other, int fixed_axis, dou
         std::vector<Polynomial> img{Polynomial::variable(n, 0), Polynomial::variable(n, 1), z};
         img[std::size_t(fixed_axis)] = Polynomial(n, k);
         img.resize(std::size_t(g.nvars()));
-        std::vector<fmpq_mpoly_struct*> ptr;
-        for (Polynomial& q : img)
-            ptr.push_back(q.get());
-        Polynomial out(n);
-        fmpq_mpoly_compose_fmpq_mpoly(out.get(), g.get(), ptr.data(), g.ctx(), out.ctx());
-        return out;
+        return g.compose(img);
     };
     bool result = false;
     const auto* io = dynamic_cast<const ImplicitField*>(&other);

@@ -1102,12 +1102,7 @@ Polynomial shifted(const Polynomial& p, const Rational& ox, const Rational& oy) 
         img[0] = img[0] + Polynomial(n, ox);
     if (n >= 2)
         img[1] = img[1] + Polynomial(n, oy);
-    std::vector<fmpq_mpoly_struct*> ptr;
-    for (Polynomial& q : img)
-        ptr.push_back(q.get());
-    Polynomial out(n);
-    fmpq_mpoly_compose_fmpq_mpoly(out.get(), p.get(), ptr.data(), p.ctx(), out.ctx());
-    return out;
+    return p.compose(img);
 }
 
 } // namespace

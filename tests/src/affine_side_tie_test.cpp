@@ -12,6 +12,7 @@
 // agree to rounding; every edge ends at a vertex of its two sites or on the boundary.
 #include "src/diagram/compute.hpp"
 #include "src/scene/scene.hpp"
+#include "tests/src/edge_ends.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -88,22 +89,13 @@ TEST_CASE("a straight bisector on a split line beside a curved field: its vertex
                 CHECK(std::fabs(value(scene.sites[std::size_t(s)], v.p) - f0) <= 1e-12);
         }
         CHECK(on_line == 1);
-        const auto& D = d.domain;
         for (const Edge& e : d.edges) {
             if (e.pts.size() > 2 && e.pts.front() == e.pts.back())
                 continue; // a closed edge
             for (const Point2& q : {e.pts.front(), e.pts.back()}) {
-                const bool on_boundary =
-                    q[0] == D[0] || q[0] == D[1] || q[1] == D[2] || q[1] == D[3];
-                const bool at_vertex =
-                    std::any_of(d.vertices.begin(), d.vertices.end(), [&](const Vertex& v) {
-                        return v.p == q &&
-                               std::count(v.sites.begin(), v.sites.end(), e.sites[0]) == 1 &&
-                               std::count(v.sites.begin(), v.sites.end(), e.sites[1]) == 1;
-                    });
                 INFO("edge [" << e.sites[0] << ", " << e.sites[1] << "] ends at (" << q[0] << ", "
                               << q[1] << ")");
-                CHECK((on_boundary || at_vertex));
+                CHECK(test::edge_end_ok(d, e, q));
             }
         }
     }

@@ -14,6 +14,7 @@
 //   segment), and the edges ended there, 1.2e-7 from the exact vertex at the origin.
 #include "src/diagram/compute.hpp"
 #include "src/scene/scene.hpp"
+#include "tests/src/edge_ends.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -93,19 +94,7 @@ TEST_CASE("bisectors through box corners: rings without spikes, edges end at ver
             if (e.pts.size() > 2 && e.pts.front() == e.pts.back())
                 continue; // a closed edge
             for (const Point2& q : {e.pts.front(), e.pts.back()}) {
-                const bool on_boundary = std::fabs(q[0] - D[0]) <= tol ||
-                                         std::fabs(q[0] - D[1]) <= tol ||
-                                         std::fabs(q[1] - D[2]) <= tol ||
-                                         std::fabs(q[1] - D[3]) <= tol;
-                bool at_vertex = false;
-                for (const Vertex& v : d.vertices)
-                    at_vertex = at_vertex ||
-                                (v.p == q &&
-                                 std::find(v.sites.begin(), v.sites.end(), e.sites[0]) !=
-                                     v.sites.end() &&
-                                 std::find(v.sites.begin(), v.sites.end(), e.sites[1]) !=
-                                     v.sites.end());
-                if (!on_boundary && !at_vertex) {
+                if (!test::edge_end_ok(d, e, q, tol)) {
                     std::ostringstream o;
                     o.precision(17);
                     o << "edge [" << e.sites[0] << ", " << e.sites[1] << "] ends at (" << q[0]

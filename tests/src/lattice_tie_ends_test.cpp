@@ -14,6 +14,7 @@
 // (no staircase, no spur); each of the four cells around a vertex has it on its outer ring.
 #include "src/diagram/compute.hpp"
 #include "src/scene/scene.hpp"
+#include "tests/src/edge_ends.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -129,7 +130,6 @@ TEST_CASE("curved fields on a lattice of split lines: edges end at the exact ver
             INFO("cell " << c.site);
             CHECK(c.polygons.size() == 1);
         }
-        const auto& D = d.domain;
         int crossings = 0;
         for (const Vertex& v : d.vertices) {
             INFO("vertex (" << v.p[0] << ", " << v.p[1] << ")");
@@ -167,16 +167,8 @@ TEST_CASE("curved fields on a lattice of split lines: edges end at the exact ver
                 continue; // a closed edge
             INFO("edge [" << e.sites[0] << ", " << e.sites[1] << "]");
             for (const Point2& q : {e.pts.front(), e.pts.back()}) {
-                const bool on_boundary =
-                    q[0] == D[0] || q[0] == D[1] || q[1] == D[2] || q[1] == D[3];
-                const bool at_vertex =
-                    std::any_of(d.vertices.begin(), d.vertices.end(), [&](const Vertex& v) {
-                        return v.p == q &&
-                               std::count(v.sites.begin(), v.sites.end(), e.sites[0]) == 1 &&
-                               std::count(v.sites.begin(), v.sites.end(), e.sites[1]) == 1;
-                    });
                 INFO("ends at (" << q[0] << ", " << q[1] << ")");
-                CHECK((on_boundary || at_vertex));
+                CHECK(test::edge_end_ok(d, e, q));
             }
             // Two lattice sites of one row or column (neither the replaced one): mirror
             // images about the line between them, which the whole edge lies on.
